@@ -1,0 +1,99 @@
+# Makefile -- nematic liquid-crystal elastomer simulator (C99, libc + libm).
+#
+#   make                 build/lce and build/msh2lce (portable -O2)
+#   make FAST=1          the same with -O3 -march=native and friends
+#   make REAL=float      single-precision hot state
+#   make MAX_TETS=N MAX_NODES=N ...   other capacities (include/lce/config.h)
+#   make test            the test suite (what CI runs)
+#   make bench           speed table (no pass/fail)
+#   make meshes          regenerate meshes/*.lcem from meshes/*.geo (needs gmsh)
+#   make install PREFIX=/usr/local
+
+CC      ?= cc
+PREFIX  ?= /usr/local
+BUILD   ?= build
+
+WARN    = -std=c99 -pedantic -Wall -Wextra -Wshadow -Wstrict-prototypes \
+          -Wmissing-prototypes -Wpointer-arith -Wcast-qual
+ifeq ($(FAST),1)
+OPT     = -O3 -march=native -ffp-contract=fast -fno-math-errno -fopenmp-simd
+else
+OPT     = -O2
+endif
+DEFS    =
+ifeq ($(REAL),float)
+DEFS   += -DLCE_REAL_FLOAT
+endif
+ifdef MAX_NODES
+DEFS   += -DLCE_MAX_NODES=$(MAX_NODES)
+endif
+ifdef MAX_TETS
+DEFS   += -DLCE_MAX_TETS=$(MAX_TETS)
+endif
+ifdef MAX_GROUPS
+DEFS   += -DLCE_MAX_GROUPS=$(MAX_GROUPS)
+endif
+ifdef MAX_MSH_ENTRIES
+DEFS   += -DLCE_MAX_MSH_ENTRIES=$(MAX_MSH_ENTRIES)
+endif
+ifdef MAX_SAMPLES
+DEFS   += -DLCE_MAX_SAMPLES=$(MAX_SAMPLES)
+endif
+CFLAGS_ALL = $(WARN) $(OPT) $(DEFS) -Iinclude $(CFLAGS) $(EXTRA_CFLAGS)
+LDLIBS  = -lm
+
+LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c))
+LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
+TEST_SRC = $(wildcard tests/test_*.c)
+TEST_OBJ = $(TEST_SRC:tests/%.c=$(BUILD)/obj/tests/%.o)
+HDRS     = $(wildcard include/lce/*.h) tests/test.h
+
+all: $(BUILD)/lce $(BUILD)/msh2lce
+
+# Rebuild everything when the flags change.
+$(BUILD)/flags: FORCE
+	@mkdir -p $(BUILD)
+	@echo '$(CC) $(CFLAGS_ALL)' | cmp -s - $@ || echo '$(CC) $(CFLAGS_ALL)' > $@
+
+$(BUILD)/obj/%.o: src/%.c $(HDRS) $(BUILD)/flags
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+$(BUILD)/obj/tests/%.o: tests/%.c $(HDRS) $(BUILD)/flags
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -Itests -c $< -o $@
+
+$(BUILD)/obj/tools/%.o: tools/%.c $(HDRS) $(BUILD)/flags
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+$(BUILD)/lce: $(BUILD)/obj/main.o $(LIB_OBJ)
+	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/msh2lce: $(BUILD)/obj/tools/msh2lce.o $(LIB_OBJ)
+	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/lce_test: $(TEST_OBJ) $(LIB_OBJ)
+	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS)
+
+# The test suite: the normal build, then a build with tiny capacities that
+# proves the limits are enforced (tests marked for it check the errors).
+test: all $(BUILD)/lce_test
+	@mkdir -p $(BUILD)/test_tmp
+	$(BUILD)/lce_test
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/tiny MAX_NODES=64 MAX_TETS=128 \
+	    MAX_MSH_ENTRIES=512 MAX_SAMPLES=16 $(BUILD)/tiny/lce_test
+	@mkdir -p $(BUILD)/tiny/test_tmp
+	LCE_TEST_TMP=$(BUILD)/tiny/test_tmp $(BUILD)/tiny/lce_test tiny
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/lce/meshes
+	install -m 755 $(BUILD)/lce $(BUILD)/msh2lce $(DESTDIR)$(PREFIX)/bin
+	install -m 644 meshes/*.lcem $(DESTDIR)$(PREFIX)/share/lce/meshes
+	-install -m 644 meshes/*.scene $(DESTDIR)$(PREFIX)/share/lce/meshes
+
+clean:
+	rm -rf $(BUILD)
+
+FORCE:
+.PHONY: all test install clean FORCE

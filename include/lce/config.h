@@ -1,0 +1,42 @@
+/*
+ * config.h -- compile-time capacities.  Every array in the simulator is
+ * sized by one of these; override any from make, e.g.
+ *     make MAX_TETS=2000000 MAX_NODES=400000
+ * (the Makefile turns MAX_X=... into -DLCE_MAX_X=...).
+ */
+#ifndef LCE_CONFIG_H
+#define LCE_CONFIG_H
+
+/* Nodes of one mesh. */
+#ifndef LCE_MAX_NODES
+#define LCE_MAX_NODES 262144
+#endif
+
+/* Tetrahedra of one mesh. */
+#ifndef LCE_MAX_TETS
+#define LCE_MAX_TETS 1048576
+#endif
+
+/* Named physical groups of one mesh (node tags are a 32-bit mask). */
+#ifndef LCE_MAX_GROUPS
+#define LCE_MAX_GROUPS 32
+#endif
+
+/* Length of a group name, including the terminating NUL. */
+#define LCE_GROUP_NAME 48
+
+/* Entities (nodes + elements) of a gmsh file the converter can hold. */
+#ifndef LCE_MAX_MSH_ENTRIES
+#define LCE_MAX_MSH_ENTRIES 4194304
+#endif
+
+/* Rows of the observable time series kept in memory for the plots. */
+#ifndef LCE_MAX_SAMPLES
+#define LCE_MAX_SAMPLES 4096
+#endif
+
+#if LCE_MAX_GROUPS > 32
+#error "LCE_MAX_GROUPS must be <= 32: node tags are a 32-bit mask"
+#endif
+
+#endif

@@ -1,0 +1,83 @@
+/*
+ * model.h -- the material and model parameters of the paper's Hamiltonian
+ * (Mbanga et al., eqs. 1-2) plus everything the paper leaves open.  Each
+ * field's default is set by lce_params_default(); src/README.md explains
+ * every choice.
+ */
+#ifndef LCE_MODEL_H
+#define LCE_MODEL_H
+
+#include "lce/lce.h"
+
+/* How the neighbour ("Frank-like") term of eq. 2 is discretised. */
+enum {
+    LCE_FRANK_OFF = 0,    /* no neighbour term */
+    LCE_FRANK_AREA = 1,   /* weight K A_f / d_pq per face: converges (default) */
+    LCE_FRANK_PAIR = 2    /* paper's literal constant gamma per pair */
+};
+
+/* Volumetric part of the elastic energy. */
+enum {
+    LCE_VOL_SVK = 0,      /* paper: lambda/2 (tr E)^2 + mu E:E */
+    LCE_VOL_J = 1         /* variant: B/2 (J-1)^2 + mu |dev E|^2 */
+};
+
+/* Loading geometry: which nodes are driven and how. */
+enum {
+    LCE_LOAD_NONE = 0,    /* free body */
+    LCE_LOAD_FILM = 1,    /* groups clamp_left / clamp_right pulled apart along x */
+    LCE_LOAD_DISK = 2     /* group rim pulled radially outward in the xy plane */
+};
+
+typedef struct lce_params {
+    /* --- elasticity (eq. 1) --- */
+    double mu;          /* shear modulus, Pa (5.7e5) */
+    double bulk;        /* bulk modulus B, Pa (2.8e7) */
+    int vol_mode;       /* LCE_VOL_SVK or LCE_VOL_J */
+    double rho;         /* mass density, kg/m^3 (1000; not in the paper) */
+    double mass_scale;  /* factor on every nodal mass (1 = physical) */
+
+    /* --- nematic (eq. 2) --- */
+    double S;           /* scalar order parameter of Q = S/2 (3nn - I) (1) */
+    double alpha;       /* strain-order coupling, Pa (= mu) */
+    double beta;        /* cross-link memory, Pa (= 0.3 mu) */
+    int frank_mode;     /* LCE_FRANK_* */
+    double frank_K;     /* Frank-like constant for LCE_FRANK_AREA, N (1e-7) */
+    double gamma_pair;  /* energy per neighbour pair for LCE_FRANK_PAIR, J */
+    int nematic;        /* 0: no director at all (pure elastomer) */
+    double angle_deg;   /* initial director angle to the pull axis x, degrees,
+                           in the xy plane (90: director along y) */
+
+    /* --- director relaxation --- */
+    int relax_sweeps;   /* max neighbour sweeps per step (bounded) */
+    double relax_tol;   /* stop sweeping when max |dn| < this (rad) */
+    int relax_every;    /* relax every k-th step (1 = paper) */
+
+    /* --- dissipation --- */
+    double eta;         /* viscosity of the velocity-gradient damping, Pa s */
+
+    /* --- loading --- */
+    int load;           /* LCE_LOAD_* */
+    double speed;       /* film: clamp separation rate; disk: rim radial
+                           speed; m/s (1e-3) */
+    double strain_end;  /* stop at this applied strain (0.4) */
+    double clamp_depth; /* extra clamped depth beyond the tagged faces, m */
+
+    /* --- time stepping --- */
+    double dt;          /* time step, s; 0 = cfl_fraction x limit */
+    double cfl_fraction;/* default step as a fraction of the limit (0.5) */
+    int allow_unstable; /* 1: accept dt above the limit (for tests) */
+    double energy_guard;/* stop if total energy exceeds input work by this
+                           factor of the current energy scale (blow-up) */
+} lce_params;
+
+/* Fills p with the paper's values and the project's documented defaults. */
+void lce_params_default(lce_params *p);
+
+/* Lame's first parameter lambda = B - 2 mu / 3, Pa. */
+double lce_params_lambda(const lce_params *p);
+
+/* Longitudinal wave speed sqrt((B + 4 mu/3)/rho), m/s (with mass scaling). */
+double lce_params_wave_speed(const lce_params *p);
+
+#endif

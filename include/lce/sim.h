@@ -1,0 +1,125 @@
+/*
+ * sim.h -- the world: the state of one simulation in fixed arrays, and the
+ * step loop (velocity Verlet + director relaxation, paper after eq. 2).
+ *
+ * The caller owns the world:   static lce_world w;   (it is large).
+ * Hot per-step arrays are structure-of-arrays; per-element reference data
+ * (inverse reference edge matrix, volume) is computed once by lce_world_init.
+ */
+#ifndef LCE_SIM_H
+#define LCE_SIM_H
+
+#include "lce/mesh.h"
+#include "lce/model.h"
+
+/* What drives a node. */
+enum {
+    LCE_NODE_FREE = 0,
+    LCE_NODE_CLAMP_LEFT = 1,   /* film: moves at -speed/2 along x */
+    LCE_NODE_CLAMP_RIGHT = 2,  /* film: moves at +speed/2 along x */
+    LCE_NODE_RIM = 3           /* disk: moves radially at speed */
+};
+
+/* One row of the observable time series (paper Figs 2, 3, 5). */
+typedef struct lce_obs {
+    int64_t step;
+    double t;           /* time, s */
+    double strain;      /* applied engineering strain (film: separation
+                           change / initial gauge length; disk: radial) */
+    double stress;      /* engineering stress: clamp reaction along the pull
+                           axis / reference cross-section, Pa (disk: rim
+                           radial force / rim area) */
+    double sin2phi;     /* volume average of sin^2 of the lab-frame director's
+                           angle to its initial direction */
+    double e_elastic;   /* eq. 1 strain energy, J */
+    double e_nematic;   /* eq. 2 local terms (coupling + memory), J */
+    double e_frank;     /* eq. 2 neighbour term, J */
+    double e_kinetic;   /* J */
+    double w_clamp;     /* work done on the body by the clamps, J */
+    double w_diss;      /* energy taken by the viscous damping, J */
+    double w_relax;     /* energy released by director relaxation, J */
+    double min_detF;    /* smallest det F over the tets */
+    double max_speed;   /* largest node speed, m/s */
+    int32_t relax_sweeps; /* sweeps the last relaxation used */
+} lce_obs;
+
+/* Per-element derived fields for output and tests (not hot). */
+typedef struct lce_tet_fields {
+    double F[9];        /* deformation gradient, row-major F[3*i+j] = dx_i/dX_j */
+    double E[9];        /* Green-Lagrange strain (F^T F - I)/2 */
+    double Spk[9];      /* second Piola-Kirchhoff stress, Pa */
+    double sigma[9];    /* Cauchy stress F Spk F^T / J, Pa */
+    double J;           /* det F */
+    double n_body[3];   /* director in the body (reference) frame */
+    double n_lab[3];    /* R n_body, R the rotation of F = R U */
+    double Q_lab[9];    /* S/2 (3 n_lab n_lab - I) */
+} lce_tet_fields;
+
+typedef struct lce_world {
+    const lce_mesh *mesh;   /* the reference mesh (caller-owned) */
+    lce_params p;
+    int32_t n_nodes, n_tets;
+
+    /* --- hot node state (SoA) --- */
+    lce_real x[LCE_MAX_NODES], y[LCE_MAX_NODES], z[LCE_MAX_NODES];    /* m */
+    lce_real vx[LCE_MAX_NODES], vy[LCE_MAX_NODES], vz[LCE_MAX_NODES]; /* m/s */
+    lce_real fx[LCE_MAX_NODES], fy[LCE_MAX_NODES], fz[LCE_MAX_NODES]; /* N */
+    lce_real minv[LCE_MAX_NODES];   /* 1 / lumped mass, 1/kg (0: driven) */
+    uint8_t drive[LCE_MAX_NODES];   /* LCE_NODE_* */
+
+    /* --- hot per-tet reference data --- */
+    lce_real dminv[LCE_MAX_TETS][9];/* inverse reference edge matrix Dm^-1,
+                                       1/m (rows = grad N_1..3) */
+    lce_real vol0[LCE_MAX_TETS];    /* reference volume, m^3 */
+    lce_real nx[LCE_MAX_TETS], ny[LCE_MAX_TETS], nz[LCE_MAX_TETS]; /* body-
+                                       frame director, unit */
+    lce_real fw[LCE_MAX_TETS][4];   /* neighbour weight per face, J (0 on the
+                                       boundary or when the term is off) */
+
+    /* --- cold data --- */
+    double n0[3];           /* initial (cross-link) director, unit */
+    double dt;              /* time step in use, s */
+    double dt_limit;        /* stability limit found by lce_world_init, s */
+    double gauge0;          /* film: initial clamp separation; disk: radius, m */
+    double area0;           /* reference cross-section for the stress, m^2 */
+    double t;               /* time, s */
+    int64_t step;
+    double w_clamp, w_diss, w_relax;  /* accumulated, J */
+    double react;           /* last clamp reaction along the pull axis, N */
+    int32_t last_sweeps;
+    int32_t bad_tet;        /* element that stopped the run, or -1 */
+} lce_world;
+
+/* Builds the world from a mesh and parameters: reference data, masses,
+ * drive flags from the mesh groups, the director field n = n0, the neighbour
+ * weights, and the stable time step (refusing p->dt above the limit unless
+ * p->allow_unstable). */
+int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
+                   lce_diag *d);
+
+/* Advances n steps.  Stops early with LCE_ERR_UNSTABLE (d names step and
+ * element) on a non-finite value, det F <= 0 or runaway energy; the state is
+ * then the last good one. */
+int lce_world_step(lce_world *w, int64_t n, lce_diag *d);
+
+/* Relaxes the director field to its energy minimum with the current strain
+ * (bounded neighbour sweeps); returns LCE_ERR_NOCONV if the bound ran out. */
+int lce_world_relax(lce_world *w, int max_sweeps, double tol, lce_diag *d);
+
+/* Measures the observables of the current state. */
+void lce_world_observe(const lce_world *w, lce_obs *o);
+
+/* Forces of the current state into w->fx.. (elastic + nematic + damping);
+ * returns the potential energy, J. */
+double lce_world_forces(lce_world *w);
+
+/* Potential energy (elastic + nematic + Frank) of the current state, J. */
+double lce_world_energy(const lce_world *w);
+
+/* Derived fields of tet t (for writers and tests). */
+void lce_world_tet_fields(const lce_world *w, int32_t t, lce_tet_fields *f);
+
+/* Applied strain of the current state. */
+double lce_world_strain(const lce_world *w);
+
+#endif

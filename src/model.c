@@ -1,0 +1,46 @@
+/*
+ * model.c -- parameter defaults (the paper's values where it gives them; the
+ * project's documented choices where it does not: see src/README.md).
+ */
+#include "lce/model.h"
+
+#include <math.h>
+
+void lce_params_default(lce_params *p)
+{
+    p->mu = 5.7e5;            /* paper */
+    p->bulk = 2.8e7;          /* paper */
+    p->vol_mode = LCE_VOL_SVK;
+    p->rho = 1000.0;          /* not in the paper: a typical elastomer */
+    p->mass_scale = 1.0;
+    p->S = 1.0;               /* not in the paper; thresholds grow with S */
+    p->alpha = p->mu;         /* paper: alpha = mu */
+    p->beta = 0.3 * p->mu;    /* paper: beta = 0.3 mu */
+    p->frank_mode = LCE_FRANK_AREA;
+    p->frank_K = 1e-7;        /* paper's gamma = 1e-7 read as K in newtons */
+    p->gamma_pair = 1e-13;    /* literal per-pair form, J (option only) */
+    p->nematic = 1;
+    p->angle_deg = 90.0;
+    p->relax_sweeps = 4;
+    p->relax_tol = 1e-6;
+    p->relax_every = 1;
+    p->eta = 0.5;             /* not in the paper: Pa s, see src/README.md */
+    p->load = LCE_LOAD_NONE;
+    p->speed = 1e-3;          /* paper: 1 mm/s */
+    p->strain_end = 0.4;
+    p->clamp_depth = 0.0;
+    p->dt = 0.0;
+    p->cfl_fraction = 0.5;
+    p->allow_unstable = 0;
+    p->energy_guard = 10.0;
+}
+
+double lce_params_lambda(const lce_params *p)
+{
+    return p->bulk - 2.0 * p->mu / 3.0;
+}
+
+double lce_params_wave_speed(const lce_params *p)
+{
+    return sqrt((p->bulk + 4.0 * p->mu / 3.0) / (p->rho * p->mass_scale));
+}

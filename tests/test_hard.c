@@ -1,0 +1,4 @@
+/* test_hard.c -- placeholder suite; replaced by the module's real tests. */
+#include "test.h"
+
+const lce_test_case lce_suite_hard[] = {{NULL, NULL}};
