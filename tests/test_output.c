@@ -1,4 +1,929 @@
-/* test_output.c -- placeholder suite; replaced by the module's real tests. */
+/*
+ * test_output.c -- the writers: CSV round trip, SVG structure and pixel
+ * mapping, PNG decoded independently (chunk CRCs, zlib stored blocks,
+ * Adler-32, pixels of a known director field), VTK read back big-endian.
+ * The decoders here are written from the format specs, not from the
+ * writers: CRC-32 bit by bit, Adler-32 by its definition.
+ */
 #include "test.h"
 
-const lce_test_case lce_suite_output[] = {{NULL, NULL}};
+#include "lce/output.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* ---------------------------------------------------------------------- */
+/* Helpers */
+
+static void tmp_path(char *buf, size_t n, const char *name)
+{
+    snprintf(buf, n, "%s/%s", lce_test_tmp, name);
+}
+
+static int file_exists(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return 0;
+    fclose(f);
+    return 1;
+}
+
+/* Whole file into a static buffer; returns its size or -1. */
+static unsigned char file_buf[4 << 20];
+static long read_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    size_t n;
+    if (f == NULL)
+        return -1;
+    n = fread(file_buf, 1, sizeof file_buf - 1, f);
+    fclose(f);
+    file_buf[n] = 0;
+    return (long)n;
+}
+
+static long count_str(const char *hay, const char *needle)
+{
+    long c = 0;
+    const char *p = hay;
+    size_t n = strlen(needle);
+    while ((p = strstr(p, needle)) != NULL) {
+        c++;
+        p += n;
+    }
+    return c;
+}
+
+/* CRC-32 by the definition: reflected polynomial 0xEDB88320, bit by bit. */
+static uint32_t crc_bitwise(const unsigned char *p, size_t n)
+{
+    uint32_t c = 0xFFFFFFFFu;
+    size_t i;
+    int k;
+    for (i = 0; i < n; i++) {
+        c ^= p[i];
+        for (k = 0; k < 8; k++)
+            c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return c ^ 0xFFFFFFFFu;
+}
+
+static uint32_t be32(const unsigned char *p)
+{
+    return ((uint32_t)p[0] << 24) | ((uint32_t)p[1] << 16)
+           | ((uint32_t)p[2] << 8) | p[3];
+}
+
+static double be_f64(const unsigned char *p)
+{
+    uint64_t u = 0;
+    double v;
+    int k;
+    for (k = 0; k < 8; k++)
+        u = (u << 8) | p[k];
+    memcpy(&v, &u, 8);
+    return v;
+}
+
+/* ---------------------------------------------------------------------- */
+/* CSV */
+
+static void fill_obs(lce_obs *o, int i)
+{
+    memset(o, 0, sizeof *o);
+    o->step = 1000000000000LL + i;
+    o->t = 1e-8 * (i + 1) / 3.0;
+    o->strain = 0.001234567891 * i;
+    o->stress = -12345.678901 + 1e5 * i;
+    o->sin2phi = 1.0 / 7 * i;
+    o->e_elastic = 3.14159265358979e-9 * (i + 1);
+    o->e_nematic = -2.5e-10;
+    o->e_frank = 1e-300;
+    o->e_kinetic = 6.02214076e-15;
+    o->w_clamp = 1.0 / 3;
+    o->w_diss = 2.0 / 3;
+    o->w_relax = 1e-20;
+    o->min_detF = 0.987654321;
+    o->max_speed = 1e-3 * i;
+    o->relax_sweeps = 17 + i;
+}
+
+static void test_csv_roundtrip(void)
+{
+    char path[512], line[1024];
+    lce_csv c;
+    lce_diag d;
+    lce_obs o[3];
+    FILE *f;
+    int i;
+    tmp_path(path, sizeof path, "out.csv");
+    remove(path);
+    ENSURE(lce_csv_open(&c, path, &d) == LCE_OK);
+    for (i = 0; i < 3; i++) {
+        fill_obs(&o[i], i);
+        ENSURE(lce_csv_row(&c, &o[i], &d) == LCE_OK);
+    }
+    /* Until closed only the tmp file exists. */
+    ENSURE(!file_exists(path));
+    ENSURE(lce_csv_close(&c, &d) == LCE_OK);
+    ENSURE(file_exists(path));
+    ENSURE(!file_exists(c.tmp));
+    f = fopen(path, "r");
+    ENSURE(f != NULL);
+    ENSURE(fgets(line, sizeof line, f) != NULL);
+    ENSURE(strcmp(line, "step,t_s,strain,stress_Pa,sin2phi,e_elastic_J,"
+                        "e_nematic_J,e_frank_J,e_kinetic_J,w_clamp_J,"
+                        "w_diss_J,w_relax_J,min_detF,max_speed_m_s,"
+                        "relax_sweeps\n") == 0);
+    for (i = 0; i < 3; i++) {
+        double v[15], want[15];
+        char *p, *end;
+        int k;
+        if (fgets(line, sizeof line, f) == NULL) {
+            fclose(f);
+            ENSURE(0);
+        }
+        p = line;
+        for (k = 0; k < 15; k++) {
+            v[k] = strtod(p, &end);
+            if (end == p || (k < 14 && *end != ',') || (k == 14 && *end != '\n')) {
+                fclose(f);
+                ENSURE(0);
+            }
+            p = end + 1;
+        }
+        want[0] = (double)o[i].step; want[1] = o[i].t;
+        want[2] = o[i].strain; want[3] = o[i].stress;
+        want[4] = o[i].sin2phi; want[5] = o[i].e_elastic;
+        want[6] = o[i].e_nematic; want[7] = o[i].e_frank;
+        want[8] = o[i].e_kinetic; want[9] = o[i].w_clamp;
+        want[10] = o[i].w_diss; want[11] = o[i].w_relax;
+        want[12] = o[i].min_detF; want[13] = o[i].max_speed;
+        want[14] = o[i].relax_sweeps;
+        for (k = 0; k < 15; k++) {
+            if (!(fabs(v[k] - want[k]) <= 1e-8 * fabs(want[k]))) {
+                fprintf(stderr, "row %d col %d: %.17g vs %.17g\n", i, k,
+                        v[k], want[k]);
+                fclose(f);
+                ENSURE(0);
+            }
+        }
+    }
+    ENSURE(fgets(line, sizeof line, f) == NULL);   /* exactly 3 rows */
+    fclose(f);
+    /* The integer columns are exact. */
+    ENSURE(read_file(path) > 0);
+    ENSURE(strstr((const char *)file_buf, "\n1000000000002,") != NULL);
+    ENSURE(strstr((const char *)file_buf, ",19\n") != NULL);
+}
+
+static void test_csv_abort_and_bad_path(void)
+{
+    char path[512];
+    lce_csv c;
+    lce_diag d;
+    lce_obs o;
+    tmp_path(path, sizeof path, "aborted.csv");
+    remove(path);
+    ENSURE(lce_csv_open(&c, path, &d) == LCE_OK);
+    fill_obs(&o, 1);
+    ENSURE(lce_csv_row(&c, &o, &d) == LCE_OK);
+    ENSURE(file_exists(c.tmp));
+    lce_csv_abort(&c);
+    ENSURE(!file_exists(c.tmp));
+    ENSURE(!file_exists(path));
+    /* A directory that does not exist: a clear error naming the file. */
+    tmp_path(path, sizeof path, "no_such_dir/x.csv");
+    d.msg[0] = 0;
+    ENSURE(lce_csv_open(&c, path, &d) == LCE_ERR_IO);
+    ENSURE(strstr(d.msg, "no_such_dir/x.csv") != NULL);
+    ENSURE(strchr(d.msg, '\n') == NULL);
+    lce_csv_abort(&c);   /* harmless after a failed open */
+    ENSURE(lce_csv_open(&c, "", &d) == LCE_ERR_RANGE);
+}
+
+/* ---------------------------------------------------------------------- */
+/* SVG */
+
+static void test_nice_axis(void)
+{
+    double lo, hi;
+    ENSURE_NEAR(lce_nice_axis(0, 40, &lo, &hi), 10, 1e-12);
+    ENSURE_NEAR(lo, 0, 1e-12);
+    ENSURE_NEAR(hi, 40, 1e-12);
+    ENSURE_NEAR(lce_nice_axis(0, 123, &lo, &hi), 50, 1e-12);
+    ENSURE_NEAR(hi, 150, 1e-12);
+    ENSURE_NEAR(lce_nice_axis(0, 0.37, &lo, &hi), 0.1, 1e-15);
+    ENSURE_NEAR(hi, 0.4, 1e-15);
+    ENSURE_NEAR(lce_nice_axis(-3, 17, &lo, &hi), 5, 1e-12);
+    ENSURE_NEAR(lo, -5, 1e-12);
+    ENSURE_NEAR(hi, 20, 1e-12);
+    ENSURE_NEAR(lce_nice_axis(0, 1, &lo, &hi), 0.2, 1e-15);
+    ENSURE_NEAR(hi, 1, 1e-15);
+    ENSURE_NEAR(lce_nice_axis(0, 0, &lo, &hi), 0.5, 1e-15);   /* [-1, 1] */
+    ENSURE_NEAR(lo, -1, 1e-15);
+    ENSURE_NEAR(hi, 1, 1e-15);
+}
+
+/* Minimal XML well-formedness: tags nest and match, attribute values are
+ * quoted, '&' starts an entity or character reference. */
+static int xml_well_formed(const char *s)
+{
+    char stack[32][32];
+    int depth = 0, root_seen = 0;
+    const char *p = s;
+    if (strncmp(p, "<?xml", 5) == 0) {
+        p = strstr(p, "?>");
+        if (p == NULL)
+            return 0;
+        p += 2;
+    }
+    while (*p != '\0') {
+        if (*p == '&') {
+            const char *e = strchr(p, ';');
+            if (e == NULL || e - p > 10)
+                return 0;
+            if (p[1] != '#' && strncmp(p, "&amp;", 5) && strncmp(p, "&lt;", 4)
+                && strncmp(p, "&gt;", 4) && strncmp(p, "&quot;", 6)
+                && strncmp(p, "&apos;", 6))
+                return 0;
+            p = e + 1;
+        } else if (*p == '<') {
+            int close = p[1] == '/';
+            char name[32];
+            int n = 0, selfc = 0;
+            p += close ? 2 : 1;
+            while ((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z')
+                   || *p == '-' || *p == ':') {
+                if (n < 31)
+                    name[n++] = *p;
+                p++;
+            }
+            name[n] = 0;
+            if (n == 0)
+                return 0;
+            /* attributes */
+            for (;;) {
+                while (*p == ' ' || *p == '\n')
+                    p++;
+                if (*p == '>' ) { p++; break; }
+                if (*p == '/' && p[1] == '>') { selfc = 1; p += 2; break; }
+                if (close)
+                    return 0;
+                while (*p != '=' && *p != '\0' && *p != '>' && *p != ' ')
+                    p++;
+                if (*p != '=' || p[1] != '"')
+                    return 0;
+                p += 2;
+                while (*p != '"' && *p != '\0') {
+                    if (*p == '<')
+                        return 0;
+                    p++;
+                }
+                if (*p != '"')
+                    return 0;
+                p++;
+            }
+            if (close) {
+                if (depth == 0 || strcmp(stack[depth - 1], name) != 0)
+                    return 0;
+                depth--;
+            } else if (!selfc) {
+                if (depth == 0 && root_seen)
+                    return 0;
+                if (depth >= 32)
+                    return 0;
+                strcpy(stack[depth++], name);
+                root_seen = 1;
+            }
+        } else if (*p == '>') {
+            return 0;
+        } else {
+            p++;
+        }
+    }
+    return depth == 0 && root_seen;
+}
+
+/* Reads attribute name="number" of the k-th occurrence of tag prefix. */
+static double svg_attr(const char *s, const char *prefix, int k,
+                       const char *attr)
+{
+    const char *p = s, *e;
+    char key[40];
+    int i;
+    for (i = 0; i <= k; i++) {
+        p = strstr(p, prefix);
+        if (p == NULL)
+            return -1e300;
+        if (i < k)
+            p += strlen(prefix);
+    }
+    e = strstr(p, "/>");
+    snprintf(key, sizeof key, " %s=\"", attr);
+    p = strstr(p, key);
+    if (p == NULL || (e != NULL && p > e))
+        return -1e300;
+    return strtod(p + strlen(key), NULL);
+}
+
+static lce_obs svg_a[5], svg_b[3], svg_c[200];
+
+static void test_svg_structure_and_mapping(void)
+{
+    char path[512];
+    const lce_obs *series[2];
+    int n[2] = {5, 3}, i;
+    const char *labels[2] = {"1 mm/s", "5 mm/s & <fast>"};
+    lce_diag d;
+    long len;
+    const char *s = (const char *)file_buf;
+    double px, py;
+    memset(svg_a, 0, sizeof svg_a);
+    memset(svg_b, 0, sizeof svg_b);
+    /* Series a: strain 0..0.4, stress up to 123 kPa -> axes 0..40 %,
+     * 0..150 kPa (step 50, by lce_nice_axis's rule checked above). */
+    for (i = 0; i < 5; i++) {
+        svg_a[i].strain = 0.1 * i;
+        svg_a[i].stress = 30e3 * i;
+        svg_a[i].sin2phi = 0.25 * i;
+    }
+    svg_a[4].stress = 123e3;
+    svg_a[2].stress = 60e3;
+    for (i = 0; i < 3; i++) {
+        svg_b[i].strain = 0.15 * i;
+        svg_b[i].stress = 20e3 * i;
+        svg_b[i].sin2phi = 0.5;
+    }
+    svg_b[1].stress = NAN;
+    series[0] = svg_a;
+    series[1] = svg_b;
+    tmp_path(path, sizeof path, "curves.svg");
+    remove(path);
+    ENSURE(lce_svg_write_curves(path, "Stress & rotation <test>", series, n,
+                                labels, 2, &d) == LCE_OK);
+    len = read_file(path);
+    ENSURE(len > 0);
+    ENSURE(xml_well_formed(s));
+    ENSURE(strstr(s, "<svg xmlns=\"http://www.w3.org/2000/svg\"") != NULL);
+    ENSURE(strstr(s, "Strain (%)") != NULL);
+    ENSURE(strstr(s, "Engineering stress (kPa)") != NULL);
+    ENSURE(strstr(s, "sin&#xB2;&#x3C6;") != NULL);
+    ENSURE(strstr(s, "Stress &amp; rotation &lt;test&gt;") != NULL);
+    ENSURE(strstr(s, "5 mm/s &amp; &lt;fast&gt;") != NULL);
+    /* One circle per finite stress row (5 + 2), one square per row. */
+    ENSURE(count_str(s, "<circle class=\"mk\"") == 7);
+    ENSURE(count_str(s, "<rect class=\"mk\"") == 8);
+    /* Tick labels of the nice axes. */
+    ENSURE(strstr(s, ">40</text>") != NULL);
+    ENSURE(strstr(s, ">150</text>") != NULL);
+    ENSURE(strstr(s, ">0.8</text>") != NULL);
+    /* Row 2 of series a: strain 20 %, stress 60 kPa, sin2phi 0.5. */
+    px = LCE_SVG_LEFT + 20.0 / 40.0 * LCE_SVG_PW;
+    py = LCE_SVG_TOP + LCE_SVG_PH - 60.0 / 150.0 * LCE_SVG_PH;
+    ENSURE_NEAR(svg_attr(s, "<circle class=\"mk\"", 2, "cx"), px, 1e-3);
+    ENSURE_NEAR(svg_attr(s, "<circle class=\"mk\"", 2, "cy"), py, 1e-3);
+    ENSURE_NEAR(svg_attr(s, "<rect class=\"mk\"", 2, "x"), px - 3, 1e-3);
+    ENSURE_NEAR(svg_attr(s, "<rect class=\"mk\"", 2, "y"),
+                LCE_SVG_TOP + 0.5 * LCE_SVG_PH - 3, 1e-3);
+    /* Series b's second circle is its row 2 (row 1 is NaN): 30 %, 40 kPa. */
+    ENSURE_NEAR(svg_attr(s, "<circle class=\"mk\"", 6, "cx"),
+                LCE_SVG_LEFT + 30.0 / 40.0 * LCE_SVG_PW, 1e-3);
+    ENSURE_NEAR(svg_attr(s, "<circle class=\"mk\"", 6, "cy"),
+                LCE_SVG_TOP + LCE_SVG_PH - 40.0 / 150.0 * LCE_SVG_PH, 1e-3);
+    /* The NaN splits series b's stress path in two. */
+    ENSURE(count_str(s, " M") == 1);
+    ENSURE(!file_exists("build/test_tmp/curves.svg.tmp"));
+}
+
+static void test_svg_thinning_and_errors(void)
+{
+    char path[512];
+    const lce_obs *series[1];
+    int n[1] = {200}, i;
+    lce_diag d;
+    const char *s = (const char *)file_buf;
+    for (i = 0; i < 200; i++) {
+        memset(&svg_c[i], 0, sizeof svg_c[i]);
+        svg_c[i].strain = 0.002 * i;
+        svg_c[i].stress = 100.0 * i;
+        svg_c[i].sin2phi = i / 200.0;
+    }
+    series[0] = svg_c;
+    tmp_path(path, sizeof path, "thin.svg");
+    ENSURE(lce_svg_write_curves(path, "thin", series, n, NULL, 1, &d) == 0);
+    ENSURE(read_file(path) > 0);
+    ENSURE(xml_well_formed(s));
+    /* stride ceil(200 / 80) = 3: rows 0, 3, ..., 198 -> 67 markers. */
+    ENSURE(count_str(s, "<circle class=\"mk\"") == 67);
+    ENSURE(count_str(s, "<rect class=\"mk\"") == 67);
+    ENSURE(lce_svg_write_curves(path, "x", series, n, NULL, 5, &d)
+           == LCE_ERR_RANGE);
+    tmp_path(path, sizeof path, "no_such_dir/c.svg");
+    ENSURE(lce_svg_write_curves(path, "x", series, n, NULL, 1, &d)
+           == LCE_ERR_IO);
+    ENSURE(strstr(d.msg, "no_such_dir/c.svg") != NULL);
+}
+
+/* ---------------------------------------------------------------------- */
+/* PNG: an independent decoder of what the writer promises */
+
+static unsigned char png_raw[1 << 20];
+static unsigned char png_img[1 << 20];
+
+/* Decodes file_buf[0..n): checks signature, chunk CRCs, IHDR, the zlib
+ * header, stored blocks, Adler-32 and filter bytes; fills png_img (RGB) and
+ * *w, *h.  Returns 0 or the number of the failed check. */
+static int png_decode(long n, int *w, int *h)
+{
+    static const unsigned char sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+    const unsigned char *b = file_buf;
+    long pos = 8, zn = 0, rn = 0, i, zp;
+    int seen_ihdr = 0, seen_iend = 0, bfinal = 0;
+    uint32_t s1 = 1, s2 = 0, ad;
+    static unsigned char zbuf_static[1 << 20];
+    if (n < 8 || memcmp(b, sig, 8) != 0)
+        return 1;
+    while (pos + 12 <= n && !seen_iend) {
+        uint32_t len = be32(b + pos);
+        const unsigned char *type = b + pos + 4;
+        if (pos + 12 + (long)len > n)
+            return 2;
+        if (crc_bitwise(type, 4 + (size_t)len) != be32(b + pos + 8 + len))
+            return 3;
+        if (memcmp(type, "IHDR", 4) == 0) {
+            if (seen_ihdr || pos != 8 || len != 13)
+                return 4;
+            *w = (int)be32(b + pos + 8);
+            *h = (int)be32(b + pos + 12);
+            if (b[pos + 16] != 8 || b[pos + 17] != 2 || b[pos + 18] != 0
+                || b[pos + 19] != 0 || b[pos + 20] != 0)
+                return 5;
+            seen_ihdr = 1;
+        } else if (memcmp(type, "IDAT", 4) == 0) {
+            if (!seen_ihdr || zn + (long)len > (long)sizeof zbuf_static)
+                return 6;
+            memcpy(zbuf_static + zn, b + pos + 8, len);
+            zn += len;
+        } else if (memcmp(type, "IEND", 4) == 0) {
+            if (len != 0)
+                return 7;
+            seen_iend = 1;
+        }
+        pos += 12 + (long)len;
+    }
+    if (!seen_iend || pos != n)
+        return 8;
+    /* zlib (RFC 1950): CM 8, CINFO <= 7, FCHECK, no preset dictionary. */
+    if (zn < 6 || (zbuf_static[0] & 15) != 8 || (zbuf_static[0] >> 4) > 7
+        || ((zbuf_static[0] << 8) | zbuf_static[1]) % 31 != 0
+        || (zbuf_static[1] & 0x20))
+        return 9;
+    zp = 2;
+    while (!bfinal) {
+        unsigned len, nlen;
+        if (zp + 5 > zn - 4)
+            return 10;
+        bfinal = zbuf_static[zp] & 1;
+        if (((zbuf_static[zp] >> 1) & 3) != 0)   /* BTYPE 00 */
+            return 11;
+        len = zbuf_static[zp + 1] | (unsigned)zbuf_static[zp + 2] << 8;
+        nlen = zbuf_static[zp + 3] | (unsigned)zbuf_static[zp + 4] << 8;
+        if ((len ^ nlen) != 0xFFFFu)
+            return 12;
+        zp += 5;
+        if (zp + (long)len > zn - 4 || rn + (long)len > (long)sizeof png_raw)
+            return 13;
+        memcpy(png_raw + rn, zbuf_static + zp, len);
+        rn += len;
+        zp += len;
+    }
+    if (zp != zn - 4)
+        return 14;
+    for (i = 0; i < rn; i++) {
+        s1 = (s1 + png_raw[i]) % 65521u;
+        s2 = (s2 + s1) % 65521u;
+    }
+    ad = be32(zbuf_static + zp);
+    if (ad != ((s2 << 16) | s1))
+        return 15;
+    if (rn != (long)*h * (1 + 3L * *w))
+        return 16;
+    for (i = 0; i < *h; i++) {
+        const unsigned char *row = png_raw + i * (1 + 3L * *w);
+        if (row[0] != 0)
+            return 17;
+        memcpy(png_img + i * 3L * *w, row + 1, 3 * (size_t)*w);
+    }
+    return 0;
+}
+
+static unsigned char test_rgb[3 * 300 * 250];
+
+static void test_png_rgb_roundtrip(void)
+{
+    char path[512];
+    lce_diag d;
+    long n, i;
+    int w = 0, h = 0;
+    /* 300 x 250: 225250 raw bytes, four stored blocks. */
+    for (i = 0; i < 3L * 300 * 250; i++)
+        test_rgb[i] = (unsigned char)((i * 7 + i / 901) & 255);
+    tmp_path(path, sizeof path, "rgb.png");
+    remove(path);
+    ENSURE(lce_png_write_rgb(path, test_rgb, 300, 250, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(n > 0);
+    /* size: 8 sig + 25 IHDR + 12 + (2 + 4 * 5 + 225250 + 4) IDAT + 12 IEND */
+    ENSURE(n == 8 + 25 + 12 + 2 + 4 * 5 + 225250 + 4 + 12);
+    ENSURE(png_decode(n, &w, &h) == 0);
+    ENSURE(w == 300 && h == 250);
+    ENSURE(memcmp(png_img, test_rgb, sizeof test_rgb) == 0);
+    /* A 1 x 1 image: one block, BFINAL set. */
+    ENSURE(lce_png_write_rgb(path, test_rgb, 1, 1, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(png_decode(n, &w, &h) == 0);
+    ENSURE(w == 1 && h == 1 && memcmp(png_img, test_rgb, 3) == 0);
+}
+
+static void test_png_errors(void)
+{
+    char path[512];
+    lce_diag d;
+    tmp_path(path, sizeof path, "big.png");
+    remove(path);
+    ENSURE(lce_png_write_rgb(path, test_rgb, LCE_MAX_IMAGE_PIXELS / 100 + 1,
+                             100, &d) == LCE_ERR_CAPACITY);
+    ENSURE(strstr(d.msg, "big.png") != NULL);
+    ENSURE(!file_exists(path));
+    ENSURE(lce_png_write_rgb(path, test_rgb, 0, 5, &d) == LCE_ERR_RANGE);
+    tmp_path(path, sizeof path, "no_such_dir/a.png");
+    ENSURE(lce_png_write_rgb(path, test_rgb, 2, 2, &d) == LCE_ERR_IO);
+    ENSURE(strstr(d.msg, "no_such_dir/a.png") != NULL);
+}
+
+static void test_polariser_colours(void)
+{
+    const double pi = 3.14159265358979323846;
+    double n[3];
+    unsigned char c[3];
+    n[0] = 1; n[1] = 0; n[2] = 0;
+    ENSURE_NEAR(lce_polariser_intensity(n), 0, 1e-15);
+    n[0] = cos(pi / 4); n[1] = sin(pi / 4);
+    ENSURE_NEAR(lce_polariser_intensity(n), 1, 1e-12);
+    n[0] = cos(pi / 8); n[1] = sin(pi / 8);
+    ENSURE_NEAR(lce_polariser_intensity(n), 0.5, 1e-12);
+    n[0] = 0; n[1] = -1;
+    ENSURE_NEAR(lce_polariser_intensity(n), 0, 1e-15);
+    /* Director along z (seen end-on): dark. */
+    n[0] = 0; n[1] = 0; n[2] = 1;
+    ENSURE_NEAR(lce_polariser_intensity(n), 0, 1e-15);
+    /* Tilted 45 deg out of plane at 45 deg in plane: sin^2(90 deg) x
+     * (1/2)^2 = 1/4; and scale invariance (n not normalised). */
+    n[0] = 1; n[1] = 1; n[2] = sqrt(2.0);
+    ENSURE_NEAR(lce_polariser_intensity(n), 0.25, 1e-12);
+    lce_polariser_colour(0, c);
+    ENSURE(c[0] == 40 && c[1] == 60 && c[2] == 200);
+    lce_polariser_colour(pi / 4, c);
+    ENSURE(c[0] == 210 && c[1] == 40 && c[2] == 40);
+    lce_polariser_colour(-pi / 4, c);
+    ENSURE(c[0] == 210 && c[1] == 40 && c[2] == 40);
+    lce_polariser_colour(pi / 8, c);      /* I = 1/2: midway */
+    ENSURE(c[0] == 125 && c[1] == 50 && c[2] == 120);
+    lce_polariser_colour(pi / 2, c);      /* along the analyser */
+    ENSURE(c[0] == 40 && c[1] == 60 && c[2] == 200);
+    lce_polariser_colour_i(2.0, c);       /* clamped */
+    ENSURE(c[0] == 210);
+    lce_polariser_colour_i(-1.0, c);
+    ENSURE(c[0] == 40);
+}
+
+/* A box [x0,x0+1] x [y0,y0+dy] x [z0,z0+dz] as 6 tets (Kuhn split of the
+ * cube along its main diagonal). */
+static lce_real rx[256], ry[256], rz[256];
+static int32_t rtet[4 * 256];
+static unsigned char rcol[3 * 256];
+static int32_t rn_nodes, rn_tets;
+
+static void add_box(double x0, double y0, double z0, double dx, double dy,
+                    double dz, const unsigned char col[3])
+{
+    static const int perm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                                   {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    int32_t base = rn_nodes;
+    int c, t;
+    for (c = 0; c < 8; c++) {
+        rx[base + c] = (lce_real)(x0 + dx * (c & 1));
+        ry[base + c] = (lce_real)(y0 + dy * ((c >> 1) & 1));
+        rz[base + c] = (lce_real)(z0 + dz * ((c >> 2) & 1));
+    }
+    rn_nodes += 8;
+    for (t = 0; t < 6; t++) {
+        int v = 0, k;
+        rtet[4 * rn_tets] = base;
+        for (k = 0; k < 3; k++) {
+            v |= 1 << perm[t][k];
+            rtet[4 * rn_tets + k + 1] = base + v;
+        }
+        /* The volume's sign is the permutation's parity: make it positive. */
+        if (t == 1 || t == 2 || t == 5) {
+            int32_t s = rtet[4 * rn_tets + 2];
+            rtet[4 * rn_tets + 2] = rtet[4 * rn_tets + 3];
+            rtet[4 * rn_tets + 3] = s;
+        }
+        memcpy(rcol + 3 * rn_tets, col, 3);
+        rn_tets++;
+    }
+}
+
+static unsigned char rimg[3 * 80 * 40];
+
+/* Pixel (i, j) of rimg for world point (x, y) under the view below. */
+static const unsigned char *rpix(double x, double y)
+{
+    /* view: x_min = -0.5, y_max = 1.5, 20 px/m: centre of column i is
+     * -0.5 + (i + 0.5) / 20. */
+    int i = (int)floor((x + 0.5) * 20), j = (int)floor((1.5 - y) * 20);
+    return rimg + 3 * (j * 80 + i);
+}
+
+static void test_render_known_director_field(void)
+{
+    const double pi = 3.14159265358979323846;
+    unsigned char cx[3], c45[3], c22[3], green[3] = {0, 255, 0};
+    double n[3] = {0, 0, 0};
+    lce_view v;
+    lce_diag d;
+    char path[512];
+    long len;
+    int w, h;
+    /* Directors: box A along x, box B at 45 deg, box C at 22.5 deg. */
+    n[0] = 1;
+    lce_polariser_colour_i(lce_polariser_intensity(n), cx);
+    n[0] = cos(pi / 4); n[1] = sin(pi / 4);
+    lce_polariser_colour_i(lce_polariser_intensity(n), c45);
+    n[0] = cos(pi / 8); n[1] = sin(pi / 8);
+    lce_polariser_colour_i(lce_polariser_intensity(n), c22);
+    rn_nodes = rn_tets = 0;
+    /* A green slab on top of the lower half of A, listed first so that the
+     * z-buffer, not the drawing order, decides. */
+    add_box(0, 0, 0.2, 1, 0.5, 0.2, green);
+    add_box(0, 0, 0, 1, 1, 0.2, cx);
+    add_box(1, 0, 0, 1, 1, 0.2, c45);
+    add_box(2, 0, 0, 1, 1, 0.2, c22);
+    v.w = 80; v.h = 40; v.x_min = -0.5; v.y_max = 1.5; v.px_per_m = 20;
+    ENSURE(lce_png_render_top(rimg, &v, rx, ry, rz, rn_nodes, rtet, rn_tets,
+                              rcol, &d) == LCE_OK);
+    ENSURE(memcmp(rpix(0.5, 0.75), cx, 3) == 0);
+    ENSURE(cx[0] == 40 && cx[2] == 200);
+    ENSURE(memcmp(rpix(0.5, 0.25), green, 3) == 0);
+    ENSURE(memcmp(rpix(1.5, 0.5), c45, 3) == 0);
+    ENSURE(c45[0] == 210 && c45[2] == 40);
+    ENSURE(memcmp(rpix(2.5, 0.5), c22, 3) == 0);
+    ENSURE(c22[0] == 125 && c22[1] == 50 && c22[2] == 120);
+    /* Every pixel whose centre lies strictly inside a box is coloured, and
+     * every pixel outside all boxes is white. */
+    {
+        int i, j, bad = 0;
+        for (j = 0; j < 40; j++)
+            for (i = 0; i < 80; i++) {
+                double x = -0.5 + (i + 0.5) / 20, y = 1.5 - (j + 0.5) / 20;
+                const unsigned char *p = rimg + 3 * (j * 80 + i);
+                int inside = x > 0 && x < 3 && y > 0 && y < 1;
+                int white = p[0] == 255 && p[1] == 255 && p[2] == 255;
+                if (inside == white)
+                    bad++;
+            }
+        ENSURE(bad == 0);
+    }
+    /* Through the PNG writer and back. */
+    tmp_path(path, sizeof path, "render.png");
+    ENSURE(lce_png_write_rgb(path, rimg, 80, 40, &d) == LCE_OK);
+    len = read_file(path);
+    ENSURE(png_decode(len, &w, &h) == 0);
+    ENSURE(w == 80 && h == 40);
+    ENSURE(memcmp(png_img, rimg, sizeof rimg) == 0);
+    /* Bad node index and over-capacity view are errors. */
+    rtet[5] = rn_nodes;
+    ENSURE(lce_png_render_top(rimg, &v, rx, ry, rz, rn_nodes, rtet, rn_tets,
+                              rcol, &d) == LCE_ERR_RANGE);
+    rtet[5] = 1;
+    v.w = LCE_MAX_IMAGE_PIXELS;
+    v.h = 2;
+    ENSURE(lce_png_render_top(rimg, &v, rx, ry, rz, rn_nodes, rtet, rn_tets,
+                              rcol, &d) == LCE_ERR_CAPACITY);
+}
+
+/* ---------------------------------------------------------------------- */
+/* Hand-built world for the world-level writers (VTK, polariser PNG). */
+
+static lce_mesh hw_mesh;
+static lce_world hw;
+
+/* One box [0,2] x [0,1] x [0,0.5] mm as 6 tets, deformed by a homogeneous
+ * stretch x -> 1.1 x plus a shift, velocity v = (node index, 0, -1) mm/s. */
+static void build_hand_world(void)
+{
+    static const unsigned char k[3] = {0, 0, 0};
+    int32_t i;
+    rn_nodes = rn_tets = 0;
+    add_box(0, 0, 0, 2e-3, 1e-3, 0.5e-3, k);
+    memset(&hw_mesh, 0, sizeof hw_mesh);
+    hw_mesh.n_nodes = rn_nodes;
+    hw_mesh.n_tets = rn_tets;
+    for (i = 0; i < rn_nodes; i++) {
+        hw_mesh.x[i] = (double)rx[i];
+        hw_mesh.y[i] = (double)ry[i];
+        hw_mesh.z[i] = (double)rz[i];
+    }
+    for (i = 0; i < rn_tets; i++) {
+        memcpy(hw_mesh.tet[i], rtet + 4 * i, sizeof hw_mesh.tet[i]);
+        hw_mesh.tet_group[i] = -1;
+    }
+    /* hw is static (zero); only the fields the writers read are set (a
+     * memset of the whole world would cost ~0.1 GB of stores). */
+    hw.mesh = &hw_mesh;
+    hw.n_nodes = rn_nodes;
+    hw.n_tets = rn_tets;
+    hw.step = 42;
+    hw.t = 4.2e-7;
+    for (i = 0; i < rn_nodes; i++) {
+        hw.x[i] = (lce_real)(1.1 * hw_mesh.x[i] + 1e-4);
+        hw.y[i] = (lce_real)hw_mesh.y[i];
+        hw.z[i] = (lce_real)hw_mesh.z[i];
+        hw.vx[i] = (lce_real)(1e-3 * i);
+        hw.vz[i] = (lce_real)-1e-3;
+    }
+}
+
+/* Finds "key" at the start of a line at or after *pos; returns the offset
+ * of the byte after the line's newline, or -1. */
+static long vtk_line(long n, long pos, const char *key, char *line, size_t cap)
+{
+    size_t kl = strlen(key);
+    const char *b = (const char *)file_buf;
+    long e;
+    if (pos + (long)kl > n || strncmp(b + pos, key, kl) != 0)
+        return -1;
+    for (e = pos; e < n && file_buf[e] != '\n'; e++)
+        ;
+    if (e >= n || (size_t)(e - pos) >= cap)
+        return -1;
+    memcpy(line, b + pos, (size_t)(e - pos));
+    line[e - pos] = 0;
+    return e + 1;
+}
+
+static void test_vtk_hand_world(void)
+{
+    char path[512], line[256];
+    lce_diag d;
+    long n, p;
+    int32_t i, t;
+    int k;
+    build_hand_world();
+    tmp_path(path, sizeof path, "hand.vtk");
+    remove(path);
+    ENSURE(lce_vtk_write(path, &hw, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(n > 0);
+    p = vtk_line(n, 0, "# vtk DataFile Version 3.0", line, sizeof line);
+    ENSURE(p > 0);
+    p = vtk_line(n, p, "", line, sizeof line);   /* title */
+    ENSURE(p > 0 && strlen(line) < 256 && strstr(line, "step 42") != NULL);
+    p = vtk_line(n, p, "BINARY", line, sizeof line);
+    ENSURE(p > 0);
+    p = vtk_line(n, p, "DATASET UNSTRUCTURED_GRID", line, sizeof line);
+    ENSURE(p > 0);
+    p = vtk_line(n, p, "POINTS 8 double", line, sizeof line);
+    ENSURE(p > 0);
+    for (i = 0; i < 8; i++) {
+        ENSURE_NEAR(be_f64(file_buf + p + 24 * i), 1.1 * hw_mesh.x[i] + 1e-4,
+                    1e-15);
+        ENSURE_NEAR(be_f64(file_buf + p + 24 * i + 8), hw_mesh.y[i], 0);
+        ENSURE_NEAR(be_f64(file_buf + p + 24 * i + 16), hw_mesh.z[i], 0);
+    }
+    p += 24 * 8 + 1;
+    p = vtk_line(n, p, "CELLS 6 30", line, sizeof line);
+    ENSURE(p > 0);
+    for (t = 0; t < 6; t++) {
+        ENSURE(be32(file_buf + p + 20 * t) == 4);
+        for (k = 0; k < 4; k++)
+            ENSURE((int32_t)be32(file_buf + p + 20 * t + 4 + 4 * k)
+                   == hw_mesh.tet[t][k]);
+    }
+    p += 20 * 6 + 1;
+    p = vtk_line(n, p, "CELL_TYPES 6", line, sizeof line);
+    ENSURE(p > 0);
+    for (t = 0; t < 6; t++)
+        ENSURE(be32(file_buf + p + 4 * t) == 10);
+    p += 4 * 6 + 1;
+    p = vtk_line(n, p, "CELL_DATA 6", line, sizeof line);
+    ENSURE(p > 0);
+    /* The cell fields must be lce_world_tet_fields' values, in order. */
+    {
+        static const char *const head[4] = {
+            "VECTORS director double", "TENSORS Q double",
+            "TENSORS strain_E double", "TENSORS stress double"};
+        static const int width[4] = {3, 9, 9, 9};
+        int s;
+        for (s = 0; s < 4; s++) {
+            p = vtk_line(n, p, head[s], line, sizeof line);
+            ENSURE(p > 0);
+            ENSURE(strcmp(line, head[s]) == 0);
+            for (t = 0; t < 6; t++) {
+                lce_tet_fields f;
+                const double *want;
+                lce_world_tet_fields(&hw, t, &f);
+                want = s == 0 ? f.n_lab : s == 1 ? f.Q_lab : s == 2 ? f.E
+                                                                    : f.sigma;
+                for (k = 0; k < width[s]; k++)
+                    ENSURE(be_f64(file_buf + p + 8 * (width[s] * t + k))
+                           == want[k]);
+            }
+            p += 8 * width[s] * 6 + 1;
+        }
+        p = vtk_line(n, p, "SCALARS detF double 1", line, sizeof line);
+        ENSURE(p > 0);
+        p = vtk_line(n, p, "LOOKUP_TABLE default", line, sizeof line);
+        ENSURE(p > 0);
+        for (t = 0; t < 6; t++) {
+            lce_tet_fields f;
+            lce_world_tet_fields(&hw, t, &f);
+            ENSURE(be_f64(file_buf + p + 8 * t) == f.J);
+        }
+        p += 8 * 6 + 1;
+    }
+    p = vtk_line(n, p, "POINT_DATA 8", line, sizeof line);
+    ENSURE(p > 0);
+    p = vtk_line(n, p, "VECTORS displacement double", line, sizeof line);
+    ENSURE(p > 0);
+    for (i = 0; i < 8; i++) {
+        ENSURE_NEAR(be_f64(file_buf + p + 24 * i), 0.1 * hw_mesh.x[i] + 1e-4,
+                    1e-15);
+        ENSURE_NEAR(be_f64(file_buf + p + 24 * i + 8), 0, 0);
+    }
+    p += 24 * 8 + 1;
+    p = vtk_line(n, p, "VECTORS velocity double", line, sizeof line);
+    ENSURE(p > 0);
+    for (i = 0; i < 8; i++) {
+        ENSURE_NEAR(be_f64(file_buf + p + 24 * i), 1e-3 * i, 1e-18);
+        ENSURE_NEAR(be_f64(file_buf + p + 24 * i + 16), -1e-3, 1e-18);
+    }
+    p += 24 * 8 + 1;
+    ENSURE(p == n);   /* nothing after the last block's newline */
+    /* Bad path: clear error, nothing left behind. */
+    tmp_path(path, sizeof path, "no_such_dir/w.vtk");
+    ENSURE(lce_vtk_write(path, &hw, &d) == LCE_ERR_IO);
+    ENSURE(strstr(d.msg, "no_such_dir/w.vtk") != NULL);
+}
+
+static void test_polariser_png_hand_world(void)
+{
+    char path[512];
+    lce_diag d;
+    lce_view v;
+    long n;
+    int w = 0, h = 0, i, j, coloured = 0, white_border = 1;
+    build_hand_world();
+    /* Deformed extent 2.2 mm x 1 mm at 100 px: scale 92 px / 2.2 mm. */
+    ENSURE(lce_png_view_fit(&hw, 100, &v, &d) == LCE_OK);
+    ENSURE(v.w == 100);
+    ENSURE_NEAR(v.px_per_m, 92 / 2.2e-3, 1e-6);
+    ENSURE(v.h == (int)ceil(1e-3 * 92 / 2.2e-3) + 8);
+    tmp_path(path, sizeof path, "hand.png");
+    ENSURE(lce_png_write_polariser(path, &hw, 100, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(png_decode(n, &w, &h) == 0);
+    ENSURE(w == 100 && h == v.h);
+    for (j = 0; j < h; j++)
+        for (i = 0; i < w; i++) {
+            const unsigned char *p = png_img + 3 * (j * w + i);
+            int white = p[0] == 255 && p[1] == 255 && p[2] == 255;
+            int border = i < 3 || i >= w - 3 || j < 3 || j >= h - 3;
+            if (border && !white)
+                white_border = 0;
+            if (!white)
+                coloured++;
+        }
+    ENSURE(white_border);
+    /* The body covers 92 x 41.8 px of the image. */
+    ENSURE(abs(coloured - 92 * 42) <= 2 * (92 + 42));
+    ENSURE(lce_png_write_polariser(path, &hw, 5, &d) == LCE_ERR_RANGE);
+}
+
+
+const lce_test_case lce_suite_output[] = {
+    {"csv_roundtrip", test_csv_roundtrip},
+    {"csv_abort_and_bad_path", test_csv_abort_and_bad_path},
+    {"nice_axis", test_nice_axis},
+    {"svg_structure_and_mapping", test_svg_structure_and_mapping},
+    {"svg_thinning_and_errors", test_svg_thinning_and_errors},
+    {"png_rgb_roundtrip", test_png_rgb_roundtrip},
+    {"png_errors", test_png_errors},
+    {"polariser_colours", test_polariser_colours},
+    {"render_known_director_field", test_render_known_director_field},
+    {"vtk_hand_world", test_vtk_hand_world},
+    {"polariser_png_hand_world", test_polariser_png_hand_world},
+    {NULL, NULL}};

@@ -15,6 +15,23 @@
 #define LCE_MAX_IMAGE_PIXELS (2048 * 1024)
 #endif
 
+/* --- Atomic output file (shared by the writers): written to "PATH.tmp",
+ * renamed to PATH by lce_outfile_commit; on any failure the tmp file is
+ * removed, so PATH is either the complete new file or untouched. --- */
+typedef struct lce_outfile {
+    FILE *f;
+    char path[480];      /* final name */
+    char tmp[488];       /* name while being written */
+} lce_outfile;
+/* mode is "w" (text) or "wb" (binary).  LCE_ERR_IO if the tmp file cannot be
+ * created, LCE_ERR_RANGE if path is empty or too long. */
+int lce_outfile_open(lce_outfile *o, const char *path, const char *mode,
+                     lce_diag *d);
+/* Checks the stream for write errors, closes, renames to the final name. */
+int lce_outfile_commit(lce_outfile *o, lce_diag *d);
+/* Closes (if open) and removes the tmp file. */
+void lce_outfile_abort(lce_outfile *o);
+
 /* --- CSV time series of lce_obs rows (header row with units) --- */
 typedef struct lce_csv {
     FILE *f;
@@ -47,6 +64,70 @@ int lce_png_write_polariser(const char *path, const lce_world *w,
                             int width_px, lce_diag *d);
 /* The colour for an in-plane director angle phi (radians from x), RGB. */
 void lce_polariser_colour(double phi, unsigned char rgb[3]);
+
+/* Intensity between crossed polarisers along x and y for a lab-frame unit
+ * director n seen along z: I = sin^2(2 phi) (n_x^2 + n_y^2)^2 = 4 n_x^2 n_y^2,
+ * phi = atan2(n_y, n_x); the factor (n_x^2+n_y^2)^2 is the in-plane
+ * projection (a director along z transmits nothing).  No unit, in [0, 1];
+ * n need not be normalised (it is divided by |n|^2; 0 for n = 0). */
+double lce_polariser_intensity(const double n[3]);
+/* The colour for intensity I in [0, 1] (clamped): linear blend from
+ * LCE_POL_BLUE (I = 0) to LCE_POL_RED (I = 1). */
+void lce_polariser_colour_i(double I, unsigned char rgb[3]);
+#define LCE_POL_BLUE_R 40
+#define LCE_POL_BLUE_G 60
+#define LCE_POL_BLUE_B 200
+#define LCE_POL_RED_R 210
+#define LCE_POL_RED_G 40
+#define LCE_POL_RED_B 40
+
+/* An orthographic top view: pixel (i, j) (column i, row j from the top) has
+ * its centre at x = x_min + (i + 0.5) / px_per_m, y = y_max - (j + 0.5) /
+ * px_per_m. */
+typedef struct lce_view {
+    int w, h;            /* image size, pixels (w * h <= LCE_MAX_IMAGE_PIXELS) */
+    double x_min;        /* x of the image's left edge, m */
+    double y_max;        /* y of the image's top edge, m */
+    double px_per_m;     /* scale, pixels per metre */
+} lce_view;
+
+/* Flat-shaded z-buffered rasteriser seen from +z: every tet's four faces are
+ * projected on the xy plane and the face with the largest z at a pixel centre
+ * gives that pixel the colour of its tet, tet_rgb[3*t..3*t+2].  Pixels no tet
+ * covers are white.  x, y, z: node positions, m; tet: 4 node indices per
+ * tet.  rgb gets 3 * v->w * v->h bytes, top row first.  Uses a static z-buffer
+ * of LCE_MAX_IMAGE_PIXELS floats (not reentrant). */
+int lce_png_render_top(unsigned char *rgb, const lce_view *v,
+                       const lce_real *x, const lce_real *y,
+                       const lce_real *z, int32_t n_nodes,
+                       const int32_t *tet, int32_t n_tets,
+                       const unsigned char *tet_rgb, lce_diag *d);
+
+/* The view lce_png_write_polariser uses for a world: the bounding box of
+ * the deformed xy projection, width_px columns with a margin of
+ * LCE_PNG_MARGIN pixels on each side, height from the aspect ratio. */
+#define LCE_PNG_MARGIN 4
+int lce_png_view_fit(const lce_world *w, int width_px, lce_view *v,
+                     lce_diag *d);
+
+/* SVG layout (pixels): the plot area is the rectangle from
+ * (LCE_SVG_LEFT, LCE_SVG_TOP) of size LCE_SVG_PW x LCE_SVG_PH inside a
+ * LCE_SVG_WIDTH x LCE_SVG_HEIGHT canvas.  Markers are drawn for at most
+ * LCE_SVG_MAX_MARKERS rows per series (every ceil(n / max)-th row); the
+ * lines use every finite row. */
+#define LCE_SVG_WIDTH 720
+#define LCE_SVG_HEIGHT 480
+#define LCE_SVG_LEFT 90
+#define LCE_SVG_TOP 60
+#define LCE_SVG_PW 520
+#define LCE_SVG_PH 340
+#define LCE_SVG_MAX_MARKERS 80
+
+/* Axis ticks: returns the step, the smallest 1, 2 or 5 times a power of ten
+ * that is >= (b - a) / 5, and sets [*lo, *hi] = [floor(a / step),
+ * ceil(b / step)] * step.  An empty span (b <= a) is widened to
+ * [a - 1, a + 1] times max(|a|, 1) first. */
+double lce_nice_axis(double a, double b, double *lo, double *hi);
 
 /* --- VTK (legacy binary, big-endian as the format requires): the deformed
  * mesh, per-cell director (lab), Q (lab), strain E, Cauchy stress, det F;
