@@ -1,3 +1,8 @@
-/* main.c -- STUB (replaced by the CLI). */
-#include <stdio.h>
-int main(void) { fprintf(stderr, "lce: not yet\n"); return 1; }
+/* main.c -- the program `lce`: everything is in cli.c (so tests can call
+ * lce_cli_main in-process). */
+#include "lce/scene.h"
+
+int main(int argc, char **argv)
+{
+    return lce_cli_main(argc, argv);
+}

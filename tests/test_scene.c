@@ -1,4 +1,592 @@
-/* test_scene.c -- placeholder suite; replaced by the module's real tests. */
+/*
+ * test_scene.c -- the scene parser (every key, every error kind with its
+ * line number), command-line overrides, the command-line program's exit
+ * codes and messages, and the run driver's checks before stepping.
+ */
 #include "test.h"
 
-const lce_test_case lce_suite_scene[] = {{NULL, NULL}};
+#include <stdlib.h>
+#include <string.h>
+
+#include "lce/scene.h"
+
+/* --- helpers --- */
+
+static lce_scene sc;   /* large-ish: one per test, reused */
+
+/* Parses text with defaults; returns the code, message in d. */
+static int parse(const char *text, lce_diag *d)
+{
+    d->msg[0] = '\0';
+    lce_scene_default(&sc);
+    return lce_scene_parse(&sc, text, "t.scene", "dir", d);
+}
+
+/* Writes text to the scratch file name; returns its path (static). */
+static const char *scratch(const char *name, const char *text)
+{
+    static char path[2][512];
+    static int k;
+    FILE *f;
+    char *p = path[k];
+    k ^= 1;
+    snprintf(p, 512, "%s/%s", lce_test_tmp, name);
+    f = fopen(p, "wb");
+    if (f == NULL)
+        return NULL;
+    fputs(text, f);
+    fclose(f);
+    return p;
+}
+
+/* Runs `lce ARGS` in-process (ARGS split at spaces), capturing the message
+ * stream into err_text; returns the exit code. */
+static char err_text[4096], out_text[16384];
+static int cli(const char *args)
+{
+    static char buf[2048];
+    char *argv[64];
+    int argc = 0, code;
+    char *p;
+    char op[512], ep[512];
+    FILE *out, *err;
+    size_t n;
+    snprintf(buf, sizeof buf, "lce %s", args);
+    for (p = strtok(buf, " "); p != NULL && argc < 63; p = strtok(NULL, " "))
+        argv[argc++] = p;
+    argv[argc] = NULL;
+    snprintf(op, sizeof op, "%s/cli_out.txt", lce_test_tmp);
+    snprintf(ep, sizeof ep, "%s/cli_err.txt", lce_test_tmp);
+    out = fopen(op, "w+b");
+    err = fopen(ep, "w+b");
+    if (out == NULL || err == NULL) {
+        if (out)
+            fclose(out);
+        if (err)
+            fclose(err);
+        return -1000;
+    }
+    code = lce_cli_main_io(argc, argv, out, err);
+    rewind(out);
+    rewind(err);
+    n = fread(out_text, 1, sizeof out_text - 1, out);
+    out_text[n] = '\0';
+    n = fread(err_text, 1, sizeof err_text - 1, err);
+    err_text[n] = '\0';
+    fclose(out);
+    fclose(err);
+    return code;
+}
+
+static int file_exists(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return 0;
+    fclose(f);
+    return 1;
+}
+
+/* --- parsing good input --- */
+
+static const char good_scene[] =
+    "# a scene setting every key\n"
+    "\n"
+    "mu = 6e5\n"
+    "bulk = 3.0e7   # trailing comment\n"
+    "vol_mode = j\n"
+    "rho = 1100\n"
+    "mass_scale = 4\n"
+    "S = 0.8\n"
+    "alpha = 5e5\n"
+    "beta = 1.6e5\n"
+    "frank_mode = pair\n"
+    "frank_K = 2e-7\n"
+    "gamma_pair = 3e-13\n"
+    "nematic = 1\n"
+    "angle_deg = 80\n"
+    "relax_sweeps = 7\n"
+    "relax_tol = 1e-5\n"
+    "relax_every = 3\n"
+    "eta = 0.25\n"
+    "load = disk\n"
+    "speed = 5e-3\n"
+    "strain_end = 0.35\n"
+    "clamp_depth = 1e-5\n"
+    "dt = 2e-9\n"
+    "cfl_fraction = 0.4\n"
+    "allow_unstable = 1\n"
+    "energy_guard = 20\n"
+    "\tmesh = ../film.lcem\r\n"
+    "title = Film at 80 degrees\n"
+    "out = out/x80\n"
+    "sample_every = 0.005\n"
+    "images_at = 0.3, 0.1,0.2 , 0.1\n"
+    "vtk_at = 0.25\n"
+    "png_width = 800\n"
+    "progress = off\n";
+
+static void parse_every_key(void)
+{
+    lce_diag d;
+    int i;
+    ENSURE(parse(good_scene, &d) == LCE_OK);
+    ENSURE(lce_scene_finish(&sc, &d) == LCE_OK);
+    ENSURE(sc.p.mu == 6e5);
+    ENSURE(sc.p.bulk == 3.0e7);
+    ENSURE(sc.p.vol_mode == LCE_VOL_J);
+    ENSURE(sc.p.rho == 1100);
+    ENSURE(sc.p.mass_scale == 4);
+    ENSURE(sc.p.S == 0.8);
+    ENSURE(sc.p.alpha == 5e5);
+    ENSURE(sc.p.beta == 1.6e5);
+    ENSURE(sc.p.frank_mode == LCE_FRANK_PAIR);
+    ENSURE(sc.p.frank_K == 2e-7);
+    ENSURE(sc.p.gamma_pair == 3e-13);
+    ENSURE(sc.p.nematic == 1);
+    ENSURE(sc.p.angle_deg == 80);
+    ENSURE(sc.p.relax_sweeps == 7);
+    ENSURE(sc.p.relax_tol == 1e-5);
+    ENSURE(sc.p.relax_every == 3);
+    ENSURE(sc.p.eta == 0.25);
+    ENSURE(sc.p.load == LCE_LOAD_DISK);
+    ENSURE(sc.p.speed == 5e-3);
+    ENSURE(sc.p.strain_end == 0.35);
+    ENSURE(sc.p.clamp_depth == 1e-5);
+    ENSURE(sc.p.dt == 2e-9);
+    ENSURE(sc.p.cfl_fraction == 0.4);
+    ENSURE(sc.p.allow_unstable == 1);
+    ENSURE(sc.p.energy_guard == 20);
+    /* relative to the scene's directory; '\r' of a CRLF line dropped */
+    ENSURE(strcmp(sc.mesh, "dir/../film.lcem") == 0);
+    ENSURE(strcmp(sc.title, "Film at 80 degrees") == 0);
+    ENSURE(strcmp(sc.out, "out/x80") == 0);
+    ENSURE(sc.sample_every == 0.005);
+    /* sorted, the repeated 0.1 dropped */
+    ENSURE(sc.n_images == 3);
+    ENSURE(sc.images_at[0] == 0.1 && sc.images_at[1] == 0.2 &&
+           sc.images_at[2] == 0.3);
+    ENSURE(sc.n_vtk == 1 && sc.vtk_at[0] == 0.25);
+    ENSURE(sc.png_width == 800);
+    ENSURE(sc.progress == LCE_PROGRESS_OFF);
+    /* every key of the table was set by this text */
+    for (i = 0; i < lce_scene_key_count(); i++)
+        ENSURE(lce_scene_is_set(&sc, lce_scene_key_name(i)));
+    ENSURE(sc.set_line[0] == 3);   /* mu at line 3 */
+}
+
+static void defaults_match_model(void)
+{
+    lce_params p;
+    lce_diag d;
+    lce_params_default(&p);
+    ENSURE(parse("# nothing\n\n   \n", &d) == LCE_OK);
+    ENSURE(lce_scene_finish(&sc, &d) == LCE_OK);
+    ENSURE(sc.p.mu == p.mu && sc.p.bulk == p.bulk && sc.p.S == p.S);
+    ENSURE(sc.p.alpha == p.alpha && sc.p.beta == p.beta);
+    ENSURE(sc.p.speed == p.speed && sc.p.strain_end == p.strain_end);
+    ENSURE(sc.sample_every == 0.0025);
+    ENSURE(sc.png_width == 600);
+    ENSURE(sc.progress == LCE_PROGRESS_AUTO);
+    ENSURE(sc.n_images == 0 && sc.n_vtk == 0 && sc.mesh[0] == '\0');
+}
+
+/* alpha = mu and beta = 0.3 mu follow a changed mu unless set. */
+static void alpha_beta_follow_mu(void)
+{
+    lce_diag d;
+    ENSURE(parse("mu = 1e6\n", &d) == LCE_OK);
+    ENSURE(lce_scene_finish(&sc, &d) == LCE_OK);
+    ENSURE(sc.p.alpha == 1e6);
+    ENSURE_REL(sc.p.beta, 3e5, 1e-15);
+    ENSURE(parse("mu = 1e6\nbeta = 2e5\n", &d) == LCE_OK);
+    ENSURE(lce_scene_finish(&sc, &d) == LCE_OK);
+    ENSURE(sc.p.alpha == 1e6 && sc.p.beta == 2e5);
+    /* mu from the command line moves alpha too */
+    ENSURE(parse("alpha = 4e5\n", &d) == LCE_OK);
+    ENSURE(lce_scene_override(&sc, "mu=2e6", &d) == LCE_OK);
+    ENSURE(lce_scene_finish(&sc, &d) == LCE_OK);
+    ENSURE(sc.p.alpha == 4e5);
+    ENSURE_REL(sc.p.beta, 6e5, 1e-15);
+}
+
+/* --- errors, each with its line number --- */
+
+static void error_unknown_key_line3(void)
+{
+    lce_diag d;
+    ENSURE(parse("mu = 1\n# c\nfoo = 2\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "t.scene:3: unknown key 'foo'") == 0);
+}
+
+static void error_bad_number_line5(void)
+{
+    lce_diag d;
+    ENSURE(parse("\n\n\n\nmu = abc\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "t.scene:5: bad number 'abc' for key 'mu'") == 0);
+    /* trailing junk, overflow, inf and nan are bad numbers too */
+    ENSURE(parse("mu = 5e5x\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, "t.scene:1: bad number '5e5x'") != NULL);
+    ENSURE(parse("mu = 1e999\n", &d) == LCE_ERR_PARSE);
+    ENSURE(parse("mu = inf\n", &d) == LCE_ERR_PARSE);
+    ENSURE(parse("mu = nan\n", &d) == LCE_ERR_PARSE);
+    ENSURE(parse("relax_sweeps = 2.5\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, "bad integer '2.5'") != NULL);
+    ENSURE(parse("load = pull\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, "t.scene:1: bad value 'pull' for key 'load'") !=
+           NULL);
+    ENSURE(parse("mu =\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "t.scene:1: missing value for key 'mu'") == 0);
+}
+
+static void error_duplicate_key(void)
+{
+    lce_diag d;
+    ENSURE(parse("S = 0.5\nmu = 1\nS = 0.6\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "t.scene:3: duplicate key 'S' (first set at line "
+                         "1)") == 0);
+}
+
+static void error_out_of_range(void)
+{
+    lce_diag d;
+    ENSURE(parse("mu = -5\n", &d) == LCE_ERR_RANGE);
+    ENSURE(strncmp(d.msg, "t.scene:1: value -5 for key 'mu' out of range",
+                   45) == 0);
+    ENSURE(parse("mu = 0\n", &d) == LCE_ERR_RANGE);
+    ENSURE(parse("\nS = 1.5\n", &d) == LCE_ERR_RANGE);
+    ENSURE(strstr(d.msg, "t.scene:2:") == d.msg);
+    ENSURE(strstr(d.msg, "(0, 1]") != NULL);
+    ENSURE(parse("S = 0\n", &d) == LCE_ERR_RANGE);
+    ENSURE(parse("S = 1\n", &d) == LCE_OK);          /* closed at 1 */
+    ENSURE(parse("angle_deg = 180\n", &d) == LCE_OK);
+    ENSURE(parse("angle_deg = 0\n", &d) == LCE_OK);
+    ENSURE(parse("angle_deg = 180.5\n", &d) == LCE_ERR_RANGE);
+    ENSURE(parse("angle_deg = -1\n", &d) == LCE_ERR_RANGE);
+    ENSURE(parse("nematic = 2\n", &d) == LCE_ERR_RANGE);
+    ENSURE(parse("png_width = 4000\n", &d) == LCE_ERR_RANGE);
+    ENSURE(parse("images_at = 0.1, -0.2\n", &d) == LCE_ERR_RANGE);
+}
+
+static void error_missing_equals(void)
+{
+    lce_diag d;
+    ENSURE(parse("mu = 1\nbulk 2\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strncmp(d.msg, "t.scene:2: expected 'key = value'", 33) == 0);
+    ENSURE(parse("= 2\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "t.scene:1: missing key before '='") == 0);
+}
+
+static void error_overlong_line(void)
+{
+    static char text[LCE_SCENE_MAX_LINE + 64];
+    lce_diag d;
+    size_t n;
+    /* exactly the limit is fine: "title = " + padding */
+    strcpy(text, "mu = 1\ntitle = ");
+    n = strlen(text);
+    memset(text + n, 'a', LCE_SCENE_MAX_LINE - 8);
+    text[n + LCE_SCENE_MAX_LINE - 8] = '\0';
+    ENSURE(parse(text, &d) == LCE_ERR_CAPACITY);  /* title is 127 max */
+    ENSURE(strstr(d.msg, "t.scene:2: value for key 'title' longer") ==
+           d.msg);
+    strcpy(text, "mu = 1\n#");
+    n = strlen(text);
+    memset(text + n, 'a', LCE_SCENE_MAX_LINE - 1);  /* a 512-char line */
+    text[n + LCE_SCENE_MAX_LINE - 1] = '\0';
+    ENSURE(parse(text, &d) == LCE_OK);
+    text[n + LCE_SCENE_MAX_LINE - 1] = 'a';          /* one more: 513 */
+    text[n + LCE_SCENE_MAX_LINE] = '\n';
+    text[n + LCE_SCENE_MAX_LINE + 1] = '\0';
+    ENSURE(parse(text, &d) == LCE_ERR_CAPACITY);
+    ENSURE(strstr(d.msg, "t.scene:2: line longer than") == d.msg);
+    ENSURE(strstr(d.msg, "LCE_SCENE_MAX_LINE") != NULL);
+}
+
+static void error_list_too_long(void)
+{
+    char text[1024];
+    lce_diag d;
+    int i, n;
+    n = snprintf(text, sizeof text, "\nvtk_at = 0");
+    for (i = 1; i < LCE_SCENE_MAX_LIST; i++)
+        n += snprintf(text + n, sizeof text - (size_t)n, ",%g", 0.25 * i);
+    snprintf(text + n, sizeof text - (size_t)n, "\n");
+    ENSURE(parse(text, &d) == LCE_OK);          /* exactly the capacity */
+    ENSURE(sc.n_vtk == LCE_SCENE_MAX_LIST);
+    ENSURE(sc.vtk_at[LCE_SCENE_MAX_LIST - 1] ==
+           0.25 * (LCE_SCENE_MAX_LIST - 1));
+    snprintf(text + n, sizeof text - (size_t)n, ",0.5\n");
+    ENSURE(parse(text, &d) == LCE_ERR_CAPACITY);
+    ENSURE(strstr(d.msg, "t.scene:2: list for key 'vtk_at' has more than") ==
+           d.msg);
+    ENSURE(parse("images_at = 0.1,,0.2\n", &d) == LCE_ERR_PARSE);
+    ENSURE(parse("images_at = none\n", &d) == LCE_OK && sc.n_images == 0);
+}
+
+static void error_nul_and_control(void)
+{
+    const char *p = scratch("nul.scene", "mu = 1\n");
+    FILE *f;
+    lce_diag d;
+    ENSURE(p != NULL);
+    f = fopen(p, "wb");
+    ENSURE(f != NULL);
+    {
+        static const char bin[] = "mu = 1\nS = 0.\0005\n";
+        fwrite(bin, 1, sizeof bin - 1, f);
+    }
+    fclose(f);
+    lce_scene_default(&sc);
+    ENSURE(lce_scene_read(&sc, p, &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, ":2: NUL byte") != NULL);
+    ENSURE(parse("mu = 1\x01\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, "control character") != NULL);
+}
+
+/* --- files and overrides --- */
+
+static void read_file_and_override(void)
+{
+    const char *p = scratch("ov.scene", "mesh = m.lcem\nmu = 6e5\n"
+                            "angle_deg = 70\n");
+    lce_diag d;
+    char want[600];
+    ENSURE(p != NULL);
+    lce_scene_default(&sc);
+    ENSURE(lce_scene_read(&sc, p, &d) == LCE_OK);
+    snprintf(want, sizeof want, "%s/m.lcem", lce_test_tmp);
+    ENSURE(strcmp(sc.mesh, want) == 0);
+    ENSURE(strcmp(sc.name, "ov") == 0);
+    /* the command line wins over the file, with the same checks */
+    ENSURE(lce_scene_override(&sc, "angle_deg=85", &d) == LCE_OK);
+    ENSURE(lce_scene_override(&sc, "mesh=other.lcem", &d) == LCE_OK);
+    ENSURE(lce_scene_finish(&sc, &d) == LCE_OK);
+    ENSURE(sc.p.angle_deg == 85);
+    ENSURE(sc.p.mu == 6e5);
+    ENSURE(strcmp(sc.mesh, "other.lcem") == 0);  /* relative to cwd */
+    ENSURE(strcmp(sc.title, "ov") == 0);
+    ENSURE(lce_scene_override(&sc, "angle_deg=86", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "command line: duplicate key 'angle_deg'") == 0);
+    ENSURE(lce_scene_override(&sc, "mu=abc", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "command line: bad number 'abc' for key 'mu'") ==
+           0);
+    ENSURE(lce_scene_override(&sc, "zeta=1", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "command line: unknown key 'zeta'") == 0);
+    ENSURE(lce_scene_override(&sc, "S=2", &d) == LCE_ERR_RANGE);
+    ENSURE(strncmp(d.msg, "command line: value 2 for key 'S'", 33) == 0);
+    lce_scene_default(&sc);
+    ENSURE(lce_scene_read(&sc, "no/such/file.scene", &d) == LCE_ERR_IO);
+    ENSURE(strcmp(d.msg, "no/such/file.scene: cannot open scene file") ==
+           0);
+}
+
+/* Every key of the table is documented (as `key`) in the README. */
+static void readme_documents_every_key(void)
+{
+    static char text[65536];
+    FILE *f = fopen("meshes/scenes/README.md", "rb");
+    size_t n;
+    int i;
+    ENSURE(f != NULL);
+    n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    ENSURE(lce_scene_key_count() >= 33);
+    for (i = 0; i < lce_scene_key_count(); i++) {
+        char k[80];
+        snprintf(k, sizeof k, "| `%s` |", lce_scene_key_name(i));
+        if (strstr(text, k) == NULL)
+            fprintf(stderr, "README lacks %s\n", k);
+        ENSURE(strstr(text, k) != NULL);
+    }
+}
+
+/* The committed scenes parse, and point at the meshes named. */
+static void committed_scenes_parse(void)
+{
+    static const char *const names[] = {
+        "film90_default", "film90", "film80", "film70", "film60",
+        "film90_fast", "disk", NULL};
+    static const char *const meshes[] = {
+        "film_coarse", "film_paper", "film_paper", "film_paper",
+        "film_paper", "film_paper", "disk_coarse", NULL};
+    static const double angles[] = {90, 90, 80, 70, 60, 90, 90};
+    int i;
+    for (i = 0; names[i] != NULL; i++) {
+        char path[256], want[256];
+        lce_diag d;
+        snprintf(path, sizeof path, "meshes/scenes/%s.scene", names[i]);
+        lce_scene_default(&sc);
+        d.msg[0] = '\0';
+        if (lce_scene_read(&sc, path, &d) != LCE_OK)
+            fprintf(stderr, "%s\n", d.msg);
+        ENSURE(d.msg[0] == '\0');
+        ENSURE(lce_scene_finish(&sc, &d) == LCE_OK);
+        snprintf(want, sizeof want, "meshes/scenes/../%s.lcem", meshes[i]);
+        ENSURE(strcmp(sc.mesh, want) == 0);
+        ENSURE(sc.p.angle_deg == angles[i]);
+        ENSURE(sc.p.load == (i == 6 ? LCE_LOAD_DISK : LCE_LOAD_FILM));
+        ENSURE(lce_run_rows_needed(&sc) <= LCE_MAX_SAMPLES ||
+               LCE_MAX_SAMPLES < 1000);
+    }
+}
+
+/* --- the run driver's checks --- */
+
+static void rows_needed_count(void)
+{
+    lce_scene_default(&sc);
+    sc.p.strain_end = 0.4;
+    sc.sample_every = 0.0025;
+    ENSURE(lce_run_rows_needed(&sc) == 161);   /* 0, 0.0025, ..., 0.4 */
+    sc.sample_every = 0.003;
+    ENSURE(lce_run_rows_needed(&sc) == 135);   /* 0 .. 0.399, then 0.4 */
+    sc.sample_every = 0.5;
+    ENSURE(lce_run_rows_needed(&sc) == 2);
+}
+
+/* Runs in both builds; in the tiny one LCE_MAX_SAMPLES is 16. */
+static void tiny_samples_capacity(void)
+{
+    char args[1400];
+    const char *p;
+    snprintf(args, sizeof args,
+             "mesh = nowhere.lcem\nload = film\nstrain_end = 0.4\n"
+             "sample_every = %.17g\n", 0.4 / (LCE_MAX_SAMPLES + 3));
+    p = scratch("cap.scene", args);
+    ENSURE(p != NULL);
+    snprintf(args, sizeof args, "run %s --quiet --out %s/cap", p,
+             lce_test_tmp);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "raise sample_every or rebuild with make "
+                  "MAX_SAMPLES=") != NULL);
+}
+
+static void prepare_dir_checks(void)
+{
+    char dir[512], probe[600];
+    lce_diag d;
+    snprintf(dir, sizeof dir, "%s/made/a/b", lce_test_tmp);
+    ENSURE(lce_run_prepare_dir(dir, &d) == LCE_OK);
+    snprintf(probe, sizeof probe, "%s/x.txt", dir);
+    ENSURE(scratch("made/a/b/x.txt", "ok") != NULL);
+    ENSURE(file_exists(probe));
+    ENSURE(remove(probe) == 0);
+    ENSURE(lce_run_prepare_dir("bad dir", &d) == LCE_ERR_USAGE);
+    ENSURE(strstr(d.msg, "only the characters") != NULL);
+    ENSURE(lce_run_prepare_dir("x';rm -rf y'", &d) == LCE_ERR_USAGE);
+    ENSURE(lce_run_prepare_dir("-rf", &d) == LCE_ERR_USAGE);
+    ENSURE(lce_run_prepare_dir("", &d) == LCE_ERR_USAGE);
+    /* a directory under a regular file cannot be made */
+    ENSURE(scratch("plainfile", "x") != NULL);
+    snprintf(dir, sizeof dir, "%s/plainfile/sub", lce_test_tmp);
+    ENSURE(lce_run_prepare_dir(dir, &d) == LCE_ERR_IO);
+}
+
+/* --- the command-line program --- */
+
+static void cli_exit_codes(void)
+{
+    char args[1400];
+    const char *p;
+    ENSURE(cli("") == 2);
+    ENSURE(strstr(err_text, "no subcommand") != NULL);
+    ENSURE(cli("frobnicate") == 2);
+    ENSURE(strstr(err_text, "unknown subcommand 'frobnicate'") != NULL);
+    ENSURE(cli("--help") == 0);
+    ENSURE(strstr(out_text, "exit codes") != NULL);
+    ENSURE(cli("run --help") == 0);
+    ENSURE(strstr(out_text, "usage: lce run SCENE") != NULL);
+    ENSURE(cli("info --help") == 0);
+    ENSURE(cli("homog --help") == 0);
+    ENSURE(cli("bench --help") == 0);
+    ENSURE(strstr(out_text, "element_steps_per_s") != NULL);
+    ENSURE(cli("help run") == 0);
+    ENSURE(cli("run") == 2);
+    ENSURE(cli("run --bogus x.scene") == 2);
+    ENSURE(cli("run no/such.scene --quiet") == 3);
+    ENSURE(strstr(err_text, "no/such.scene: cannot open scene file") !=
+           NULL);
+    p = scratch("cli.scene", "mesh = none.lcem\nload = film\n");
+    ENSURE(p != NULL);
+    snprintf(args, sizeof args, "run %s zeta=1 --quiet", p);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "command line: unknown key 'zeta'") != NULL);
+    snprintf(args, sizeof args, "run %s S=7 --quiet", p);
+    ENSURE(cli(args) == 2);
+    snprintf(args, sizeof args, "run %s --quiet --out bad;dir", p);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "only the characters") != NULL);
+    ENSURE(cli("info no/such/mesh.lcem") != 0);
+    ENSURE(cli("info") == 2);
+    ENSURE(cli("homog mu=-1") == 2);
+    ENSURE(cli("homog emax=x") == 2);
+    ENSURE(cli("homog nonsense") == 2);
+    ENSURE(cli("bench") == 2);
+    ENSURE(cli("bench m.lcem steps=0") == 2);
+}
+
+static void cli_refuses_existing_output(void)
+{
+    char args[1400], csv[512], dir[256];
+    const char *p;
+    snprintf(dir, sizeof dir, "%s/exists", lce_test_tmp);
+    p = scratch("ex.scene", "mesh = none.lcem\nload = film\n");
+    ENSURE(p != NULL);
+    ENSURE(lce_run_prepare_dir(dir, NULL) == LCE_OK);
+    ENSURE(scratch("exists/series.csv", "old results\n") != NULL);
+    snprintf(csv, sizeof csv, "%s/series.csv", dir);
+    snprintf(args, sizeof args, "run %s --quiet --out %s", p, dir);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "series.csv exists") != NULL);
+    ENSURE(strstr(err_text, "--force") != NULL);
+    ENSURE(file_exists(csv));
+    /* with --force it goes on, and fails at the missing mesh (I/O) */
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s", p, dir);
+    ENSURE(cli(args) == 3);
+    ENSURE(strstr(err_text, "none.lcem") != NULL);
+    /* the refused and the failed run left the old file alone */
+    {
+        FILE *f = fopen(csv, "rb");
+        char line[64] = "";
+        ENSURE(f != NULL);
+        if (fgets(line, sizeof line, f) == NULL)
+            line[0] = '\0';
+        fclose(f);
+        ENSURE(strcmp(line, "old results\n") == 0);
+    }
+    /* no mesh key, load none: usage errors before anything is made */
+    p = scratch("nomesh.scene", "load = film\n");
+    snprintf(args, sizeof args, "run %s --quiet --out %s/nm", p,
+             lce_test_tmp);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "no mesh given") != NULL);
+    p = scratch("noload.scene", "mesh = x.lcem\n");
+    snprintf(args, sizeof args, "run %s --quiet --out %s/nl", p,
+             lce_test_tmp);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "load = none") != NULL);
+}
+
+const lce_test_case lce_suite_scene[] = {
+    {"parse_every_key", parse_every_key},
+    {"defaults_match_model", defaults_match_model},
+    {"alpha_beta_follow_mu", alpha_beta_follow_mu},
+    {"error_unknown_key_line3", error_unknown_key_line3},
+    {"error_bad_number_line5", error_bad_number_line5},
+    {"error_duplicate_key", error_duplicate_key},
+    {"error_out_of_range", error_out_of_range},
+    {"error_missing_equals", error_missing_equals},
+    {"error_overlong_line", error_overlong_line},
+    {"error_list_too_long", error_list_too_long},
+    {"error_nul_and_control", error_nul_and_control},
+    {"read_file_and_override", read_file_and_override},
+    {"readme_documents_every_key", readme_documents_every_key},
+    {"committed_scenes_parse", committed_scenes_parse},
+    {"rows_needed_count", rows_needed_count},
+    {"tiny_samples_capacity", tiny_samples_capacity},
+    {"prepare_dir_checks", prepare_dir_checks},
+    {"cli_exit_codes", cli_exit_codes},
+    {"cli_refuses_existing_output", cli_refuses_existing_output},
+    {NULL, NULL}};

@@ -1,0 +1,427 @@
+/*
+ * cli.c -- the command-line program `lce`: subcommands run, info, homog,
+ * bench and their --help.  Every error is one line on the message stream
+ * and an exit code (lce --help lists them): 0 ok, 1 numerical failure,
+ * 2 usage or bad input, 3 a file cannot be read or written.
+ */
+#include "lce/scene.h"
+#include "lce/homog.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* The big state lives here, once: the program runs one thing at a time. */
+static lce_mesh cli_mesh;
+static lce_world cli_world;
+static lce_run_result cli_result;
+static lce_homog_point cli_points[LCE_HOMOG_MAX_POINTS];
+
+int lce_cli_exit_code(int err)
+{
+    switch (err) {
+    case LCE_OK: return LCE_EXIT_OK;
+    case LCE_ERR_UNSTABLE:
+    case LCE_ERR_NOCONV: return LCE_EXIT_RUNTIME;
+    case LCE_ERR_IO: return LCE_EXIT_IO;
+    default: return LCE_EXIT_USAGE;
+    }
+}
+
+static const char help_main[] =
+    "usage: lce SUBCOMMAND [ARGS]\n"
+    "\n"
+    "  lce run SCENE [key=value ...] [--out DIR] [--force] [--quiet]\n"
+    "        run one experiment (a scene file) into DIR\n"
+    "  lce info MESH           describe a .lcem mesh\n"
+    "  lce homog [key=value ...]\n"
+    "        homogeneous single-point stress-strain table (the oracle)\n"
+    "  lce bench MESH [key=value ...] [steps=N]\n"
+    "        time the step loop on a mesh\n"
+    "  lce SUBCOMMAND --help   help for one subcommand\n"
+    "\n"
+    "Scene keys (units, defaults): meshes/scenes/README.md\n"
+    "\n"
+    "exit codes:\n"
+    "  0  success\n"
+    "  1  numerical failure (unstable run, iteration out of its bound)\n"
+    "  2  usage error or bad input (scene, mesh, value, refused overwrite)\n"
+    "  3  a file cannot be read or written\n";
+
+static const char help_run[] =
+    "usage: lce run SCENE [key=value ...] [--out DIR] [--force] [--quiet]\n"
+    "\n"
+    "Reads the scene file, applies the key=value overrides (same keys and\n"
+    "checks as the file; see meshes/scenes/README.md), reads the mesh and\n"
+    "pulls the sample to strain_end, writing into DIR:\n"
+    "  series.csv          observables every sample_every of strain\n"
+    "  stress_strain.svg   engineering stress and <sin^2 phi> vs strain\n"
+    "  summary.txt         final strain, steps, times, dt, max stress, ...\n"
+    "  polariser_eX.png    crossed-polariser image at each images_at strain\n"
+    "  state_eX.vtk        VTK state at each vtk_at strain\n"
+    "  last_good.vtk       the last good state when a run goes unstable\n"
+    "\n"
+    "  --out DIR   output directory (default: key out, else out/<scene name>);\n"
+    "              only A-Z a-z 0-9 . _ / + - in the name; created if needed\n"
+    "  --force     overwrite results in DIR (refused if DIR/series.csv exists)\n"
+    "  --quiet     no progress line (same as progress=off)\n"
+    "\n"
+    "exit codes: 0 ok, 1 unstable/numerical failure, 2 usage or bad input,\n"
+    "3 a file cannot be read or written\n";
+
+static const char help_info[] =
+    "usage: lce info MESH\n"
+    "\n"
+    "Reads and validates a .lcem mesh and prints its size, volume, bounding\n"
+    "box, element quality and groups.\n"
+    "exit codes: 0 ok, 2 bad mesh, 3 cannot read\n";
+
+static const char help_homog[] =
+    "usage: lce homog [key=value ...]\n"
+    "\n"
+    "Stress-strain of one homogeneous material point under uniaxial stretch\n"
+    "along x (lateral faces free), minimised over F and the director.\n"
+    "Keys: angle (degrees, = angle_deg), S, mu (Pa), B (Pa, = bulk),\n"
+    "alpha (Pa), beta (Pa), emax (largest strain, 0.5), de (strain step,\n"
+    "0.005), and any model key of meshes/scenes/README.md.\n"
+    "Prints '# ' header lines and the columns: strain  eng_stress_Pa  "
+    "phi_deg\n"
+    "exit codes: 0 ok, 1 no convergence, 2 bad key or value\n";
+
+static const char help_bench[] =
+    "usage: lce bench MESH [key=value ...] [steps=N]\n"
+    "\n"
+    "Builds a world on the mesh (load = film when the mesh has the groups\n"
+    "clamp_left and clamp_right, unless load is given), takes a warm-up of\n"
+    "10 steps, then times N steps (default 200) of processor time.  The\n"
+    "last line is 'element_steps_per_s: X'.\n"
+    "exit codes: 0 ok, 1 unstable, 2 bad input, 3 cannot read the mesh\n";
+
+static int is_help(const char *a)
+{
+    return strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0;
+}
+
+static int usage_error(FILE *err, const char *cmd, const char *what,
+                       const char *arg)
+{
+    fprintf(err, "lce%s%s: %s%s%s%s (see lce%s%s --help)\n",
+            cmd[0] ? " " : "", cmd, what, arg ? " '" : "", arg ? arg : "",
+            arg ? "'" : "", cmd[0] ? " " : "", cmd);
+    return LCE_EXIT_USAGE;
+}
+
+static int fail(FILE *err, const char *cmd, int code, const lce_diag *d)
+{
+    fprintf(err, "lce %s: %s\n", cmd, d->msg);
+    return lce_cli_exit_code(code);
+}
+
+/* --- run --- */
+
+static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
+{
+    static lce_scene s;
+    lce_diag d;
+    const char *scene = NULL, *out_dir = NULL;
+    int force = 0, quiet = 0, i, rc;
+    /* First pass: options and the scene path. */
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (is_help(a)) {
+            fputs(help_run, out);
+            return LCE_EXIT_OK;
+        } else if (strcmp(a, "--force") == 0) {
+            force = 1;
+        } else if (strcmp(a, "--quiet") == 0) {
+            quiet = 1;
+        } else if (strcmp(a, "--out") == 0) {
+            if (i + 1 >= argc)
+                return usage_error(err, "run", "--out needs a directory",
+                                   NULL);
+            out_dir = argv[++i];
+        } else if (a[0] == '-') {
+            return usage_error(err, "run", "unknown option", a);
+        } else if (strchr(a, '=') == NULL) {
+            if (scene != NULL)
+                return usage_error(err, "run", "more than one scene file; "
+                                   "second is", a);
+            scene = a;
+        }
+    }
+    if (scene == NULL)
+        return usage_error(err, "run", "no scene file given", NULL);
+    lce_scene_default(&s);
+    rc = lce_scene_read(&s, scene, &d);
+    if (rc != LCE_OK)
+        return fail(err, "run", rc, &d);
+    for (i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--out") == 0) {
+            i++;
+            continue;
+        }
+        if (argv[i][0] == '-' || strchr(argv[i], '=') == NULL)
+            continue;
+        rc = lce_scene_override(&s, argv[i], &d);
+        if (rc != LCE_OK)
+            return fail(err, "run", rc, &d);
+    }
+    rc = lce_scene_finish(&s, &d);
+    if (rc != LCE_OK)
+        return fail(err, "run", rc, &d);
+    if (out_dir != NULL) {
+        if (strlen(out_dir) + 1 > sizeof s.out)
+            return usage_error(err, "run", "--out directory name too long",
+                               NULL);
+        memcpy(s.out, out_dir, strlen(out_dir) + 1);
+    }
+    if (quiet)
+        s.progress = LCE_PROGRESS_OFF;
+    rc = lce_run(&s, force, &cli_world, &cli_mesh, &cli_result, &d);
+    if (rc != LCE_OK) {
+        if (cli_result.steps > 0)
+            fprintf(err, "lce run: stopped at strain %g after %lld steps; "
+                    "results so far in %s\n", cli_result.strain,
+                    (long long)cli_result.steps, cli_result.out_dir);
+        return fail(err, "run", rc, &d);
+    }
+    fprintf(out, "%s: strain %g in %lld steps, %.1f s processor time "
+            "(%.3g element-steps/s); %d rows; results in %s\n", s.name,
+            cli_result.strain, (long long)cli_result.steps, cli_result.cpu_s,
+            cli_result.elem_steps_per_s, cli_result.n_rows,
+            cli_result.out_dir);
+    return LCE_EXIT_OK;
+}
+
+/* --- info --- */
+
+static int cmd_info(int argc, char **argv, FILE *out, FILE *err)
+{
+    lce_diag d;
+    int rc;
+    if (argc >= 1 && is_help(argv[0])) {
+        fputs(help_info, out);
+        return LCE_EXIT_OK;
+    }
+    if (argc != 1)
+        return usage_error(err, "info", "expects exactly one mesh file",
+                           NULL);
+    rc = lce_mesh_read(&cli_mesh, argv[0], &d);
+    if (rc != LCE_OK)
+        return fail(err, "info", rc, &d);
+    fprintf(out, "mesh: %s\n", argv[0]);
+    rc = lce_mesh_info_print(out, &cli_mesh);
+    if (rc != LCE_OK) {
+        fprintf(err, "lce info: cannot write the output\n");
+        return LCE_EXIT_IO;
+    }
+    return LCE_EXIT_OK;
+}
+
+/* --- homog --- */
+
+/* Parses a positive finite number for a subcommand-level key. */
+static int parse_pos(const char *v, double *x)
+{
+    lce_scene tmp;
+    /* Reuse the scene parser's number check through a real-valued key. */
+    lce_scene_default(&tmp);
+    if (lce_scene_set(&tmp, "speed", v, "", LCE_SET_CLI, "", NULL) != 0)
+        return -1;
+    *x = tmp.p.speed;
+    return 0;
+}
+
+static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
+{
+    static lce_scene s;
+    lce_diag d;
+    double emax = 0.5, de = 0.005, npts;
+    int i, rc, n = 0;
+    lce_scene_default(&s);
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        char arg[LCE_SCENE_MAX_LINE + 16];
+        const char *eq = strchr(a, '=');
+        if (is_help(a)) {
+            fputs(help_homog, out);
+            return LCE_EXIT_OK;
+        }
+        if (eq == NULL)
+            return usage_error(err, "homog", "expected key=value, got", a);
+        if (strncmp(a, "emax=", 5) == 0 || strncmp(a, "de=", 3) == 0) {
+            double *x = a[0] == 'e' ? &emax : &de;
+            if (parse_pos(eq + 1, x) != 0 || *x > 10)
+                return usage_error(err, "homog", "bad value (must be a "
+                                   "number in (0, 10]) in", a);
+            continue;
+        }
+        /* The short names of the paper's symbols. */
+        if (strncmp(a, "angle=", 6) == 0)
+            snprintf(arg, sizeof arg, "angle_deg=%s", eq + 1);
+        else if (strncmp(a, "B=", 2) == 0)
+            snprintf(arg, sizeof arg, "bulk=%s", eq + 1);
+        else
+            snprintf(arg, sizeof arg, "%s", a);
+        rc = lce_scene_override(&s, arg, &d);
+        if (rc != LCE_OK)
+            return fail(err, "homog", rc, &d);
+    }
+    rc = lce_scene_finish(&s, &d);
+    if (rc != LCE_OK)
+        return fail(err, "homog", rc, &d);
+    npts = floor(emax / de + 1e-9) + 1;
+    if (npts > LCE_HOMOG_MAX_POINTS) {
+        fprintf(err, "lce homog: emax/de gives %.0f points, more than %d "
+                "(LCE_HOMOG_MAX_POINTS): raise de\n", npts,
+                LCE_HOMOG_MAX_POINTS);
+        return LCE_EXIT_USAGE;
+    }
+    rc = lce_homog_sweep(&s.p, emax, de, cli_points, LCE_HOMOG_MAX_POINTS,
+                         &n, &d);
+    if (rc != LCE_OK)
+        return fail(err, "homog", rc, &d);
+    fprintf(out, "# lce homog: uniaxial stretch along x, one material "
+            "point\n");
+    fprintf(out, "# mu=%g Pa B=%g Pa S=%g alpha=%g Pa beta=%g Pa "
+            "angle=%g deg vol_mode=%s nematic=%d\n", s.p.mu, s.p.bulk,
+            s.p.S, s.p.alpha, s.p.beta, s.p.angle_deg,
+            s.p.vol_mode == LCE_VOL_J ? "j" : "svk", s.p.nematic);
+    fprintf(out, "# strain  eng_stress_Pa  phi_deg\n");
+    for (i = 0; i < n; i++)
+        fprintf(out, "%.6f  %.6e  %.4f\n", cli_points[i].strain,
+                cli_points[i].stress, cli_points[i].phi_deg);
+    return ferror(out) ? LCE_EXIT_IO : LCE_EXIT_OK;
+}
+
+/* --- bench --- */
+
+static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
+{
+    static lce_scene s;
+    lce_diag d;
+    const char *mesh = NULL;
+    long steps = 200, warm;
+    int i, rc;
+    clock_t c0;
+    double sec;
+    lce_scene_default(&s);
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (is_help(a)) {
+            fputs(help_bench, out);
+            return LCE_EXIT_OK;
+        }
+        if (strncmp(a, "steps=", 6) == 0) {
+            char *end;
+            steps = strtol(a + 6, &end, 10);
+            if (end == a + 6 || *end != '\0' || steps < 1 ||
+                steps > 1000000000L)
+                return usage_error(err, "bench", "steps must be an integer "
+                                   "in [1, 1e9], got", a);
+        } else if (strchr(a, '=') != NULL) {
+            rc = lce_scene_override(&s, a, &d);
+            if (rc != LCE_OK)
+                return fail(err, "bench", rc, &d);
+        } else if (a[0] == '-') {
+            return usage_error(err, "bench", "unknown option", a);
+        } else if (mesh == NULL) {
+            mesh = a;
+        } else {
+            return usage_error(err, "bench", "more than one mesh; second is",
+                               a);
+        }
+    }
+    if (mesh == NULL)
+        return usage_error(err, "bench", "no mesh given", NULL);
+    rc = lce_scene_finish(&s, &d);
+    if (rc != LCE_OK)
+        return fail(err, "bench", rc, &d);
+    rc = lce_mesh_read(&cli_mesh, mesh, &d);
+    if (rc != LCE_OK)
+        return fail(err, "bench", rc, &d);
+    if (!lce_scene_is_set(&s, "load") &&
+        lce_mesh_group_find(&cli_mesh, "clamp_left") >= 0 &&
+        lce_mesh_group_find(&cli_mesh, "clamp_right") >= 0)
+        s.p.load = LCE_LOAD_FILM;
+    rc = lce_world_init(&cli_world, &cli_mesh, &s.p, &d);
+    if (rc != LCE_OK)
+        return fail(err, "bench", rc, &d);
+    warm = steps < 10 ? steps : 10;
+    rc = lce_world_step(&cli_world, warm, &d);
+    if (rc != LCE_OK)
+        return fail(err, "bench", rc, &d);
+    c0 = clock();
+    rc = lce_world_step(&cli_world, steps, &d);
+    sec = (double)(clock() - c0) / CLOCKS_PER_SEC;
+    if (rc != LCE_OK)
+        return fail(err, "bench", rc, &d);
+    if (sec <= 0)
+        sec = 1.0 / CLOCKS_PER_SEC;   /* below the clock's resolution */
+    fprintf(out, "mesh: %s\n", mesh);
+    fprintf(out, "tets: %ld\n", (long)cli_world.n_tets);
+    fprintf(out, "nodes: %ld\n", (long)cli_world.n_nodes);
+    fprintf(out, "load: %s\n", s.p.load == LCE_LOAD_FILM ? "film" :
+            s.p.load == LCE_LOAD_DISK ? "disk" : "none");
+    fprintf(out, "dt_s: %.6g\n", cli_world.dt);
+    fprintf(out, "steps: %ld (after %ld warm-up)\n", steps, warm);
+    fprintf(out, "seconds: %.4f (processor time)\n", sec);
+    fprintf(out, "memory_reserved_bytes: %lu (sizeof(lce_world) + "
+            "sizeof(lce_mesh))\n",
+            (unsigned long)(sizeof(lce_world) + sizeof(lce_mesh)));
+    fprintf(out, "element_steps_per_s: %.6g\n",
+            (double)cli_world.n_tets * (double)steps / sec);
+    return ferror(out) ? LCE_EXIT_IO : LCE_EXIT_OK;
+}
+
+/* The help text of a subcommand, or NULL. */
+static const char *help_for(const char *cmd)
+{
+    if (strcmp(cmd, "run") == 0)
+        return help_run;
+    if (strcmp(cmd, "info") == 0)
+        return help_info;
+    if (strcmp(cmd, "homog") == 0)
+        return help_homog;
+    if (strcmp(cmd, "bench") == 0)
+        return help_bench;
+    return NULL;
+}
+
+int lce_cli_main_io(int argc, char **argv, FILE *out, FILE *err)
+{
+    const char *cmd;
+    if (argc < 2)
+        return usage_error(err, "", "no subcommand", NULL);
+    cmd = argv[1];
+    if (is_help(cmd)) {
+        fputs(help_main, out);
+        return LCE_EXIT_OK;
+    }
+    if (strcmp(cmd, "help") == 0) {
+        const char *h = help_main;
+        if (argc > 2) {
+            h = help_for(argv[2]);
+            if (h == NULL)
+                return usage_error(err, "help", "unknown subcommand",
+                                   argv[2]);
+        }
+        fputs(h, out);
+        return LCE_EXIT_OK;
+    }
+    if (strcmp(cmd, "run") == 0)
+        return cmd_run(argc - 2, argv + 2, out, err);
+    if (strcmp(cmd, "info") == 0)
+        return cmd_info(argc - 2, argv + 2, out, err);
+    if (strcmp(cmd, "homog") == 0)
+        return cmd_homog(argc - 2, argv + 2, out, err);
+    if (strcmp(cmd, "bench") == 0)
+        return cmd_bench(argc - 2, argv + 2, out, err);
+    return usage_error(err, "", "unknown subcommand", cmd);
+}
+
+int lce_cli_main(int argc, char **argv)
+{
+    return lce_cli_main_io(argc, argv, stdout, stderr);
+}

@@ -1,0 +1,484 @@
+/*
+ * run.c -- the driver of one experiment: output directory, mesh, world,
+ * the step loop in chunks, the observable series, images, VTK files, the
+ * plot and the summary.
+ *
+ * The loop is bounded: every chunk takes at least one step and the run
+ * stops with LCE_ERR_NOCONV if the applied strain has not reached
+ * strain_end after 1.5 x the expected number of steps + 1000.
+ */
+#include "lce/scene.h"
+#include "lce/output.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* Largest strain increment of one chunk (the step loop returns to the
+ * driver at least this often in strain). */
+#define CHUNK_STRAIN 1e-3
+
+/* Wanted processor time of one chunk, s (sets the progress refresh). */
+#define CHUNK_SECONDS 0.25
+
+/* Threshold of <sin^2 phi> for the "rotation onset" strain in the summary. */
+#define SIN2PHI_ONSET 0.05
+
+long lce_run_rows_needed(const lce_scene *s)
+{
+    double k = floor(s->p.strain_end / s->sample_every + 1e-9);
+    long rows;
+    if (!(k < 1e9))
+        return 1000000000L;
+    rows = (long)k + 1;
+    if (k * s->sample_every < s->p.strain_end * (1.0 - 1e-9))
+        rows++;   /* the final row at strain_end */
+    return rows;
+}
+
+static int path_safe(const char *p)
+{
+    size_t i;
+    if (p[0] == '\0')
+        return 0;
+    for (i = 0; p[i] != '\0'; i++) {
+        char c = p[i];
+        if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
+              (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '/' ||
+              c == '+' || c == '-'))
+            return 0;
+    }
+    return p[0] != '-';   /* never looks like an option to mkdir */
+}
+
+/* Joins dir and file into buf. */
+static int join(char *buf, size_t cap, const char *dir, const char *file,
+                lce_diag *d)
+{
+    int n = snprintf(buf, cap, "%s/%s", dir, file);
+    if (n < 0 || (size_t)n >= cap)
+        return lce_diag_set(d, LCE_ERR_CAPACITY, "%s: output path too long "
+                            "(more than %d bytes)", dir, (int)cap - 1);
+    return LCE_OK;
+}
+
+/* Creates and removes DIR/.lce_probe; 0 if that worked. */
+static int probe(const char *dir)
+{
+    char path[LCE_SCENE_PATH + 16];
+    FILE *f;
+    if (join(path, sizeof path, dir, ".lce_probe", NULL) != LCE_OK)
+        return -1;
+    f = fopen(path, "wb");
+    if (f == NULL)
+        return -1;
+    if (fputc('x', f) == EOF) {
+        fclose(f);
+        remove(path);
+        return -1;
+    }
+    if (fclose(f) != 0) {
+        remove(path);
+        return -1;
+    }
+    return remove(path) == 0 ? 0 : -1;
+}
+
+int lce_run_prepare_dir(const char *dir, lce_diag *d)
+{
+    char cmd[LCE_SCENE_PATH + 32];
+    if (!path_safe(dir))
+        return lce_diag_set(d, LCE_ERR_USAGE, "output directory '%.200s': "
+                            "only the characters A-Z a-z 0-9 . _ / + - are "
+                            "allowed (and no leading '-')", dir);
+    if (strlen(dir) + 1 > LCE_SCENE_PATH)
+        return lce_diag_set(d, LCE_ERR_CAPACITY, "output directory longer "
+                            "than %d bytes", LCE_SCENE_PATH - 1);
+    if (probe(dir) == 0)
+        return LCE_OK;
+    /* C99 has no mkdir(); the path is checked above, so quoting is safe. */
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", dir);
+    if (system(NULL) == 0)
+        return lce_diag_set(d, LCE_ERR_IO, "%s: cannot create the output "
+                            "directory (no command processor); create it "
+                            "by hand", dir);
+    (void)system(cmd);
+    if (probe(dir) != 0)
+        return lce_diag_set(d, LCE_ERR_IO, "%s: output directory cannot be "
+                            "created or is not writable", dir);
+    return LCE_OK;
+}
+
+static int file_exists(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return 0;
+    fclose(f);
+    return 1;
+}
+
+/* Whether the progress line is wanted: C99 has no isatty, so "auto" takes
+ * TERM set and not "dumb", and CI unset, as the sign of a terminal. */
+static int progress_wanted(int mode)
+{
+    const char *term, *ci;
+    if (mode == LCE_PROGRESS_ON)
+        return 1;
+    if (mode == LCE_PROGRESS_OFF)
+        return 0;
+    term = getenv("TERM");
+    ci = getenv("CI");
+    return term != NULL && term[0] != '\0' && strcmp(term, "dumb") != 0 &&
+           ci == NULL;
+}
+
+static void progress_print(double strain, double end, double steps_per_s,
+                           double rate_strain_s)
+{
+    double left = rate_strain_s > 0 ? (end - strain) / rate_strain_s : 0;
+    long l = (long)(left + 0.5);
+    if (l < 0)
+        l = 0;
+    fprintf(stderr, "\r%5.1f%%  strain %.4f  %.0f steps/s  left %ld:%02ld:%02ld  ",
+            100.0 * strain / end, strain, steps_per_s, l / 3600,
+            (l / 60) % 60, l % 60);
+    fflush(stderr);
+}
+
+/* Writes DIR/summary.txt (temporary file, then rename). */
+static int write_summary(const char *dir, const lce_scene *s,
+                         const lce_world *w, const lce_run_result *r,
+                         const char *status, lce_diag *d)
+{
+    char path[LCE_SCENE_PATH + 16], tmp[LCE_SCENE_PATH + 24];
+    FILE *f;
+    int bad;
+    int rc = join(path, sizeof path, dir, "summary.txt", d);
+    if (rc != LCE_OK)
+        return rc;
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    f = fopen(tmp, "wb");
+    if (f == NULL)
+        return lce_diag_set(d, LCE_ERR_IO, "%s: cannot write", tmp);
+    fprintf(f, "# lce run summary (SI units)\n");
+    fprintf(f, "scene: %s\n", s->path[0] ? s->path : "(none)");
+    fprintf(f, "title: %s\n", s->title);
+    fprintf(f, "mesh: %s\n", s->mesh);
+    fprintf(f, "status: %s\n", status);
+    fprintf(f, "nodes: %ld\n", (long)w->n_nodes);
+    fprintf(f, "tets: %ld\n", (long)w->n_tets);
+    fprintf(f, "final_strain: %.6g\n", r->strain);
+    fprintf(f, "steps: %lld\n", (long long)r->steps);
+    fprintf(f, "cpu_time_s: %.3f\n", r->cpu_s);
+    fprintf(f, "wall_time_s: %.0f\n", r->wall_s);
+    fprintf(f, "element_steps_per_s: %.4g\n", r->elem_steps_per_s);
+    fprintf(f, "dt_s: %.6g\n", w->dt);
+    fprintf(f, "dt_limit_s: %.6g\n", w->dt_limit);
+    fprintf(f, "speed_m_per_s: %.6g\n", s->p.speed);
+    fprintf(f, "mass_scale: %.6g\n", s->p.mass_scale);
+    fprintf(f, "max_stress_Pa: %.6g\n", r->max_stress);
+    if (r->strain_sin2phi >= 0)
+        fprintf(f, "strain_sin2phi_gt_0.05: %.6g\n", r->strain_sin2phi);
+    else
+        fprintf(f, "strain_sin2phi_gt_0.05: none\n");
+    fprintf(f, "rows: %d\n", r->n_rows);
+    bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        remove(tmp);
+        return lce_diag_set(d, LCE_ERR_IO, "%s: write failed", tmp);
+    }
+    if (rename(tmp, path) != 0) {
+        remove(tmp);
+        return lce_diag_set(d, LCE_ERR_IO, "%s: cannot rename to %s", tmp,
+                            path);
+    }
+    return LCE_OK;
+}
+
+/* Writes the images and VTK files whose strain the run has reached. */
+static int write_snapshots(const lce_scene *s, const lce_world *w,
+                           const char *dir, double strain, double tol,
+                           int *next_img, int *next_vtk, lce_diag *d)
+{
+    char name[64], path[LCE_SCENE_PATH + 64];
+    int rc;
+    while (*next_img < s->n_images &&
+           strain >= s->images_at[*next_img] - tol) {
+        snprintf(name, sizeof name, "polariser_e%g.png",
+                 s->images_at[*next_img]);
+        rc = join(path, sizeof path, dir, name, d);
+        if (rc == LCE_OK)
+            rc = lce_png_write_polariser(path, w, s->png_width, d);
+        if (rc != LCE_OK)
+            return rc;
+        (*next_img)++;
+    }
+    while (*next_vtk < s->n_vtk && strain >= s->vtk_at[*next_vtk] - tol) {
+        snprintf(name, sizeof name, "state_e%g.vtk", s->vtk_at[*next_vtk]);
+        rc = join(path, sizeof path, dir, name, d);
+        if (rc == LCE_OK)
+            rc = lce_vtk_write(path, w, d);
+        if (rc != LCE_OK)
+            return rc;
+        (*next_vtk)++;
+    }
+    return LCE_OK;
+}
+
+/* Keeps the running maxima of one observation. */
+static void track(lce_run_result *r, const lce_obs *o)
+{
+    if (o->stress > r->max_stress)
+        r->max_stress = o->stress;
+    if (r->strain_sin2phi < 0 && o->sin2phi > SIN2PHI_ONSET)
+        r->strain_sin2phi = o->strain;
+}
+
+/* The smallest of the strains the next chunk must not pass. */
+static double next_target(const lce_scene *s, double next_sample,
+                          int next_img, int next_vtk, double strain)
+{
+    double t = s->p.strain_end;
+    if (next_sample < t)
+        t = next_sample;
+    if (next_img < s->n_images && s->images_at[next_img] < t &&
+        s->images_at[next_img] > strain)
+        t = s->images_at[next_img];
+    if (next_vtk < s->n_vtk && s->vtk_at[next_vtk] < t &&
+        s->vtk_at[next_vtk] > strain)
+        t = s->vtk_at[next_vtk];
+    if (strain + CHUNK_STRAIN < t)
+        t = strain + CHUNK_STRAIN;
+    return t;
+}
+
+/* Writes the plot of the series. */
+static int write_plot(const lce_scene *s, const char *dir,
+                      const lce_run_result *r, lce_diag *d)
+{
+    char path[LCE_SCENE_PATH + 32];
+    const lce_obs *series[1];
+    const char *labels[1];
+    int n[1];
+    int rc = join(path, sizeof path, dir, "stress_strain.svg", d);
+    if (rc != LCE_OK)
+        return rc;
+    series[0] = r->rows;
+    labels[0] = s->name;
+    n[0] = r->n_rows;
+    return lce_svg_write_curves(path, s->title, series, n, labels, 1, d);
+}
+
+/* Checks everything that can be checked before the mesh is read. */
+static int run_check(const lce_scene *s, int force, char *dir,
+                     lce_diag *d)
+{
+    char path[LCE_SCENE_PATH + 16];
+    long rows;
+    int rc;
+    if (s->mesh[0] == '\0')
+        return lce_diag_set(d, LCE_ERR_USAGE, "%s: no mesh given (key "
+                            "'mesh')", s->path[0] ? s->path : "scene");
+    if (s->p.load == LCE_LOAD_NONE)
+        return lce_diag_set(d, LCE_ERR_USAGE, "%s: load = none drives "
+                            "nothing; a run needs load = film or disk",
+                            s->path[0] ? s->path : "scene");
+    rows = lce_run_rows_needed(s);
+    if (rows > LCE_MAX_SAMPLES)
+        return lce_diag_set(d, LCE_ERR_CAPACITY, "strain_end %g with "
+                            "sample_every %g needs %ld rows, more than %d: "
+                            "raise sample_every or rebuild with make "
+                            "MAX_SAMPLES=%ld", s->p.strain_end,
+                            s->sample_every, rows, LCE_MAX_SAMPLES, rows);
+    if (s->out[0] != '\0')
+        snprintf(dir, LCE_SCENE_PATH, "%s", s->out);
+    else if (snprintf(dir, LCE_SCENE_PATH, "out/%s", s->name) >=
+             LCE_SCENE_PATH)
+        return lce_diag_set(d, LCE_ERR_CAPACITY, "output directory name "
+                            "too long");
+    if (!path_safe(dir))
+        return lce_run_prepare_dir(dir, d);   /* gives the message */
+    rc = join(path, sizeof path, dir, "series.csv", d);
+    if (rc != LCE_OK)
+        return rc;
+    if (!force && file_exists(path))
+        return lce_diag_set(d, LCE_ERR_USAGE, "%s exists: results are not "
+                            "overwritten; use --force or another --out",
+                            path);
+    return lce_run_prepare_dir(dir, d);
+}
+
+/* Fills the timing fields of r. */
+static void stamp(lce_run_result *r, const lce_world *w, clock_t c0,
+                  time_t t0, double strain)
+{
+    r->cpu_s = (double)(clock() - c0) / CLOCKS_PER_SEC;
+    r->wall_s = difftime(time(NULL), t0);
+    r->strain = strain;
+    r->elem_steps_per_s =
+        r->cpu_s > 0 ? (double)w->n_tets * (double)r->steps / r->cpu_s : 0;
+}
+
+/* Ends an unstable or failed run: the CSV so far, the last good state and
+ * the summary.  Returns the original code, d keeping its message. */
+static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
+                    lce_csv *csv, clock_t c0, time_t t0, int code,
+                    lce_diag *d)
+{
+    lce_diag d2;
+    char path[LCE_SCENE_PATH + 16];
+    const char *dir = r->out_dir;
+    lce_obs o;
+    (void)d;   /* keeps the message of the failure */
+    lce_world_observe(w, &o);
+    stamp(r, w, c0, t0, o.strain);
+    if (r->n_rows < LCE_MAX_SAMPLES &&
+        (r->n_rows == 0 || o.step > r->rows[r->n_rows - 1].step)) {
+        r->rows[r->n_rows++] = o;
+        (void)lce_csv_row(csv, &o, &d2);
+    }
+    (void)lce_csv_close(csv, &d2);
+    if (code == LCE_ERR_UNSTABLE &&
+        join(path, sizeof path, dir, "last_good.vtk", &d2) == LCE_OK)
+        (void)lce_vtk_write(path, w, &d2);
+    (void)write_plot(s, dir, r, &d2);
+    (void)write_summary(dir, s, w, r,
+                        code == LCE_ERR_UNSTABLE ? "unstable" : "failed",
+                        &d2);
+    return code;
+}
+
+int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
+            lce_run_result *r, lce_diag *d)
+{
+    lce_csv csv;
+    char path[LCE_SCENE_PATH + 16];
+    double de_step, strain, next_sample, tol, steps_per_s = 0;
+    int64_t max_steps, chunk = 10;
+    int next_img = 0, next_vtk = 0, show, rc;
+    clock_t c0, c_last;
+    time_t t0;
+    lce_obs o;
+
+    memset(r, 0, sizeof *r);
+    r->strain_sin2phi = -1;
+    r->max_stress = -HUGE_VAL;
+    rc = run_check(s, force, r->out_dir, d);
+    if (rc != LCE_OK)
+        return rc;
+    rc = lce_mesh_read(m, s->mesh, d);
+    if (rc != LCE_OK)
+        return rc;
+    rc = lce_world_init(w, m, &s->p, d);
+    if (rc != LCE_OK)
+        return rc;
+    /* Film: the clamps separate at speed; disk: the rim moves at speed;
+     * both strains grow by speed dt / gauge0 per step. */
+    de_step = s->p.speed * w->dt / w->gauge0;
+    if (!(de_step > 0) || !isfinite(de_step))
+        return lce_diag_set(d, LCE_ERR_RANGE, "%s: no strain rate (speed %g"
+                            " m/s, dt %g s, gauge %g m)", s->mesh,
+                            s->p.speed, w->dt, w->gauge0);
+    if (s->p.strain_end / de_step > 9e15)
+        return lce_diag_set(d, LCE_ERR_RANGE, "strain_end %g needs more "
+                            "than 9e15 steps", s->p.strain_end);
+    max_steps = (int64_t)(1.5 * s->p.strain_end / de_step) + 1000;
+    tol = 0.5 * de_step;
+    rc = join(path, sizeof path, r->out_dir, "series.csv", d);
+    if (rc == LCE_OK)
+        rc = lce_csv_open(&csv, path, d);
+    if (rc != LCE_OK)
+        return rc;
+
+    lce_world_observe(w, &o);
+    r->rows[r->n_rows++] = o;
+    track(r, &o);
+    strain = o.strain;
+    rc = lce_csv_row(&csv, &o, d);
+    if (rc == LCE_OK)
+        rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
+                             &next_vtk, d);
+    if (rc != LCE_OK) {
+        lce_csv_abort(&csv);
+        return rc;
+    }
+    next_sample = s->sample_every;
+    show = progress_wanted(s->progress);
+    c0 = c_last = clock();
+    t0 = time(NULL);
+
+    while (strain < s->p.strain_end - tol) {
+        double target = next_target(s, next_sample, next_img, next_vtk,
+                                    strain);
+        double want = ceil((target - strain) / de_step - 1e-6);
+        int64_t n = want < 1 ? 1 : (int64_t)want;
+        clock_t c1;
+        double cpu;
+        if (n > chunk)
+            n = chunk;
+        if (r->steps + n > max_steps) {
+            lce_diag_set(d, LCE_ERR_NOCONV, "%s: strain %g after %lld steps"
+                         " has not reached strain_end %g", s->mesh, strain,
+                         (long long)r->steps, s->p.strain_end);
+            return run_fail(s, w, r, &csv, c0, t0, LCE_ERR_NOCONV, d);
+        }
+        rc = lce_world_step(w, n, d);
+        r->steps = w->step;
+        if (rc != LCE_OK) {
+            if (show)
+                fputc('\n', stderr);
+            return run_fail(s, w, r, &csv, c0, t0, rc, d);
+        }
+        lce_world_observe(w, &o);
+        track(r, &o);
+        strain = o.strain;
+        if (strain >= next_sample - tol ||
+            strain >= s->p.strain_end - tol) {
+            r->rows[r->n_rows++] = o;
+            rc = lce_csv_row(&csv, &o, d);
+            if (rc != LCE_OK)
+                return run_fail(s, w, r, &csv, c0, t0, rc, d);
+            while (next_sample <= strain + tol)
+                next_sample += s->sample_every;
+            if (r->n_rows == LCE_MAX_SAMPLES &&
+                strain < s->p.strain_end - tol) {
+                lce_diag_set(d, LCE_ERR_CAPACITY, "more than %d rows "
+                             "(LCE_MAX_SAMPLES)", LCE_MAX_SAMPLES);
+                return run_fail(s, w, r, &csv, c0, t0, LCE_ERR_CAPACITY, d);
+            }
+        }
+        rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
+                             &next_vtk, d);
+        if (rc != LCE_OK)
+            return run_fail(s, w, r, &csv, c0, t0, rc, d);
+
+        /* Size the chunks to ~CHUNK_SECONDS of processor time. */
+        c1 = clock();
+        cpu = (double)(c1 - c0) / CLOCKS_PER_SEC;
+        if (cpu > 0.05) {
+            double sps = (double)r->steps / cpu;
+            int64_t c = (int64_t)(sps * CHUNK_SECONDS);
+            chunk = c < 1 ? 1 : c;
+        } else if (chunk < ((int64_t)1 << 40)) {
+            chunk *= 2;
+        }
+        if (show && (double)(c1 - c_last) / CLOCKS_PER_SEC >= 1.0) {
+            steps_per_s = cpu > 0 ? (double)r->steps / cpu : 0;
+            progress_print(strain, s->p.strain_end, steps_per_s,
+                           steps_per_s * de_step);
+            c_last = c1;
+        }
+    }
+    if (show)
+        fprintf(stderr, "\r%5.1f%%  strain %.4f  done%30s\n", 100.0,
+                strain, "");
+    stamp(r, w, c0, t0, strain);
+    rc = lce_csv_close(&csv, d);
+    if (rc == LCE_OK)
+        rc = write_plot(s, r->out_dir, r, d);
+    if (rc == LCE_OK)
+        rc = write_summary(r->out_dir, s, w, r, "ok", d);
+    return rc;
+}
