@@ -385,7 +385,11 @@ int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
         return lce_diag_set(d, LCE_ERR_RANGE, "strain_end %g needs more "
                             "than 9e15 steps", s->p.strain_end);
     max_steps = (int64_t)(1.5 * s->p.strain_end / de_step) + 1000;
-    tol = 0.5 * de_step;
+    /* "Reached" a strain: within half a step, but never so loose that a
+     * step larger than the whole run (a test of the blow-up guard) is
+     * skipped or that two samples merge. */
+    tol = fmin(0.5 * de_step,
+               0.25 * fmin(s->sample_every, s->p.strain_end));
     rc = join(path, sizeof path, r->out_dir, "series.csv", d);
     if (rc == LCE_OK)
         rc = lce_csv_open(&csv, path, d);

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "lce/scene.h"
+#include "test_util.h"
 
 /* --- helpers --- */
 
@@ -569,6 +570,161 @@ static void cli_refuses_existing_output(void)
     ENSURE(strstr(err_text, "load = none") != NULL);
 }
 
+
+/* --- end to end on a small box mesh (48 tets: fits the tiny build) --- */
+
+static lce_mesh e2e_mesh;
+
+/* Writes the box mesh and a scene for it; returns the scene path. */
+static const char *e2e_setup(const char *extra)
+{
+    static char scene[2048];
+    char mesh[512];
+    lce_diag d;
+    if (lce_test_box(&e2e_mesh, 4, 2, 1, 200e-6, 100e-6, 50e-6, 0.2) != 0)
+        return NULL;
+    snprintf(mesh, sizeof mesh, "%s/e2e_box.lcem", lce_test_tmp);
+    if (lce_mesh_write(&e2e_mesh, mesh, &d) != LCE_OK) {
+        fprintf(stderr, "  %s\n", d.msg);
+        return NULL;
+    }
+    snprintf(scene, sizeof scene,
+             "mesh = e2e_box.lcem\nload = film\nspeed = 1\n"
+             "strain_end = 0.01\nsample_every = 0.002\n"
+             "images_at = 0.004\nvtk_at = 0.006\npng_width = 64\n%s",
+             extra);
+    return scratch("e2e.scene", scene);
+}
+
+/* Reads the CSV: counts data rows, checks the strain column. */
+static int csv_rows(const char *path, double *strain, int cap)
+{
+    FILE *f = fopen(path, "rb");
+    char line[2048];
+    int n = -1;   /* the header */
+    if (f == NULL)
+        return -1;
+    while (fgets(line, sizeof line, f) != NULL) {
+        if (n >= 0 && n < cap) {
+            char *c = strchr(line, ',');
+            c = c ? strchr(c + 1, ',') : NULL;
+            strain[n] = c ? strtod(c + 1, NULL) : -1;
+        }
+        n++;
+    }
+    fclose(f);
+    return n;
+}
+
+static void run_end_to_end_tiny(void)
+{
+    char args[1400], path[1200], dir[600];
+    double strain[64];
+    const char *p = e2e_setup("");
+    int n, i;
+    ENSURE(p != NULL);
+    snprintf(dir, sizeof dir, "%s/e2e_out", lce_test_tmp);
+    snprintf(path, sizeof path, "%s/series.csv", dir);
+    remove(path);
+    snprintf(args, sizeof args, "run %s --quiet --out %s", p, dir);
+    n = cli(args);
+    if (n != 0)
+        fprintf(stderr, "  %s", err_text);
+    ENSURE(n == 0);
+    /* rows at strain 0, 0.002, ..., 0.01: six */
+    n = csv_rows(path, strain, 64);
+    ENSURE(n == 6);
+    for (i = 0; i < n; i++)
+        ENSURE_NEAR(strain[i], 0.002 * i, 1e-3);
+    ENSURE(strain[5] >= 0.01 - 1e-3);
+    snprintf(path, sizeof path, "%s/stress_strain.svg", dir);
+    ENSURE(file_exists(path));
+    snprintf(path, sizeof path, "%s/polariser_e0.004.png", dir);
+    ENSURE(file_exists(path));
+    snprintf(path, sizeof path, "%s/state_e0.006.vtk", dir);
+    ENSURE(file_exists(path));
+    snprintf(path, sizeof path, "%s/summary.txt", dir);
+    {
+        FILE *f = fopen(path, "rb");
+        char text[4096];
+        size_t k;
+        ENSURE(f != NULL);
+        k = fread(text, 1, sizeof text - 1, f);
+        fclose(f);
+        text[k] = '\0';
+        ENSURE(strstr(text, "status: ok\n") != NULL);
+        ENSURE(strstr(text, "tets: 48\n") != NULL);
+        ENSURE(strstr(text, "rows: 6\n") != NULL);
+    }
+    /* a second run into the same directory is refused */
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "exists") != NULL);
+}
+
+static void run_unstable_tiny(void)
+{
+    char args[1400], path[1200], dir[600];
+    double strain[64];
+    /* a step 50 times the limit, accepted on purpose */
+    const char *p = e2e_setup("allow_unstable = 1\ncfl_fraction = 50\n");
+    int n;
+    ENSURE(p != NULL);
+    snprintf(dir, sizeof dir, "%s/e2e_unstable", lce_test_tmp);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "strain_end=2 sample_every=0.25", p, dir);
+    n = cli(args);
+    if (n != 1)
+        fprintf(stderr, "  %s", err_text);
+    ENSURE(n == 1);
+    ENSURE(strstr(err_text, "lce run: ") != NULL);
+    snprintf(path, sizeof path, "%s/series.csv", dir);
+    ENSURE(csv_rows(path, strain, 64) >= 1);
+    ENSURE(strain[0] == 0);
+    snprintf(path, sizeof path, "%s/last_good.vtk", dir);
+    ENSURE(file_exists(path));
+}
+
+static void bench_and_info_tiny(void)
+{
+    char args[1400];
+    const char *last;
+    ENSURE(e2e_setup("") != NULL);
+    snprintf(args, sizeof args, "bench %s/e2e_box.lcem steps=5",
+             lce_test_tmp);
+    ENSURE(cli(args) == 0);
+    ENSURE(strstr(out_text, "tets: 48\n") != NULL);
+    ENSURE(strstr(out_text, "load: film\n") != NULL);
+    last = strstr(out_text, "element_steps_per_s: ");
+    ENSURE(last != NULL);
+    ENSURE(strtod(last + 21, NULL) > 0);
+    ENSURE(strchr(last, '\n') == out_text + strlen(out_text) - 1);
+    snprintf(args, sizeof args, "info %s/e2e_box.lcem", lce_test_tmp);
+    ENSURE(cli(args) == 0);
+    ENSURE(strstr(out_text, "48") != NULL);
+}
+
+/* Without a director the homogeneous stretch is St Venant-Kirchhoff:
+ * P = E_Y e (1 + O(e)) with Young's modulus E_Y = 9 B mu / (3 B + mu). */
+static void homog_table(void)
+{
+    double B = 2.8e7, mu = 5.7e5, EY = 9 * B * mu / (3 * B + mu);
+    double e, P, phi;
+    const char *row;
+    ENSURE(cli("homog nematic=0 emax=0.01 de=0.005") == 0);
+    ENSURE(strstr(out_text, "# strain  eng_stress_Pa  phi_deg\n") != NULL);
+    row = strstr(out_text, "phi_deg\n") + 8;
+    ENSURE(sscanf(row, "%lf %lf %lf", &e, &P, &phi) == 3);
+    ENSURE(e == 0);
+    ENSURE_NEAR(P, 0, 1e-6 * EY);
+    row = strchr(row, '\n') + 1;
+    row = strchr(row, '\n') + 1;
+    ENSURE(sscanf(row, "%lf %lf %lf", &e, &P, &phi) == 3);
+    ENSURE_NEAR(e, 0.01, 1e-9);
+    ENSURE_REL(P, EY * 0.01, 0.03);
+    ENSURE(cli("homog emax=1 de=1e-5") == 2);   /* 100001 points */
+    ENSURE(strstr(err_text, "LCE_HOMOG_MAX_POINTS") != NULL);
+}
+
 const lce_test_case lce_suite_scene[] = {
     {"parse_every_key", parse_every_key},
     {"defaults_match_model", defaults_match_model},
@@ -589,4 +745,8 @@ const lce_test_case lce_suite_scene[] = {
     {"prepare_dir_checks", prepare_dir_checks},
     {"cli_exit_codes", cli_exit_codes},
     {"cli_refuses_existing_output", cli_refuses_existing_output},
+    {"run_end_to_end_tiny", run_end_to_end_tiny},
+    {"run_unstable_tiny", run_unstable_tiny},
+    {"bench_and_info_tiny", bench_and_info_tiny},
+    {"homog_table", homog_table},
     {NULL, NULL}};
