@@ -1,12 +1,1066 @@
-/* sim.c -- STUB while the physics is written (replaced). */
+/*
+ * sim.c -- the world and its step loop: lumped masses, boundary conditions
+ * from mesh tags, the fused element pass (strain -> director relaxation ->
+ * stress -> nodal forces), velocity Verlet, the stability limit and the
+ * blow-up guard.  Walk-through: src/README.md sections 3-8.
+ *
+ * One step (paper, after eq. 2: "the first part of each step is
+ * elastodynamics holding Q constant ... in the second part we relax the
+ * director"):
+ *   v += dt/2 f/m;  x += dt v;  (driven nodes follow their prescribed path)
+ *   relax n at the new strain;  f = f(x, n, v);  v += dt/2 f/m.
+ * Relaxing before the force evaluation makes the force the gradient of the
+ * relaxed energy W*(x) = min_n W(x, n), so Verlet sees a conservative force
+ * (energy drift O(dt^2), tested) and the energy the relaxation releases is
+ * booked exactly in w_relax.
+ */
 #include "lce/sim.h"
+#include "lce/director.h"
+#include "lce/tet.h"
+
+#include <float.h>
+#include <math.h>
 #include <string.h>
-int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p, lce_diag *d)
-{ (void)w; (void)m; (void)p; return lce_diag_set(d, LCE_ERR_USAGE, "not yet"); }
-int lce_world_step(lce_world *w, int64_t n, lce_diag *d) { (void)w; (void)n; return lce_diag_set(d, LCE_ERR_USAGE, "not yet"); }
-int lce_world_relax(lce_world *w, int s, double tol, lce_diag *d) { (void)w; (void)s; (void)tol; return lce_diag_set(d, LCE_ERR_USAGE, "not yet"); }
-void lce_world_observe(const lce_world *w, lce_obs *o) { (void)w; memset(o, 0, sizeof *o); }
-double lce_world_forces(lce_world *w) { (void)w; return 0; }
-double lce_world_energy(const lce_world *w) { (void)w; return 0; }
-void lce_world_tet_fields(const lce_world *w, int32_t t, lce_tet_fields *f) { (void)w; (void)t; memset(f, 0, sizeof *f); }
-double lce_world_strain(const lce_world *w) { (void)w; return 0; }
+
+/* Steps between blow-up checks of the full energy balance and snapshots of
+ * the last good state. */
+#define CHECK_EVERY 64
+/* Power iterations for the stability limit. */
+#define LIMIT_ITERS 120
+#define M_PI_VALUE 3.14159265358979323846
+
+static void world_mat(const lce_world *w, lce_mat *m)
+{
+    const lce_params *p = &w->p;
+    m->lambda = lce_params_lambda(p);
+    m->mu = p->mu;
+    m->bulk = p->bulk;
+    m->alpha = p->nematic ? p->alpha : 0.0;
+    m->beta = p->nematic ? p->beta : 0.0;
+    m->S = p->S;
+    m->eta = p->eta;
+    m->vol_mode = p->vol_mode;
+    lce_q_tensor(p->S, w->n0, m->Q0);
+}
+
+/* Gathers the current positions (and velocities) of tet t's vertices. */
+static void gather(const lce_world *w, int32_t t, double xa[4][3],
+                   double va[4][3])
+{
+    int a;
+    for (a = 0; a < 4; a++) {
+        int32_t i = w->mesh->tet[t][a];
+        xa[a][0] = (double)w->x[i];
+        xa[a][1] = (double)w->y[i];
+        xa[a][2] = (double)w->z[i];
+        if (va != NULL) {
+            va[a][0] = (double)w->vx[i];
+            va[a][1] = (double)w->vy[i];
+            va[a][2] = (double)w->vz[i];
+        }
+    }
+}
+
+static void tet_dminv(const lce_world *w, int32_t t, double dm[9])
+{
+    int k;
+    for (k = 0; k < 9; k++)
+        dm[k] = (double)w->dminv[t][k];
+}
+
+static void tet_n(const lce_world *w, int32_t t, double n[3])
+{
+    n[0] = (double)w->nx[t];
+    n[1] = (double)w->ny[t];
+    n[2] = (double)w->nz[t];
+}
+
+/* The matrix M of director.h for tet t with strain E. */
+static void director_matrix(const lce_world *w, const lce_mat *m, int32_t t,
+                            const double E[9], double M[9])
+{
+    double V = (double)w->vol0[t], S = m->S;
+    double c = 1.5 * S * m->alpha * V;
+    int i, k;
+    for (i = 0; i < 9; i++)
+        M[i] = c * E[i];
+    lce_sym3_add_outer(M, 4.5 * S * S * m->beta * V, w->n0);
+    for (k = 0; k < 4; k++) {
+        int32_t q = w->mesh->adj[t][k];
+        double wq = (double)w->fw[t][k];
+        if (q >= 0 && wq != 0.0) {
+            double nq[3];
+            tet_n(w, q, nq);
+            lce_sym3_add_outer(M, 4.5 * S * S * wq, nq);
+        }
+    }
+}
+
+static double quad(const double M[9], const double n[3])
+{
+    int i;
+    double s = 0.0;
+    for (i = 0; i < 3; i++)
+        s += n[i] * (M[3 * i] * n[0] + M[3 * i + 1] * n[1] + M[3 * i + 2] * n[2]);
+    return s;
+}
+
+/* Relaxes tet t's director for strain E (Gauss-Seidel: neighbours as they
+ * are now).  Returns the energy released (>= 0 up to round-off), J, and the
+ * angle the director moved in *dn. */
+static double relax_one(lce_world *w, const lce_mat *m, int32_t t,
+                        const double E[9], double *dn)
+{
+    double M[9], n_old[3], n_new[3], c, gain, scale = 0.0;
+    int i;
+    director_matrix(w, m, t, E, M);
+    tet_n(w, t, n_old);
+    lce_director_solve(M, n_old, n_new);
+    gain = quad(M, n_new) - quad(M, n_old);
+    for (i = 0; i < 9; i++)
+        scale += fabs(M[i]);
+    /* a move that gains nothing beyond round-off is not made: near a
+     * degenerate top eigenvalue the solver's answer is only defined to
+     * ~eps/gap, and moving on noise would make the sweeps cycle */
+    if (!(gain > 1e-13 * scale)) {
+        *dn = 0.0;
+        return 0.0;
+    }
+    c = fabs(n_old[0] * n_new[0] + n_old[1] * n_new[1] + n_old[2] * n_new[2]);
+    *dn = c < 1.0 ? acos(c) : 0.0;
+    w->nx[t] = (lce_real)n_new[0];
+    w->ny[t] = (lce_real)n_new[1];
+    w->nz[t] = (lce_real)n_new[2];
+    return gain;
+}
+
+/* What one element pass measured. */
+typedef struct pass_out {
+    double e_pot;     /* elastic + local nematic energy, J (Frank excluded) */
+    double diss;      /* viscous dissipation rate, W */
+    double relax;     /* energy released by relaxation, J */
+    double max_dn;    /* largest director change, rad */
+    double min_J;     /* smallest det F */
+    int32_t bad;      /* first tet with det F <= 0, or -1 */
+} pass_out;
+
+/* Pass flags. */
+enum { PASS_ELASTIC = 1, PASS_NEMATIC = 2, PASS_VISCOUS = 4, PASS_RELAX = 8 };
+
+/* The fused element pass: gather -> F, E -> (relax n) -> stress -> scatter.
+ * Zeroes and fills w->fx.. */
+static void element_pass(lce_world *w, int flags, pass_out *o)
+{
+    lce_mat m;
+    int32_t t, i;
+    const int nem = (flags & PASS_NEMATIC) && w->p.nematic;
+    const int relax = nem && (flags & PASS_RELAX);
+    const int visc = (flags & PASS_VISCOUS) && w->p.eta > 0.0;
+    const int after = w->p.relax_order == LCE_RELAX_PAPER;
+    world_mat(w, &m);
+    o->e_pot = o->diss = o->relax = o->max_dn = 0.0;
+    o->min_J = DBL_MAX;
+    o->bad = -1;
+    for (i = 0; i < w->n_nodes; i++)
+        w->fx[i] = w->fy[i] = w->fz[i] = 0;
+    for (t = 0; t < w->n_tets; t++) {
+        double xa[4][3], va[4][3], dm[9], F[9], E[9], Spk[9], f[4][3], J;
+        double V = (double)w->vol0[t];
+        int a;
+        gather(w, t, xa, visc ? va : NULL);
+        tet_dminv(w, t, dm);
+        lce_tet_deformation(xa, dm, F);
+        J = lce_mat3_det(F);
+        if (J < o->min_J)
+            o->min_J = J;
+        if (!(J > 0.0) && o->bad < 0)
+            o->bad = t;
+        lce_tet_green(F, E);
+        if (flags & PASS_ELASTIC)
+            o->e_pot += V * lce_tet_elastic(&m, F, E, Spk);
+        else
+            memset(Spk, 0, sizeof Spk);
+        if (nem) {
+            double n[3], dn;
+            if (relax && !after) {
+                o->relax += relax_one(w, &m, t, E, &dn);
+                if (dn > o->max_dn)
+                    o->max_dn = dn;
+            }
+            tet_n(w, t, n);
+            o->e_pot += V * lce_tet_nematic(&m, E, n, Spk);
+            if (relax && after) {
+                /* paper order: the stress used Q as it was; relax now */
+                o->relax += relax_one(w, &m, t, E, &dn);
+                if (dn > o->max_dn)
+                    o->max_dn = dn;
+            }
+        }
+        if (visc) {
+            double Fd[9];
+            lce_tet_deformation(va, dm, Fd);
+            o->diss += V * lce_tet_viscous(&m, F, Fd, Spk);
+        }
+        lce_tet_forces(V, dm, F, Spk, f);
+        for (a = 0; a < 4; a++) {
+            int32_t n_ = w->mesh->tet[t][a];
+            w->fx[n_] += (lce_real)f[a][0];
+            w->fy[n_] += (lce_real)f[a][1];
+            w->fz[n_] += (lce_real)f[a][2];
+        }
+    }
+}
+
+/* Relax-only Gauss-Seidel sweep (strain recomputed). */
+static void relax_sweep(lce_world *w, double *max_dn, double *gain)
+{
+    lce_mat m;
+    int32_t t;
+    world_mat(w, &m);
+    *max_dn = 0.0;
+    *gain = 0.0;
+    for (t = 0; t < w->n_tets; t++) {
+        double xa[4][3], dm[9], F[9], E[9], dn;
+        gather(w, t, xa, NULL);
+        tet_dminv(w, t, dm);
+        lce_tet_deformation(xa, dm, F);
+        lce_tet_green(F, E);
+        *gain += relax_one(w, &m, t, E, &dn);
+        if (dn > *max_dn)
+            *max_dn = dn;
+    }
+}
+
+/* Frank-like neighbour energy: sum over faces (each once) of
+ * w_pq |Q_p - Q_q|^2 = w_pq (9 S^2 / 2) (1 - (n_p . n_q)^2). */
+static double frank_energy(const lce_world *w)
+{
+    double e = 0.0, c = 4.5 * w->p.S * w->p.S;
+    int32_t t;
+    int k;
+    if (!w->p.nematic || w->p.frank_mode == LCE_FRANK_OFF)
+        return 0.0;
+    for (t = 0; t < w->n_tets; t++)
+        for (k = 0; k < 4; k++) {
+            int32_t q = w->mesh->adj[t][k];
+            if (q > t) {
+                double np[3], nq[3], d;
+                tet_n(w, t, np);
+                tet_n(w, q, nq);
+                d = np[0] * nq[0] + np[1] * nq[1] + np[2] * nq[2];
+                e += (double)w->fw[t][k] * c * (1.0 - d * d);
+            }
+        }
+    return e;
+}
+
+/* Prescribed displacement rate of a driven node, m/s. */
+static void drive_velocity(const lce_world *w, int32_t i, double v[3])
+{
+    v[0] = v[1] = v[2] = 0.0;
+    switch (w->drive[i]) {
+    case LCE_NODE_CLAMP_LEFT: v[0] = -0.5 * w->p.speed; break;
+    case LCE_NODE_CLAMP_RIGHT: v[0] = 0.5 * w->p.speed; break;
+    case LCE_NODE_RIM: {
+        double dx = w->mesh->x[i] - w->disk_center[0];
+        double dy = w->mesh->y[i] - w->disk_center[1];
+        double r = sqrt(dx * dx + dy * dy);
+        if (r > 0.0) {
+            v[0] = w->p.speed * dx / r;
+            v[1] = w->p.speed * dy / r;
+        }
+        break;
+    }
+    default: break;
+    }
+}
+
+/* Clamp power sum_driven (-f) . v and the reaction along the pull axis. */
+static void clamp_measure(lce_world *w)
+{
+    double pw = 0.0, rl = 0.0, rr = 0.0, rim = 0.0;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        double v[3], f0, f1, f2;
+        if (w->drive[i] == LCE_NODE_FREE)
+            continue;
+        drive_velocity(w, i, v);
+        f0 = -(double)w->fx[i];
+        f1 = -(double)w->fy[i];
+        f2 = -(double)w->fz[i];
+        pw += f0 * v[0] + f1 * v[1] + f2 * v[2];
+        if (w->drive[i] == LCE_NODE_CLAMP_LEFT)
+            rl += f0;
+        else if (w->drive[i] == LCE_NODE_CLAMP_RIGHT)
+            rr += f0;
+        else if (w->p.speed != 0.0)
+            rim += (f0 * v[0] + f1 * v[1]) / w->p.speed;
+        else {
+            double dx = w->mesh->x[i] - w->disk_center[0];
+            double dy = w->mesh->y[i] - w->disk_center[1];
+            double r = sqrt(dx * dx + dy * dy);
+            if (r > 0.0)
+                rim += (f0 * dx + f1 * dy) / r;
+        }
+    }
+    w->clamp_power = pw;
+    w->react = w->p.load == LCE_LOAD_DISK ? rim : 0.5 * (rr - rl);
+}
+
+/* ---------------------------------------------------------------------- */
+/* Stability limit                                                         */
+
+/* Deterministic pseudo-random number in [-1, 1] (for the start vector). */
+static double hash_unit(uint32_t i)
+{
+    uint32_t h = i * 2654435761u;
+    h ^= h >> 15;
+    h *= 2246822519u;
+    h ^= h >> 13;
+    return (double)(h & 0xFFFFFFu) / (double)0x7FFFFFu - 1.0;
+}
+
+/* Largest eigenvalue of M^-1 K (kind 0, elastic stiffness at the reference
+ * state) or M^-1 C (kind 1, viscous damping), by power iteration with the
+ * Rayleigh quotient v.Kv / v.Mv; free nodes only.  Uses the velocity
+ * arrays as the iteration vector and restores the reference state. */
+static double top_eigenvalue(lce_world *w, int kind, double h_min)
+{
+    int32_t i, n = w->n_nodes;
+    double lam = 0.0, eps;
+    int it;
+    const lce_mesh *m = w->mesh;
+    for (i = 0; i < n; i++) {
+        int free_ = w->minv[i] > 0;
+        w->vx[i] = (lce_real)(free_ ? hash_unit(3u * (uint32_t)i) : 0.0);
+        w->vy[i] = (lce_real)(free_ ? hash_unit(3u * (uint32_t)i + 1u) : 0.0);
+        w->vz[i] = (lce_real)(free_ ? hash_unit(3u * (uint32_t)i + 2u) : 0.0);
+    }
+    for (it = 0; it < LIMIT_ITERS; it++) {
+        pass_out o;
+        double vmax = 0.0, vkv = 0.0, vmv = 0.0;
+        for (i = 0; i < n; i++) {
+            double a = fabs((double)w->vx[i]), b = fabs((double)w->vy[i]),
+                   c = fabs((double)w->vz[i]);
+            if (a > vmax) vmax = a;
+            if (b > vmax) vmax = b;
+            if (c > vmax) vmax = c;
+        }
+        if (!(vmax > 0.0))
+            break;
+        for (i = 0; i < n; i++) { /* normalise to max |v| = 1 */
+            w->vx[i] = (lce_real)((double)w->vx[i] / vmax);
+            w->vy[i] = (lce_real)((double)w->vy[i] / vmax);
+            w->vz[i] = (lce_real)((double)w->vz[i] / vmax);
+        }
+        vmax = 1.0;
+        /* strains ~1e-6: linear to 1e-6, round-off ~1e-10 relative */
+        eps = kind == 0 ? 1e-6 * h_min / vmax : 1.0 / vmax;
+        for (i = 0; i < n; i++) {
+            if (kind == 0) {
+                w->x[i] = (lce_real)(m->x[i] + eps * (double)w->vx[i]);
+                w->y[i] = (lce_real)(m->y[i] + eps * (double)w->vy[i]);
+                w->z[i] = (lce_real)(m->z[i] + eps * (double)w->vz[i]);
+            }
+        }
+        if (kind == 0) {
+            element_pass(w, PASS_ELASTIC, &o);
+        } else {
+            for (i = 0; i < n; i++) {
+                w->vx[i] = (lce_real)(eps * (double)w->vx[i]);
+                w->vy[i] = (lce_real)(eps * (double)w->vy[i]);
+                w->vz[i] = (lce_real)(eps * (double)w->vz[i]);
+            }
+            element_pass(w, PASS_VISCOUS, &o);
+        }
+        /* K v = -f / eps; next v = M^-1 K v */
+        for (i = 0; i < n; i++) {
+            double mi = (double)w->minv[i];
+            double kx = -(double)w->fx[i] / eps, ky = -(double)w->fy[i] / eps,
+                   kz = -(double)w->fz[i] / eps;
+            double vx = (double)w->vx[i], vy = (double)w->vy[i],
+                   vz = (double)w->vz[i];
+            if (kind == 1) {
+                vx /= eps;
+                vy /= eps;
+                vz /= eps;
+            }
+            if (mi > 0.0) {
+                vkv += vx * kx + vy * ky + vz * kz;
+                vmv += (vx * vx + vy * vy + vz * vz) / mi;
+            }
+            w->vx[i] = (lce_real)(mi * kx);
+            w->vy[i] = (lce_real)(mi * ky);
+            w->vz[i] = (lce_real)(mi * kz);
+        }
+        if (vmv > 0.0)
+            lam = vkv / vmv;
+    }
+    for (i = 0; i < n; i++) {
+        w->x[i] = (lce_real)m->x[i];
+        w->y[i] = (lce_real)m->y[i];
+        w->z[i] = (lce_real)m->z[i];
+        w->vx[i] = w->vy[i] = w->vz[i] = 0;
+    }
+    return lam;
+}
+
+double lce_world_cfl_element(const lce_world *w, int32_t *tet)
+{
+    /* element estimate: min altitude / wave speed (altitude = 3V / face) */
+    double c = lce_params_wave_speed(&w->p), best = DBL_MAX;
+    int32_t t, bt = -1;
+    for (t = 0; t < w->n_tets; t++) {
+        double X[4][3], amax = 0.0, h;
+        int a, k;
+        static const int face[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+        for (a = 0; a < 4; a++) {
+            int32_t i = w->mesh->tet[t][a];
+            X[a][0] = w->mesh->x[i];
+            X[a][1] = w->mesh->y[i];
+            X[a][2] = w->mesh->z[i];
+        }
+        for (k = 0; k < 4; k++) {
+            const double *p0 = X[face[k][0]], *p1 = X[face[k][1]],
+                         *p2 = X[face[k][2]];
+            double u[3], v[3], cr[3], ar;
+            int j;
+            for (j = 0; j < 3; j++) {
+                u[j] = p1[j] - p0[j];
+                v[j] = p2[j] - p0[j];
+            }
+            cr[0] = u[1] * v[2] - u[2] * v[1];
+            cr[1] = u[2] * v[0] - u[0] * v[2];
+            cr[2] = u[0] * v[1] - u[1] * v[0];
+            ar = 0.5 * sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+            if (ar > amax)
+                amax = ar;
+        }
+        h = amax > 0.0 ? 3.0 * (double)w->vol0[t] / amax : 0.0;
+        if (h / c < best) {
+            best = h / c;
+            bt = t;
+        }
+    }
+    if (tet != NULL)
+        *tet = bt;
+    return best;
+}
+
+/* ---------------------------------------------------------------------- */
+/* Set-up                                                                  */
+
+static int group_bit(const lce_mesh *m, const char *name, uint32_t *bit)
+{
+    int g = lce_mesh_group_find(m, name);
+    if (g < 0)
+        return 0;
+    *bit = 1u << g;
+    return 1;
+}
+
+/* Drive flags from the mesh groups (film: clamp_left/right, disk: rim),
+ * extended by clamp_depth into the body. */
+static int setup_drive(lce_world *w, lce_diag *d)
+{
+    const lce_mesh *m = w->mesh;
+    uint32_t bl = 0, br = 0, brim = 0;
+    int32_t i;
+    double xl = -DBL_MAX, xr = DBL_MAX, depth = w->p.clamp_depth;
+    memset(w->drive, 0, sizeof w->drive[0] * (size_t)w->n_nodes);
+    w->has_left = w->has_right = w->has_rim = 0;
+    if (w->p.load == LCE_LOAD_FILM) {
+        if (!group_bit(m, "clamp_left", &bl) || !group_bit(m, "clamp_right", &br))
+            return lce_diag_set(d, LCE_ERR_RANGE,
+                                "load = film needs mesh groups 'clamp_left' and "
+                                "'clamp_right'");
+        for (i = 0; i < w->n_nodes; i++) {
+            if ((m->node_tags[i] & bl) && m->x[i] > xl) xl = m->x[i];
+            if ((m->node_tags[i] & br) && m->x[i] < xr) xr = m->x[i];
+        }
+        for (i = 0; i < w->n_nodes; i++) {
+            if ((m->node_tags[i] & bl) || m->x[i] <= xl + depth)
+                w->drive[i] = LCE_NODE_CLAMP_LEFT;
+            else if ((m->node_tags[i] & br) || m->x[i] >= xr - depth)
+                w->drive[i] = LCE_NODE_CLAMP_RIGHT;
+        }
+        w->has_left = w->has_right = 1;
+        w->gauge0 = (xr - depth) - (xl + depth);
+        if (!(w->gauge0 > 0.0))
+            return lce_diag_set(d, LCE_ERR_RANGE,
+                                "clamps overlap: gauge length %g m <= 0",
+                                w->gauge0);
+    } else if (w->p.load == LCE_LOAD_DISK) {
+        double cx = 0.0, cy = 0.0, r0 = 0.0, zmin = DBL_MAX, zmax = -DBL_MAX;
+        int32_t cnt = 0;
+        if (!group_bit(m, "rim", &brim))
+            return lce_diag_set(d, LCE_ERR_RANGE,
+                                "load = disk needs a mesh group 'rim'");
+        for (i = 0; i < w->n_nodes; i++) {
+            if (m->node_tags[i] & brim) {
+                cx += m->x[i];
+                cy += m->y[i];
+                cnt++;
+            }
+            if (m->z[i] < zmin) zmin = m->z[i];
+            if (m->z[i] > zmax) zmax = m->z[i];
+        }
+        if (cnt == 0)
+            return lce_diag_set(d, LCE_ERR_RANGE, "group 'rim' has no nodes");
+        cx /= cnt;
+        cy /= cnt;
+        for (i = 0; i < w->n_nodes; i++)
+            if (m->node_tags[i] & brim) {
+                double r = sqrt((m->x[i] - cx) * (m->x[i] - cx) +
+                                (m->y[i] - cy) * (m->y[i] - cy));
+                if (r > r0) r0 = r;
+            }
+        for (i = 0; i < w->n_nodes; i++) {
+            double r = sqrt((m->x[i] - cx) * (m->x[i] - cx) +
+                            (m->y[i] - cy) * (m->y[i] - cy));
+            if ((m->node_tags[i] & brim) || r >= r0 - depth)
+                w->drive[i] = LCE_NODE_RIM;
+        }
+        w->has_rim = 1;
+        w->disk_center[0] = cx;
+        w->disk_center[1] = cy;
+        w->disk_thick = zmax - zmin;
+        w->gauge0 = r0;
+        w->area0 = 2.0 * M_PI_VALUE * r0 * (zmax - zmin);
+    }
+    return LCE_OK;
+}
+
+/* Neighbour weights w_pq per face (src/README.md section 6). */
+static void setup_frank(lce_world *w)
+{
+    const lce_mesh *m = w->mesh;
+    static const int face[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+    int32_t t;
+    int k;
+    double S2 = w->p.S * w->p.S;
+    for (t = 0; t < w->n_tets; t++) {
+        double ct[3] = {0, 0, 0};
+        int a;
+        for (a = 0; a < 4; a++) {
+            int32_t i = m->tet[t][a];
+            ct[0] += 0.25 * m->x[i];
+            ct[1] += 0.25 * m->y[i];
+            ct[2] += 0.25 * m->z[i];
+        }
+        for (k = 0; k < 4; k++) {
+            int32_t q = m->adj[t][k];
+            double wt = 0.0;
+            if (q >= 0 && w->p.nematic) {
+                if (w->p.frank_mode == LCE_FRANK_PAIR) {
+                    wt = w->p.gamma_pair;
+                } else if (w->p.frank_mode == LCE_FRANK_AREA) {
+                    double cq[3] = {0, 0, 0}, u[3], v[3], cr[3], A, dist;
+                    const int32_t *f = m->tet[t];
+                    int j;
+                    for (a = 0; a < 4; a++) {
+                        int32_t i = m->tet[q][a];
+                        cq[0] += 0.25 * m->x[i];
+                        cq[1] += 0.25 * m->y[i];
+                        cq[2] += 0.25 * m->z[i];
+                    }
+                    for (j = 0; j < 3; j++) {
+                        const double *cx = j == 0 ? m->x : j == 1 ? m->y : m->z;
+                        u[j] = cx[f[face[k][1]]] - cx[f[face[k][0]]];
+                        v[j] = cx[f[face[k][2]]] - cx[f[face[k][0]]];
+                    }
+                    cr[0] = u[1] * v[2] - u[2] * v[1];
+                    cr[1] = u[2] * v[0] - u[0] * v[2];
+                    cr[2] = u[0] * v[1] - u[1] * v[0];
+                    A = 0.5 * sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+                    dist = sqrt((cq[0] - ct[0]) * (cq[0] - ct[0]) +
+                                (cq[1] - ct[1]) * (cq[1] - ct[1]) +
+                                (cq[2] - ct[2]) * (cq[2] - ct[2]));
+                    /* K/2 |grad n|^2 = (K / 9S^2) |grad Q|^2 ~ sum K A/(9S^2 d) |dQ|^2 */
+                    if (dist > 0.0 && S2 > 0.0)
+                        wt = w->p.frank_K * A / (9.0 * S2 * dist);
+                }
+            }
+            w->fw[t][k] = (lce_real)wt;
+        }
+    }
+}
+
+static void snapshot(lce_world *w)
+{
+    size_t nn = sizeof(lce_real) * (size_t)w->n_nodes;
+    size_t nt = sizeof(lce_real) * (size_t)w->n_tets;
+    memcpy(w->gx, w->x, nn);
+    memcpy(w->gy, w->y, nn);
+    memcpy(w->gz, w->z, nn);
+    memcpy(w->gvx, w->vx, nn);
+    memcpy(w->gvy, w->vy, nn);
+    memcpy(w->gvz, w->vz, nn);
+    memcpy(w->gnx, w->nx, nt);
+    memcpy(w->gny, w->ny, nt);
+    memcpy(w->gnz, w->nz, nt);
+    w->g_t = w->t;
+    w->g_step = w->step;
+    w->g_w_clamp = w->w_clamp;
+    w->g_w_diss = w->w_diss;
+    w->g_w_relax = w->w_relax;
+    w->g_clamp_power = w->clamp_power;
+}
+
+static void restore(lce_world *w)
+{
+    size_t nn = sizeof(lce_real) * (size_t)w->n_nodes;
+    size_t nt = sizeof(lce_real) * (size_t)w->n_tets;
+    pass_out o;
+    memcpy(w->x, w->gx, nn);
+    memcpy(w->y, w->gy, nn);
+    memcpy(w->z, w->gz, nn);
+    memcpy(w->vx, w->gvx, nn);
+    memcpy(w->vy, w->gvy, nn);
+    memcpy(w->vz, w->gvz, nn);
+    memcpy(w->nx, w->gnx, nt);
+    memcpy(w->ny, w->gny, nt);
+    memcpy(w->nz, w->gnz, nt);
+    w->t = w->g_t;
+    w->step = w->g_step;
+    w->w_clamp = w->g_w_clamp;
+    w->w_diss = w->g_w_diss;
+    w->w_relax = w->g_w_relax;
+    element_pass(w, PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS, &o);
+    clamp_measure(w);
+}
+
+static int check_params(const lce_params *p, lce_diag *d)
+{
+    if (!(p->mu > 0.0) || !(p->bulk > 0.0) || !(p->rho > 0.0) ||
+        !(p->mass_scale > 0.0))
+        return lce_diag_set(d, LCE_ERR_RANGE,
+                            "mu, bulk, rho and mass_scale must be > 0");
+    if (p->vol_mode == LCE_VOL_SVK && !(lce_params_lambda(p) > -2.0 * p->mu / 3.0))
+        return lce_diag_set(d, LCE_ERR_RANGE, "bulk must exceed 0");
+    if (!(p->S > 0.0 && p->S <= 1.0))
+        return lce_diag_set(d, LCE_ERR_RANGE, "S must be in (0, 1]");
+    if (!(p->eta >= 0.0) || !(p->alpha >= 0.0 || p->alpha < 0.0) ||
+        !(p->beta >= 0.0) || !(p->frank_K >= 0.0) || !(p->gamma_pair >= 0.0))
+        return lce_diag_set(d, LCE_ERR_RANGE,
+                            "eta, beta, frank_K, gamma_pair must be >= 0");
+    if (!(p->dt >= 0.0) || !(p->cfl_fraction > 0.0))
+        return lce_diag_set(d, LCE_ERR_RANGE, "dt must be >= 0, cfl_fraction > 0");
+    if (p->relax_sweeps < 1 || p->relax_every < 1)
+        return lce_diag_set(d, LCE_ERR_RANGE,
+                            "relax_sweeps and relax_every must be >= 1");
+    return LCE_OK;
+}
+
+int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
+                   lce_diag *d)
+{
+    int32_t t, i;
+    int rc;
+    double a, h_min, lam_k, lam_c, omega, zeta, vtot = 0.0;
+    double ymin = DBL_MAX, ymax = -DBL_MAX, zmin = DBL_MAX, zmax = -DBL_MAX;
+    pass_out o;
+    rc = check_params(p, d);
+    if (rc)
+        return rc;
+    if (m->n_nodes <= 0 || m->n_tets <= 0)
+        return lce_diag_set(d, LCE_ERR_RANGE, "mesh is empty");
+    w->mesh = m;
+    w->p = *p;
+    w->n_nodes = m->n_nodes;
+    w->n_tets = m->n_tets;
+    w->t = 0.0;
+    w->step = 0;
+    w->w_clamp = w->w_diss = w->w_relax = 0.0;
+    w->react = 0.0;
+    w->last_sweeps = 0;
+    w->bad_tet = -1;
+    w->relax_unconverged = 0;
+    w->area0 = 0.0;
+    w->gauge0 = 0.0;
+    a = p->angle_deg * M_PI_VALUE / 180.0;
+    w->n0[0] = cos(a);
+    w->n0[1] = sin(a);
+    w->n0[2] = 0.0;
+    for (i = 0; i < m->n_nodes; i++) {
+        w->x[i] = (lce_real)m->x[i];
+        w->y[i] = (lce_real)m->y[i];
+        w->z[i] = (lce_real)m->z[i];
+        w->vx[i] = w->vy[i] = w->vz[i] = 0;
+        w->minv[i] = 0;
+        if (m->y[i] < ymin) ymin = m->y[i];
+        if (m->y[i] > ymax) ymax = m->y[i];
+        if (m->z[i] < zmin) zmin = m->z[i];
+        if (m->z[i] > zmax) zmax = m->z[i];
+    }
+    /* reference data and lumped masses (each element's mass split equally
+     * among its four nodes; paper after eq. 1) */
+    {
+        static double mass[LCE_MAX_NODES];
+        memset(mass, 0, sizeof mass[0] * (size_t)m->n_nodes);
+        for (t = 0; t < m->n_tets; t++) {
+            double X[4][3], dm[9], V;
+            int k;
+            for (k = 0; k < 4; k++) {
+                int32_t j = m->tet[t][k];
+                X[k][0] = m->x[j];
+                X[k][1] = m->y[j];
+                X[k][2] = m->z[j];
+            }
+            V = lce_tet_reference(X, dm);
+            if (!(V > 0.0))
+                return lce_diag_set(d, LCE_ERR_GEOMETRY,
+                                    "tet %ld has reference volume %g m^3 <= 0",
+                                    (long)t, V);
+            for (k = 0; k < 9; k++)
+                w->dminv[t][k] = (lce_real)dm[k];
+            w->vol0[t] = (lce_real)V;
+            vtot += V;
+            for (k = 0; k < 4; k++)
+                mass[m->tet[t][k]] += 0.25 * p->rho * p->mass_scale * V;
+            w->nx[t] = (lce_real)w->n0[0];
+            w->ny[t] = (lce_real)w->n0[1];
+            w->nz[t] = (lce_real)w->n0[2];
+        }
+        rc = setup_drive(w, d);
+        if (rc)
+            return rc;
+        for (i = 0; i < m->n_nodes; i++) {
+            if (!(mass[i] > 0.0))
+                return lce_diag_set(d, LCE_ERR_GEOMETRY,
+                                    "node %ld belongs to no tet", (long)i);
+            w->minv[i] = w->drive[i] == LCE_NODE_FREE ? (lce_real)(1.0 / mass[i]) : 0;
+        }
+    }
+    if (p->load == LCE_LOAD_FILM)
+        w->area0 = (ymax - ymin) * (zmax - zmin);
+    w->pull_sign_area = w->area0 > 0.0 ? 1.0 / w->area0 : 0.0;
+    setup_frank(w);
+    /* stability limit: omega_max^2 = top eigenvalue of M^-1 K, damped by
+     * zeta = lam_C / (2 omega): dt_c = (2/omega)(sqrt(1+zeta^2) - zeta) */
+    h_min = lce_world_cfl_element(w, NULL) * lce_params_wave_speed(p);
+    lam_k = top_eigenvalue(w, 0, h_min);
+    lam_c = p->eta > 0.0 ? top_eigenvalue(w, 1, h_min) : 0.0;
+    if (!(lam_k > 0.0))
+        return lce_diag_set(d, LCE_ERR_GEOMETRY,
+                            "no free node: cannot find a stability limit");
+    omega = sqrt(lam_k);
+    zeta = lam_c / (2.0 * omega);
+    w->dt_limit = (2.0 / omega) * (sqrt(1.0 + zeta * zeta) - zeta);
+    if (p->dt > 0.0) {
+        if (p->dt > w->dt_limit && !p->allow_unstable)
+            return lce_diag_set(d, LCE_ERR_UNSTABLE,
+                                "dt = %g s is above the stability limit %g s "
+                                "(set allow_unstable = 1 to run anyway)",
+                                p->dt, w->dt_limit);
+        w->dt = p->dt;
+    } else {
+        w->dt = p->cfl_fraction * w->dt_limit;
+    }
+    /* the initial state: drive velocities, director relaxed, forces */
+    for (i = 0; i < m->n_nodes; i++)
+        if (w->drive[i] != LCE_NODE_FREE) {
+            double v[3];
+            drive_velocity(w, i, v);
+            w->vx[i] = (lce_real)v[0];
+            w->vy[i] = (lce_real)v[1];
+            w->vz[i] = (lce_real)v[2];
+        }
+    element_pass(w, PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS | PASS_RELAX, &o);
+    clamp_measure(w);
+    w->e_start = lce_world_energy(w);
+    {
+        lce_obs ob;
+        lce_world_observe(w, &ob);
+        w->e_start = ob.e_elastic + ob.e_nematic + ob.e_frank + ob.e_kinetic;
+    }
+    w->e_floor = 1e-9 * p->mu * vtot;
+    snapshot(w);
+    return LCE_OK;
+}
+
+/* ---------------------------------------------------------------------- */
+/* Time stepping                                                           */
+
+static int fail(lce_world *w, lce_diag *d, const char *what, int32_t tet)
+{
+    int64_t s = w->step;
+    w->bad_tet = tet;
+    restore(w);
+    if (tet >= 0)
+        return lce_diag_set(d, LCE_ERR_UNSTABLE,
+                            "run stopped at step %lld (t = %.6g s): %s in tet "
+                            "%ld; state restored to step %lld",
+                            (long long)s, (double)s * w->dt, what, (long)tet,
+                            (long long)w->step);
+    return lce_diag_set(d, LCE_ERR_UNSTABLE,
+                        "run stopped at step %lld (t = %.6g s): %s; state "
+                        "restored to step %lld",
+                        (long long)s, (double)s * w->dt, what,
+                        (long long)w->step);
+}
+
+int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
+{
+    int64_t k;
+    const double dt = w->dt, h = 0.5 * w->dt;
+    int32_t i, n = w->n_nodes;
+    for (k = 0; k < nsteps; k++) {
+        pass_out o;
+        double p_old = w->clamp_power;
+        int flags = PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS;
+        double tn;
+        /* half kick and drift (free nodes); driven nodes on their path */
+        w->t += dt;
+        tn = w->t;
+        for (i = 0; i < n; i++) {
+            lce_real mi = w->minv[i];
+            if (mi > 0) {
+                w->vx[i] += (lce_real)h * mi * w->fx[i];
+                w->vy[i] += (lce_real)h * mi * w->fy[i];
+                w->vz[i] += (lce_real)h * mi * w->fz[i];
+                w->x[i] += (lce_real)dt * w->vx[i];
+                w->y[i] += (lce_real)dt * w->vy[i];
+                w->z[i] += (lce_real)dt * w->vz[i];
+            } else if (w->drive[i] != LCE_NODE_FREE) {
+                double v[3];
+                drive_velocity(w, i, v);
+                w->x[i] = (lce_real)(w->mesh->x[i] + v[0] * tn);
+                w->y[i] = (lce_real)(w->mesh->y[i] + v[1] * tn);
+                w->z[i] = (lce_real)(w->mesh->z[i] + v[2] * tn);
+            }
+        }
+        w->step++;
+        if ((w->step % w->p.relax_every) == 0)
+            flags |= PASS_RELAX;
+        element_pass(w, flags, &o);
+        w->last_sweeps = (flags & PASS_RELAX) ? 1 : 0;
+        if ((flags & PASS_RELAX) && w->p.nematic && o.max_dn > w->p.relax_tol &&
+            w->p.relax_order == LCE_RELAX_CONSISTENT) {
+            /* a large jump: sweep to convergence, then recompute forces */
+            double dn = o.max_dn, gain;
+            while (dn > w->p.relax_tol && w->last_sweeps < w->p.relax_sweeps) {
+                relax_sweep(w, &dn, &gain);
+                o.relax += gain;
+                w->last_sweeps++;
+            }
+            if (dn > w->p.relax_tol)
+                w->relax_unconverged++;
+            {
+                double rel = o.relax, diss;
+                element_pass(w, PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS, &o);
+                diss = o.diss;
+                o.relax = rel;
+                o.diss = diss;
+            }
+        }
+        if (o.bad >= 0)
+            return fail(w, d, "det F <= 0", o.bad);
+        if (!isfinite(o.e_pot))
+            return fail(w, d, "non-finite energy", -1);
+        for (i = 0; i < n; i++) {
+            lce_real mi = w->minv[i];
+            if (mi > 0) {
+                w->vx[i] += (lce_real)h * mi * w->fx[i];
+                w->vy[i] += (lce_real)h * mi * w->fy[i];
+                w->vz[i] += (lce_real)h * mi * w->fz[i];
+            }
+        }
+        clamp_measure(w);
+        w->w_clamp += 0.5 * dt * (p_old + w->clamp_power);
+        w->w_diss += dt * o.diss;
+        w->w_relax += o.relax;
+        if ((w->step % CHECK_EVERY) == 0) {
+            lce_obs ob;
+            double total, budget;
+            lce_world_observe(w, &ob);
+            total = ob.e_elastic + ob.e_nematic + ob.e_frank + ob.e_kinetic;
+            budget = lce_world_budget(w);
+            if (!isfinite(total) || !isfinite(ob.max_speed))
+                return fail(w, d, "non-finite state", -1);
+            if (total - budget > w->p.energy_guard * (fabs(budget) + w->e_floor))
+                return fail(w, d, "energy growing without input (blow-up)", -1);
+            snapshot(w);
+        }
+    }
+    return LCE_OK;
+}
+
+int lce_world_relax(lce_world *w, int max_sweeps, double tol, lce_diag *d)
+{
+    int s;
+    double dn = 2.0 * tol + 1.0, gain;
+    pass_out o;
+    if (!w->p.nematic)
+        return LCE_OK;
+    for (s = 0; s < max_sweeps && dn > tol; s++) {
+        relax_sweep(w, &dn, &gain);
+        w->w_relax += gain;
+    }
+    w->last_sweeps = s;
+    element_pass(w, PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS, &o);
+    clamp_measure(w);
+    if (dn > tol)
+        return lce_diag_set(d, LCE_ERR_NOCONV,
+                            "director relaxation: %d sweeps left a change of "
+                            "%g rad > tol %g",
+                            max_sweeps, dn, tol);
+    return LCE_OK;
+}
+
+double lce_world_forces(lce_world *w)
+{
+    pass_out o;
+    element_pass(w, PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS, &o);
+    clamp_measure(w);
+    return o.e_pot + frank_energy(w);
+}
+
+double lce_world_energy(const lce_world *w)
+{
+    lce_mat m;
+    double e = 0.0;
+    int32_t t;
+    world_mat(w, &m);
+    for (t = 0; t < w->n_tets; t++) {
+        double xa[4][3], dm[9], F[9], E[9], Spk[9], n[3];
+        gather(w, t, xa, NULL);
+        tet_dminv(w, t, dm);
+        lce_tet_deformation(xa, dm, F);
+        lce_tet_green(F, E);
+        e += (double)w->vol0[t] * lce_tet_elastic(&m, F, E, Spk);
+        if (w->p.nematic) {
+            tet_n(w, t, n);
+            e += (double)w->vol0[t] * lce_tet_nematic(&m, E, n, Spk);
+        }
+    }
+    return e + frank_energy(w);
+}
+
+void lce_world_rebase(lce_world *w)
+{
+    lce_obs ob;
+    pass_out o;
+    element_pass(w, PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS, &o);
+    clamp_measure(w);
+    lce_world_observe(w, &ob);
+    w->e_start = 0.0;
+    w->e_start = ob.e_elastic + ob.e_nematic + ob.e_frank + ob.e_kinetic -
+                 lce_world_budget(w);
+    snapshot(w);
+}
+
+double lce_world_budget(const lce_world *w)
+{
+    /* w_relax is not booked: in smooth motion the energy the relaxation
+     * releases at fixed positions comes back through the forces (measured
+     * in tests/test_model.c energy_relaxed_bounded, both step orders, and
+     * src/README.md section 7); it is reported as a diagnostic. */
+    return w->e_start + w->w_clamp - w->w_diss;
+}
+
+double lce_world_strain(const lce_world *w)
+{
+    if (w->gauge0 > 0.0)
+        return w->p.speed * w->t / w->gauge0;
+    return 0.0;
+}
+
+void lce_world_tet_fields(const lce_world *w, int32_t t, lce_tet_fields *f)
+{
+    lce_mat m;
+    double xa[4][3], dm[9], R[9], Fi[9];
+    int i;
+    world_mat(w, &m);
+    gather(w, t, xa, NULL);
+    tet_dminv(w, t, dm);
+    lce_tet_deformation(xa, dm, f->F);
+    lce_tet_green(f->F, f->E);
+    f->J = lce_mat3_det(f->F);
+    tet_n(w, t, f->n_body);
+    lce_tet_elastic(&m, f->F, f->E, f->Spk);
+    if (w->p.nematic)
+        lce_tet_nematic(&m, f->E, f->n_body, f->Spk);
+    /* sigma = F S F^T / J */
+    {
+        double FS[9];
+        int r, c;
+        lce_mat3_mul(f->F, f->Spk, FS);
+        for (r = 0; r < 3; r++)
+            for (c = 0; c < 3; c++)
+                f->sigma[3 * r + c] =
+                    (FS[3 * r] * f->F[3 * c] + FS[3 * r + 1] * f->F[3 * c + 1] +
+                     FS[3 * r + 2] * f->F[3 * c + 2]) /
+                    (f->J != 0.0 ? f->J : 1.0);
+    }
+    if (f->J > 0.0) {
+        lce_mat3_polar_rotation(f->F, R);
+    } else {
+        memset(R, 0, sizeof R);
+        R[0] = R[4] = R[8] = 1.0;
+    }
+    (void)Fi;
+    for (i = 0; i < 3; i++)
+        f->n_lab[i] = R[3 * i] * f->n_body[0] + R[3 * i + 1] * f->n_body[1] +
+                      R[3 * i + 2] * f->n_body[2];
+    lce_q_tensor(w->p.S, f->n_lab, f->Q_lab);
+}
+
+void lce_world_observe(const lce_world *w, lce_obs *o)
+{
+    lce_mat m;
+    int32_t t, i;
+    double vtot = 0.0, s2 = 0.0, ke = 0.0, vmax = 0.0;
+    world_mat(w, &m);
+    memset(o, 0, sizeof *o);
+    o->min_detF = DBL_MAX;
+    for (t = 0; t < w->n_tets; t++) {
+        double xa[4][3], dm[9], F[9], E[9], Spk[9], n[3], R[9], nl[3], c, J;
+        double V = (double)w->vol0[t];
+        int k;
+        gather(w, t, xa, NULL);
+        tet_dminv(w, t, dm);
+        lce_tet_deformation(xa, dm, F);
+        lce_tet_green(F, E);
+        J = lce_mat3_det(F);
+        if (J < o->min_detF)
+            o->min_detF = J;
+        o->e_elastic += V * lce_tet_elastic(&m, F, E, Spk);
+        if (w->p.nematic) {
+            tet_n(w, t, n);
+            o->e_nematic += V * lce_tet_nematic(&m, E, n, Spk);
+            if (J > 0.0) {
+                lce_mat3_polar_rotation(F, R);
+                for (k = 0; k < 3; k++)
+                    nl[k] = R[3 * k] * n[0] + R[3 * k + 1] * n[1] + R[3 * k + 2] * n[2];
+            } else {
+                nl[0] = n[0];
+                nl[1] = n[1];
+                nl[2] = n[2];
+            }
+            c = nl[0] * w->n0[0] + nl[1] * w->n0[1] + nl[2] * w->n0[2];
+            s2 += V * (1.0 - c * c);
+        }
+        vtot += V;
+    }
+    for (i = 0; i < w->n_nodes; i++) {
+        double v2 = (double)w->vx[i] * w->vx[i] + (double)w->vy[i] * w->vy[i] +
+                    (double)w->vz[i] * w->vz[i];
+        if (w->minv[i] > 0)
+            ke += 0.5 * v2 / (double)w->minv[i];
+        if (v2 > vmax)
+            vmax = v2;
+    }
+    o->step = w->step;
+    o->t = w->t;
+    o->strain = lce_world_strain(w);
+    o->stress = w->area0 > 0.0 ? w->react / w->area0 : 0.0;
+    o->sin2phi = vtot > 0.0 ? s2 / vtot : 0.0;
+    o->e_frank = frank_energy(w);
+    o->e_kinetic = ke;
+    o->w_clamp = w->w_clamp;
+    o->w_diss = w->w_diss;
+    o->w_relax = w->w_relax;
+    o->max_speed = sqrt(vmax);
+    o->relax_sweeps = w->last_sweeps;
+}

@@ -1,4 +1,593 @@
-/* test_model.c -- placeholder suite; replaced by the module's real tests. */
+/*
+ * test_model.c -- the physics of issue 3, each test against analysis or an
+ * independent computation.
+ */
 #include "test.h"
+#include "test_util.h"
 
-const lce_test_case lce_suite_model[] = {{NULL, NULL}};
+#include "lce/director.h"
+#include "lce/homog.h"
+#include "lce/sim.h"
+#include "lce/tet.h"
+
+#include <string.h>
+
+static lce_mesh mesh;
+static lce_world world;
+
+#define PI 3.14159265358979323846
+
+/* ENSURE(expr == 0) that prints the diagnostic d when it fails. */
+#define ENSURE_OK(expr)                                                    \
+    do {                                                                   \
+        int rc_ = (expr);                                                  \
+        if (rc_ != 0)                                                      \
+            fprintf(stderr, "  rc %d: %s\n", rc_, d.msg);                 \
+        ENSURE(rc_ == 0);                                                  \
+    } while (0)
+
+/* A jittered 200 x 100 x 50 um box. */
+static int small_box(int nx, int ny, int nz)
+{
+    return lce_test_box(&mesh, nx, ny, nz, 200e-6, 100e-6, 50e-6, 0.25);
+}
+
+static void rotation(double ax, double ay, double az, double ang, double R[9])
+{
+    double s = sqrt(ax * ax + ay * ay + az * az), c = cos(ang), sn = sin(ang);
+    double u[3] = {ax / s, ay / s, az / s};
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            R[3 * i + j] = (i == j ? c : 0.0) + (1.0 - c) * u[i] * u[j];
+    R[1] -= sn * u[2]; R[2] += sn * u[1];
+    R[3] += sn * u[2]; R[5] -= sn * u[0];
+    R[6] -= sn * u[1]; R[7] += sn * u[0];
+}
+
+/* Puts every node at x = A X + c. */
+static void apply_affine(lce_world *w, const double A[9], const double c[3])
+{
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        double X = mesh.x[i], Y = mesh.y[i], Z = mesh.z[i];
+        w->x[i] = (lce_real)(A[0] * X + A[1] * Y + A[2] * Z + c[0]);
+        w->y[i] = (lce_real)(A[3] * X + A[4] * Y + A[5] * Z + c[1]);
+        w->z[i] = (lce_real)(A[6] * X + A[7] * Y + A[8] * Z + c[2]);
+    }
+}
+
+static int is_boundary_node(int32_t i)
+{
+    double e = 1e-12;
+    return mesh.x[i] < e || mesh.x[i] > 200e-6 - e || mesh.y[i] < e ||
+           mesh.y[i] > 100e-6 - e || mesh.z[i] < e || mesh.z[i] > 50e-6 - e;
+}
+
+/* ---- director minimiser ---------------------------------------------- */
+
+/* The solver's director against a brute-force search over the sphere. */
+static void test_director_bruteforce(void)
+{
+    unsigned seed = 7u;
+    int trial;
+    for (trial = 0; trial < 40; trial++) {
+        double A[9], n[3], prev[3] = {0.0, 1.0, 0.0}, best = -1e300, val;
+        int i, j, a, b;
+        for (i = 0; i < 3; i++)
+            for (j = 0; j <= i; j++)
+                A[3 * i + j] = A[3 * j + i] = lce_test_rand(&seed);
+        if (trial % 4 == 1) /* near-degenerate top pair */
+            A[0] = A[4] + 1e-9, A[1] = A[3] = 0.0;
+        lce_director_solve(A, prev, n);
+        ENSURE_NEAR(n[0] * n[0] + n[1] * n[1] + n[2] * n[2], 1.0, 1e-12);
+        for (a = 0; a <= 400; a++) {
+            double th = PI * a / 400.0;
+            for (b = 0; b < 800; b++) {
+                double ph = 2.0 * PI * b / 800.0, u[3], q = 0.0;
+                u[0] = sin(th) * cos(ph);
+                u[1] = sin(th) * sin(ph);
+                u[2] = cos(th);
+                for (i = 0; i < 3; i++)
+                    for (j = 0; j < 3; j++)
+                        q += u[i] * A[3 * i + j] * u[j];
+                if (q > best)
+                    best = q;
+            }
+        }
+        val = 0.0;
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                val += n[i] * A[3 * i + j] * n[j];
+        /* the exact maximum is >= the grid's, and the grid (spacing
+         * ~0.008 rad) is within ~1e-4 |A| of it */
+        ENSURE(val >= best - 1e-12);
+        ENSURE(val <= best + 2e-4 * 3.0);
+    }
+}
+
+/* Exactly degenerate: director at 90 degrees to a stretch that balances the
+ * memory term; the solver keeps the previous director's projection. */
+static void test_director_degenerate(void)
+{
+    double A[9] = {2, 0, 0, 0, 2, 0, 0, 0, -1}, n[3];
+    double prev[3] = {0.6, 0.8, 0.0}, prev2[3] = {0.0, 0.0, 1.0};
+    lce_director_solve(A, prev, n);
+    ENSURE_NEAR(n[0], 0.6, 1e-12);
+    ENSURE_NEAR(n[1], 0.8, 1e-12);
+    ENSURE_NEAR(n[2], 0.0, 1e-12);
+    /* prev along the lowest eigenvector: any unit vector in the top plane */
+    lce_director_solve(A, prev2, n);
+    ENSURE_NEAR(n[2], 0.0, 1e-12);
+    ENSURE_NEAR(n[0] * n[0] + n[1] * n[1], 1.0, 1e-12);
+}
+
+/* Closed-form eigenvalues against the invariants. */
+static void test_eigenvalues(void)
+{
+    double A[9] = {4, 1, -2, 1, 3, 0.5, -2, 0.5, 1}, l[3], det;
+    lce_sym3_eigenvalues(A, l);
+    det = lce_mat3_det(A);
+    ENSURE_NEAR(l[0] + l[1] + l[2], 8.0, 1e-12);
+    ENSURE_NEAR(l[0] * l[1] * l[2], det, 1e-11);
+    ENSURE(l[0] >= l[1] && l[1] >= l[2]);
+}
+
+/* ---- element kernel --------------------------------------------------- */
+
+/* Stress equals dW/dE: finite differences of the energy density. */
+static void test_stress_is_energy_derivative(void)
+{
+    lce_mat m;
+    double F[9] = {1.1, 0.05, -0.02, 0.03, 0.95, 0.04, -0.01, 0.02, 1.02};
+    double n[3] = {0.28, 0.96, 0.0}, n0[3] = {0, 1, 0};
+    int mode;
+    for (mode = 0; mode < 2; mode++) {
+        double E[9], S[9];
+        int k;
+        m.lambda = 2.8e7 - 2.0 * 5.7e5 / 3.0;
+        m.mu = 5.7e5;
+        m.bulk = 2.8e7;
+        m.alpha = 5.7e5;
+        m.beta = 0.3 * 5.7e5;
+        m.S = 0.8;
+        m.eta = 0.0;
+        m.vol_mode = mode;
+        lce_q_tensor(m.S, n0, m.Q0);
+        lce_tet_green(F, E);
+        lce_tet_elastic(&m, F, E, S);
+        lce_tet_nematic(&m, E, n, S);
+        /* dW/dF_ij = (F S)_ij */
+        for (k = 0; k < 9; k++) {
+            double Fp[9], Fm[9], Ep[9], Em[9], Sd[9], wp, wm, P[9], hs = 1e-7;
+            memcpy(Fp, F, sizeof Fp);
+            memcpy(Fm, F, sizeof Fm);
+            Fp[k] += hs;
+            Fm[k] -= hs;
+            lce_tet_green(Fp, Ep);
+            lce_tet_green(Fm, Em);
+            wp = lce_tet_elastic(&m, Fp, Ep, Sd) + lce_tet_nematic(&m, Ep, n, Sd);
+            wm = lce_tet_elastic(&m, Fm, Em, Sd) + lce_tet_nematic(&m, Em, n, Sd);
+            lce_mat3_mul(F, S, P);
+            ENSURE_NEAR((wp - wm) / (2 * hs), P[k], 1e-6 * 2.8e7);
+        }
+    }
+}
+
+/* ---- world-level tests ------------------------------------------------ */
+
+static void params_free(lce_params *p)
+{
+    lce_params_default(p);
+    p->load = LCE_LOAD_NONE;
+}
+
+/* Patch test: any homogeneous deformation of an unstructured mesh gives the
+ * exact uniform stress (every element) and zero force on interior nodes. */
+static void test_patch(void)
+{
+    lce_params p;
+    lce_diag d;
+    double F[9] = {1.08, 0.03, -0.02, 0.01, 0.97, 0.05, 0.02, -0.04, 1.01};
+    double c[3] = {1e-5, -2e-5, 3e-6}, fscale, Sref[9], E[9];
+    lce_mat m;
+    int32_t i, t;
+    int k;
+    ENSURE(small_box(6, 3, 2) == 0);
+    params_free(&p);
+    p.eta = 0.0;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    apply_affine(&world, F, c);
+    lce_world_forces(&world);
+    /* the exact stress from the kernel at this F and the uniform n0 */
+    m.lambda = lce_params_lambda(&p);
+    m.mu = p.mu;
+    m.bulk = p.bulk;
+    m.alpha = p.alpha;
+    m.beta = p.beta;
+    m.S = p.S;
+    m.eta = 0.0;
+    m.vol_mode = p.vol_mode;
+    lce_q_tensor(p.S, world.n0, m.Q0);
+    lce_tet_green(F, E);
+    lce_tet_elastic(&m, F, E, Sref);
+    {
+        double n0[3];
+        memcpy(n0, world.n0, sizeof n0);
+        lce_tet_nematic(&m, E, n0, Sref);
+    }
+    for (t = 0; t < world.n_tets; t++) {
+        lce_tet_fields f;
+        lce_world_tet_fields(&world, t, &f);
+        for (k = 0; k < 9; k++)
+            ENSURE_NEAR(f.Spk[k], Sref[k], 1e-8 * p.bulk);
+    }
+    fscale = p.mu * 0.05 * (200e-6 / 6) * (200e-6 / 6);
+    for (i = 0; i < world.n_nodes; i++)
+        if (!is_boundary_node(i)) {
+            ENSURE_NEAR(world.fx[i], 0.0, 1e-9 * fscale * 50);
+            ENSURE_NEAR(world.fy[i], 0.0, 1e-9 * fscale * 50);
+            ENSURE_NEAR(world.fz[i], 0.0, 1e-9 * fscale * 50);
+        }
+}
+
+/* Large rigid rotations cost no energy and give no force. */
+static void test_rigid_rotation(void)
+{
+    lce_params p;
+    lce_diag d;
+    double R[9], c[3] = {3e-4, -1e-4, 2e-4};
+    double fscale = 5.7e5 * 1e-2 * 1e-10; /* force of a 1% strain on a cell */
+    int32_t i;
+    int r;
+    ENSURE(small_box(6, 3, 2) == 0);
+    params_free(&p);
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    for (r = 0; r < 3; r++) {
+        double e;
+        rotation(1.0 + r, -2.0, 0.5 * r + 0.3, 0.7 + 1.1 * r, R);
+        apply_affine(&world, R, c);
+        e = lce_world_forces(&world);
+        ENSURE_NEAR(e, 0.0, 1e-12 * 5.7e5 * 1e-12);
+        for (i = 0; i < world.n_nodes; i++) {
+            ENSURE_NEAR(world.fx[i], 0.0, 1e-8 * fscale);
+            ENSURE_NEAR(world.fy[i], 0.0, 1e-8 * fscale);
+            ENSURE_NEAR(world.fz[i], 0.0, 1e-8 * fscale);
+        }
+    }
+}
+
+/* Nodal forces are minus the gradient of the total energy with the
+ * director relaxed (central differences, director re-relaxed each time). */
+static void test_forces_gradient(void)
+{
+    lce_params p;
+    lce_diag d;
+    unsigned seed = 99u;
+    int32_t i;
+    int k;
+    ENSURE(small_box(4, 2, 2) == 0);
+    params_free(&p);
+    p.eta = 0.0;
+    p.frank_K = 1e-6;  /* make the neighbour term matter */
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    /* a large stretch past the threshold, with noise */
+    for (i = 0; i < world.n_nodes; i++) {
+        world.x[i] = (lce_real)(mesh.x[i] * 1.15 + 2e-6 * lce_test_rand(&seed));
+        world.y[i] = (lce_real)(mesh.y[i] * 0.95 + 0.04 * mesh.x[i] +
+                                2e-6 * lce_test_rand(&seed));
+        world.z[i] = (lce_real)(mesh.z[i] + 1e-6 * lce_test_rand(&seed));
+    }
+    ENSURE_OK(lce_world_relax(&world, 20000, 1e-8, &d));
+    lce_world_forces(&world);
+    for (k = 0; k < 12; k++) {
+        int32_t node = (int32_t)((k * 7919) % world.n_nodes);
+        int comp = k % 3;
+        lce_real *xs = comp == 0 ? world.x : comp == 1 ? world.y : world.z;
+        double f = comp == 0 ? world.fx[node] : comp == 1 ? world.fy[node]
+                                                          : world.fz[node];
+        double x0 = xs[node], hs = 1e-11, ep, em;
+        static lce_real snx[LCE_MAX_TETS], sny[LCE_MAX_TETS], snz[LCE_MAX_TETS];
+        size_t nt = sizeof(lce_real) * (size_t)world.n_tets;
+        memcpy(snx, world.nx, nt);
+        memcpy(sny, world.ny, nt);
+        memcpy(snz, world.nz, nt);
+        xs[node] = (lce_real)(x0 + hs);
+        ENSURE_OK(lce_world_relax(&world, 20000, 1e-8, &d));
+        ep = lce_world_energy(&world);
+        memcpy(world.nx, snx, nt);
+        memcpy(world.ny, sny, nt);
+        memcpy(world.nz, snz, nt);
+        xs[node] = (lce_real)(x0 - hs);
+        ENSURE_OK(lce_world_relax(&world, 20000, 1e-8, &d));
+        em = lce_world_energy(&world);
+        memcpy(world.nx, snx, nt);
+        memcpy(world.ny, sny, nt);
+        memcpy(world.nz, snz, nt);
+        xs[node] = (lce_real)x0;
+        ENSURE_NEAR(-(ep - em) / (2 * hs), f, 1e-5 * fabs(f) + 1e-9);
+    }
+}
+
+/* Sets a smooth initial velocity field (a twist plus a squeeze) of about
+ * vmax m/s; returns nothing. */
+static void initial_velocity(lce_world *w, double vmax)
+{
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        double X = mesh.x[i] / 200e-6 - 0.5, Y = mesh.y[i] / 100e-6 - 0.5,
+               Z = mesh.z[i] / 50e-6 - 0.5;
+        w->vx[i] = (lce_real)(vmax * (0.5 * X * Y + 0.3 * Z));
+        w->vy[i] = (lce_real)(vmax * (-0.4 * X + 0.2 * Y * Z + 0.1));
+        w->vz[i] = (lce_real)(vmax * (0.3 * X * X - 0.2 * Y));
+    }
+}
+
+/* Largest |E(t) - E(0)| over a run of total time T at step dt. */
+static double energy_error(double dt, double T, int frozen, double *escale)
+{
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    double e0, worst = 0.0;
+    int64_t s, n;
+    params_free(&p);
+    p.eta = 0.0;
+    p.dt = dt;
+    if (frozen)
+        p.relax_every = 1 << 30;
+    if (lce_world_init(&world, &mesh, &p, &d) != 0) {
+        fprintf(stderr, "  init: %s\n", d.msg);
+        return -1.0;
+    }
+    initial_velocity(&world, 0.5);
+    lce_world_rebase(&world);
+    lce_world_observe(&world, &o);
+    e0 = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
+    *escale = e0;
+    n = (int64_t)(T / dt + 0.5);
+    for (s = 0; s < n; s++) {
+        double e;
+        if (lce_world_step(&world, 1, &d) != 0) {
+            fprintf(stderr, "  step: %s\n", d.msg);
+            return -1.0;
+        }
+        lce_world_observe(&world, &o);
+        e = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
+        if (fabs(e - e0) > worst)
+            worst = fabs(e - e0);
+    }
+    return worst;
+}
+
+/* Velocity Verlet: energy error O(dt^2) with no damping and the director
+ * frozen; with relaxation the energy less what relaxation released stays
+ * bounded. */
+static void test_energy_conservation(void)
+{
+    lce_params p;
+    lce_diag d;
+    double lim, e1, e2, sc;
+    ENSURE(small_box(4, 2, 2) == 0);
+    params_free(&p);
+    p.eta = 0.0;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    lim = world.dt_limit;
+    e1 = energy_error(0.4 * lim, 400 * 0.4 * lim, 1, &sc);
+    e2 = energy_error(0.2 * lim, 400 * 0.4 * lim, 1, &sc);
+    ENSURE(e1 > 0.0 && e2 > 0.0);
+    ENSURE(e1 < 1e-2 * sc);
+    /* halving dt divides the error by ~4 */
+    ENSURE(e1 / e2 > 3.0 && e1 / e2 < 5.5);
+}
+
+/* With relaxation on, the consistent order keeps the total energy drift
+ * bounded, far below the energy the relaxation moved at fixed positions
+ * (in smooth motion that energy is not lost: src/README.md section 7).  The
+ * paper's order (forces with Q held, then relax) dissipates: measured, the
+ * loss is twice the relaxation gain (the gain itself plus the work of the
+ * stale force over the step), so E + 2 w_relax is conserved. */
+static void test_energy_relaxed_bounded(void)
+{
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    int order;
+    ENSURE(small_box(4, 2, 2) == 0);
+    for (order = 0; order < 2; order++) {
+        double e0, worst = 0.0, e = 0.0;
+        int s;
+        params_free(&p);
+        p.eta = 0.0;
+        p.relax_order = order;
+        ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+        initial_velocity(&world, 2.0);
+        lce_world_rebase(&world);
+        lce_world_observe(&world, &o);
+        e0 = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
+        for (s = 0; s < 40; s++) {
+            double bal;
+            ENSURE_OK(lce_world_step(&world, 50, &d));
+            lce_world_observe(&world, &o);
+            e = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
+            bal = e + (order == LCE_RELAX_PAPER ? 2.0 * o.w_relax : 0.0);
+            if (fabs(bal - e0) > worst)
+                worst = fabs(bal - e0);
+        }
+        /* relaxation did real work; the balance holds far better */
+        ENSURE(o.w_relax > 1e-2 * e0);
+        if (order == LCE_RELAX_PAPER)
+            ENSURE(e0 - e > 1.5 * o.w_relax);
+        ENSURE(worst < 0.1 * o.w_relax);
+    }
+}
+
+/* Linear and angular momentum are conserved with free boundaries (with
+ * damping on: it is frame-indifferent). */
+static void test_momentum(void)
+{
+    lce_params p;
+    lce_diag d;
+    double P0[3] = {0, 0, 0}, L0[3] = {0, 0, 0}, P1[3] = {0, 0, 0},
+           L1[3] = {0, 0, 0}, scaleP = 0.0, scaleL = 0.0;
+    int32_t i;
+    int pass, k;
+    ENSURE(small_box(4, 2, 2) == 0);
+    params_free(&p);
+    p.eta = 0.05;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    initial_velocity(&world, 1.0);
+    lce_world_rebase(&world);
+    for (pass = 0; pass < 2; pass++) {
+        double *P = pass ? P1 : P0, *L = pass ? L1 : L0;
+        if (pass)
+            ENSURE_OK(lce_world_step(&world, 500, &d));
+        for (i = 0; i < world.n_nodes; i++) {
+            double m = 1.0 / (double)world.minv[i];
+            double r[3] = {world.x[i], world.y[i], world.z[i]};
+            double v[3] = {world.vx[i], world.vy[i], world.vz[i]};
+            P[0] += m * v[0];
+            P[1] += m * v[1];
+            P[2] += m * v[2];
+            L[0] += m * (r[1] * v[2] - r[2] * v[1]);
+            L[1] += m * (r[2] * v[0] - r[0] * v[2]);
+            L[2] += m * (r[0] * v[1] - r[1] * v[0]);
+            if (!pass) {
+                scaleP += m * sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                scaleL += m * 2e-4 * sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            }
+        }
+    }
+    for (k = 0; k < 3; k++) {
+        ENSURE_NEAR(P1[k], P0[k], 1e-10 * scaleP);
+        ENSURE_NEAR(L1[k], L0[k], 1e-8 * scaleL);
+    }
+}
+
+/* A step at 0.9x the stability limit stays stable; 1.5x is refused, and
+ * when forced it is caught by the blow-up guard. */
+static void test_cfl(void)
+{
+    lce_params p;
+    lce_diag d;
+    double lim;
+    ENSURE(small_box(4, 2, 2) == 0);
+    params_free(&p);
+    p.eta = 0.0;
+    p.relax_every = 1 << 30;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    lim = world.dt_limit;
+    /* the limit is at or below the element-wise bound's 2x (sanity) */
+    ENSURE(lim > 0.5 * lce_world_cfl_element(&world, NULL));
+    p.dt = 0.9 * lim;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    initial_velocity(&world, 0.5);
+    lce_world_rebase(&world);
+    ENSURE_OK(lce_world_step(&world, 3000, &d));
+    p.dt = 1.5 * lim;
+    ENSURE(lce_world_init(&world, &mesh, &p, &d) == LCE_ERR_UNSTABLE);
+    ENSURE(strstr(d.msg, "stability limit") != NULL);
+    p.allow_unstable = 1;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    initial_velocity(&world, 0.5);
+    lce_world_rebase(&world);
+    ENSURE(lce_world_step(&world, 3000, &d) == LCE_ERR_UNSTABLE);
+    ENSURE(strstr(d.msg, "step") != NULL);
+    /* the state was restored to a finite one */
+    ENSURE(isfinite(lce_world_energy(&world)));
+}
+
+/* ---- homogeneous oracle ------------------------------------------------ */
+
+static lce_homog_point pts[400];
+
+/* Small strain: the slope of P_xx is Young's modulus 9 B mu / (3B + mu)
+ * of the pure elastomer (nematic off), and the lateral stretch gives
+ * Poisson's ratio. */
+static void test_homog_linear(void)
+{
+    lce_params p;
+    lce_diag d;
+    int n;
+    double Y, nu;
+    lce_params_default(&p);
+    p.nematic = 0;
+    ENSURE(lce_homog_sweep(&p, 0.001, 0.0005, pts, 400, &n, &d) == 0);
+    ENSURE(n == 3);
+    Y = 9.0 * p.bulk * p.mu / (3.0 * p.bulk + p.mu);
+    nu = (3.0 * p.bulk - 2.0 * p.mu) / (2.0 * (3.0 * p.bulk + p.mu));
+    ENSURE_REL(pts[1].stress / 0.0005, Y, 2e-3);
+    ENSURE_REL((1.0 - pts[1].F[4]) / 0.0005, nu, 3e-3);
+    ENSURE_REL((1.0 - pts[1].F[8]) / 0.0005, nu, 3e-3);
+}
+
+/* Strain at which phi first exceeds 1 degree. */
+static double threshold(const lce_homog_point *q, int n)
+{
+    int k;
+    for (k = 0; k < n; k++)
+        if (q[k].phi_deg > 1.0)
+            return q[k].strain;
+    return -1.0;
+}
+
+/* At 90 degrees the monodomain holds to a threshold, then a soft plateau
+ * (slope near beta... far below Young's modulus) with director rotation;
+ * at 60 degrees the director rotates from the start. */
+static void test_homog_threshold(void)
+{
+    lce_params p;
+    lce_diag d;
+    int n, k;
+    double e_th, slope_pre, slope_post;
+    lce_params_default(&p);
+    ENSURE(lce_homog_sweep(&p, 0.2, 0.0025, pts, 400, &n, &d) == 0);
+    e_th = threshold(pts, n);
+    ENSURE(e_th > 0.05 && e_th < 0.15);
+    k = (int)(0.5 * e_th / 0.0025);
+    slope_pre = (pts[k + 1].stress - pts[k].stress) / 0.0025;
+    k = n - 3;
+    slope_post = (pts[k + 1].stress - pts[k].stress) / 0.0025;
+    ENSURE(slope_post < 0.2 * slope_pre);
+    ENSURE(pts[n - 1].phi_deg > 20.0);
+    p.angle_deg = 60.0;
+    ENSURE(lce_homog_sweep(&p, 0.1, 0.0025, pts, 400, &n, &d) == 0);
+    ENSURE(pts[2].phi_deg > 0.1);  /* rotating at 0.5% strain */
+    for (k = 2; k < n; k++)
+        ENSURE(pts[k].phi_deg > pts[k - 1].phi_deg);
+}
+
+/* The analytic instability bound (NOTES): at zero strain the monodomain is
+ * stable iff beta > alpha^2 / (4 mu) (S = 1, incompressible limit); below
+ * the bound the director rotates at once at 90 degrees. */
+static void test_homog_stability_bound(void)
+{
+    lce_params p;
+    lce_diag d;
+    int n;
+    lce_params_default(&p);
+    p.bulk = 1e3 * p.mu;
+    p.beta = 0.2 * p.mu; /* below 0.25 mu */
+    ENSURE(lce_homog_sweep(&p, 0.01, 0.0025, pts, 400, &n, &d) == 0);
+    ENSURE(pts[1].phi_deg > 5.0);
+    p.beta = 0.3 * p.mu;
+    ENSURE(lce_homog_sweep(&p, 0.01, 0.0025, pts, 400, &n, &d) == 0);
+    ENSURE(pts[n - 1].phi_deg < 1e-3);
+}
+
+const lce_test_case lce_suite_model[] = {
+    {"director_bruteforce", test_director_bruteforce},
+    {"director_degenerate", test_director_degenerate},
+    {"eigenvalues", test_eigenvalues},
+    {"stress_is_energy_derivative", test_stress_is_energy_derivative},
+    {"patch", test_patch},
+    {"rigid_rotation", test_rigid_rotation},
+    {"forces_gradient", test_forces_gradient},
+    {"energy_conservation", test_energy_conservation},
+    {"energy_relaxed_bounded", test_energy_relaxed_bounded},
+    {"momentum", test_momentum},
+    {"cfl", test_cfl},
+    {"homog_linear", test_homog_linear},
+    {"homog_threshold", test_homog_threshold},
+    {"homog_stability_bound", test_homog_stability_bound},
+    {NULL, NULL}};

@@ -22,6 +22,15 @@ enum {
     LCE_VOL_J = 1         /* variant: B/2 (J-1)^2 + mu |dev E|^2 */
 };
 
+/* Where in the step the director is relaxed. */
+enum {
+    LCE_RELAX_CONSISTENT = 0, /* relax at the new positions, then forces with
+                                 the relaxed director: Verlet on the relaxed
+                                 energy, conservative (default) */
+    LCE_RELAX_PAPER = 1       /* paper: forces with Q held, then relax; the
+                                 energy relaxation releases is dissipated */
+};
+
 /* Loading geometry: which nodes are driven and how. */
 enum {
     LCE_LOAD_NONE = 0,    /* free body */
@@ -52,6 +61,7 @@ typedef struct lce_params {
     int relax_sweeps;   /* max neighbour sweeps per step (bounded) */
     double relax_tol;   /* stop sweeping when max |dn| < this (rad) */
     int relax_every;    /* relax every k-th step (1 = paper) */
+    int relax_order;    /* LCE_RELAX_CONSISTENT or LCE_RELAX_PAPER */
 
     /* --- dissipation --- */
     double eta;         /* viscosity of the velocity-gradient damping, Pa s */

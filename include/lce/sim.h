@@ -88,7 +88,34 @@ typedef struct lce_world {
     double react;           /* last clamp reaction along the pull axis, N */
     int32_t last_sweeps;
     int32_t bad_tet;        /* element that stopped the run, or -1 */
+    int64_t relax_unconverged; /* steps whose sweeps ran out of the bound */
+    double clamp_power;     /* power of the clamps at the last pass, W */
+    double e_start;         /* total energy at t = 0, J */
+    double e_floor;         /* energy scale for the blow-up guard, J */
+    double pull_sign_area;  /* 1 / area0 (0 if no clamps), 1/m^2 */
+    int has_left, has_right, has_rim;
+    double disk_center[2];  /* disk: centre of the rim in xy, m */
+    double disk_thick;      /* disk: thickness (z extent), m */
+
+    /* --- last good state (restored when a run blows up) --- */
+    lce_real gx[LCE_MAX_NODES], gy[LCE_MAX_NODES], gz[LCE_MAX_NODES];
+    lce_real gvx[LCE_MAX_NODES], gvy[LCE_MAX_NODES], gvz[LCE_MAX_NODES];
+    lce_real gnx[LCE_MAX_TETS], gny[LCE_MAX_TETS], gnz[LCE_MAX_TETS];
+    double g_t, g_w_clamp, g_w_diss, g_w_relax, g_clamp_power;
+    int64_t g_step;
 } lce_world;
+
+/* After the caller edits the state (positions, velocities, director):
+ * recomputes the forces, restarts the energy budget from the current total
+ * energy and takes a fresh last-good snapshot. */
+void lce_world_rebase(lce_world *w);
+
+/* Energy budget: e_start + w_clamp - w_diss - w_relax, J (what the total
+ * energy should equal; the difference is the integrator's error). */
+double lce_world_budget(const lce_world *w);
+
+/* Element whose (reference) CFL limit is smallest, and that limit, s. */
+double lce_world_cfl_element(const lce_world *w, int32_t *tet);
 
 /* Builds the world from a mesh and parameters: reference data, masses,
  * drive flags from the mesh groups, the director field n = n0, the neighbour

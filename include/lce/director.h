@@ -1,0 +1,27 @@
+/*
+ * director.h -- the director minimiser (NOTES "Director relaxation is exact
+ * and cheap"; src/README.md section 5).
+ *
+ * With Q = S/2 (3 n n - I) the energy of element p as a function of its unit
+ * director (strain and neighbours fixed) is  -n.M.n + const  with
+ *   M = V [ (3 S alpha / 2) E + (9 S^2 beta / 2) n0 n0 ]
+ *       + (9 S^2 / 2) sum_q w_pq n_q n_q,
+ * so the minimiser is the eigenvector of the largest eigenvalue of M.
+ */
+#ifndef LCE_DIRECTOR_H
+#define LCE_DIRECTOR_H
+
+/* Eigenvalues of symmetric A, descending (closed form, trigonometric). */
+void lce_sym3_eigenvalues(const double A[9], double lam[3]);
+
+/* Unit eigenvector of the largest eigenvalue of symmetric A, with the sign
+ * that makes it agree with prev (and, where the top eigenvalue is
+ * degenerate, the vector of the top eigenspace closest to prev).  Returns
+ * the eigenvalue gap lam1 - lam2 (>= 0). */
+double lce_director_solve(const double A[9], const double prev[3],
+                          double n[3]);
+
+/* Adds c * u u^T into A. */
+void lce_sym3_add_outer(double A[9], double c, const double u[3]);
+
+#endif

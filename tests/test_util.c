@@ -1,0 +1,76 @@
+/* test_util.c -- a structured-then-jittered box mesh for the model tests,
+ * built independently of the gmsh converter. */
+#include "test_util.h"
+
+#include <string.h>
+
+double lce_test_rand(unsigned *state)
+{
+    *state = *state * 1103515245u + 12345u;
+    return (double)((*state >> 8) & 0xFFFFu) / 32767.5 - 1.0;
+}
+
+int lce_test_box(lce_mesh *m, int nx, int ny, int nz, double Lx, double Ly,
+                 double Lz, double jitter)
+{
+    /* Kuhn (Freudenthal) split of the unit cube into 6 tets along the main
+     * diagonal 0-7; vertex k of the cube is (k&1, (k>>1)&1, (k>>2)&1). */
+    static const int kuhn[6][4] = {{0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7},
+                                   {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}};
+    int i, j, k, c;
+    unsigned seed = 12345u;
+    int32_t nn = (nx + 1) * (ny + 1) * (nz + 1), nt = 6 * nx * ny * nz;
+    lce_diag d;
+    if (nn > LCE_MAX_NODES || nt > LCE_MAX_TETS)
+        return LCE_ERR_CAPACITY;
+    memset(m->groups, 0, sizeof m->groups);
+    m->n_nodes = nn;
+    m->n_tets = nt;
+    m->n_groups = 3;
+    strcpy(m->groups[0].name, "clamp_left");
+    m->groups[0].id = 1;
+    m->groups[0].dim = 2;
+    strcpy(m->groups[1].name, "clamp_right");
+    m->groups[1].id = 2;
+    m->groups[1].dim = 2;
+    strcpy(m->groups[2].name, "film");
+    m->groups[2].id = 3;
+    m->groups[2].dim = 3;
+    for (k = 0; k <= nz; k++)
+        for (j = 0; j <= ny; j++)
+            for (i = 0; i <= nx; i++) {
+                int32_t n = i + (nx + 1) * (j + (ny + 1) * k);
+                double hx = Lx / nx, hy = Ly / ny, hz = Lz / nz;
+                double dx = 0, dy = 0, dz = 0;
+                if (i > 0 && i < nx) dx = jitter * hx * lce_test_rand(&seed);
+                if (j > 0 && j < ny) dy = jitter * hy * lce_test_rand(&seed);
+                if (k > 0 && k < nz) dz = jitter * hz * lce_test_rand(&seed);
+                m->x[n] = i * hx + dx;
+                m->y[n] = j * hy + dy;
+                m->z[n] = k * hz + dz;
+                m->node_tags[n] = (i == 0 ? 1u : 0u) | (i == nx ? 2u : 0u);
+            }
+    c = 0;
+    for (k = 0; k < nz; k++)
+        for (j = 0; j < ny; j++)
+            for (i = 0; i < nx; i++) {
+                int32_t v[8];
+                int q, a;
+                for (q = 0; q < 8; q++)
+                    v[q] = (i + (q & 1)) +
+                           (nx + 1) * ((j + ((q >> 1) & 1)) +
+                                       (ny + 1) * (k + ((q >> 2) & 1)));
+                for (q = 0; q < 6; q++) {
+                    for (a = 0; a < 4; a++)
+                        m->tet[c][a] = v[kuhn[q][a]];
+                    if (lce_mesh_tet_volume(m, c) < 0.0) {
+                        int32_t s = m->tet[c][1];
+                        m->tet[c][1] = m->tet[c][2];
+                        m->tet[c][2] = s;
+                    }
+                    m->tet_group[c] = 2;
+                    c++;
+                }
+            }
+    return lce_mesh_build_adjacency(m, &d);
+}
