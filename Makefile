@@ -97,3 +97,19 @@ clean:
 
 FORCE:
 .PHONY: all test install clean FORCE
+
+# ---- meshes (needs gmsh 4.x): meshes/NAME.lcem from meshes/NAME.geo ----
+# gmsh writes build/msh/NAME.msh (ASCII; MSH_FORMAT=msh22 works too), then
+# build/msh2lce orients, reorders (Hilbert) and writes the .lcem.  The
+# converter is an order-only prerequisite: `make -B meshes` forces a redo.
+MESHES     = box_small film_coarse film_medium film_paper film_big \
+             disk_coarse disk_fine
+MSH_FORMAT = msh41
+meshes: $(MESHES:%=meshes/%.lcem)
+meshes/%.lcem: meshes/%.geo | $(BUILD)/msh2lce
+	@mkdir -p $(BUILD)/msh
+	gmsh -3 -format $(MSH_FORMAT) -v 2 -o $(BUILD)/msh/$*.msh $<
+	$(BUILD)/msh2lce $(BUILD)/msh/$*.msh $@
+meshes/film_%.lcem: meshes/film_base.geo
+meshes/disk_%.lcem: meshes/disk_base.geo
+.PHONY: meshes

@@ -8,6 +8,8 @@
 #ifndef LCE_MESH_H
 #define LCE_MESH_H
 
+#include <stdio.h>
+
 #include "lce/lce.h"
 
 /* One physical group (gmsh "physical" entity). */
@@ -70,5 +72,12 @@ double lce_mesh_tet_volume(const lce_mesh *m, int32_t t);
 
 /* Total reference volume, m^3. */
 double lce_mesh_volume(const lce_mesh *m);
+
+/* Prints a human-readable summary of m to f: "nodes: N", "tets: N",
+ * "volume: V m^3", bounding box (m), edge-length range (m), radius-ratio
+ * quality range (3 r_in / r_circ, 1 = regular), counts per group and the
+ * memory the build reserves (sizeof(lce_mesh)) against what m uses.
+ * Returns 0 or LCE_ERR_IO when writing fails.  src/mesh_info.c. */
+int lce_mesh_info_print(FILE *f, const lce_mesh *m);
 
 #endif
