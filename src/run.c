@@ -141,9 +141,9 @@ static void progress_print(double strain, double end, double steps_per_s,
     long l = (long)(left + 0.5);
     if (l < 0)
         l = 0;
-    fprintf(stderr, "\r%5.1f%%  strain %.4f  %.0f steps/s  left %ld:%02ld:%02ld  ",
-            100.0 * strain / end, strain, steps_per_s, l / 3600,
-            (l / 60) % 60, l % 60);
+    fprintf(stderr, "\r%5.1f%%  strain %.4f  %.0f steps/s  "
+            "left %ld:%02ld:%02ld  ", 100.0 * strain / end, strain,
+            steps_per_s, l / 3600, (l / 60) % 60, l % 60);
     fflush(stderr);
 }
 
@@ -450,7 +450,8 @@ int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
                 strain < s->p.strain_end - tol) {
                 lce_diag_set(d, LCE_ERR_CAPACITY, "more than %d rows "
                              "(LCE_MAX_SAMPLES)", LCE_MAX_SAMPLES);
-                return run_fail(s, w, r, &csv, c0, t0, LCE_ERR_CAPACITY, d);
+                return run_fail(s, w, r, &csv, c0, t0, LCE_ERR_CAPACITY,
+                                d);
             }
         }
         rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
