@@ -7,6 +7,7 @@
 #include "lce/scene.h"
 #include "lce/homog.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -224,15 +225,16 @@ static int cmd_info(int argc, char **argv, FILE *out, FILE *err)
 
 /* --- homog --- */
 
-/* Parses a positive finite number for a subcommand-level key. */
+/* Parses the whole of v as a finite number > 0 (end pointer, errno). */
 static int parse_pos(const char *v, double *x)
 {
-    lce_scene tmp;
-    /* Reuse the scene parser's number check through a real-valued key. */
-    lce_scene_default(&tmp);
-    if (lce_scene_set(&tmp, "speed", v, "", LCE_SET_CLI, "", NULL) != 0)
+    char *end;
+    double t;
+    errno = 0;
+    t = strtod(v, &end);
+    if (end == v || *end != '\0' || errno != 0 || !isfinite(t) || !(t > 0))
         return -1;
-    *x = tmp.p.speed;
+    *x = t;
     return 0;
 }
 
