@@ -914,6 +914,195 @@ static void test_polariser_png_hand_world(void)
 }
 
 
+/* The writers on a world built by lce_world_init (the physics), under a
+ * homogeneous deformation F = Rz(30 deg) diag(1.1, 1, 1): the polar
+ * rotation is Rz(30 deg), so the initial director y turns to
+ * (-sin 30, cos 30, 0), phi = 120 deg, I = sin^2(240 deg) = 3/4, and every
+ * tet has det F = 1.1 and E_xx = (1.1^2 - 1) / 2 = 0.105. */
+static void test_writers_real_world(void)
+{
+    const double c = cos(3.14159265358979323846 / 6), s = 0.5;
+    lce_params p;
+    lce_diag d;
+    char path[512], line[256];
+    unsigned char want[3];
+    long n, pos;
+    int32_t i, t;
+    int w = 0, h = 0;
+    build_hand_world();
+    ENSURE(lce_mesh_build_adjacency(&hw_mesh, &d) == LCE_OK);
+    lce_params_default(&p);
+    p.angle_deg = 90;
+    p.S = 1;
+    if (lce_world_init(&hw, &hw_mesh, &p, &d) != LCE_OK) {
+        fprintf(stderr, "lce_world_init: %s\n", d.msg);
+        ENSURE(0);
+    }
+    for (i = 0; i < hw.n_nodes; i++) {
+        double X = 1.1 * hw_mesh.x[i], Y = hw_mesh.y[i];
+        hw.x[i] = (lce_real)(c * X - s * Y);
+        hw.y[i] = (lce_real)(s * X + c * Y);
+        hw.z[i] = (lce_real)hw_mesh.z[i];
+    }
+    tmp_path(path, sizeof path, "real.vtk");
+    ENSURE(lce_vtk_write(path, &hw, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(n > 0);
+    /* Walk to CELL_DATA: header 4 lines, points, cells, types. */
+    pos = 0;
+    for (i = 0; i < 5; i++) {
+        pos = vtk_line(n, pos, "", line, sizeof line);
+        ENSURE(pos > 0);
+    }
+    pos += 24 * 8 + 1;
+    pos = vtk_line(n, pos, "CELLS 6 30", line, sizeof line);
+    ENSURE(pos > 0);
+    pos += 20 * 6 + 1;
+    pos = vtk_line(n, pos, "CELL_TYPES 6", line, sizeof line);
+    ENSURE(pos > 0);
+    pos += 4 * 6 + 1;
+    pos = vtk_line(n, pos, "CELL_DATA 6", line, sizeof line);
+    ENSURE(pos > 0);
+    pos = vtk_line(n, pos, "VECTORS director double", line, sizeof line);
+    ENSURE(pos > 0);
+    for (t = 0; t < 6; t++) {
+        /* n is defined up to sign */
+        double sg = be_f64(file_buf + pos + 24 * t + 8) < 0 ? -1 : 1;
+        ENSURE_NEAR(sg * be_f64(file_buf + pos + 24 * t), -s, 1e-9);
+        ENSURE_NEAR(sg * be_f64(file_buf + pos + 24 * t + 8), c, 1e-9);
+        ENSURE_NEAR(be_f64(file_buf + pos + 24 * t + 16), 0, 1e-9);
+    }
+    pos += 24 * 6 + 1;
+    pos = vtk_line(n, pos, "TENSORS Q double", line, sizeof line);
+    ENSURE(pos > 0);
+    for (t = 0; t < 6; t++) {
+        /* Q = S/2 (3 n n - I): Q_xx = (3 s^2 - 1) / 2, Q_xy = -3 s c / 2,
+         * Q_zz = -1/2. */
+        const unsigned char *q = file_buf + pos + 72 * t;
+        ENSURE_NEAR(be_f64(q), (3 * s * s - 1) / 2, 1e-9);
+        ENSURE_NEAR(be_f64(q + 8), -1.5 * s * c, 1e-9);
+        ENSURE_NEAR(be_f64(q + 64), -0.5, 1e-9);
+    }
+    pos += 72 * 6 + 1;
+    pos = vtk_line(n, pos, "TENSORS strain_E double", line, sizeof line);
+    ENSURE(pos > 0);
+    for (t = 0; t < 6; t++) {
+        const unsigned char *e = file_buf + pos + 72 * t;
+        ENSURE_NEAR(be_f64(e), 0.105, 1e-9);
+        ENSURE_NEAR(be_f64(e + 8), 0, 1e-9);
+        ENSURE_NEAR(be_f64(e + 32), 0, 1e-9);
+    }
+    pos += 72 * 6 + 1;
+    pos = vtk_line(n, pos, "TENSORS stress double", line, sizeof line);
+    ENSURE(pos > 0);
+    pos += 72 * 6 + 1;
+    pos = vtk_line(n, pos, "SCALARS detF double 1", line, sizeof line);
+    ENSURE(pos > 0);
+    pos = vtk_line(n, pos, "LOOKUP_TABLE default", line, sizeof line);
+    ENSURE(pos > 0);
+    for (t = 0; t < 6; t++)
+        ENSURE_NEAR(be_f64(file_buf + pos + 8 * t), 1.1, 1e-9);
+    /* The polariser image: the body's centre has colour I = 3/4. */
+    tmp_path(path, sizeof path, "real.png");
+    ENSURE(lce_png_write_polariser(path, &hw, 120, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(png_decode(n, &w, &h) == 0);
+    ENSURE(w == 120);
+    /* Blue + 3/4 (red - blue) = (167.5, 45, 80): the red channel is a
+     * rounding tie, so allow one level either way. */
+    memcpy(want, png_img + 3 * ((h / 2) * w + w / 2), 3);
+    ENSURE_NEAR(want[0], 167.5, 0.5);
+    ENSURE(want[1] == 45 && want[2] == 80);
+    ENSURE(memcmp(png_img, "\377\377\377", 3) == 0);   /* a white corner */
+}
+
+/* Offset of the first occurrence of key in file_buf[from..n), or -1
+ * (binary-safe; memmem is not C99). */
+static long find_bytes(long n, long from, const char *key)
+{
+    size_t kl = strlen(key);
+    long i;
+    for (i = from; i + (long)kl <= n; i++)
+        if (memcmp(file_buf + i, key, kl) == 0)
+            return i;
+    return -1;
+}
+
+/* A committed gmsh mesh through lce_world_init, undeformed: the VTK file
+ * has exactly the size its layout implies, det F = 1 and zero stress in
+ * every tet (Q = Q0); the polariser image of a film with its director
+ * along y is all blue inside the body's 200 x 100 um outline. */
+static void test_writers_committed_mesh(void)
+{
+    lce_params p;
+    lce_diag d;
+    lce_view v;
+    char path[512];
+    long n, pos, want, title;
+    int32_t t, N, T;
+    int w = 0, h = 0, i, j, blue = 0, other = 0;
+    if (lce_mesh_read(&hw_mesh, "meshes/box_small.lcem", &d) != LCE_OK) {
+        fprintf(stderr, "%s\n", d.msg);
+        ENSURE(0);
+    }
+    lce_params_default(&p);
+    p.angle_deg = 90;
+    ENSURE(lce_world_init(&hw, &hw_mesh, &p, &d) == LCE_OK);
+    N = hw.n_nodes;
+    T = hw.n_tets;
+    ENSURE(T > 50);
+    tmp_path(path, sizeof path, "box_small.vtk");
+    ENSURE(lce_vtk_write(path, &hw, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(n > 0 && n < (long)sizeof file_buf - 1);
+    pos = find_bytes(n, 0, "\nBINARY\n");
+    title = pos - 27 + 1;   /* the title line, with its newline */
+    ENSURE(pos > 27);
+    {
+        char head[160];
+        sprintf(head, "POINTS %ld double\n", (long)N);
+        want = 27 + title + 7 + 26 + (long)strlen(head) + 24L * N + 1;
+        sprintf(head, "CELLS %ld %ld\n", (long)T, 5L * T);
+        want += (long)strlen(head) + 20L * T + 1;
+        sprintf(head, "CELL_TYPES %ld\nCELL_DATA %ld\n", (long)T, (long)T);
+        want += (long)strlen(head) + 4L * T + 1;
+        want += 24 + 24L * T + 1 + 17 + 72L * T + 1 + 24 + 72L * T + 1
+                + 22 + 72L * T + 1 + 43 + 8L * T + 1;
+        sprintf(head, "POINT_DATA %ld\n", (long)N);
+        want += (long)strlen(head) + 28 + 24L * N + 1 + 24 + 24L * N + 1;
+    }
+    ENSURE(n == want);
+    pos = find_bytes(n, 0, "TENSORS stress double\n");
+    ENSURE(pos > 0);
+    pos += 22;
+    for (t = 0; t < 9 * T; t++)
+        ENSURE_NEAR(be_f64(file_buf + pos + 8 * t), 0, 1e-6);   /* Pa */
+    pos = find_bytes(n, pos, "LOOKUP_TABLE default\n");
+    ENSURE(pos > 0);
+    pos += 21;
+    for (t = 0; t < T; t++)
+        ENSURE_NEAR(be_f64(file_buf + pos + 8 * t), 1, 1e-12);
+    /* Polariser image. */
+    ENSURE(lce_png_view_fit(&hw, 400, &v, &d) == LCE_OK);
+    ENSURE_NEAR(v.px_per_m, 392 / 200e-6, 1e-3 * 392 / 200e-6);
+    tmp_path(path, sizeof path, "box_small.png");
+    ENSURE(lce_png_write_polariser(path, &hw, 400, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(png_decode(n, &w, &h) == 0);
+    ENSURE(w == 400 && h == v.h);
+    for (j = 0; j < h; j++)
+        for (i = 0; i < w; i++) {
+            const unsigned char *q = png_img + 3 * (j * w + i);
+            if (q[0] == 40 && q[1] == 60 && q[2] == 200)
+                blue++;
+            else if (!(q[0] == 255 && q[1] == 255 && q[2] == 255))
+                other++;
+        }
+    ENSURE(other == 0);
+    /* 392 x 196 px of body, give or take the outline's pixels. */
+    ENSURE(abs(blue - 392 * 196) <= 2 * (392 + 196));
+}
+
 const lce_test_case lce_suite_output[] = {
     {"csv_roundtrip", test_csv_roundtrip},
     {"csv_abort_and_bad_path", test_csv_abort_and_bad_path},
@@ -926,4 +1115,6 @@ const lce_test_case lce_suite_output[] = {
     {"render_known_director_field", test_render_known_director_field},
     {"vtk_hand_world", test_vtk_hand_world},
     {"polariser_png_hand_world", test_polariser_png_hand_world},
+    {"writers_real_world", test_writers_real_world},
+    {"writers_committed_mesh", test_writers_committed_mesh},
     {NULL, NULL}};
