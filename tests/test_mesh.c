@@ -140,6 +140,8 @@ static void test_two_tets_geometry(void)
     ENSURE(lce_mesh_group_find(&ma, "hard") == 3);
     ENSURE(lce_mesh_group_find(&ma, "nope") == -1);
     ENSURE(lce_mesh_file_size(&ma) == 536);
+    /* the CRC the format uses is the standard one (check value) */
+    ENSURE(lce_crc32(0, "123456789", 9) == 0xCBF43926u);
 }
 
 static void test_round_trip(void)
