@@ -25,6 +25,7 @@ void lce_params_default(lce_params *p)
     p->relax_tol = 1e-6;
     p->relax_every = 1;
     p->relax_order = LCE_RELAX_CONSISTENT;
+    p->reference_kernels = 0;
     p->eta = 0.5;             /* not in the paper: Pa s, see src/README.md */
     p->load = LCE_LOAD_NONE;
     p->speed = 1e-3;          /* paper: 1 mm/s */

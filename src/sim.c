@@ -16,6 +16,7 @@
  */
 #include "lce/sim.h"
 #include "lce/director.h"
+#include "lce/hotloop.h"
 #include "lce/tet.h"
 
 #include <float.h>
@@ -122,7 +123,7 @@ static double relax_one(lce_world *w, const lce_mat *m, int32_t t,
     /* a move that gains nothing beyond round-off is not made: near a
      * degenerate top eigenvalue the solver's answer is only defined to
      * ~eps/gap, and moving on noise would make the sweeps cycle */
-    if (!(gain > 1e-13 * scale)) {
+    if (!(gain > LCE_RELAX_GAIN_EPS * scale)) {
         *dn = 0.0;
         return 0.0;
     }
@@ -157,6 +158,31 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
     const int relax = nem && (flags & PASS_RELAX);
     const int visc = (flags & PASS_VISCOUS) && w->p.eta > 0.0;
     const int after = w->p.relax_order == LCE_RELAX_PAPER;
+    if ((flags & PASS_ELASTIC) && w->p.vol_mode == LCE_VOL_SVK && !after &&
+        !w->p.reference_kernels) {
+        lce_hotloop_ctx c;
+        lce_hotloop_out h;
+        c.lambda = lce_params_lambda(&w->p);
+        c.mu = w->p.mu;
+        c.alpha = w->p.alpha;
+        c.beta = w->p.beta;
+        c.S = w->p.S;
+        c.eta = w->p.eta;
+        c.nematic = nem && (w->p.alpha != 0.0 || w->p.beta != 0.0 || relax);
+        c.relax = relax;
+        c.frank = w->p.frank_mode != LCE_FRANK_OFF &&
+                  (w->p.frank_mode == LCE_FRANK_AREA ? w->p.frank_K > 0.0
+                                                     : w->p.gamma_pair > 0.0);
+        c.visc = visc;
+        lce_hotloop_pass(w, &c, &h);
+        o->e_pot = h.e_pot;
+        o->diss = h.diss;
+        o->relax = h.relax;
+        o->max_dn = h.max_dn;
+        o->min_J = h.min_J;
+        o->bad = h.bad;
+        return;
+    }
     world_mat(w, &m);
     o->e_pot = o->diss = o->relax = o->max_dn = 0.0;
     o->min_J = DBL_MAX;

@@ -497,6 +497,69 @@ static void test_cfl(void)
     ENSURE(isfinite(lce_world_energy(&world)));
 }
 
+/* The fast fused loop (hotloop.c) computes what the reference kernels
+ * compute: one step from the same perturbed, stretched state with all terms
+ * on gives the same positions, velocities and directors. */
+static lce_world world_ref;
+static void test_hotloop_matches(void)
+{
+    lce_params p;
+    lce_diag d;
+    unsigned seed = 5u;
+    int32_t i, t;
+    double fs = 0.0;
+    ENSURE(small_box(6, 3, 2) == 0);
+    params_free(&p);
+    p.eta = 0.05;
+    p.frank_K = 1e-6;
+    p.angle_deg = 75.0;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    p.reference_kernels = 1;
+    ENSURE_OK(lce_world_init(&world_ref, &mesh, &p, &d));
+    for (i = 0; i < world.n_nodes; i++) {
+        double X = mesh.x[i], Y = mesh.y[i], Z = mesh.z[i];
+        world.x[i] = world_ref.x[i] = (lce_real)(1.12 * X + 0.05 * Y + 1e-6 * lce_test_rand(&seed));
+        world.y[i] = world_ref.y[i] = (lce_real)(0.93 * Y + 0.02 * X + 1e-6 * lce_test_rand(&seed));
+        world.z[i] = world_ref.z[i] = (lce_real)(0.97 * Z + 1e-6 * lce_test_rand(&seed));
+        world.vx[i] = world_ref.vx[i] = (lce_real)(0.3 * lce_test_rand(&seed));
+        world.vy[i] = world_ref.vy[i] = (lce_real)(0.3 * lce_test_rand(&seed));
+        world.vz[i] = world_ref.vz[i] = (lce_real)(0.3 * lce_test_rand(&seed));
+    }
+    /* start both from the relaxed director field */
+    lce_world_relax(&world_ref, 3000, 1e-10, &d);
+    for (t = 0; t < world.n_tets; t++) {
+        world.nx[t] = world_ref.nx[t];
+        world.ny[t] = world_ref.ny[t];
+        world.nz[t] = world_ref.nz[t];
+    }
+    lce_world_rebase(&world);
+    lce_world_rebase(&world_ref);
+    for (i = 0; i < world.n_nodes; i++)
+        fs += fabs(world_ref.fx[i]) + fabs(world_ref.fy[i]) + fabs(world_ref.fz[i]);
+    fs /= world.n_nodes;
+    for (i = 0; i < world.n_nodes; i++) {
+        ENSURE_NEAR(world.fx[i], world_ref.fx[i], 1e-9 * fs);
+        ENSURE_NEAR(world.fy[i], world_ref.fy[i], 1e-9 * fs);
+        ENSURE_NEAR(world.fz[i], world_ref.fz[i], 1e-9 * fs);
+    }
+    ENSURE_OK(lce_world_step(&world, 3, &d));
+    ENSURE_OK(lce_world_step(&world_ref, 3, &d));
+    /* directors agree to the resolution of the relaxation's move rule
+     * (moves gaining < 1e-14 |M| are skipped: ~sqrt(1e-14) rad) */
+    for (t = 0; t < world.n_tets; t++) {
+        ENSURE_NEAR(world.nx[t], world_ref.nx[t], 1e-6);
+        ENSURE_NEAR(world.ny[t], world_ref.ny[t], 1e-6);
+        ENSURE_NEAR(world.nz[t], world_ref.nz[t], 1e-6);
+    }
+    for (i = 0; i < world.n_nodes; i++) {
+        ENSURE_NEAR(world.x[i], world_ref.x[i], 1e-10 * 200e-6);
+        ENSURE_NEAR(world.vx[i], world_ref.vx[i], 1e-6 * (1.0 + fabs(world_ref.vx[i])));
+        ENSURE_NEAR(world.vy[i], world_ref.vy[i], 1e-6 * (1.0 + fabs(world_ref.vy[i])));
+    }
+    /* the director moved: the relaxation was exercised */
+    ENSURE(fabs(world.nx[0] - cos(75.0 * PI / 180.0)) > 1e-3);
+}
+
 /* ---- homogeneous oracle ------------------------------------------------ */
 
 static lce_homog_point pts[400];
@@ -587,6 +650,7 @@ const lce_test_case lce_suite_model[] = {
     {"energy_relaxed_bounded", test_energy_relaxed_bounded},
     {"momentum", test_momentum},
     {"cfl", test_cfl},
+    {"hotloop_matches", test_hotloop_matches},
     {"homog_linear", test_homog_linear},
     {"homog_threshold", test_homog_threshold},
     {"homog_stability_bound", test_homog_stability_bound},

@@ -11,6 +11,13 @@
 #ifndef LCE_DIRECTOR_H
 #define LCE_DIRECTOR_H
 
+/* A relaxation move is made only if it lowers the element's energy by more
+ * than this times sum_ij |M_ij| (round-off of n.M.n is ~1e-16 of that):
+ * near a degenerate top eigenvalue the solver's answer is defined only to
+ * ~eps/gap, and moving on noise would make the sweeps cycle.  A move
+ * skipped by it is smaller than ~sqrt(eps * |M| / gap) rad. */
+#define LCE_RELAX_GAIN_EPS 1e-14
+
 /* Eigenvalues of symmetric A, descending (closed form, trigonometric). */
 void lce_sym3_eigenvalues(const double A[9], double lam[3]);
 

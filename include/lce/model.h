@@ -62,6 +62,8 @@ typedef struct lce_params {
     double relax_tol;   /* stop sweeping when max |dn| < this (rad) */
     int relax_every;    /* relax every k-th step (1 = paper) */
     int relax_order;    /* LCE_RELAX_CONSISTENT or LCE_RELAX_PAPER */
+    int reference_kernels; /* 1: step with the reference kernels of tet.c
+                              instead of the fast loop (tests, teaching) */
 
     /* --- dissipation --- */
     double eta;         /* viscosity of the velocity-gradient damping, Pa s */
