@@ -31,6 +31,8 @@ void lce_params_default(lce_params *p)
     p->speed = 1e-3;          /* paper: 1 mm/s */
     p->strain_end = 0.4;
     p->clamp_depth = 0.0;
+    p->ramp_strain = 0.002;
+    p->roller = 0;
     p->dt = 0.0;
     p->cfl_fraction = 0.5;
     p->allow_unstable = 0;

@@ -280,8 +280,8 @@ static double frank_energy(const lce_world *w)
     return e;
 }
 
-/* Prescribed displacement rate of a driven node, m/s. */
-static void drive_velocity(const lce_world *w, int32_t i, double v[3])
+/* Direction (times speed) of a driven node's prescribed motion, m/s. */
+static void drive_direction(const lce_world *w, int32_t i, double v[3])
 {
     v[0] = v[1] = v[2] = 0.0;
     switch (w->drive[i]) {
@@ -301,6 +301,33 @@ static void drive_velocity(const lce_world *w, int32_t i, double v[3])
     }
 }
 
+/* The clamps start from rest and reach full speed over the ramp time T
+ * (a sudden start sends a shock through the sample): velocity factor
+ * min(t/T, 1), travelled "time" s(t) = t^2/(2T) for t < T, t - T/2 after. */
+static double ramp_rate(const lce_world *w, double t)
+{
+    double T = w->ramp_time;
+    return (T > 0.0 && t < T) ? t / T : 1.0;
+}
+
+double lce_world_drive_time(const lce_world *w, double t)
+{
+    double T = w->ramp_time;
+    if (T > 0.0 && t < T)
+        return 0.5 * t * t / T;
+    return T > 0.0 ? t - 0.5 * T : t;
+}
+
+/* Prescribed velocity of a driven node at time t, m/s. */
+static void drive_velocity(const lce_world *w, int32_t i, double t, double v[3])
+{
+    double r = ramp_rate(w, t);
+    drive_direction(w, i, v);
+    v[0] *= r;
+    v[1] *= r;
+    v[2] *= r;
+}
+
 /* Clamp power sum_driven (-f) . v and the reaction along the pull axis. */
 static void clamp_measure(lce_world *w)
 {
@@ -310,7 +337,9 @@ static void clamp_measure(lce_world *w)
         double v[3], f0, f1, f2;
         if (w->drive[i] == LCE_NODE_FREE)
             continue;
-        drive_velocity(w, i, v);
+        drive_velocity(w, i, w->t, v);
+        if (w->p.roller)
+            v[1] = v[2] = 0.0; /* rollers act along the pull axis only */
         f0 = -(double)w->fx[i];
         f1 = -(double)w->fy[i];
         f2 = -(double)w->fz[i];
@@ -319,8 +348,6 @@ static void clamp_measure(lce_world *w)
             rl += f0;
         else if (w->drive[i] == LCE_NODE_CLAMP_RIGHT)
             rr += f0;
-        else if (w->p.speed != 0.0)
-            rim += (f0 * v[0] + f1 * v[1]) / w->p.speed;
         else {
             double dx = w->mesh->x[i] - w->disk_center[0];
             double dy = w->mesh->y[i] - w->disk_center[1];
@@ -358,7 +385,8 @@ static double top_eigenvalue(lce_world *w, int kind, double h_min)
     const lce_mesh *m = w->mesh;
     for (i = 0; i < n; i++) {
         int free_ = w->minv[i] > 0;
-        w->vx[i] = (lce_real)(free_ ? hash_unit(3u * (uint32_t)i) : 0.0);
+        int freex = free_ && w->drive[i] == LCE_NODE_FREE; /* rollers: no x */
+        w->vx[i] = (lce_real)(freex ? hash_unit(3u * (uint32_t)i) : 0.0);
         w->vy[i] = (lce_real)(free_ ? hash_unit(3u * (uint32_t)i + 1u) : 0.0);
         w->vz[i] = (lce_real)(free_ ? hash_unit(3u * (uint32_t)i + 2u) : 0.0);
     }
@@ -412,10 +440,12 @@ static double top_eigenvalue(lce_world *w, int kind, double h_min)
                 vz /= eps;
             }
             if (mi > 0.0) {
+                if (w->drive[i] != LCE_NODE_FREE)
+                    vx = kx = 0.0;
                 vkv += vx * kx + vy * ky + vz * kz;
                 vmv += (vx * vx + vy * vy + vz * vz) / mi;
             }
-            w->vx[i] = (lce_real)(mi * kx);
+            w->vx[i] = (lce_real)(w->drive[i] == LCE_NODE_FREE ? mi * kx : 0.0);
             w->vy[i] = (lce_real)(mi * ky);
             w->vz[i] = (lce_real)(mi * kz);
         }
@@ -755,13 +785,19 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
             if (!(mass[i] > 0.0))
                 return lce_diag_set(d, LCE_ERR_GEOMETRY,
                                     "node %ld belongs to no tet", (long)i);
-            w->minv[i] = w->drive[i] == LCE_NODE_FREE ? (lce_real)(1.0 / mass[i]) : 0;
+            w->minv[i] = (w->drive[i] == LCE_NODE_FREE ||
+                          (p->roller && w->drive[i] != LCE_NODE_RIM))
+                             ? (lce_real)(1.0 / mass[i])
+                             : 0;
         }
     }
     if (p->load == LCE_LOAD_FILM)
         w->area0 = (ymax - ymin) * (zmax - zmin);
     w->pull_sign_area = w->area0 > 0.0 ? 1.0 / w->area0 : 0.0;
     setup_frank(w);
+    w->ramp_time = (p->speed > 0.0 && w->gauge0 > 0.0)
+                       ? 2.0 * p->ramp_strain * w->gauge0 / p->speed
+                       : 0.0;
     /* stability limit: omega_max^2 = top eigenvalue of M^-1 K, damped by
      * zeta = lam_C / (2 omega): dt_c = (2/omega)(sqrt(1+zeta^2) - zeta) */
     h_min = lce_world_cfl_element(w, NULL) * lce_params_wave_speed(p);
@@ -787,10 +823,12 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     for (i = 0; i < m->n_nodes; i++)
         if (w->drive[i] != LCE_NODE_FREE) {
             double v[3];
-            drive_velocity(w, i, v);
+            drive_velocity(w, i, 0.0, v);
             w->vx[i] = (lce_real)v[0];
-            w->vy[i] = (lce_real)v[1];
-            w->vz[i] = (lce_real)v[2];
+            if (!w->p.roller) {
+                w->vy[i] = (lce_real)v[1];
+                w->vz[i] = (lce_real)v[2];
+            }
         }
     element_pass(w, PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS | PASS_RELAX, &o);
     clamp_measure(w);
@@ -835,25 +873,37 @@ int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
         pass_out o;
         double p_old = w->clamp_power;
         int flags = PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS;
-        double tn;
+        double tn, sd;
         /* half kick and drift (free nodes); driven nodes on their path */
         w->t += dt;
         tn = w->t;
+        sd = lce_world_drive_time(w, tn);
         for (i = 0; i < n; i++) {
             lce_real mi = w->minv[i];
-            if (mi > 0) {
+            if (w->drive[i] == LCE_NODE_FREE) {
                 w->vx[i] += (lce_real)h * mi * w->fx[i];
                 w->vy[i] += (lce_real)h * mi * w->fy[i];
                 w->vz[i] += (lce_real)h * mi * w->fz[i];
                 w->x[i] += (lce_real)dt * w->vx[i];
                 w->y[i] += (lce_real)dt * w->vy[i];
                 w->z[i] += (lce_real)dt * w->vz[i];
-            } else if (w->drive[i] != LCE_NODE_FREE) {
-                double v[3];
-                drive_velocity(w, i, v);
-                w->x[i] = (lce_real)(w->mesh->x[i] + v[0] * tn);
-                w->y[i] = (lce_real)(w->mesh->y[i] + v[1] * tn);
-                w->z[i] = (lce_real)(w->mesh->z[i] + v[2] * tn);
+            } else {
+                double v[3], u[3];
+                drive_direction(w, i, u);
+                drive_velocity(w, i, tn, v);
+                w->x[i] = (lce_real)(w->mesh->x[i] + u[0] * sd);
+                w->vx[i] = (lce_real)v[0];
+                if (mi > 0) { /* roller: free across the pull axis */
+                    w->vy[i] += (lce_real)h * mi * w->fy[i];
+                    w->vz[i] += (lce_real)h * mi * w->fz[i];
+                    w->y[i] += (lce_real)dt * w->vy[i];
+                    w->z[i] += (lce_real)dt * w->vz[i];
+                } else {
+                    w->y[i] = (lce_real)(w->mesh->y[i] + u[1] * sd);
+                    w->z[i] = (lce_real)(w->mesh->z[i] + u[2] * sd);
+                    w->vy[i] = (lce_real)v[1];
+                    w->vz[i] = (lce_real)v[2];
+                }
             }
         }
         w->step++;
@@ -887,7 +937,8 @@ int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
         for (i = 0; i < n; i++) {
             lce_real mi = w->minv[i];
             if (mi > 0) {
-                w->vx[i] += (lce_real)h * mi * w->fx[i];
+                if (w->drive[i] == LCE_NODE_FREE)
+                    w->vx[i] += (lce_real)h * mi * w->fx[i];
                 w->vy[i] += (lce_real)h * mi * w->fy[i];
                 w->vz[i] += (lce_real)h * mi * w->fz[i];
             }
@@ -988,7 +1039,7 @@ double lce_world_budget(const lce_world *w)
 double lce_world_strain(const lce_world *w)
 {
     if (w->gauge0 > 0.0)
-        return w->p.speed * w->t / w->gauge0;
+        return w->p.speed * lce_world_drive_time(w, w->t) / w->gauge0;
     return 0.0;
 }
 
@@ -1072,8 +1123,12 @@ void lce_world_observe(const lce_world *w, lce_obs *o)
     for (i = 0; i < w->n_nodes; i++) {
         double v2 = (double)w->vx[i] * w->vx[i] + (double)w->vy[i] * w->vy[i] +
                     (double)w->vz[i] * w->vz[i];
-        if (w->minv[i] > 0)
-            ke += 0.5 * v2 / (double)w->minv[i];
+        if (w->minv[i] > 0) /* rollers: only the free components */
+            ke += 0.5 *
+                  (w->drive[i] == LCE_NODE_FREE
+                       ? v2
+                       : v2 - (double)w->vx[i] * w->vx[i]) /
+                  (double)w->minv[i];
         if (v2 > vmax)
             vmax = v2;
     }

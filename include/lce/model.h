@@ -74,6 +74,11 @@ typedef struct lce_params {
                            speed; m/s (1e-3) */
     double strain_end;  /* stop at this applied strain (0.4) */
     double clamp_depth; /* extra clamped depth beyond the tagged faces, m */
+    double ramp_strain; /* the clamps accelerate uniformly from rest until
+                           this applied strain, then move at speed (0.002) */
+    int roller;         /* film: 1 = clamps prescribe only the pull-axis
+                           motion (free to slide across it), 0 = fully
+                           clamped (default) */
 
     /* --- time stepping --- */
     double dt;          /* time step, s; 0 = cfl_fraction x limit */

@@ -96,6 +96,7 @@ typedef struct lce_world {
     int has_left, has_right, has_rim;
     double disk_center[2];  /* disk: centre of the rim in xy, m */
     double disk_thick;      /* disk: thickness (z extent), m */
+    double ramp_time;       /* clamps reach full speed after this, s */
 
     /* --- last good state (restored when a run blows up) --- */
     lce_real gx[LCE_MAX_NODES], gy[LCE_MAX_NODES], gz[LCE_MAX_NODES];
@@ -145,6 +146,10 @@ double lce_world_energy(const lce_world *w);
 
 /* Derived fields of tet t (for writers and tests). */
 void lce_world_tet_fields(const lce_world *w, int32_t t, lce_tet_fields *f);
+
+/* Distance the clamps have travelled by time t, divided by the speed, s
+ * (t less half the ramp time once the ramp is over). */
+double lce_world_drive_time(const lce_world *w, double t);
 
 /* Applied strain of the current state. */
 double lce_world_strain(const lce_world *w);
