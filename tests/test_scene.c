@@ -118,6 +118,10 @@ static const char good_scene[] =
     "cfl_fraction = 0.4\n"
     "allow_unstable = 1\n"
     "energy_guard = 20\n"
+    "ramp_strain = 0.004\n"
+    "roller = 1\n"
+    "relax_order = paper\n"
+    "reference_kernels = 1\n"
     "\tmesh = ../film.lcem\r\n"
     "title = Film at 80 degrees\n"
     "out = out/x80\n"
@@ -158,6 +162,10 @@ static void parse_every_key(void)
     ENSURE(sc.p.cfl_fraction == 0.4);
     ENSURE(sc.p.allow_unstable == 1);
     ENSURE(sc.p.energy_guard == 20);
+    ENSURE(sc.p.ramp_strain == 0.004);
+    ENSURE(sc.p.roller == 1);
+    ENSURE(sc.p.relax_order == LCE_RELAX_PAPER);
+    ENSURE(sc.p.reference_kernels == 1);
     /* relative to the scene's directory; '\r' of a CRLF line dropped */
     ENSURE(strcmp(sc.mesh, "dir/../film.lcem") == 0);
     ENSURE(strcmp(sc.title, "Film at 80 degrees") == 0);
