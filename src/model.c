@@ -32,6 +32,7 @@ void lce_params_default(lce_params *p)
     p->strain_end = 0.4;
     p->clamp_depth = 0.0;
     p->ramp_strain = 0.002;
+    p->stress_rate = 0.0;
     p->roller = 0;
     p->dt = 0.0;
     p->cfl_fraction = 0.5;

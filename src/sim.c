@@ -148,6 +148,18 @@ typedef struct pass_out {
 /* Pass flags. */
 enum { PASS_ELASTIC = 1, PASS_NEMATIC = 2, PASS_VISCOUS = 4, PASS_RELAX = 8 };
 
+/* load = traction: adds the applied end-face forces (traction rate * t
+ * times each node's share of its face's area) to the nodal forces. */
+static void apply_traction(lce_world *w)
+{
+    double P = w->p.stress_rate * w->t;
+    int32_t k;
+    if (w->p.load != LCE_LOAD_TRACTION)
+        return;
+    for (k = 0; k < w->n_trac; k++)
+        w->fx[w->trac_node[k]] += (lce_real)(P * w->trac_area[k]);
+}
+
 /* The fused element pass: gather -> F, E -> (relax n) -> stress -> scatter.
  * Zeroes and fills w->fx.. */
 static void element_pass(lce_world *w, int flags, pass_out *o)
@@ -175,6 +187,7 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
                                                      : w->p.gamma_pair > 0.0);
         c.visc = visc;
         lce_hotloop_pass(w, &c, &h);
+        apply_traction(w);
         o->e_pot = h.e_pot;
         o->diss = h.diss;
         o->relax = h.relax;
@@ -235,6 +248,7 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
             w->fz[n_] += (lce_real)f[a][2];
         }
     }
+    apply_traction(w);
 }
 
 /* Relax-only Gauss-Seidel sweep (strain recomputed). */
@@ -355,6 +369,16 @@ static void clamp_measure(lce_world *w)
             if (r > 0.0)
                 rim += (f0 * dx + f1 * dy) / r;
         }
+    }
+    if (w->p.load == LCE_LOAD_TRACTION) {
+        double P = w->p.stress_rate * w->t;
+        int32_t k;
+        pw = 0.0;
+        for (k = 0; k < w->n_trac; k++)
+            pw += P * w->trac_area[k] * (double)w->vx[w->trac_node[k]];
+        w->clamp_power = pw;
+        w->react = P * w->area0;
+        return;
     }
     w->clamp_power = pw;
     w->react = w->p.load == LCE_LOAD_DISK ? rim : 0.5 * (rr - rl);
@@ -546,6 +570,54 @@ static int setup_drive(lce_world *w, lce_diag *d)
             return lce_diag_set(d, LCE_ERR_RANGE,
                                 "clamps overlap: gauge length %g m <= 0",
                                 w->gauge0);
+    } else if (w->p.load == LCE_LOAD_TRACTION) {
+        static double share[LCE_MAX_NODES];
+        static const int face[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+        double sx[2] = {0, 0}, cnt[2] = {0, 0}, aright = 0.0;
+        int32_t t;
+        int k;
+        if (!group_bit(m, "clamp_left", &bl) || !group_bit(m, "clamp_right", &br))
+            return lce_diag_set(d, LCE_ERR_RANGE,
+                                "load = traction needs mesh groups "
+                                "'clamp_left' and 'clamp_right'");
+        memset(share, 0, sizeof share[0] * (size_t)w->n_nodes);
+        for (t = 0; t < w->n_tets; t++)
+            for (k = 0; k < 4; k++) {
+                const int32_t *v = m->tet[t];
+                int32_t a = v[face[k][0]], b = v[face[k][1]], c = v[face[k][2]];
+                uint32_t tags = m->node_tags[a] & m->node_tags[b] & m->node_tags[c];
+                double u[3], q[3], ax;
+                if (m->adj[t][k] >= 0 || !(tags & (bl | br)))
+                    continue;
+                u[0] = m->x[b] - m->x[a]; u[1] = m->y[b] - m->y[a]; u[2] = m->z[b] - m->z[a];
+                q[0] = m->x[c] - m->x[a]; q[1] = m->y[c] - m->y[a]; q[2] = m->z[c] - m->z[a];
+                ax = 0.5 * fabs(u[1] * q[2] - u[2] * q[1]); /* area projected on x */
+                if (tags & br)
+                    aright += ax;
+                else
+                    ax = -ax;
+                share[a] += ax / 3.0;
+                share[b] += ax / 3.0;
+                share[c] += ax / 3.0;
+            }
+        w->n_trac = 0;
+        for (i = 0; i < w->n_nodes; i++)
+            if (share[i] != 0.0) {
+                int side = share[i] > 0.0;
+                w->trac_node[w->n_trac] = i;
+                w->trac_area[w->n_trac] = share[i];
+                w->n_trac++;
+                sx[side] += m->x[i];
+                cnt[side] += 1.0;
+            }
+        if (cnt[0] == 0.0 || cnt[1] == 0.0)
+            return lce_diag_set(d, LCE_ERR_RANGE,
+                                "load = traction: no boundary faces in the "
+                                "clamp groups");
+        w->trac_x0[0] = sx[0] / cnt[0];
+        w->trac_x0[1] = sx[1] / cnt[1];
+        w->gauge0 = w->trac_x0[1] - w->trac_x0[0];
+        w->area0 = aright;
     } else if (w->p.load == LCE_LOAD_DISK) {
         double cx = 0.0, cy = 0.0, r0 = 0.0, zmin = DBL_MAX, zmax = -DBL_MAX;
         int32_t cnt = 0;
@@ -793,6 +865,7 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     }
     if (p->load == LCE_LOAD_FILM)
         w->area0 = (ymax - ymin) * (zmax - zmin);
+    w->n_trac = p->load == LCE_LOAD_TRACTION ? w->n_trac : 0;
     w->pull_sign_area = w->area0 > 0.0 ? 1.0 / w->area0 : 0.0;
     setup_frank(w);
     w->ramp_time = (p->speed > 0.0 && w->gauge0 > 0.0)
@@ -1038,6 +1111,17 @@ double lce_world_budget(const lce_world *w)
 
 double lce_world_strain(const lce_world *w)
 {
+    if (w->p.load == LCE_LOAD_TRACTION && w->gauge0 > 0.0) {
+        /* mean end-face separation against its reference */
+        double sx[2] = {0, 0}, cnt[2] = {0, 0};
+        int32_t k;
+        for (k = 0; k < w->n_trac; k++) {
+            int side = w->trac_area[k] > 0.0;
+            sx[side] += (double)w->x[w->trac_node[k]];
+            cnt[side] += 1.0;
+        }
+        return (sx[1] / cnt[1] - sx[0] / cnt[0]) / w->gauge0 - 1.0;
+    }
     if (w->gauge0 > 0.0)
         return w->p.speed * lce_world_drive_time(w, w->t) / w->gauge0;
     return 0.0;

@@ -638,6 +638,104 @@ static void test_homog_stability_bound(void)
     ENSURE(pts[n - 1].phi_deg < 1e-3);
 }
 
+/* Homogeneous oracle's strain and sin^2 phi at engineering stress P
+ * (linear interpolation in the sweep). */
+static void homog_at_stress(const lce_homog_point *q, int n, double P,
+                            double *e, double *s2)
+{
+    int j;
+    *e = *s2 = -1.0;
+    for (j = 1; j < n; j++)
+        if (q[j].stress >= P) {
+            double f = (P - q[j - 1].stress) / (q[j].stress - q[j - 1].stress);
+            double ph = (q[j - 1].phi_deg + f * (q[j].phi_deg - q[j - 1].phi_deg)) *
+                        PI / 180.0;
+            *e = q[j - 1].strain + f * (q[j].strain - q[j - 1].strain);
+            *s2 = sin(ph) * sin(ph);
+            return;
+        }
+}
+
+/* Steps a force-controlled world until the applied traction reaches P. */
+static int step_to_stress(lce_world *w, double P, lce_diag *d)
+{
+    while (w->p.stress_rate * w->t < P) {
+        int rc = lce_world_step(w, 10, d);
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
+/* The FE response of a uniformly stretched sample agrees with the oracle.
+ * Force control (load = traction on the end faces, lateral faces free)
+ * admits exactly the oracle's homogeneous states (free shear), so the FE
+ * must follow its curve: at 60 degrees smooth rotation from the start, at
+ * 90 degrees no rotation until the threshold, then the soft plateau.  The
+ * exact 90 degree state is a symmetric saddle beyond the threshold that a
+ * homogeneous FE state never leaves (no seed); 89.9 degrees is the
+ * imperfect bifurcation, the same in both. */
+static void test_fe_matches_homog(void)
+{
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    double e, s2, P;
+    int n;
+    static const double P60[2] = {50e3, 100e3};
+    int k;
+    ENSURE(lce_test_box(&mesh, 8, 2, 2, 400e-6, 100e-6, 50e-6, 0.25) == 0);
+    /* 60 degrees */
+    params_free(&p);
+    p.load = LCE_LOAD_TRACTION;
+    p.stress_rate = 1e8;
+    p.angle_deg = 60.0;
+    ENSURE(lce_homog_sweep(&p, 0.3, 0.0025, pts, 400, &n, &d) == 0);
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    for (k = 0; k < 2; k++) {
+        ENSURE_OK(step_to_stress(&world, P60[k], &d));
+        lce_world_observe(&world, &o);
+        homog_at_stress(pts, n, o.stress, &e, &s2);
+        ENSURE_REL(o.strain, e, 0.02);
+        ENSURE_REL(o.sin2phi, s2, 0.03);
+        ENSURE(o.sin2phi > 0.02);
+    }
+    /* 89.9 degrees: the threshold and the plateau */
+    p.angle_deg = 89.9;
+    p.stress_rate = 5e7; /* slower: the instability needs time to grow */
+    ENSURE(lce_homog_sweep(&p, 0.3, 0.0025, pts, 400, &n, &d) == 0);
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    ENSURE_OK(step_to_stress(&world, 100e3, &d));
+    lce_world_observe(&world, &o);
+    homog_at_stress(pts, n, o.stress, &e, &s2);
+    ENSURE_REL(o.strain, e, 0.005);
+    ENSURE(o.sin2phi < 1e-3);
+    /* onset: the traction at which <sin^2 phi> passes 0.05 */
+    for (P = 150e3; P < 230e3; P += 2e3) {
+        ENSURE_OK(step_to_stress(&world, P, &d));
+        lce_world_observe(&world, &o);
+        if (o.sin2phi > 0.05)
+            break;
+    }
+    {
+        double Ph = 0.0;
+        int j;
+        for (j = 0; j < n; j++)
+            if (pow(sin(pts[j].phi_deg * PI / 180.0), 2) > 0.05) {
+                Ph = pts[j].stress;
+                break;
+            }
+        ENSURE(Ph > 0.0);
+        ENSURE_REL(o.stress, Ph, 0.05);
+    }
+    /* on the plateau: a large strain at little extra stress */
+    ENSURE_OK(step_to_stress(&world, 215e3, &d));
+    lce_world_observe(&world, &o);
+    homog_at_stress(pts, n, o.stress, &e, &s2);
+    ENSURE(o.strain > 0.15);
+    ENSURE_REL(o.strain, e, 0.1);
+}
+
 const lce_test_case lce_suite_model[] = {
     {"director_bruteforce", test_director_bruteforce},
     {"director_degenerate", test_director_degenerate},
@@ -652,6 +750,7 @@ const lce_test_case lce_suite_model[] = {
     {"cfl", test_cfl},
     {"hotloop_matches", test_hotloop_matches},
     {"homog_linear", test_homog_linear},
+    {"fe_matches_homog", test_fe_matches_homog},
     {"homog_threshold", test_homog_threshold},
     {"homog_stability_bound", test_homog_stability_bound},
     {NULL, NULL}};

@@ -16,7 +16,7 @@
  * near a degenerate top eigenvalue the solver's answer is defined only to
  * ~eps/gap, and moving on noise would make the sweeps cycle.  A move
  * skipped by it is smaller than ~sqrt(eps * |M| / gap) rad. */
-#define LCE_RELAX_GAIN_EPS 1e-14
+#define LCE_RELAX_GAIN_EPS 1e-15
 
 /* Eigenvalues of symmetric A, descending (closed form, trigonometric). */
 void lce_sym3_eigenvalues(const double A[9], double lam[3]);

@@ -35,7 +35,11 @@ enum {
 enum {
     LCE_LOAD_NONE = 0,    /* free body */
     LCE_LOAD_FILM = 1,    /* groups clamp_left / clamp_right pulled apart along x */
-    LCE_LOAD_DISK = 2     /* group rim pulled radially outward in the xy plane */
+    LCE_LOAD_DISK = 2,    /* group rim pulled radially outward in the xy plane */
+    LCE_LOAD_TRACTION = 3 /* uniform traction stress_rate * t along x on the
+                             faces clamp_right (+) and clamp_left (-), the
+                             faces otherwise free: the force-controlled test
+                             whose exact solution is the homogeneous oracle */
 };
 
 typedef struct lce_params {
@@ -74,6 +78,8 @@ typedef struct lce_params {
                            speed; m/s (1e-3) */
     double strain_end;  /* stop at this applied strain (0.4) */
     double clamp_depth; /* extra clamped depth beyond the tagged faces, m */
+    double stress_rate; /* load = traction: rate of the applied traction,
+                           Pa/s */
     double ramp_strain; /* the clamps accelerate uniformly from rest until
                            this applied strain, then move at speed (0.002) */
     int roller;         /* film: 1 = clamps prescribe only the pull-axis

@@ -97,6 +97,11 @@ typedef struct lce_world {
     double disk_center[2];  /* disk: centre of the rim in xy, m */
     double disk_thick;      /* disk: thickness (z extent), m */
     double ramp_time;       /* clamps reach full speed after this, s */
+    /* load = traction: nodes of the end faces and their signed x-areas */
+    int32_t n_trac;
+    int32_t trac_node[LCE_MAX_NODES];
+    double trac_area[LCE_MAX_NODES];    /* m^2, negative on clamp_left */
+    double trac_x0[2];      /* reference mean x of the left/right face, m */
 
     /* --- last good state (restored when a run blows up) --- */
     lce_real gx[LCE_MAX_NODES], gy[LCE_MAX_NODES], gz[LCE_MAX_NODES];
@@ -104,6 +109,15 @@ typedef struct lce_world {
     lce_real gnx[LCE_MAX_TETS], gny[LCE_MAX_TETS], gnz[LCE_MAX_TETS];
     double g_t, g_w_clamp, g_w_diss, g_w_relax, g_clamp_power;
     int64_t g_step;
+
+    /* --- the fast loop's copy of the per-tet reference data (node and
+     * neighbour indices, Dm^-1, V0, face weights) in blocks of 16 tets,
+     * structure of arrays within a block; layout, builder and validity
+     * rule in src/hotloop.c (lce_hotloop_prepare) --- */
+    lce_real hot_ref[(LCE_MAX_TETS + 15) / 16 * 16 * 14];
+    int32_t hot_idx[(LCE_MAX_TETS + 15) / 16 * 16 * 8];
+    const lce_mesh *hot_mesh;   /* mesh the copy was built from, or NULL */
+    int32_t hot_tets;           /* tets in the copy */
 } lce_world;
 
 /* After the caller edits the state (positions, velocities, director):
