@@ -6,6 +6,7 @@
  */
 #include "lce/scene.h"
 #include "lce/homog.h"
+#include "lce/checkpoint.h"
 
 #include <errno.h>
 #include <math.h>
@@ -34,6 +35,7 @@ static const char help_main[] =
     "usage: lce SUBCOMMAND [ARGS]\n"
     "\n"
     "  lce run SCENE [key=value ...] [--out DIR] [--force] [--quiet]\n"
+    "          [--checkpoint-every DE] [--restart FILE]\n"
     "        run one experiment (a scene file) into DIR\n"
     "  lce info MESH           describe a .lcem mesh\n"
     "  lce homog [key=value ...]\n"
@@ -52,6 +54,7 @@ static const char help_main[] =
 
 static const char help_run[] =
     "usage: lce run SCENE [key=value ...] [--out DIR] [--force] [--quiet]\n"
+    "               [--checkpoint-every DE] [--restart FILE]\n"
     "\n"
     "Reads the scene file, applies the key=value overrides (same keys and\n"
     "checks as the file; see meshes/scenes/README.md), reads the mesh and\n"
@@ -70,6 +73,14 @@ static const char help_run[] =
     "  --force     overwrite results in DIR (without it, an existing\n"
     "              DIR/series.csv is refused)\n"
     "  --quiet     no progress line (same as progress=off)\n"
+    "  --checkpoint-every DE\n"
+    "              write DIR/checkpoint.lcec every DE of applied strain\n"
+    "              and at the end (0 = never, the default)\n"
+    "  --restart FILE\n"
+    "              resume from a checkpoint written by a run of the same\n"
+    "              scene (same mesh and parameters; strain_end may be\n"
+    "              larger): DIR/series.csv is rewritten with the rows so far\n"
+    "              and continued, bitwise as an uninterrupted run\n"
     "\n"
     "exit codes: 0 ok, 1 unstable/numerical failure, 2 usage or bad input,\n"
     "3 a file cannot be read or written\n";
@@ -128,7 +139,8 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
 {
     static lce_scene s;
     lce_diag d;
-    const char *scene = NULL, *out_dir = NULL;
+    const char *scene = NULL, *out_dir = NULL, *restart = NULL;
+    double ck_every = 0;
     int force = 0, quiet = 0, i, rc;
     /* First pass: options and the scene path. */
     for (i = 0; i < argc; i++) {
@@ -145,6 +157,22 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
                 return usage_error(err, "run", "--out needs a directory",
                                    NULL);
             out_dir = argv[++i];
+        } else if (strcmp(a, "--restart") == 0) {
+            if (i + 1 >= argc)
+                return usage_error(err, "run", "--restart needs a "
+                                   "checkpoint file", NULL);
+            restart = argv[++i];
+        } else if (strcmp(a, "--checkpoint-every") == 0) {
+            char *end;
+            if (i + 1 >= argc)
+                return usage_error(err, "run", "--checkpoint-every needs a "
+                                   "strain increment", NULL);
+            errno = 0;
+            ck_every = strtod(argv[++i], &end);
+            if (end == argv[i] || *end != '\0' || errno != 0 ||
+                !isfinite(ck_every) || ck_every < 0 || ck_every > 10)
+                return usage_error(err, "run", "--checkpoint-every must be "
+                                   "a number in [0, 10], got", argv[i]);
         } else if (a[0] == '-') {
             return usage_error(err, "run", "unknown option", a);
         } else if (strchr(a, '=') == NULL) {
@@ -161,7 +189,9 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
     if (rc != LCE_OK)
         return fail(err, "run", rc, &d);
     for (i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--out") == 0) {
+        if (strcmp(argv[i], "--out") == 0 ||
+            strcmp(argv[i], "--restart") == 0 ||
+            strcmp(argv[i], "--checkpoint-every") == 0) {
             i++;
             continue;
         }
@@ -182,7 +212,8 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
     }
     if (quiet)
         s.progress = LCE_PROGRESS_OFF;
-    rc = lce_run(&s, force, &cli_world, &cli_mesh, &cli_result, &d);
+    rc = lce_run_checkpointed(&s, force, ck_every, restart, &cli_world,
+                              &cli_mesh, &cli_result, &d);
     if (rc != LCE_OK) {
         if (cli_result.steps > 0)
             fprintf(err, "lce run: stopped at strain %g after %lld steps; "

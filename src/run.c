@@ -9,6 +9,7 @@
  */
 #include "lce/scene.h"
 #include "lce/output.h"
+#include "lce/checkpoint.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -350,14 +351,47 @@ static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
     return code;
 }
 
+/* Writes DIR/checkpoint.lcec: the world, the series so far and the
+ * driver's cursor. */
+static int write_checkpoint(const lce_scene *s, const lce_world *w,
+                            const lce_run_result *r, double next_sample,
+                            int next_img, int next_vtk, lce_diag *d)
+{
+    char path[LCE_SCENE_PATH + 32];
+    lce_ckpt_cursor c;
+    int rc = join(path, sizeof path, r->out_dir, "checkpoint.lcec", d);
+    if (rc != LCE_OK)
+        return rc;
+    c.sample_every = s->sample_every;
+    c.next_sample = next_sample;
+    c.next_img = next_img;
+    c.next_vtk = next_vtk;
+    return lce_checkpoint_write(w, r, &c, path, d);
+}
+
+/* The first multiple of every beyond strain + tol. */
+static double next_multiple(double every, double strain, double tol)
+{
+    return (floor((strain + tol) / every) + 1.0) * every;
+}
+
 int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
             lce_run_result *r, lce_diag *d)
+{
+    return lce_run_checkpointed(s, force, 0.0, NULL, w, m, r, d);
+}
+
+int lce_run_checkpointed(const lce_scene *s, int force,
+                         double checkpoint_every, const char *restart,
+                         lce_world *w, lce_mesh *m, lce_run_result *r,
+                         lce_diag *d)
 {
     lce_csv csv;
     char path[LCE_SCENE_PATH + 16];
     double de_step, strain, next_sample, tol, steps_per_s = 0;
+    double next_ckpt = HUGE_VAL;
     int64_t max_steps, chunk = 10;
-    int next_img = 0, next_vtk = 0, show, rc;
+    int next_img = 0, next_vtk = 0, show, rc, i;
     clock_t c0, c_last;
     time_t t0;
     lce_obs o;
@@ -365,7 +399,11 @@ int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
     memset(r, 0, sizeof *r);
     r->strain_sin2phi = -1;
     r->max_stress = -HUGE_VAL;
-    rc = run_check(s, force, r->out_dir, d);
+    if (!(checkpoint_every >= 0) || !isfinite(checkpoint_every))
+        return lce_diag_set(d, LCE_ERR_RANGE, "checkpoint_every %g must be "
+                            ">= 0", checkpoint_every);
+    /* a restart continues the results in DIR, so series.csv may exist */
+    rc = run_check(s, force || restart != NULL, r->out_dir, d);
     if (rc != LCE_OK)
         return rc;
     rc = lce_mesh_read(m, s->mesh, d);
@@ -390,6 +428,17 @@ int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
      * skipped or that two samples merge. */
     tol = fmin(0.5 * de_step,
                0.25 * fmin(s->sample_every, s->p.strain_end));
+    next_sample = s->sample_every;
+    if (restart != NULL) {
+        lce_ckpt_cursor c;
+        c.sample_every = s->sample_every;
+        rc = lce_checkpoint_read(w, r, &c, restart, d);
+        if (rc != LCE_OK)
+            return rc;
+        next_sample = c.next_sample;
+        next_img = c.next_img;
+        next_vtk = c.next_vtk;
+    }
     rc = join(path, sizeof path, r->out_dir, "series.csv", d);
     if (rc == LCE_OK)
         rc = lce_csv_open(&csv, path, d);
@@ -397,18 +446,25 @@ int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
         return rc;
 
     lce_world_observe(w, &o);
-    r->rows[r->n_rows++] = o;
-    track(r, &o);
     strain = o.strain;
-    rc = lce_csv_row(&csv, &o, d);
-    if (rc == LCE_OK)
-        rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
-                             &next_vtk, d);
+    if (restart == NULL) {
+        r->rows[r->n_rows++] = o;
+        track(r, &o);
+        rc = lce_csv_row(&csv, &o, d);
+        if (rc == LCE_OK)
+            rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
+                                 &next_vtk, d);
+    } else {
+        /* the series so far, exactly as it was written */
+        for (i = 0; i < r->n_rows && rc == LCE_OK; i++)
+            rc = lce_csv_row(&csv, &r->rows[i], d);
+    }
     if (rc != LCE_OK) {
         lce_csv_abort(&csv);
         return rc;
     }
-    next_sample = s->sample_every;
+    if (checkpoint_every > 0)
+        next_ckpt = next_multiple(checkpoint_every, strain, tol);
     show = progress_wanted(s->progress);
     c0 = c_last = clock();
     t0 = time(NULL);
@@ -416,10 +472,19 @@ int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
     while (strain < s->p.strain_end - tol) {
         double target = next_target(s, next_sample, next_img, next_vtk,
                                     strain);
-        double want = ceil((target - strain) / de_step - 1e-6);
-        int64_t n = want < 1 ? 1 : (int64_t)want;
+        /* Steps at the full rate to come within tol of the target: no
+         * earlier step of the chunk can be within tol (the rate never
+         * exceeds de_step), so a row or file lands on the first step that
+         * reaches its strain however the loop is cut into chunks -- which
+         * is what makes a restarted run match an uninterrupted one. */
+        double want;
+        int64_t n;
         clock_t c1;
         double cpu;
+        if (next_ckpt < target)
+            target = next_ckpt;
+        want = ceil((target - tol - strain) / de_step - 1e-6);
+        n = want < 1 ? 1 : (int64_t)want;
         if (n > chunk)
             n = chunk;
         if (r->steps + n > max_steps) {
@@ -456,6 +521,11 @@ int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
         }
         rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
                              &next_vtk, d);
+        if (rc == LCE_OK && strain >= next_ckpt - tol) {
+            rc = write_checkpoint(s, w, r, next_sample, next_img, next_vtk,
+                                  d);
+            next_ckpt = next_multiple(checkpoint_every, strain, tol);
+        }
         if (rc != LCE_OK)
             return run_fail(s, w, r, &csv, c0, t0, rc, d);
 
@@ -480,6 +550,14 @@ int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
         fprintf(stderr, "\r%5.1f%%  strain %.4f  done%30s\n", 100.0,
                 strain, "");
     stamp(r, w, c0, t0, strain);
+    if (checkpoint_every > 0) {
+        /* the final state, for a resumed run to a larger strain_end */
+        rc = write_checkpoint(s, w, r, next_sample, next_img, next_vtk, d);
+        if (rc != LCE_OK) {
+            lce_csv_abort(&csv);
+            return rc;
+        }
+    }
     rc = lce_csv_close(&csv, d);
     if (rc == LCE_OK)
         rc = write_plot(s, r->out_dir, r, d);
