@@ -185,6 +185,25 @@ static int write_summary(const char *dir, const lce_scene *s,
     else
         fprintf(f, "strain_sin2phi_gt_0.05: none\n");
     fprintf(f, "rows: %d\n", r->n_rows);
+    /* numerical health: relaxation bound, energy balance, worst element */
+    fprintf(f, "relax_steps_unconverged: %lld\n",
+            (long long)w->relax_unconverged);
+    {
+        lce_obs o;
+        double total, budget;
+        lce_world_observe(w, &o);
+        total = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
+        budget = lce_world_budget(w);
+        fprintf(f, "min_detF: %.6g\n", o.min_detF);
+        fprintf(f, "energy_total_J: %.6g\n", total);
+        fprintf(f, "energy_budget_J: %.6g\n", budget);
+        fprintf(f, "energy_balance_rel_error: %.3g\n",
+                budget != 0.0 ? (total - budget) / budget : 0.0);
+    }
+    if (w->relax_unconverged > 0)
+        fprintf(stderr, "lce run: warning: director relaxation ran out of "
+                        "its %d sweeps in %lld steps (relax_sweeps)\n",
+                w->p.relax_sweeps, (long long)w->relax_unconverged);
     bad = ferror(f);
     if (fclose(f) != 0 || bad) {
         remove(tmp);
