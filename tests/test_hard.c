@@ -494,6 +494,344 @@ static void restart_series_bitwise_tiny(void)
     ENSURE(strstr(err_text, "--restart needs a checkpoint file") != NULL);
 }
 
+
+/* --- hard numerical cases --- */
+
+/* Runs w until its applied strain reaches e (bounded); returns the stress
+ * there, or NaN on failure. */
+static double stress_at(lce_world *w, double e, int64_t max_steps)
+{
+    lce_obs o;
+    int64_t k;
+    for (k = 0; k < max_steps && lce_world_strain(w) < e; k++)
+        if (lce_world_step(w, 1, &hd) != LCE_OK)
+            return NAN;
+    if (lce_world_strain(w) < e)
+        return NAN;
+    lce_world_observe(w, &o);
+    return o.stress;
+}
+
+/* Whether every position, velocity and director of w is finite. */
+static int all_finite(const lce_world *w)
+{
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++)
+        if (!isfinite((double)w->x[i]) || !isfinite((double)w->y[i]) ||
+            !isfinite((double)w->z[i]) || !isfinite((double)w->vx[i]) ||
+            !isfinite((double)w->vy[i]) || !isfinite((double)w->vz[i]))
+            return 0;
+    for (i = 0; i < w->n_tets; i++)
+        if (!isfinite((double)w->nx[i]) || !isfinite((double)w->ny[i]) ||
+            !isfinite((double)w->nz[i]))
+            return 0;
+    return 1;
+}
+
+/* B/mu = 1000: the step limit shrinks as the P-wave speed grows,
+ * dt(49 mu) / dt(1000 mu) = sqrt((1000 + 4/3) / (49 + 4/3)) = 4.46 within
+ * 10% (undamped, so the limit is 2 / omega_max), and a pull stays stable
+ * with the volume held to |J - 1| < 1e-3 at 1% strain. */
+static void near_incompressible(void)
+{
+    lce_params p;
+    double mu = 5.7e5, dt49, dt1000, want;
+    lce_obs o;
+    ENSURE(alloc_once());
+    ENSURE(film_setup(hm, &p, 0.2));
+    p.eta = 0;
+    p.bulk = 49 * mu;
+    ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+    dt49 = wa->dt_limit;
+    p.bulk = 1000 * mu;
+    ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+    dt1000 = wa->dt_limit;
+    want = sqrt((1000 + 4.0 / 3) / (49 + 4.0 / 3));
+    ENSURE_REL(dt49 / dt1000, want, 0.10);
+    p.eta = 0.5;
+    ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+    ENSURE(isfinite(stress_at(wa, 0.01, 200000)));
+    lce_world_observe(wa, &o);
+    ENSURE(all_finite(wa));
+    ENSURE(o.min_detF > 0.999 && o.min_detF < 1.001);
+    ENSURE(o.stress > 0);
+}
+
+
+/* Pulling at 10x and 100x the paper's 1 mm/s: the stress at 0.5% strain
+ * (measured 12824 Pa at 1 mm/s, 12925 at 1 cm/s, 13992 at 10 cm/s on this
+ * 48-tet film) stays within 2% and 15% of the slow (quasi-static) value and
+ * grows with the speed (viscous damping and inertia). */
+static void fast_pulling(void)
+{
+    lce_params p;
+    double sp[3] = {1e-3, 1e-2, 1e-1}, st[3];
+    int i;
+    ENSURE(alloc_once());
+    ENSURE(film_setup(hm, &p, 0.2));
+    for (i = 0; i < 3; i++) {
+        p.speed = sp[i];
+        ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+        st[i] = stress_at(wa, 0.005, 1000000);
+        ENSURE(isfinite(st[i]) && all_finite(wa));
+    }
+    ENSURE(st[0] > 1e4 && st[0] < 2e4);
+    ENSURE_REL(st[1], st[0], 0.02);
+    ENSURE_REL(st[2], st[0], 0.15);
+    ENSURE(st[0] < st[1] && st[1] < st[2]);
+}
+
+/* One node pushed through the opposite faces of its tets (1.5 cells along
+ * x): the next step stops with LCE_ERR_UNSTABLE naming det F and a tet that
+ * holds the node, and the state is restored to the last good one (here the
+ * initial state, bitwise). */
+static void inversion_caught_tiny(void)
+{
+    lce_params p;
+    int32_t node = 13, t;   /* the centre node of a 2 x 2 x 2 box */
+    int holds = 0, k;
+    char want[64];
+    ENSURE(alloc_once());
+    ENSURE(lce_test_box(hm, 2, 2, 2, 100e-6, 100e-6, 100e-6, 0.0) == 0);
+    ENSURE(hm->x[node] == 50e-6 && hm->y[node] == 50e-6);
+    lce_params_default(&p);
+    ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+    wa->x[node] += (lce_real)75e-6;   /* edited without rebase: the last
+                                          good state stays the initial one */
+    hd.msg[0] = '\0';
+    ENSURE(lce_world_step(wa, 10, &hd) == LCE_ERR_UNSTABLE);
+    ENSURE(strstr(hd.msg, "det F <= 0 in tet ") != NULL);
+    ENSURE(strstr(hd.msg, "run stopped at step 1 ") != NULL);
+    ENSURE(strstr(hd.msg, "state restored to step 0") != NULL);
+    t = wa->bad_tet;
+    ENSURE(t >= 0 && t < wa->n_tets);
+    snprintf(want, sizeof want, "in tet %ld;", (long)t);
+    ENSURE(strstr(hd.msg, want) != NULL);
+    for (k = 0; k < 4; k++)
+        holds |= hm->tet[t][k] == node;
+    ENSURE(holds);
+    ENSURE(wa->step == 0 && all_finite(wa));
+    for (k = 0; k < wa->n_nodes; k++)
+        ENSURE((double)wa->x[k] == hm->x[k] && (double)wa->vx[k] == 0);
+}
+
+/* Slivers: one interior node moved 0.95 cells along (1,1,1) leaves tets of
+ * 5% of the regular volume (all positive).  The step limit falls (measured
+ * 2.8e-8 s against 1.7e-7 s) and a pull at the default cfl stays stable. */
+static void sliver_mesh(void)
+{
+    lce_params p;
+    double h = 50e-6, v0 = h * h * h / 6, vmin = 1, dt_reg;
+    int32_t node = 2 + 5 * (1 + 3 * 1), t;
+    lce_obs o;
+    ENSURE(alloc_once());
+    ENSURE(lce_test_box(hm, 4, 2, 2, 200e-6, 100e-6, 100e-6, 0.0) == 0);
+    lce_params_default(&p);
+    p.load = LCE_LOAD_FILM;
+    p.speed = 1.0;
+    ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+    dt_reg = wa->dt_limit;
+    hm->x[node] += 0.95 * h;
+    hm->y[node] += 0.95 * h;
+    hm->z[node] += 0.95 * h;
+    ENSURE(lce_mesh_validate(hm, "sliver", &hd) == LCE_OK);
+    for (t = 0; t < hm->n_tets; t++) {
+        double v = lce_mesh_tet_volume(hm, t) / v0;
+        ENSURE(v > 0);
+        if (v < vmin)
+            vmin = v;
+    }
+    ENSURE_NEAR(vmin, 0.05, 1e-9);
+    ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+    ENSURE(wa->dt_limit < 0.3 * dt_reg);
+    ENSURE(wa->dt == 0.5 * wa->dt_limit);
+    ENSURE(isfinite(stress_at(wa, 0.02, 100000)));
+    lce_world_observe(wa, &o);
+    ENSURE(all_finite(wa) && o.min_detF > 0.5 && o.stress > 0);
+}
+
+/* Frame indifference: x = R U X with a large rotation (1.1 rad about
+ * (1,2,3)) has the energy of the stretch U alone to 1e-10 relative, before
+ * and after relaxing the body-frame director. */
+static void rotation_invariance_tiny(void)
+{
+    lce_params p;
+    double U[3] = {1.1, 0.95, 1.02}, R[9], ax[3] = {1, 2, 3}, c, sn, nrm;
+    double e_u, e_ru;
+    int32_t i;
+    int pass;
+    ENSURE(alloc_once());
+    ENSURE(lce_test_box(hm, 2, 2, 1, 100e-6, 100e-6, 50e-6, 0.2) == 0);
+    nrm = sqrt(14.0);
+    for (i = 0; i < 3; i++)
+        ax[i] /= nrm;
+    c = cos(1.1);
+    sn = sin(1.1);
+    for (i = 0; i < 9; i++) {
+        int a = i / 3, b = i % 3;
+        R[i] = (a == b ? c : 0) + (1 - c) * ax[a] * ax[b];
+    }
+    R[1] -= sn * ax[2]; R[2] += sn * ax[1]; R[3] += sn * ax[2];
+    R[5] -= sn * ax[0]; R[6] -= sn * ax[1]; R[7] += sn * ax[0];
+    lce_params_default(&p);
+    p.angle_deg = 60;   /* a director neither along nor across the stretch */
+    for (pass = 0; pass < 2; pass++) {
+        ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+        ENSURE(lce_world_init(wb, hm, &p, &hd) == LCE_OK);
+        for (i = 0; i < hm->n_nodes; i++) {
+            double X[3], u[3];
+            int a;
+            X[0] = hm->x[i]; X[1] = hm->y[i]; X[2] = hm->z[i];
+            for (a = 0; a < 3; a++)
+                u[a] = U[a] * X[a];
+            wa->x[i] = (lce_real)u[0];
+            wa->y[i] = (lce_real)u[1];
+            wa->z[i] = (lce_real)u[2];
+            wb->x[i] = (lce_real)(R[0] * u[0] + R[1] * u[1] + R[2] * u[2]);
+            wb->y[i] = (lce_real)(R[3] * u[0] + R[4] * u[1] + R[5] * u[2]);
+            wb->z[i] = (lce_real)(R[6] * u[0] + R[7] * u[1] + R[8] * u[2]);
+        }
+        if (pass == 1) {
+            ENSURE(lce_world_relax(wa, 200, 1e-12, &hd) == LCE_OK);
+            ENSURE(lce_world_relax(wb, 200, 1e-12, &hd) == LCE_OK);
+            for (i = 0; i < wa->n_tets; i++)
+                ENSURE_NEAR(fabs((double)(wa->nx[i] * wb->nx[i] +
+                                          wa->ny[i] * wb->ny[i] +
+                                          wa->nz[i] * wb->nz[i])), 1, 1e-9);
+        }
+        e_u = lce_world_energy(wa);
+        e_ru = lce_world_energy(wb);
+        ENSURE(e_u > 0);
+        ENSURE_REL(e_ru, e_u, 1e-10);
+    }
+}
+
+/* The director exactly across the pull (90 degrees: the top eigenvalue of
+ * the director problem is degenerate at the threshold) and 0.01 degree off
+ * it give the same stress curve to 0.5% up to 38% strain, through the
+ * rotation (measured: the largest difference is 0.1%), with no NaN. */
+static void director_90_degenerate_tiny(void)
+{
+    lce_params p;
+    double st[2][10], s2[2][10];
+    int k, j;
+    ENSURE(alloc_once());
+    ENSURE(film_setup(hm, &p, 0.2));
+    for (k = 0; k < 2; k++) {
+        p.angle_deg = k == 0 ? 90.0 : 89.99;
+        ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+        for (j = 0; j < 10; j++) {
+            lce_obs o;
+            st[k][j] = stress_at(wa, 0.02 + 0.04 * j, 10000000);
+            ENSURE(isfinite(st[k][j]) && all_finite(wa));
+            lce_world_observe(wa, &o);
+            s2[k][j] = o.sin2phi;
+            ENSURE(isfinite(o.sin2phi));
+        }
+    }
+    for (j = 0; j < 10; j++) {
+        ENSURE_REL(st[1][j], st[0][j], 5e-3);
+        ENSURE_NEAR(s2[1][j], s2[0][j], 5e-3);
+    }
+    ENSURE(s2[0][9] > 0.3);   /* the director did rotate */
+}
+
+/* The time step around its limit: 0.95 x the limit runs 20000 steps with
+ * the energy bounded; 1.3 x is refused by lce_world_init, and with
+ * allow_unstable = 1 the blow-up guard stops the run (finite state). */
+static void dt_around_limit_tiny(void)
+{
+    lce_params p;
+    unsigned seed = 7u;
+    double lim, e0;
+    int32_t i;
+    lce_obs o;
+    int rc;
+    ENSURE(alloc_once());
+    ENSURE(film_setup(hm, &p, 0.2));
+    p.load = LCE_LOAD_NONE;
+    ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+    lim = wa->dt_limit;
+    p.dt = 0.95 * lim;
+    for (rc = 0; rc < 2; rc++) {
+        ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+        ENSURE(wa->dt == p.dt);
+        for (i = 0; i < wa->n_nodes; i++) {
+            wa->vx[i] = (lce_real)(0.01 * lce_test_rand(&seed));
+            wa->vy[i] = (lce_real)(0.01 * lce_test_rand(&seed));
+            wa->vz[i] = (lce_real)(0.01 * lce_test_rand(&seed));
+        }
+        lce_world_rebase(wa);
+        lce_world_observe(wa, &o);
+        e0 = o.e_kinetic + o.e_elastic + o.e_nematic + o.e_frank;
+        if (rc == 0) {
+            ENSURE(lce_world_step(wa, 20000, &hd) == LCE_OK);
+            lce_world_observe(wa, &o);
+            ENSURE(o.e_kinetic + o.e_elastic + o.e_nematic + o.e_frank <
+                   e0);   /* damped, eta = 0.5 Pa s */
+            ENSURE(all_finite(wa));
+            p.dt = 1.3 * lim;
+            hd.msg[0] = '\0';
+            ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_ERR_UNSTABLE);
+            ENSURE(strstr(hd.msg, "above the stability limit") != NULL);
+            p.allow_unstable = 1;
+        } else {
+            ENSURE(lce_world_step(wa, 20000, &hd) == LCE_ERR_UNSTABLE);
+            ENSURE(strstr(hd.msg, "run stopped at step") != NULL);
+            ENSURE(wa->step < 20000);
+            ENSURE(all_finite(wa));
+        }
+    }
+}
+
+/* An undamped run of 1e6 steps (12 tets, eta = 0, released from a 1%
+ * stretch): velocity Verlet's energy error oscillates (its largest
+ * excursion, ~20% at cfl 0.5, is already reached in the first 2e4 steps)
+ * but does not drift: the mean total energy over the last 2e4 steps is
+ * within 1% of the mean over the first 2e4 (measured 0.15%).  ~5 s. */
+static void undamped_million_steps(void)
+{
+    lce_params p;
+    double e0, first = 0, last = 0, dev_first = 0, dev = 0;
+    int64_t k, n = 1000000, every = 20;
+    int nf = 0, nl = 0;
+    int32_t i;
+    lce_obs o;
+    ENSURE(alloc_once());
+    ENSURE(lce_test_box(hm, 2, 1, 1, 200e-6, 100e-6, 100e-6, 0.2) == 0);
+    ENSURE(hm->n_tets == 12);
+    lce_params_default(&p);
+    p.eta = 0;
+    ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+    for (i = 0; i < wa->n_nodes; i++)
+        wa->x[i] *= (lce_real)1.01;
+    lce_world_rebase(wa);
+    lce_world_observe(wa, &o);
+    e0 = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
+    ENSURE(e0 > 0);
+    for (k = 0; k < n; k += every) {
+        double e;
+        ENSURE(lce_world_step(wa, every, &hd) == LCE_OK);
+        lce_world_observe(wa, &o);
+        e = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
+        if (fabs(e - e0) > dev)
+            dev = fabs(e - e0);
+        if (k < 20000) {
+            first += e;
+            nf++;
+            dev_first = dev;
+        }
+        if (k >= n - 20000) {
+            last += e;
+            nl++;
+        }
+    }
+    ENSURE(wa->step == n);
+    ENSURE_NEAR(last / nl, first / nf, 0.01 * e0);
+    ENSURE(dev < 0.3 * e0);
+    ENSURE(dev <= 1.05 * dev_first);   /* bounded: no growth after 2e4 */
+}
+
 /* --- determinism --- */
 
 /* The same world run twice gives the same hash; a change of one node by
@@ -525,4 +863,12 @@ const lce_test_case lce_suite_hard[] = {
     {"checkpoint_params_complete", checkpoint_params_complete},
     {"restart_series_bitwise_tiny", restart_series_bitwise_tiny},
     {"determinism_hash_tiny", determinism_hash_tiny},
+    {"near_incompressible", near_incompressible},
+    {"fast_pulling", fast_pulling},
+    {"inversion_caught_tiny", inversion_caught_tiny},
+    {"sliver_mesh", sliver_mesh},
+    {"rotation_invariance_tiny", rotation_invariance_tiny},
+    {"director_90_degenerate_tiny", director_90_degenerate_tiny},
+    {"dt_around_limit_tiny", dt_around_limit_tiny},
+    {"undamped_million_steps", undamped_million_steps},
     {NULL, NULL}};
