@@ -736,6 +736,65 @@ static void test_fe_matches_homog(void)
     ENSURE_REL(o.strain, e, 0.1);
 }
 
+/* Frank energy of the twist-free bend/splay field n = (cos qx, sin qx, 0)
+ * on a jittered box of nx cells along x, with the given neighbour form. */
+static double frank_of_field(int nx, int mode, double q, double *vol)
+{
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    int32_t t;
+    if (lce_test_box(&mesh, nx, nx / 2, nx / 4, 200e-6, 100e-6, 50e-6, 0.2) != 0)
+        return -1.0;
+    params_free(&p);
+    p.frank_mode = mode;
+    p.frank_K = 1e-7;
+    p.gamma_pair = 1e-13;
+    if (lce_world_init(&world, &mesh, &p, &d) != 0)
+        return -1.0;
+    *vol = 0.0;
+    for (t = 0; t < world.n_tets; t++) {
+        double cx = 0.0;
+        int a;
+        for (a = 0; a < 4; a++)
+            cx += 0.25 * mesh.x[mesh.tet[t][a]];
+        world.nx[t] = (lce_real)cos(q * cx);
+        world.ny[t] = (lce_real)sin(q * cx);
+        world.nz[t] = 0;
+        *vol += world.vol0[t];
+    }
+    lce_world_observe(&world, &o);
+    return o.e_frank;
+}
+
+/* The default neighbour term (face area / centroid distance weights)
+ * converges under self-similar refinement (8, 16, 32 cells along x); the
+ * paper's constant-per-pair form does not (its energy grows ~1/h).  The
+ * limit is not exactly the continuum (K/2) q^2 V: a two-point difference
+ * across faces is consistent only where centroid links are normal to the
+ * faces, and on this jittered Kuhn mesh it converges to ~1.15 of it
+ * (measured; src/README.md section 5).  The O(h) part is the missing half
+ * cells at the boundary. */
+static void test_frank_converges(void)
+{
+    double q = 2.0 * PI / 200e-6 * 0.5; /* half a turn over the box */
+    double v1, v2, v3, r1, r2, r3, lim, p1, p2, p3, pv;
+    r1 = frank_of_field(8, LCE_FRANK_AREA, q, &v1) / (0.5e-7 * q * q * v1);
+    r2 = frank_of_field(16, LCE_FRANK_AREA, q, &v2) / (0.5e-7 * q * q * v2);
+    r3 = frank_of_field(32, LCE_FRANK_AREA, q, &v3) / (0.5e-7 * q * q * v3);
+    ENSURE(r1 > 0.0 && r2 > 0.0 && r3 > 0.0);
+    /* successive changes shrink at least ~linearly in h */
+    ENSURE(fabs(r3 - r2) < 0.7 * fabs(r2 - r1));
+    /* Richardson limit (first order) within 25% of the continuum */
+    lim = r3 + (r3 - r2);
+    ENSURE(fabs(lim - 1.0) < 0.25);
+    p1 = frank_of_field(8, LCE_FRANK_PAIR, q, &pv);
+    p2 = frank_of_field(16, LCE_FRANK_PAIR, q, &pv);
+    p3 = frank_of_field(32, LCE_FRANK_PAIR, q, &pv);
+    /* constant per pair: doubling the resolution multiplies it by ~2 */
+    ENSURE(p2 / p1 > 1.6 && p3 / p2 > 1.6);
+}
+
 const lce_test_case lce_suite_model[] = {
     {"director_bruteforce", test_director_bruteforce},
     {"director_degenerate", test_director_degenerate},
@@ -749,6 +808,7 @@ const lce_test_case lce_suite_model[] = {
     {"momentum", test_momentum},
     {"cfl", test_cfl},
     {"hotloop_matches", test_hotloop_matches},
+    {"frank_converges", test_frank_converges},
     {"homog_linear", test_homog_linear},
     {"fe_matches_homog", test_fe_matches_homog},
     {"homog_threshold", test_homog_threshold},
