@@ -16,7 +16,8 @@ BUILD   ?= build
 WARN    = -std=c99 -pedantic -Wall -Wextra -Wshadow -Wstrict-prototypes \
           -Wmissing-prototypes -Wpointer-arith -Wcast-qual
 ifeq ($(FAST),1)
-OPT     = -O3 -march=native -ffp-contract=fast -fno-math-errno -fopenmp-simd
+OPT     = -O3 -march=native -ffp-contract=fast -fno-math-errno -fopenmp-simd \
+          -DLCE_OMP_SIMD
 else
 OPT     = -O2
 endif
@@ -86,11 +87,13 @@ test: all $(BUILD)/lce_test
 	@mkdir -p $(BUILD)/tiny/test_tmp
 	LCE_TEST_TMP=$(BUILD)/tiny/test_tmp $(BUILD)/tiny/lce_test tiny
 
+# Executables to PREFIX/bin; meshes and scenes to PREFIX/share/lce/meshes
+# (scenes keep their relative mesh paths: share/lce/meshes/scenes/*.scene).
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/lce/meshes
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/lce/meshes/scenes
 	install -m 755 $(BUILD)/lce $(BUILD)/msh2lce $(DESTDIR)$(PREFIX)/bin
-	install -m 644 meshes/*.lcem $(DESTDIR)$(PREFIX)/share/lce/meshes
-	-install -m 644 meshes/*.scene $(DESTDIR)$(PREFIX)/share/lce/meshes
+	install -m 644 meshes/*.lcem meshes/*.geo meshes/README.md $(DESTDIR)$(PREFIX)/share/lce/meshes
+	install -m 644 meshes/scenes/*.scene meshes/scenes/README.md $(DESTDIR)$(PREFIX)/share/lce/meshes/scenes
 
 clean:
 	rm -rf $(BUILD)
@@ -113,3 +116,47 @@ meshes/%.lcem: meshes/%.geo | $(BUILD)/msh2lce
 meshes/film_%.lcem: meshes/film_base.geo
 meshes/disk_%.lcem: meshes/disk_base.geo
 .PHONY: meshes
+
+# ---- hostile input: fuzzing, sanitizers, valgrind (tests/README.md) ----
+# make fuzz       libFuzzer harnesses (clang) into build/fuzz/, small
+#                 capacities so each input is cheap; run one at a time:
+#                 build/fuzz/fuzz_mesh -workers=1 -jobs=1 tests/fuzz/corpus_mesh
+# make asan       the test suite with ASan + UBSan in build/asan/, run
+# make valgrind   build/vg/lce_test (smaller capacities) under memcheck
+FUZZ_CC    ?= clang
+FUZZ_CAPS   = -DLCE_MAX_NODES=2048 -DLCE_MAX_TETS=8192 \
+              -DLCE_MAX_MSH_ENTRIES=32768 -DLCE_MAX_SAMPLES=64
+FUZZ_FLAGS  = -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined \
+              -fno-sanitize-recover=undefined $(FUZZ_CAPS) -Iinclude
+FUZZERS     = fuzz_mesh fuzz_msh fuzz_scene fuzz_checkpoint
+fuzz: $(FUZZERS:%=$(BUILD)/fuzz/%)
+$(BUILD)/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(HDRS)
+	@mkdir -p $(BUILD)/fuzz
+	$(FUZZ_CC) $(FUZZ_FLAGS) -o $@ $< $(LIB_SRC) -lm
+
+ASAN_FLAGS  = -fsanitize=address,undefined -fno-sanitize-recover=undefined \
+              -fno-omit-frame-pointer -g
+ASAN_FILTER ?=
+asan:
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/asan \
+	    EXTRA_CFLAGS='$(ASAN_FLAGS)' $(BUILD)/asan/lce_test
+	@mkdir -p $(BUILD)/asan/test_tmp
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	LCE_TEST_TMP=$(BUILD)/asan/test_tmp $(BUILD)/asan/lce_test $(ASAN_FILTER)
+
+VG_FILTER ?=
+valgrind:
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/vg MAX_TETS=65536 \
+	    MAX_NODES=16384 $(BUILD)/vg/lce_test
+	@mkdir -p $(BUILD)/vg/test_tmp
+	LCE_TEST_TMP=$(BUILD)/vg/test_tmp valgrind --tool=memcheck -q \
+	    --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all \
+	    $(BUILD)/vg/lce_test $(VG_FILTER)
+.PHONY: fuzz asan valgrind
+
+# ---- the main job (README): the 90-degree film on the coarse mesh ----
+# (--force: re-running `make demo` replaces out/film90_default on purpose)
+demo: all
+	$(BUILD)/lce run meshes/scenes/film90_default.scene --out out/film90_default --force
+.PHONY: demo
