@@ -22,7 +22,7 @@ void lce_params_default(lce_params *p)
     p->nematic = 1;
     p->angle_deg = 90.0;
     p->relax_sweeps = 4;
-    p->relax_tol = 1e-6;
+    p->relax_tol = 1e-3;      /* a jump: see src/README.md section 4 */
     p->relax_every = 1;
     p->relax_order = LCE_RELAX_CONSISTENT;
     p->reference_kernels = 0;
