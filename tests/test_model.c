@@ -513,6 +513,7 @@ static void test_hotloop_matches(void)
     p.eta = 0.05;
     p.frank_K = 1e-6;
     p.angle_deg = 75.0;
+    p.relax_tol = 1e-9; /* sweep every step to convergence in both paths */
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
     p.reference_kernels = 1;
     ENSURE_OK(lce_world_init(&world_ref, &mesh, &p, &d));
