@@ -33,15 +33,8 @@ static void homog_mat(const lce_params *p, lce_mat *m, double n0[3])
     n0[0] = cos(a);
     n0[1] = sin(a);
     n0[2] = 0.0;
-    m->lambda = lce_params_lambda(p);
-    m->mu = p->mu;
-    m->bulk = p->bulk;
-    m->alpha = p->nematic ? p->alpha : 0.0;
-    m->beta = p->nematic ? p->beta : 0.0;
-    m->S = p->S;
-    m->eta = 0.0;
-    m->vol_mode = p->vol_mode;
-    lce_q_tensor(p->S, n0, m->Q0);
+    lce_mat_init(m, p, n0);
+    m->eta = 0.0; /* a static material point */
 }
 
 double lce_homog_energy(const lce_params *p, const double F[9],

@@ -32,16 +32,7 @@
 
 static void world_mat(const lce_world *w, lce_mat *m)
 {
-    const lce_params *p = &w->p;
-    m->lambda = lce_params_lambda(p);
-    m->mu = p->mu;
-    m->bulk = p->bulk;
-    m->alpha = p->nematic ? p->alpha : 0.0;
-    m->beta = p->nematic ? p->beta : 0.0;
-    m->S = p->S;
-    m->eta = p->eta;
-    m->vol_mode = p->vol_mode;
-    lce_q_tensor(p->S, w->n0, m->Q0);
+    lce_mat_init(m, &w->p, w->n0);
 }
 
 /* Gathers the current positions (and velocities) of tet t's vertices. */
@@ -135,15 +126,8 @@ static double relax_one(lce_world *w, const lce_mat *m, int32_t t,
     return gain;
 }
 
-/* What one element pass measured. */
-typedef struct pass_out {
-    double e_pot;     /* elastic + local nematic energy, J (Frank excluded) */
-    double diss;      /* viscous dissipation rate, W */
-    double relax;     /* energy released by relaxation, J */
-    double max_dn;    /* largest director change, rad */
-    double min_J;     /* smallest det F */
-    int32_t bad;      /* first tet with det F <= 0, or -1 */
-} pass_out;
+/* What one element pass measured (the fast loop's record). */
+typedef lce_hotloop_out pass_out;
 
 /* Pass flags. */
 enum { PASS_ELASTIC = 1, PASS_NEMATIC = 2, PASS_VISCOUS = 4, PASS_RELAX = 8 };
@@ -173,7 +157,6 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
     if ((flags & PASS_ELASTIC) && w->p.vol_mode == LCE_VOL_SVK && !after &&
         !w->p.reference_kernels) {
         lce_hotloop_ctx c;
-        lce_hotloop_out h;
         c.lambda = lce_params_lambda(&w->p);
         c.mu = w->p.mu;
         c.alpha = w->p.alpha;
@@ -186,14 +169,8 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
                   (w->p.frank_mode == LCE_FRANK_AREA ? w->p.frank_K > 0.0
                                                      : w->p.gamma_pair > 0.0);
         c.visc = visc;
-        lce_hotloop_pass(w, &c, &h);
+        lce_hotloop_pass(w, &c, o);
         apply_traction(w);
-        o->e_pot = h.e_pot;
-        o->diss = h.diss;
-        o->relax = h.relax;
-        o->max_dn = h.max_dn;
-        o->min_J = h.min_J;
-        o->bad = h.bad;
         return;
     }
     world_mat(w, &m);
@@ -714,7 +691,7 @@ static void setup_frank(lce_world *w)
     }
 }
 
-static void snapshot(lce_world *w)
+void lce_world_snapshot(lce_world *w)
 {
     size_t nn = sizeof(lce_real) * (size_t)w->n_nodes;
     size_t nt = sizeof(lce_real) * (size_t)w->n_tets;
@@ -912,7 +889,7 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
         w->e_start = ob.e_elastic + ob.e_nematic + ob.e_frank + ob.e_kinetic;
     }
     w->e_floor = 1e-9 * p->mu * vtot;
-    snapshot(w);
+    lce_world_snapshot(w);
     return LCE_OK;
 }
 
@@ -1030,7 +1007,7 @@ int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
                 return fail(w, d, "non-finite state", -1);
             if (total - budget > w->p.energy_guard * (fabs(budget) + w->e_floor))
                 return fail(w, d, "energy growing without input (blow-up)", -1);
-            snapshot(w);
+            lce_world_snapshot(w);
         }
     }
     return LCE_OK;
@@ -1097,7 +1074,7 @@ void lce_world_rebase(lce_world *w)
     w->e_start = 0.0;
     w->e_start = ob.e_elastic + ob.e_nematic + ob.e_frank + ob.e_kinetic -
                  lce_world_budget(w);
-    snapshot(w);
+    lce_world_snapshot(w);
 }
 
 double lce_world_budget(const lce_world *w)

@@ -10,6 +10,19 @@
 #include <math.h>
 #include <string.h>
 
+void lce_mat_init(lce_mat *m, const lce_params *p, const double n0[3])
+{
+    m->lambda = lce_params_lambda(p);
+    m->mu = p->mu;
+    m->bulk = p->bulk;
+    m->alpha = p->nematic ? p->alpha : 0.0;
+    m->beta = p->nematic ? p->beta : 0.0;
+    m->S = p->S;
+    m->eta = p->eta;
+    m->vol_mode = p->vol_mode;
+    lce_q_tensor(p->S, n0, m->Q0);
+}
+
 double lce_mat3_det(const double A[9])
 {
     return A[0] * (A[4] * A[8] - A[5] * A[7]) -

@@ -125,6 +125,9 @@ typedef struct lce_world {
  * energy and takes a fresh last-good snapshot. */
 void lce_world_rebase(lce_world *w);
 
+/* Takes the current state as the last good one (restored on a blow-up). */
+void lce_world_snapshot(lce_world *w);
+
 /* Energy budget: e_start + w_clamp - w_diss - w_relax, J (what the total
  * energy should equal; the difference is the integrator's error). */
 double lce_world_budget(const lce_world *w);

@@ -24,6 +24,11 @@ typedef struct lce_mat {
     double Q0[9];    /* reference order tensor S/2 (3 n0 n0 - I) */
 } lce_mat;
 
+struct lce_params;
+/* Fills m from the model parameters and the cross-link director n0 (the
+ * nematic constants are zero when p->nematic is 0). */
+void lce_mat_init(lce_mat *m, const struct lce_params *p, const double n0[3]);
+
 /* Dm^-1 of a tet from its reference vertices; returns the signed volume
  * det(Dm)/6, m^3 (0 if degenerate: dminv is then left zero). */
 double lce_tet_reference(double X[4][3], double dminv[9]);
