@@ -160,3 +160,60 @@ valgrind:
 demo: all
 	$(BUILD)/lce run meshes/scenes/film90_default.scene --out out/film90_default --force
 .PHONY: demo
+
+# ---- reproduce the paper's experiments: make -j2 paper (issue 5) ----
+# Each run is one target, so -j2 runs two side by side (nice'd); then
+# `lce report` writes $(PAPER_OUT)/report.md with the paper's numbers beside
+# ours.  FIDELITY=default (meshes/scenes/paper/: film_medium, 200 x the
+# paper's speed; coarse mesh, one finer-mesh check; see
+# meshes/scenes/paper/README.md for the measured cost)
+# or FIDELITY=full (meshes/scenes/*.scene: the paper's ~78k-tet mesh at
+# 1 and 5 mm/s: days).  A run whose summary.txt exists is not redone
+# (make paper-clean).  A run that stops unstable (the SVK collapse, exit 1)
+# is a result, not a build failure: its summary says status: unstable.
+PAPER_OUT ?= report
+FIDELITY  ?= default
+ifeq ($(FIDELITY),full)
+PAPER_DIR  = meshes/scenes
+PAPER_HALF = speed=5e-4
+PAPER_FINE = mesh=meshes/film_big.lcem
+else
+PAPER_DIR  = meshes/scenes/paper
+PAPER_HALF = speed=0.1 strain_end=0.25
+PAPER_FINE = mesh=meshes/film_medium.lcem strain_end=0.2
+endif
+PAPER_MAIN = film90_fine film90_j film90_fast_j film60 film70 film80 \
+             film90 film90_half film90_fast disk
+PAPER_SENS = sens_base sens_S08 sens_eta025 sens_eta2 sens_clamp100 \
+             sens_pair sens_off sens_rho4 sens_speed01
+PAPER_SCN_film90_j      = $(PAPER_DIR)/film90.scene
+PAPER_OVR_film90_j      = vol_mode=j
+PAPER_SCN_film90_fast_j = $(PAPER_DIR)/film90_fast.scene
+PAPER_OVR_film90_fast_j = vol_mode=j
+PAPER_SCN_film90_half   = $(PAPER_DIR)/film90.scene
+PAPER_OVR_film90_half   = $(PAPER_HALF) images_at=0.09,0.15 vtk_at=none
+PAPER_SCN_film90_fine   = $(PAPER_DIR)/film90.scene
+PAPER_OVR_film90_fine   = $(PAPER_FINE) images_at=0.09,0.12,0.15 vtk_at=none
+PAPER_SENS_SCN          = meshes/scenes/paper/sens.scene
+PAPER_OVR_sens_S08      = S=0.8
+PAPER_OVR_sens_eta025   = eta=0.25
+PAPER_OVR_sens_eta2     = eta=2
+PAPER_OVR_sens_clamp100 = clamp_depth=1e-4
+PAPER_OVR_sens_pair     = frank_mode=pair
+PAPER_OVR_sens_off      = frank_mode=off
+PAPER_OVR_sens_rho4     = rho=4000
+PAPER_OVR_sens_speed01  = speed=0.1
+paper_scene = $(if $(PAPER_SCN_$(1)),$(PAPER_SCN_$(1)),$(if \
+              $(filter sens_%,$(1)),$(PAPER_SENS_SCN),$(PAPER_DIR)/$(1).scene))
+
+paper: paper-runs
+	$(BUILD)/lce report $(PAPER_OUT)
+paper-runs: $(PAPER_MAIN:%=$(PAPER_OUT)/%/summary.txt) \
+            $(PAPER_SENS:%=$(PAPER_OUT)/%/summary.txt)
+.SECONDEXPANSION:
+$(PAPER_OUT)/%/summary.txt: $$(call paper_scene,$$*) | all
+	-nice $(BUILD)/lce run $< $(PAPER_OVR_$*) --out $(PAPER_OUT)/$* \
+	    --force --quiet
+paper-clean:
+	rm -rf $(PAPER_OUT)
+.PHONY: paper paper-runs paper-clean

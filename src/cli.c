@@ -7,6 +7,7 @@
 #include "lce/scene.h"
 #include "lce/homog.h"
 #include "lce/checkpoint.h"
+#include "lce/report.h"
 
 #include <errno.h>
 #include <math.h>
@@ -19,6 +20,7 @@ static lce_mesh cli_mesh;
 static lce_world cli_world;
 static lce_run_result cli_result;
 static lce_homog_point cli_points[LCE_HOMOG_MAX_POINTS];
+static lce_report_work cli_report;
 
 int lce_cli_exit_code(int err)
 {
@@ -42,6 +44,8 @@ static const char help_main[] =
     "        homogeneous single-point stress-strain table (the oracle)\n"
     "  lce bench MESH [key=value ...] [steps=N]\n"
     "        time the step loop on a mesh\n"
+    "  lce report DIR          the paper's numbers beside ours, from the\n"
+    "        runs of make paper in DIR: DIR/report.md, DIR/rate.svg\n"
     "  lce SUBCOMMAND --help   help for one subcommand\n"
     "\n"
     "Scene keys (units, defaults): meshes/scenes/README.md\n"
@@ -411,6 +415,38 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     return ferror(out) ? LCE_EXIT_IO : LCE_EXIT_OK;
 }
 
+static const char help_report[] =
+    "usage: lce report DIR\n"
+    "\n"
+    "Reads DIR/<run>/series.csv, analysis.csv and summary.txt for the runs\n"
+    "of `make paper` (film90, film80, film70, film60, film90_fast, disk,\n"
+    "film90_j, film90_fast_j, film90_half, sens_*) and writes DIR/report.md\n"
+    "(the paper's numbers beside ours, fidelity, date, definitions) and\n"
+    "DIR/rate.svg (the two pull speeds).  Missing runs are reported as not\n"
+    "run.\n"
+    "exit codes: 0 ok, 2 bad CSV, 3 nothing to read or cannot write\n";
+
+/* --- report --- */
+
+static int cmd_report(int argc, char **argv, FILE *out, FILE *err)
+{
+    lce_diag d;
+    int rc;
+    if (argc >= 1 && is_help(argv[0])) {
+        fputs(help_report, out);
+        return LCE_EXIT_OK;
+    }
+    if (argc != 1)
+        return usage_error(err, "report", "expects exactly one directory",
+                           NULL);
+    rc = lce_report_write(argv[0], &cli_report, &d);
+    if (rc != LCE_OK)
+        return fail(err, "report", rc, &d);
+    fprintf(out, "lce report: wrote %s/report.md and %s/rate.svg\n",
+            argv[0], argv[0]);
+    return LCE_EXIT_OK;
+}
+
 /* The help text of a subcommand, or NULL. */
 static const char *help_for(const char *cmd)
 {
@@ -422,6 +458,8 @@ static const char *help_for(const char *cmd)
         return help_homog;
     if (strcmp(cmd, "bench") == 0)
         return help_bench;
+    if (strcmp(cmd, "report") == 0)
+        return help_report;
     return NULL;
 }
 
@@ -454,6 +492,8 @@ int lce_cli_main_io(int argc, char **argv, FILE *out, FILE *err)
         return cmd_homog(argc - 2, argv + 2, out, err);
     if (strcmp(cmd, "bench") == 0)
         return cmd_bench(argc - 2, argv + 2, out, err);
+    if (strcmp(cmd, "report") == 0)
+        return cmd_report(argc - 2, argv + 2, out, err);
     return usage_error(err, "", "unknown subcommand", cmd);
 }
 

@@ -10,6 +10,7 @@
 #include "lce/scene.h"
 #include "lce/output.h"
 #include "lce/checkpoint.h"
+#include "lce/analysis.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -341,11 +342,23 @@ static void stamp(lce_run_result *r, const lce_world *w, clock_t c0,
         r->cpu_s > 0 ? (double)w->n_tets * (double)r->steps / r->cpu_s : 0;
 }
 
+/* Measures the director field (lce_analysis_measure) and writes the row of
+ * DIR/analysis.csv that goes with series.csv's row o. */
+static int analysis_row(lce_analysis_csv *ac, const lce_world *w,
+                        const lce_obs *o, lce_diag *d)
+{
+    lce_analysis a;
+    int rc = lce_analysis_measure(w, &a, d);
+    if (rc != LCE_OK)
+        return rc;
+    return lce_analysis_csv_row(ac, o->step, o->strain, &a, d);
+}
+
 /* Ends an unstable or failed run: the CSV so far, the last good state and
  * the summary.  Returns the original code, d keeping its message. */
 static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
-                    lce_csv *csv, clock_t c0, time_t t0, int code,
-                    lce_diag *d)
+                    lce_csv *csv, lce_analysis_csv *ac, clock_t c0,
+                    time_t t0, int code, lce_diag *d)
 {
     lce_diag d2;
     char path[LCE_SCENE_PATH + 16];
@@ -358,8 +371,10 @@ static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
         (r->n_rows == 0 || o.step > r->rows[r->n_rows - 1].step)) {
         r->rows[r->n_rows++] = o;
         (void)lce_csv_row(csv, &o, &d2);
+        (void)analysis_row(ac, w, &o, &d2);
     }
     (void)lce_csv_close(csv, &d2);
+    (void)lce_analysis_csv_close(ac, &d2);
     if (code == LCE_ERR_UNSTABLE &&
         join(path, sizeof path, dir, "last_good.vtk", &d2) == LCE_OK)
         (void)lce_vtk_write(path, w, &d2);
@@ -406,6 +421,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                          lce_diag *d)
 {
     lce_csv csv;
+    lce_analysis_csv ac;
     char path[LCE_SCENE_PATH + 16];
     double de_step, strain, next_sample, tol, steps_per_s = 0;
     double next_ckpt = HUGE_VAL;
@@ -463,6 +479,15 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         rc = lce_csv_open(&csv, path, d);
     if (rc != LCE_OK)
         return rc;
+    /* (after a restart analysis.csv starts at the restart's state: the
+     * earlier states are not in the checkpoint) */
+    rc = join(path, sizeof path, r->out_dir, "analysis.csv", d);
+    if (rc == LCE_OK)
+        rc = lce_analysis_csv_open(&ac, path, d);
+    if (rc != LCE_OK) {
+        lce_csv_abort(&csv);
+        return rc;
+    }
 
     lce_world_observe(w, &o);
     strain = o.strain;
@@ -470,6 +495,8 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         r->rows[r->n_rows++] = o;
         track(r, &o);
         rc = lce_csv_row(&csv, &o, d);
+        if (rc == LCE_OK)
+            rc = analysis_row(&ac, w, &o, d);
         if (rc == LCE_OK)
             rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
                                  &next_vtk, d);
@@ -480,6 +507,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     }
     if (rc != LCE_OK) {
         lce_csv_abort(&csv);
+        lce_analysis_csv_abort(&ac);
         return rc;
     }
     if (checkpoint_every > 0)
@@ -510,14 +538,14 @@ int lce_run_checkpointed(const lce_scene *s, int force,
             lce_diag_set(d, LCE_ERR_NOCONV, "%s: strain %g after %lld steps"
                          " has not reached strain_end %g", s->mesh, strain,
                          (long long)r->steps, s->p.strain_end);
-            return run_fail(s, w, r, &csv, c0, t0, LCE_ERR_NOCONV, d);
+            return run_fail(s, w, r, &csv, &ac, c0, t0, LCE_ERR_NOCONV, d);
         }
         rc = lce_world_step(w, n, d);
         r->steps = w->step;
         if (rc != LCE_OK) {
             if (show)
                 fputc('\n', stderr);
-            return run_fail(s, w, r, &csv, c0, t0, rc, d);
+            return run_fail(s, w, r, &csv, &ac, c0, t0, rc, d);
         }
         lce_world_observe(w, &o);
         track(r, &o);
@@ -526,15 +554,17 @@ int lce_run_checkpointed(const lce_scene *s, int force,
             strain >= s->p.strain_end - tol) {
             r->rows[r->n_rows++] = o;
             rc = lce_csv_row(&csv, &o, d);
+            if (rc == LCE_OK)
+                rc = analysis_row(&ac, w, &o, d);
             if (rc != LCE_OK)
-                return run_fail(s, w, r, &csv, c0, t0, rc, d);
+                return run_fail(s, w, r, &csv, &ac, c0, t0, rc, d);
             while (next_sample <= strain + tol)
                 next_sample += s->sample_every;
             if (r->n_rows == LCE_MAX_SAMPLES &&
                 strain < s->p.strain_end - tol) {
                 lce_diag_set(d, LCE_ERR_CAPACITY, "more than %d rows "
                              "(LCE_MAX_SAMPLES)", LCE_MAX_SAMPLES);
-                return run_fail(s, w, r, &csv, c0, t0, LCE_ERR_CAPACITY,
+                return run_fail(s, w, r, &csv, &ac, c0, t0, LCE_ERR_CAPACITY,
                                 d);
             }
         }
@@ -546,7 +576,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
             next_ckpt = next_multiple(checkpoint_every, strain, tol);
         }
         if (rc != LCE_OK)
-            return run_fail(s, w, r, &csv, c0, t0, rc, d);
+            return run_fail(s, w, r, &csv, &ac, c0, t0, rc, d);
 
         /* Size the chunks to ~CHUNK_SECONDS of processor time. */
         c1 = clock();
@@ -574,10 +604,15 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         rc = write_checkpoint(s, w, r, next_sample, next_img, next_vtk, d);
         if (rc != LCE_OK) {
             lce_csv_abort(&csv);
+            lce_analysis_csv_abort(&ac);
             return rc;
         }
     }
     rc = lce_csv_close(&csv, d);
+    if (rc == LCE_OK)
+        rc = lce_analysis_csv_close(&ac, d);
+    else
+        lce_analysis_csv_abort(&ac);
     if (rc == LCE_OK)
         rc = write_plot(s, r->out_dir, r, d);
     if (rc == LCE_OK)

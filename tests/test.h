@@ -53,6 +53,7 @@ extern const lce_test_case lce_suite_model[];
 extern const lce_test_case lce_suite_output[];
 extern const lce_test_case lce_suite_scene[];
 extern const lce_test_case lce_suite_hard[];
+extern const lce_test_case lce_suite_paper[];
 
 /* Directory holding the committed fixtures (set by test_main from argv). */
 extern const char *lce_test_dir;

@@ -23,7 +23,7 @@ typedef struct suite {
 static const suite suites[] = {
     {"mesh", lce_suite_mesh},     {"model", lce_suite_model},
     {"output", lce_suite_output}, {"scene", lce_suite_scene},
-    {"hard", lce_suite_hard},
+    {"hard", lce_suite_hard},     {"paper", lce_suite_paper},
 };
 
 int main(int argc, char **argv)

@@ -1,0 +1,103 @@
+/*
+ * analysis.h -- measurements of the director field for comparison with the
+ * paper: how much of the sample has rotated, whether it rotated in stripes
+ * of alternating sense and how wide they are, where rotation starts, whether
+ * the clamped ends stay unrotated, and (disk) how radial the director is.
+ *
+ * lce_analysis_measure is a pure function of a const world (it reads the
+ * lab-frame directors through lce_world_tet_fields and the deformed node
+ * positions); the CSV writer (src/out_analysis.c) is the only I/O.  The run
+ * driver writes one row of DIR/analysis.csv next to every row of
+ * DIR/series.csv.  Methods: meshes/scenes/paper/README.md.
+ */
+#ifndef LCE_ANALYSIS_H
+#define LCE_ANALYSIS_H
+
+#include "lce/sim.h"
+#include "lce/output.h"
+
+/* Points of the sampling line across the width at the film's centre. */
+#ifndef LCE_ANALYSIS_LINE
+#define LCE_ANALYSIS_LINE 256
+#endif
+
+/* An element has "rotated" when sin^2 phi > LCE_ANALYSIS_ROT (phi the
+ * lab-frame angle between its director and n0: 18.4 degrees); its sense of
+ * rotation is defined while LCE_ANALYSIS_SENSE_MIN < sin^2 phi <
+ * LCE_ANALYSIS_SENSE_MAX (5.7 to 77 degrees: below, round-off and elastic
+ * noise; beyond, the director is nearly perpendicular to n0 and the sense
+ * is lost -- that is the realigned monodomain, not a stripe). */
+#define LCE_ANALYSIS_ROT 0.1
+#define LCE_ANALYSIS_SENSE_MIN 0.01
+#define LCE_ANALYSIS_SENSE_MAX 0.95
+/* "Aligned with the pull": (n_lab . x)^2 > LCE_ANALYSIS_ALIGNED. */
+#define LCE_ANALYSIS_ALIGNED 0.9
+/* Depth of the clamp regions measured beyond clamp_depth, m. */
+#define LCE_ANALYSIS_CLAMP_ZONE 1e-4
+
+typedef struct lce_analysis {
+    /* volume fractions (no unit) */
+    double rot_frac;        /* sin^2 phi > LCE_ANALYSIS_ROT */
+    double aligned_frac;    /* (n_lab . e_x)^2 > LCE_ANALYSIS_ALIGNED */
+    double sense_balance;   /* sum V s / sum V |s| over elements with a
+                               sense: +-1 one sense everywhere, ~0 balanced
+                               domains of both senses; 0 if none */
+    /* where the rotated elements are, in the reference frame (no unit) */
+    double rot_y;           /* volume mean of |Y - Yc| / (W0/2): 0 on the
+                               centre line, 1 at the free edges, 0.5 for a
+                               uniform spread; 0 if nothing rotated */
+    double rot_x;           /* volume mean of |X - Xc| / (L0/2): 1 at the
+                               clamps */
+    /* the sampling line across the width (y) at x = the deformed centre */
+    double line_x;          /* x of the line, m (deformed) */
+    double line_width;      /* current width there (node extent in y), m */
+    double line_sensed;     /* fraction of line points with a sense */
+    int32_t n_stripes;      /* runs of one sense along the line (points
+                               without a sense neither end nor start one) */
+    double stripe_width;    /* line_width * line_sensed / n_stripes, m (0 if
+                               no stripes) */
+    double stripe_width_centre; /* mean run length of the runs whose middle
+                               is within W/4 of the centre, m (0: none) */
+    double stripe_width_edge;   /* the same for the runs nearer the free
+                               edges, m (0: none) */
+    double dft_stripe_width;    /* half the dominant wavelength of s along
+                               the line (largest |DFT| at k >= 1), m (0 if
+                               s = 0 everywhere) */
+    /* mean sin^2 phi by region (reference frame) */
+    double sin2_clamp_left; /* within clamp_depth + LCE_ANALYSIS_CLAMP_ZONE of
+                               the left end (x min) */
+    double sin2_clamp_right;
+    double sin2_centre;     /* |X - Xc| < L0/4 */
+    /* disk: volume mean of (n_lab . r_hat)^2, r_hat the in-plane radial
+     * direction of the deformed centroid from the disk centre (film: from
+     * the body's centre): 1 radial, 0.5 uniform in-plane, 0 azimuthal */
+    double radial_order;
+    /* the sense along the line: +1, -1, 0 (no sense: sin^2 phi outside
+     * (LCE_ANALYSIS_SENSE_MIN, LCE_ANALYSIS_SENSE_MAX)) */
+    signed char line_s[LCE_ANALYSIS_LINE];
+} lce_analysis;
+
+/* Sense of rotation of a lab-frame director n from n0 about z:
+ * sign((n . n0) (n x n0)_z), even in n (the director's sign is arbitrary),
+ * 0 when sin^2 phi <= LCE_ANALYSIS_SENSE_MIN or >= LCE_ANALYSIS_SENSE_MAX. */
+int lce_analysis_sense(const double n[3], const double n0[3]);
+
+/* Measures the current state of w into a (all fields; cost: one
+ * lce_world_tet_fields per tet plus LCE_ANALYSIS_LINE distance tests per
+ * tet near the line).  LCE_ERR_RANGE if the world has no tets. */
+int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d);
+
+/* --- DIR/analysis.csv: a header row with units, one row per call ---
+ * Columns (the report reads them by name): step, strain, then the fields
+ * of lce_analysis above in order (line_s omitted). */
+typedef struct lce_analysis_csv {
+    lce_outfile out;
+} lce_analysis_csv;
+int lce_analysis_csv_open(lce_analysis_csv *c, const char *path,
+                          lce_diag *d);
+int lce_analysis_csv_row(lce_analysis_csv *c, int64_t step, double strain,
+                         const lce_analysis *a, lce_diag *d);
+int lce_analysis_csv_close(lce_analysis_csv *c, lce_diag *d);
+void lce_analysis_csv_abort(lce_analysis_csv *c);
+
+#endif

@@ -1,0 +1,871 @@
+/*
+ * report.c -- `lce report DIR`: the paper's numbers beside ours
+ * (include/lce/report.h).  Reads what `make paper` wrote, derives each
+ * number with the definitions printed in the report itself, and writes
+ * DIR/report.md and DIR/rate.svg (atomic: PATH.tmp, then rename).
+ */
+#include "lce/report.h"
+#include "lce/output.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* ---- CSV ---- */
+
+int lce_report_col(const lce_report_table *t, const char *name)
+{
+    int i;
+    for (i = 0; i < t->n_cols; i++)
+        if (strcmp(t->names[i], name) == 0)
+            return i;
+    return -1;
+}
+
+/* Strips a trailing newline / carriage return. */
+static void chomp(char *s)
+{
+    size_t n = strlen(s);
+    while (n > 0 && (s[n - 1] == '\n' || s[n - 1] == '\r'))
+        s[--n] = '\0';
+}
+
+int lce_report_read_csv(const char *path, lce_report_table *t, lce_diag *d)
+{
+    char line[LCE_REPORT_LINE];
+    FILE *f = fopen(path, "r");
+    long ln = 1;
+    char *p;
+    t->n_rows = t->n_cols = 0;
+    if (f == NULL)
+        return lce_diag_set(d, LCE_ERR_IO, "%s: cannot open", path);
+    if (fgets(line, sizeof line, f) == NULL) {
+        fclose(f);
+        return lce_diag_set(d, LCE_ERR_PARSE, "%s: empty (no header)", path);
+    }
+    chomp(line);
+    p = line;
+    for (;;) {
+        char *c = strchr(p, ',');
+        size_t n = c ? (size_t)(c - p) : strlen(p);
+        if (t->n_cols == LCE_REPORT_MAX_COLS || n >= sizeof t->names[0]) {
+            fclose(f);
+            return lce_diag_set(d, LCE_ERR_CAPACITY, "%s:1: more than %d "
+                                "columns or a name longer than %d", path,
+                                LCE_REPORT_MAX_COLS,
+                                (int)sizeof t->names[0] - 1);
+        }
+        memcpy(t->names[t->n_cols], p, n);
+        t->names[t->n_cols][n] = '\0';
+        t->n_cols++;
+        if (c == NULL)
+            break;
+        p = c + 1;
+    }
+    while (fgets(line, sizeof line, f) != NULL) {
+        int k;
+        ln++;
+        chomp(line);
+        if (line[0] == '\0')
+            continue;
+        if (t->n_rows == LCE_MAX_SAMPLES) {
+            fclose(f);
+            return lce_diag_set(d, LCE_ERR_CAPACITY, "%s: more than %d rows",
+                                path, LCE_MAX_SAMPLES);
+        }
+        p = line;
+        for (k = 0; k < t->n_cols; k++) {
+            char *end;
+            double v;
+            errno = 0;
+            v = strtod(p, &end);
+            if (end == p || errno == ERANGE ||
+                (*end != ',' && *end != '\0') ||
+                (*end == '\0' && k != t->n_cols - 1)) {
+                fclose(f);
+                return lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: column %d "
+                                    "(%s) is not a number", path, ln, k + 1,
+                                    t->names[k]);
+            }
+            t->v[t->n_rows][k] = v;
+            p = *end == ',' ? end + 1 : end;
+        }
+        t->n_rows++;
+    }
+    fclose(f);
+    return LCE_OK;
+}
+
+/* ---- curves ---- */
+
+/* Least-squares slope of y on x over rows with x in [a, b]; NAN if fewer
+ * than 3 rows. */
+static double ls_slope(const double *x, const double *y, int n, int stride,
+                       double a, double b)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, det;
+    int i, m = 0;
+    for (i = 0; i < n; i++) {
+        double u = x[i * stride], v = y[i * stride];
+        if (u < a || u > b || !isfinite(v))
+            continue;
+        sx += u;
+        sy += v;
+        sxx += u * u;
+        sxy += u * v;
+        m++;
+    }
+    if (m < 3)
+        return NAN;
+    det = m * sxx - sx * sx;
+    return det > 0 ? (m * sxy - sx * sy) / det : NAN;
+}
+
+void lce_report_plateau(const double *strain, const double *stress, int n,
+                        int stride, double *slope0, double *start,
+                        double *end)
+{
+    int i;
+    *start = *end = -1;
+    *slope0 = ls_slope(strain, stress, n, stride, 0.005, 0.03);
+    if (!(*slope0 > 0))
+        return;
+    for (i = 0; i < n; i++) {
+        double e = strain[i * stride];
+        double s = ls_slope(strain, stress, n, stride, e - 0.005, e + 0.005);
+        if (*start < 0) {
+            if (e > 0.02 && s < 0.25 * *slope0)
+                *start = e;
+        } else if (e >= *start + 0.01 && s > 0.5 * *slope0) {
+            *end = e;
+            return;
+        }
+    }
+}
+
+/* ---- the runs ---- */
+
+typedef struct run_info {
+    const char *name;     /* directory under DIR */
+    const char *label;    /* what it is */
+} run_info;
+
+enum { R_90, R_80, R_70, R_60, R_FAST, R_DISK, R_90J, R_FASTJ, R_HALF,
+       R_FINE, R_NMAIN };
+
+static const run_info main_runs[R_NMAIN] = {
+    {"film90", "90 deg, paper's SVK model"},
+    {"film80", "80 deg"},
+    {"film70", "70 deg"},
+    {"film60", "60 deg"},
+    {"film90_fast", "90 deg, 5 x faster"},
+    {"disk", "disk, radial pull"},
+    {"film90_j", "90 deg, vol_mode=j"},
+    {"film90_fast_j", "90 deg, 5 x faster, vol_mode=j"},
+    {"film90_half", "90 deg, half speed (fidelity check)"},
+    {"film90_fine", "90 deg, finer mesh (fidelity check)"},
+};
+
+#define N_SENS 9
+static const run_info sens_runs[N_SENS] = {
+    {"sens_base", "base (film90's settings to 25%: S=1, eta=0.5 Pa s, "
+                  "clamp_depth=0, frank_mode=area, rho=1000)"},
+    {"sens_S08", "S = 0.8"},
+    {"sens_eta025", "eta = 0.25 Pa s"},
+    {"sens_eta2", "eta = 2 Pa s"},
+    {"sens_clamp100", "clamp_depth = 0.1 mm"},
+    {"sens_pair", "frank_mode = pair (gamma_pair 1e-13 J)"},
+    {"sens_off", "frank_mode = off"},
+    {"sens_rho4", "rho = 4000 kg/m^3"},
+    {"sens_speed01", "speed = 0.1 m/s"},
+};
+
+/* What the report derives from one run. */
+typedef struct metrics {
+    int present, has_analysis;
+    char status[32], mesh[160], title[160];
+    long tets;
+    double speed, mass_scale, cpu_s, wall_s, final_strain, dt;
+    double onset_sin2;       /* <sin^2 phi> > 0.05 */
+    double onset_rot;        /* rot_frac > 0.01 */
+    double onset_rot_y, onset_rot_x;
+    double thr_ratio;        /* <sin^2>(e_on / 2) / <sin^2>(e_on) */
+    double first_stripes;    /* n_stripes >= 2 with line_sensed >= 0.5 */
+    double striped;          /* >= 2 stripes covering >= 90% of the line,
+                                rot_frac >= 0.5 */
+    int max_stripes;
+    double at_strain;        /* where the widths below are taken */
+    int n_at;
+    double w_mean, w_centre, w_edge, w_dft;
+    double slope0, plat_start, plat_end;
+    double mono;             /* aligned_frac >= 0.75 after the onset */
+    double clamp_l, clamp_r, centre_end;
+    double peak, peak_strain, dip, overshoot;
+    double radial0, radial_end;
+    double sin2_end, stress_end;
+} metrics;
+
+/* Reads "key: value" from DIR/summary.txt into m (what is there). */
+static void read_summary(const char *path, metrics *m)
+{
+    char line[512];
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return;
+    while (fgets(line, sizeof line, f) != NULL) {
+        char *c, *v;
+        chomp(line);
+        c = strchr(line, ':');
+        if (c == NULL || line[0] == '#')
+            continue;
+        *c = '\0';
+        v = c + 1;
+        while (*v == ' ')
+            v++;
+        if (strcmp(line, "status") == 0)
+            snprintf(m->status, sizeof m->status, "%s", v);
+        else if (strcmp(line, "mesh") == 0)
+            snprintf(m->mesh, sizeof m->mesh, "%s", v);
+        else if (strcmp(line, "title") == 0)
+            snprintf(m->title, sizeof m->title, "%s", v);
+        else if (strcmp(line, "tets") == 0)
+            m->tets = strtol(v, NULL, 10);
+        else if (strcmp(line, "speed_m_per_s") == 0)
+            m->speed = strtod(v, NULL);
+        else if (strcmp(line, "mass_scale") == 0)
+            m->mass_scale = strtod(v, NULL);
+        else if (strcmp(line, "cpu_time_s") == 0)
+            m->cpu_s = strtod(v, NULL);
+        else if (strcmp(line, "wall_time_s") == 0)
+            m->wall_s = strtod(v, NULL);
+        else if (strcmp(line, "final_strain") == 0)
+            m->final_strain = strtod(v, NULL);
+        else if (strcmp(line, "dt_s") == 0)
+            m->dt = strtod(v, NULL);
+    }
+    fclose(f);
+}
+
+/* The value of column c at row i, NAN if the column is missing. */
+static double val(const lce_report_table *t, int i, int c)
+{
+    return c >= 0 && i >= 0 && i < t->n_rows ? t->v[i][c] : NAN;
+}
+
+/* Row of t whose strain is nearest e. */
+static int row_near(const lce_report_table *t, int ce, double e)
+{
+    int i, best = -1;
+    double bd = HUGE_VAL;
+    for (i = 0; i < t->n_rows; i++) {
+        double dd = fabs(val(t, i, ce) - e);
+        if (dd < bd) {
+            bd = dd;
+            best = i;
+        }
+    }
+    return best;
+}
+
+/* Derives the metrics of run directory DIR/name. */
+static void measure_run(const char *dir, const char *name,
+                        lce_report_work *wk, metrics *m, lce_obs *plot,
+                        int *plot_n)
+{
+    char path[600];
+    lce_report_table *s = &wk->series, *a = &wk->analysis;
+    int ce, cs, cp, i, ae, arot, astr, asen, aw, awc, awe, adft, ay, ax;
+    int aal, acl, acr, acc, arad, ipk = -1;
+    lce_diag d;
+    memset(m, 0, sizeof *m);
+    m->onset_sin2 = m->onset_rot = m->first_stripes = m->striped = -1;
+    m->mono = m->plat_start = m->plat_end = m->at_strain = -1;
+    m->thr_ratio = m->overshoot = NAN;
+    snprintf(m->status, sizeof m->status, "not run");
+    snprintf(path, sizeof path, "%s/%s/summary.txt", dir, name);
+    read_summary(path, m);
+    snprintf(path, sizeof path, "%s/%s/series.csv", dir, name);
+    if (lce_report_read_csv(path, s, &d) != LCE_OK || s->n_rows < 2)
+        return;
+    m->present = 1;
+    ce = lce_report_col(s, "strain");
+    cs = lce_report_col(s, "stress_Pa");
+    cp = lce_report_col(s, "sin2phi");
+    if (ce < 0 || cs < 0 || cp < 0) {
+        m->present = 0;
+        return;
+    }
+    if (plot != NULL) {
+        *plot_n = 0;
+        for (i = 0; i < s->n_rows && i < LCE_MAX_SAMPLES; i++) {
+            memset(&plot[i], 0, sizeof plot[i]);
+            plot[i].strain = val(s, i, ce);
+            plot[i].stress = val(s, i, cs);
+            plot[i].sin2phi = val(s, i, cp);
+            (*plot_n)++;
+        }
+    }
+    lce_report_plateau(&s->v[0][ce], &s->v[0][cs], s->n_rows,
+                       LCE_REPORT_MAX_COLS, &m->slope0, &m->plat_start,
+                       &m->plat_end);
+    for (i = 0; i < s->n_rows; i++)
+        if (val(s, i, cp) > 0.05) {
+            int h;
+            m->onset_sin2 = val(s, i, ce);
+            h = row_near(s, ce, 0.5 * m->onset_sin2);
+            m->thr_ratio = val(s, h, cp) / val(s, i, cp);
+            break;
+        }
+    /* the first stress peak (overshoot) and the dip after it */
+    {
+        double lim = m->plat_start > 0 ? m->plat_start + 0.03 : 0.15;
+        m->peak = -HUGE_VAL;
+        for (i = 0; i < s->n_rows; i++)
+            if (val(s, i, ce) <= lim && val(s, i, cs) > m->peak) {
+                m->peak = val(s, i, cs);
+                m->peak_strain = val(s, i, ce);
+                ipk = i;
+            }
+        m->dip = m->peak;
+        for (i = ipk + 1; i >= 1 && i < s->n_rows; i++)
+            if (val(s, i, ce) <= m->peak_strain + 0.05 &&
+                val(s, i, cs) < m->dip)
+                m->dip = val(s, i, cs);
+        m->overshoot = m->peak - m->dip;
+    }
+    m->sin2_end = val(s, s->n_rows - 1, cp);
+    m->stress_end = val(s, s->n_rows - 1, cs);
+
+    snprintf(path, sizeof path, "%s/%s/analysis.csv", dir, name);
+    if (lce_report_read_csv(path, a, &d) != LCE_OK || a->n_rows < 1)
+        return;
+    m->has_analysis = 1;
+    ae = lce_report_col(a, "strain");
+    arot = lce_report_col(a, "rot_frac");
+    aal = lce_report_col(a, "aligned_frac");
+    astr = lce_report_col(a, "n_stripes");
+    asen = lce_report_col(a, "line_sensed");
+    aw = lce_report_col(a, "stripe_width_m");
+    awc = lce_report_col(a, "stripe_width_centre_m");
+    awe = lce_report_col(a, "stripe_width_edge_m");
+    adft = lce_report_col(a, "dft_stripe_width_m");
+    ay = lce_report_col(a, "rot_y");
+    ax = lce_report_col(a, "rot_x");
+    acl = lce_report_col(a, "sin2_clamp_left");
+    acr = lce_report_col(a, "sin2_clamp_right");
+    acc = lce_report_col(a, "sin2_centre");
+    arad = lce_report_col(a, "radial_order");
+    for (i = 0; i < a->n_rows; i++) {
+        double e = val(a, i, ae);
+        int ns = (int)val(a, i, astr);
+        if (m->onset_rot < 0 && val(a, i, arot) > 0.01) {
+            m->onset_rot = e;
+            m->onset_rot_y = val(a, i, ay);
+            m->onset_rot_x = val(a, i, ax);
+        }
+        if (val(a, i, asen) >= 0.5 && ns > m->max_stripes)
+            m->max_stripes = ns;
+        if (m->first_stripes < 0 && ns >= 2 && val(a, i, asen) >= 0.5)
+            m->first_stripes = e;
+        if (m->striped < 0 && ns >= 2 && val(a, i, asen) >= 0.9 &&
+            val(a, i, arot) >= 0.5)
+            m->striped = e;
+        if (m->mono < 0 && m->onset_rot >= 0 && val(a, i, aal) >= 0.75)
+            m->mono = e;
+    }
+    m->at_strain = m->striped >= 0 ? m->striped : m->first_stripes;
+    if (m->at_strain >= 0) {
+        int r = row_near(a, ae, m->at_strain);
+        m->n_at = (int)val(a, r, astr);
+        m->w_mean = val(a, r, aw);
+        m->w_centre = val(a, r, awc);
+        m->w_edge = val(a, r, awe);
+        m->w_dft = val(a, r, adft);
+    }
+    i = a->n_rows - 1;
+    m->clamp_l = val(a, i, acl);
+    m->clamp_r = val(a, i, acr);
+    m->centre_end = val(a, i, acc);
+    m->radial0 = val(a, 0, arad);
+    m->radial_end = val(a, i, arad);
+}
+
+/* ---- Markdown helpers ---- */
+
+/* A strain as a percentage, or a word. */
+static const char *pct(char *b, size_t n, double e)
+{
+    if (e < 0 || !isfinite(e))
+        snprintf(b, n, "none");
+    else
+        snprintf(b, n, "%.2f%%", 100.0 * e);
+    return b;
+}
+
+static const char *um(char *b, size_t n, double x)
+{
+    if (!(x > 0) || !isfinite(x))
+        snprintf(b, n, "-");
+    else
+        snprintf(b, n, "%.0f um", 1e6 * x);
+    return b;
+}
+
+static const char *where_y(double ry)
+{
+    return ry > 0.6 ? "free edges" : ry < 0.4 ? "centre line" : "spread";
+}
+
+static const char *where_x(double rx)
+{
+    return rx > 0.6 ? "near the clamps" : rx < 0.4 ? "mid-length" :
+                                                     "along the length";
+}
+
+static int file_exists(const char *p)
+{
+    FILE *f = fopen(p, "rb");
+    if (f == NULL)
+        return 0;
+    fclose(f);
+    return 1;
+}
+
+/* The status of a run in words, with the strain it stopped at. */
+static const char *status(char *b, size_t n, const metrics *m)
+{
+    if (!m->present)
+        snprintf(b, n, "not run");
+    else if (strcmp(m->status, "ok") == 0)
+        snprintf(b, n, "ok to %.1f%%", 100 * m->final_strain);
+    else
+        snprintf(b, n, "%s at %.2f%% (det F -> 0)", m->status,
+                 100 * m->final_strain);
+    return b;
+}
+
+/* The onset of a run: rot_frac > 1% and where. */
+static const char *onset(char *b, size_t n, const metrics *m)
+{
+    char t[32];
+    if (!m->present)
+        snprintf(b, n, "not run");
+    else if (m->onset_rot < 0)
+        snprintf(b, n, "none");
+    else
+        snprintf(b, n, "%s (%s, %s; rot_y %.2f, rot_x %.2f)",
+                 pct(t, sizeof t, m->onset_rot), where_y(m->onset_rot_y),
+                 where_x(m->onset_rot_x), m->onset_rot_y, m->onset_rot_x);
+    return b;
+}
+
+/* Whether the clamp regions stayed unrotated at the end of a run. */
+static const char *clamps(char *b, size_t n, const metrics *m)
+{
+    if (!m->has_analysis)
+        snprintf(b, n, "not run");
+    else
+        snprintf(b, n, "%s (clamps %.2f / %.2f, centre %.2f)",
+                 m->clamp_l < 0.5 * m->centre_end &&
+                         m->clamp_r < 0.5 * m->centre_end
+                     ? "yes" : "no",
+                 m->clamp_l, m->clamp_r, m->centre_end);
+    return b;
+}
+
+static int has_threshold(const metrics *m)
+{
+    return m->onset_sin2 > 0 && m->thr_ratio < 0.05;
+}
+
+/* One row of the main table: quantity, paper, two columns, definition. */
+static void row(FILE *f, const char *q, const char *paper, const char *a,
+                const char *b)
+{
+    fprintf(f, "| %s | %s | %s | %s |\n", q, paper, a, b);
+}
+
+/* Writes the fidelity table of the main runs. */
+static void fidelity_table(FILE *f, const metrics *mm, double *cpu_total)
+{
+    int i;
+    fprintf(f, "| run | what | mesh (tets) | speed (x paper) | mass scale | "
+               "dt | status | CPU s | wall s |\n");
+    fprintf(f, "|---|---|---|---|---|---|---|---|---|\n");
+    for (i = 0; i < R_NMAIN; i++) {
+        const metrics *m = &mm[i];
+        char st[64];
+        double paper = i == R_FAST || i == R_FASTJ ? 5e-3 : 1e-3;
+        if (!m->present) {
+            fprintf(f, "| %s | %s | - | - | - | - | not run | - | - |\n",
+                    main_runs[i].name, main_runs[i].label);
+            continue;
+        }
+        *cpu_total += m->cpu_s;
+        if (i == R_DISK)
+            fprintf(f, "| %s | %s | %s (%ld) | %g m/s (paper: not given) |"
+                       " %g | %.3g s | %s | %.0f | %.0f |\n",
+                    main_runs[i].name, main_runs[i].label, m->mesh, m->tets,
+                    m->speed, m->mass_scale, m->dt,
+                    status(st, sizeof st, m), m->cpu_s, m->wall_s);
+        else
+            fprintf(f, "| %s | %s | %s (%ld) | %g m/s (%.0f x) | %g | %.3g s"
+                       " | %s | %.0f | %.0f |\n",
+                    main_runs[i].name, main_runs[i].label, m->mesh, m->tets,
+                    m->speed, m->speed / paper, m->mass_scale, m->dt,
+                    status(st, sizeof st, m), m->cpu_s, m->wall_s);
+    }
+}
+
+/* A short line of key numbers of a 90-degree run for the comparisons. */
+static void key_cols(FILE *f, const metrics *m)
+{
+    char a[32], b[32], c[32], e[32], g[32], h[32];
+    if (!m->present) {
+        fprintf(f, " not run | | | | | | | |\n");
+        return;
+    }
+    fprintf(f, " %s | %s | %s | %d | %s | %s | %.1f | %s |\n",
+            pct(a, sizeof a, m->onset_rot), pct(b, sizeof b, m->striped),
+            pct(c, sizeof c, m->plat_start), m->n_at,
+            um(e, sizeof e, m->w_centre), um(g, sizeof g, m->w_dft),
+            m->peak / 1e3, status(h, sizeof h, m));
+}
+
+/* Difference row b - a of the key numbers. */
+static void diff_cols(FILE *f, const metrics *a, const metrics *b)
+{
+    if (!a->present || !b->present) {
+        fprintf(f, " - | - | - | - | - | - | - | |\n");
+        return;
+    }
+    fprintf(f, " %+.2f | %+.2f | %+.2f | %+d | %+.0f um | %+.0f um | %+.1f |"
+               " |\n",
+            a->onset_rot >= 0 && b->onset_rot >= 0
+                ? 100 * (b->onset_rot - a->onset_rot) : NAN,
+            a->striped >= 0 && b->striped >= 0
+                ? 100 * (b->striped - a->striped) : NAN,
+            a->plat_start >= 0 && b->plat_start >= 0
+                ? 100 * (b->plat_start - a->plat_start) : NAN,
+            b->n_at - a->n_at, 1e6 * (b->w_centre - a->w_centre),
+            1e6 * (b->w_dft - a->w_dft), (b->peak - a->peak) / 1e3);
+}
+
+static const char key_head[] =
+    "| run | onset (rot > 1%) | whole film striped | plateau start | "
+    "stripes on the line | stripe width (centre) | stripe width (DFT) | "
+    "peak stress kPa | status |\n|---|---|---|---|---|---|---|---|---|\n";
+
+/* Links to the polariser images a run wrote (the strains the paper
+ * shows, and a few more). */
+static void images(FILE *f, const char *dir, const char *name)
+{
+    static const char *const at[] = {"0.05", "0.085", "0.09", "0.1", "0.12",
+                                     "0.15", "0.2", "0.25", "0.3", "0.35"};
+    char path[600];
+    size_t i;
+    int any = 0;
+    for (i = 0; i < sizeof at / sizeof at[0]; i++) {
+        snprintf(path, sizeof path, "%s/%s/polariser_e%s.png", dir, name,
+                 at[i]);
+        if (!file_exists(path))
+            continue;
+        fprintf(f, "%s[%s%%](%s/polariser_e%s.png)", any ? ", " : "",
+                at[i], name, at[i]);
+        any = 1;
+    }
+    if (!any)
+        fprintf(f, "(none)");
+}
+
+/* The body of report.md. */
+static void write_body(FILE *f, const char *dir, const metrics *mm,
+                       const metrics *ms)
+{
+    char b1[160], b2[160], t1[32], t2[32];
+    const metrics *m90 = &mm[R_90], *mj = &mm[R_90J];
+    double cpu = 0;
+    int i;
+    char date[64];
+    time_t now = time(NULL);
+    struct tm *tm = gmtime(&now);
+    if (tm == NULL || strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", tm)
+                          == 0)
+        snprintf(date, sizeof date, "(unknown date)");
+
+    fprintf(f, "# Reproduction of Mbanga et al., \"Modeling elastic "
+               "instabilities in nematic elastomers\"\n\n");
+    fprintf(f, "Written by `lce report %s` on %s from the runs of `make "
+               "paper` (definitions at the end; methods in "
+               "meshes/scenes/paper/README.md).\n\n", dir, date);
+    fprintf(f, "## Fidelity and accelerations\n\n");
+    fidelity_table(f, mm, &cpu);
+    for (i = 0; i < N_SENS; i++)
+        if (ms[i].present)
+            cpu += ms[i].cpu_s;
+    fprintf(f, "\nThe paper: ~78 000 tets (film), 1 mm/s and 5 mm/s, "
+               "dt = 1e-8 s, physical mass.  Total processor time of all "
+               "runs here (including the sensitivity runs): %.0f s "
+               "(%.1f min; on 2 cores about half that in wall time when "
+               "the machine is otherwise idle).\n\n", cpu, cpu / 60);
+
+    fprintf(f, "## The paper's numbers beside ours (90 degrees)\n\n");
+    fprintf(f, "| quantity | paper | this code: SVK (the paper's model) | "
+               "this code: vol_mode=j |\n|---|---|---|---|\n");
+    row(f, "run", "-", status(b1, sizeof b1, m90), status(b2, sizeof b2, mj));
+    row(f, "rotation begins (rotated volume > 1%), where", "8.5%, at the "
+        "free edges", onset(b1, sizeof b1, m90), onset(b2, sizeof b2, mj));
+    row(f, "<sin^2 phi> > 0.05", "(Fig. 2: at the plateau's start)",
+        pct(b1, sizeof b1, m90->onset_sin2), pct(b2, sizeof b2,
+                                                  mj->onset_sin2));
+    row(f, "whole film striped (>= 2 stripes covering >= 90% of the "
+        "mid-length line, rotated volume >= 50%)",
+        "9%", pct(b1, sizeof b1, m90->striped), pct(b2, sizeof b2,
+                                                     mj->striped));
+    snprintf(b1, sizeof b1, "%d (at %s)", m90->n_at,
+             pct(t1, sizeof t1, m90->at_strain));
+    snprintf(b2, sizeof b2, "%d (at %s)", mj->n_at,
+             pct(t2, sizeof t2, mj->at_strain));
+    row(f, "stripes across the width at mid-length", "(~20 in Fig. 1: 0.5 mm "
+        "/ 25 um)", b1, b2);
+    {
+        char c1[32];
+        snprintf(b1, sizeof b1, "%s (mean %s, DFT %s)",
+                 um(t1, sizeof t1, m90->w_centre),
+                 um(t2, sizeof t2, m90->w_mean),
+                 um(c1, sizeof c1, m90->w_dft));
+    }
+    {
+        char c1[32], c2[32], c3[32], out[160];
+        snprintf(out, sizeof out, "%s (mean %s, DFT %s)",
+                 um(c1, sizeof c1, mj->w_centre),
+                 um(c2, sizeof c2, mj->w_mean), um(c3, sizeof c3, mj->w_dft));
+        row(f, "stripe width near the centre", "~25 um", b1, out);
+    }
+    snprintf(b1, sizeof b1, "%s (edge %s / centre %s)",
+             m90->w_edge > 1.1 * m90->w_centre && m90->w_centre > 0 ? "yes"
+                                                                    : "no",
+             um(t1, sizeof t1, m90->w_edge), um(t2, sizeof t2,
+                                                 m90->w_centre));
+    {
+        char c1[32], c2[32], out[160];
+        snprintf(out, sizeof out, "%s (edge %s / centre %s)",
+                 mj->w_edge > 1.1 * mj->w_centre && mj->w_centre > 0 ? "yes"
+                                                                   : "no",
+                 um(c1, sizeof c1, mj->w_edge), um(c2, sizeof c2,
+                                                    mj->w_centre));
+        row(f, "stripes wider near the free edges", "yes, slightly", b1,
+            out);
+    }
+    row(f, "plateau starts (slope < 25% of the initial slope)", "~8.5%",
+        pct(b1, sizeof b1, m90->plat_start), pct(b2, sizeof b2,
+                                                  mj->plat_start));
+    if (m90->plat_start >= 0 && m90->plat_end < 0)
+        snprintf(b1, sizeof b1, "not before the run's end (%.1f%%)",
+                 100 * m90->final_strain);
+    else
+        pct(b1, sizeof b1, m90->plat_end);
+    if (mj->plat_start >= 0 && mj->plat_end < 0)
+        snprintf(b2, sizeof b2, "not before the run's end (%.1f%%)",
+                 100 * mj->final_strain);
+    else
+        pct(b2, sizeof b2, mj->plat_end);
+    row(f, "plateau ends (slope back above 50%)", "over 30%", b1, b2);
+    row(f, "monodomain again (>= 75% of the volume within 18 deg of x)",
+        "35%", pct(b1, sizeof b1, m90->mono), pct(b2, sizeof b2, mj->mono));
+    clamps(b1, sizeof b1, m90);
+    clamps(b2, sizeof b2, mj);
+    row(f, "clamp regions stay unrotated (mean sin^2 phi within 0.1 mm of "
+        "each clamp vs the central half, at the run's end)",
+        "yes (near the clamps the director does not fully realign)", b1, b2);
+
+    fprintf(f, "\n## Other angles (paper: 60, 70, 80 degrees show no "
+               "plateau, no threshold, no stripes; the director rotates "
+               "smoothly)\n\n");
+    fprintf(f, "| angle | plateau? (start) | threshold? (<sin^2>(e/2) / "
+               "<sin^2>(e) at e = <sin^2> > 0.05) | stripes? (most runs of "
+               "one sense on the line) | <sin^2 phi> at the end | status |\n"
+               "|---|---|---|---|---|---|\n");
+    for (i = R_90; i <= R_60; i++) {
+        const metrics *m = &mm[i];
+        if (!m->present) {
+            fprintf(f, "| %s | not run | | | | |\n", main_runs[i].label);
+            continue;
+        }
+        fprintf(f, "| %s | %s (%s) | %s (ratio %.3g at %s) | %s (%d) | %.3f "
+                   "| %s |\n", main_runs[i].label,
+                m->plat_start >= 0 ? "yes" : "no",
+                pct(t1, sizeof t1, m->plat_start),
+                has_threshold(m) ? "yes" : "no", m->thr_ratio,
+                pct(t2, sizeof t2, m->onset_sin2),
+                m->max_stripes >= 2 ? "yes" : "no", m->max_stripes,
+                m->sin2_end, status(b1, sizeof b1, m));
+    }
+
+    fprintf(f, "\n## Strain rate (paper Fig. 5: at 5 mm/s a significant "
+               "stress overshoot, stripes at 15%%)\n\n");
+    fprintf(f, "| run | rotation onset | stripes from | peak stress kPa (at) "
+               "| dip after it kPa | overshoot kPa | status |\n"
+               "|---|---|---|---|---|---|---|\n");
+    {
+        static const int rr[4] = {R_90, R_FAST, R_90J, R_FASTJ};
+        int k;
+        for (k = 0; k < 4; k++) {
+            const metrics *m = &mm[rr[k]];
+            char c1[32], c2[32], c3[32];
+            if (!m->present) {
+                fprintf(f, "| %s | not run | | | | | |\n",
+                        main_runs[rr[k]].name);
+                continue;
+            }
+            fprintf(f, "| %s | %s | %s | %.1f (%s) | %.1f | %.1f | %s |\n",
+                    main_runs[rr[k]].name, pct(c1, sizeof c1, m->onset_rot),
+                    pct(c2, sizeof c2, m->first_stripes), m->peak / 1e3,
+                    pct(c3, sizeof c3, m->peak_strain), m->dip / 1e3,
+                    m->overshoot / 1e3, status(b1, sizeof b1, m));
+        }
+    }
+    fprintf(f, "\n![stress and rotation at the two speeds](rate.svg)\n");
+
+    fprintf(f, "\n## Disk (paper Fig. 6: the director becomes radial)\n\n");
+    if (mm[R_DISK].present && mm[R_DISK].has_analysis)
+        fprintf(f, "Radial order <(n . r_hat)^2> (1 radial, 0.5 the uniform "
+                   "initial state): %.3f at the start, %.3f at %.1f%% "
+                   "radial strain (%s).\n",
+                mm[R_DISK].radial0, mm[R_DISK].radial_end,
+                100 * mm[R_DISK].final_strain,
+                status(b1, sizeof b1, &mm[R_DISK]));
+    else
+        fprintf(f, "not run\n");
+
+    fprintf(f, "\n## Fidelity: the accelerations' measured effect\n\n");
+    fprintf(f, "Each row is the difference of one acceleration against a "
+               "run of higher fidelity (percentage points of strain, um, "
+               "kPa).\n\n");
+    fprintf(f, "%s", key_head);
+    fprintf(f, "| film90 (%s, %g m/s) |", m90->mesh, m90->speed);
+    key_cols(f, m90);
+    fprintf(f, "| film90_half (%s, %g m/s) |", mm[R_HALF].mesh,
+            mm[R_HALF].speed);
+    key_cols(f, &mm[R_HALF]);
+    fprintf(f, "| film90_fine (%s, %g m/s) |", mm[R_FINE].mesh,
+            mm[R_FINE].speed);
+    key_cols(f, &mm[R_FINE]);
+    fprintf(f, "| effect of 2 x the speed (film90 - film90_half) |");
+    diff_cols(f, &mm[R_HALF], m90);
+    fprintf(f, "| effect of the coarser mesh (film90 - film90_fine) |");
+    diff_cols(f, &mm[R_FINE], m90);
+
+    fprintf(f, "\n## Sensitivity (%s, 0.2 m/s, the paper's SVK model; "
+               "one key changed per run)\n\n", ms[0].mesh);
+    fprintf(f, "%s", key_head);
+    for (i = 0; i < N_SENS; i++) {
+        fprintf(f, "| %s: %s |", sens_runs[i].name, sens_runs[i].label);
+        key_cols(f, &ms[i]);
+    }
+
+    fprintf(f, "\n## Images (crossed polarisers; blue: director along a "
+               "polariser, red: at 45 degrees)\n\n");
+    for (i = 0; i < R_NMAIN; i++) {
+        if (!mm[i].present)
+            continue;
+        fprintf(f, "* %s (%s): ", main_runs[i].name, main_runs[i].label);
+        images(f, dir, main_runs[i].name);
+        fprintf(f, "; [stress-strain](%s/stress_strain.svg)\n",
+                main_runs[i].name);
+    }
+
+    fprintf(f, "\n## Definitions\n\n");
+    fprintf(f, "* phi: lab-frame angle between an element's director "
+               "(R n, F = R U) and its initial direction n0.  Rotated: "
+               "sin^2 phi > 0.1.  Sense: sign((n.n0)(n x n0)_z) while "
+               "0.01 < sin^2 phi < 0.95.\n");
+    fprintf(f, "* Stripes: the sense sampled at 256 points across the "
+               "width at mid-length (nearest element centroid, deformed "
+               "coordinates); a stripe is a run of one sense (points "
+               "without a sense skipped).  Stripe width at the centre / "
+               "edge: mean run length of the runs whose middle is within / "
+               "beyond a quarter of the width from the centre line; DFT: "
+               "half the dominant wavelength of the sense.  Taken at the "
+               "'whole film striped' strain (else the first strain with "
+               ">= 2 stripes).\n");
+    fprintf(f, "* Onset location: volume mean of |Y|/(W/2) (rot_y: 1 at "
+               "the free edges, 0.5 uniform) and |X|/(L/2) (rot_x: 1 at the "
+               "clamps) of the rotated elements, reference coordinates, at "
+               "the first row with more than 1%% rotated.\n");
+    fprintf(f, "* Plateau: local stress-strain slope (least squares over "
+               "+-0.5%% strain) below 25%% of the initial slope (0.5-3%%); "
+               "its end: back above 50%%.  Overshoot: the first peak (up to "
+               "3%% past the plateau start) minus the lowest stress in the "
+               "5%% after it.\n");
+    fprintf(f, "* Threshold: <sin^2 phi> at half the strain where it first "
+               "exceeds 0.05, divided by its value there: < 0.05 is a "
+               "threshold (smooth rotation from zero gives ~0.25-0.5).\n");
+    fprintf(f, "* Status unstable: the run stopped when an element's det F "
+               "reached 0 (the St Venant-Kirchhoff collapse, src/README.md "
+               "section 2); its numbers are those up to that strain.\n");
+}
+
+/* Writes DIR/rate.svg: the 90-degree runs at the two speeds. */
+static int write_rate_svg(const char *dir, lce_report_work *wk,
+                          const metrics *mm, lce_diag *d)
+{
+    static const int rr[4] = {R_90, R_FAST, R_90J, R_FASTJ};
+    const lce_obs *series[4];
+    const char *labels[4];
+    int n[4], k, c = 0;
+    char path[600];
+    for (k = 0; k < 4; k++)
+        if (mm[rr[k]].present && wk->plot_n[k] > 0) {
+            series[c] = wk->plot[k];
+            n[c] = wk->plot_n[k];
+            labels[c] = main_runs[rr[k]].name;
+            c++;
+        }
+    if (c == 0)
+        return LCE_OK;
+    snprintf(path, sizeof path, "%s/rate.svg", dir);
+    return lce_svg_write_curves(path, "Strain rate: 90 deg film at two "
+                                "pull speeds (paper Fig. 5)", series, n,
+                                labels, c, d);
+}
+
+int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d)
+{
+    static metrics mm[R_NMAIN], ms[N_SENS];
+    char path[600];
+    lce_outfile o;
+    int i, any = 0, rc;
+    if (strlen(dir) > 400)
+        return lce_diag_set(d, LCE_ERR_RANGE, "report directory name longer "
+                            "than 400 bytes");
+    for (i = 0; i < 4; i++)
+        wk->plot_n[i] = 0;
+    for (i = 0; i < R_NMAIN; i++) {
+        int k = i == R_90 ? 0 : i == R_FAST ? 1 : i == R_90J ? 2 :
+                i == R_FASTJ ? 3 : -1;
+        measure_run(dir, main_runs[i].name, wk, &mm[i],
+                    k >= 0 ? wk->plot[k] : NULL,
+                    k >= 0 ? &wk->plot_n[k] : NULL);
+        any |= mm[i].present;
+    }
+    for (i = 0; i < N_SENS; i++) {
+        measure_run(dir, sens_runs[i].name, wk, &ms[i], NULL, NULL);
+        any |= ms[i].present;
+    }
+    if (!any)
+        return lce_diag_set(d, LCE_ERR_IO, "%s: no run results found (expected "
+                            "%s/film90/series.csv etc.; run make paper)", dir,
+                            dir);
+    rc = write_rate_svg(dir, wk, mm, d);
+    if (rc != LCE_OK)
+        return rc;
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    rc = lce_outfile_open(&o, path, "w", d);
+    if (rc != LCE_OK)
+        return rc;
+    write_body(o.f, dir, mm, ms);
+    return lce_outfile_commit(&o, d);
+}

@@ -1,0 +1,325 @@
+/*
+ * test_paper.c -- issue 5: the director-field analysis on hand-built
+ * fields (bands of alternating sense, a radial disk), the report's CSV
+ * reader and plateau finder, and a reduced reproduction of the paper
+ * through the public API: the coarse film pulled at 90 and 60 degrees
+ * must show (90) a rotation threshold, a stress plateau and stripes of
+ * alternating sense across the width, and (60) none of these.  (~25 s of
+ * processor time on an idle core: two runs of ~2.5e4 steps on 3 853 tets.)
+ */
+#include "test.h"
+#include "test_util.h"
+
+#include "lce/analysis.h"
+#include "lce/report.h"
+#include "lce/sim.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* The big state on the heap (tests may allocate; the static data of the
+ * test binary is near the 2 GB limit of the default code model), allocated
+ * once by have_state() and kept for the run. */
+static lce_mesh *mesh_p;
+static lce_world *world_p;
+static lce_report_table *table_p;
+#define mesh (*mesh_p)
+#define world (*world_p)
+#define table (*table_p)
+
+static int have_state(void)
+{
+    if (world_p == NULL) {
+        world_p = (lce_world *)calloc(1, sizeof *world_p);
+        mesh_p = (lce_mesh *)calloc(1, sizeof *mesh_p);
+        table_p = (lce_report_table *)calloc(1, sizeof *table_p);
+    }
+    return world_p != NULL && mesh_p != NULL && table_p != NULL;
+}
+
+#define ENSURE_OK(expr)                                                    \
+    do {                                                                   \
+        int rc_ = (expr);                                                  \
+        if (rc_ != 0)                                                      \
+            fprintf(stderr, "  rc %d: %s\n", rc_, d.msg);                 \
+        ENSURE(rc_ == 0);                                                  \
+    } while (0)
+
+/* Reference centroid of tet t. */
+static void centroid(int32_t t, double c[3])
+{
+    int q;
+    c[0] = c[1] = c[2] = 0;
+    for (q = 0; q < 4; q++) {
+        c[0] += 0.25 * mesh.x[mesh.tet[t][q]];
+        c[1] += 0.25 * mesh.y[mesh.tet[t][q]];
+        c[2] += 0.25 * mesh.z[mesh.tet[t][q]];
+    }
+}
+
+static void sense_is_even_in_n(void)
+{
+    double n0[3] = {0, 1, 0}, a[3] = {0.5, 0.8660254037844386, 0};
+    double b[3] = {-0.5, -0.8660254037844386, 0};
+    double c[3] = {-0.5, 0.8660254037844386, 0}, x[3] = {1, 0, 0};
+    double small[3] = {0.05, 0.99874921777190895, 0};
+    ENSURE(lce_analysis_sense(a, n0) == 1);    /* rotated towards +x */
+    ENSURE(lce_analysis_sense(b, n0) == 1);    /* same director, -n */
+    ENSURE(lce_analysis_sense(c, n0) == -1);   /* the other sense */
+    ENSURE(lce_analysis_sense(n0, n0) == 0);   /* unrotated */
+    ENSURE(lce_analysis_sense(small, n0) == 0);/* sin^2 = 0.0025 < 0.01 */
+    ENSURE(lce_analysis_sense(x, n0) == 0);    /* fully realigned */
+}
+
+/* Bands of width Ly/6 across the width (y) of a 1.5 x 0.5 x 0.05 mm box,
+ * director at +-30 degrees from y alternately: 6 stripes of width Ly/6
+ * everywhere, rotated volume 1, the two senses balanced. */
+static void stripes_bands(void)
+{
+    lce_params p;
+    lce_analysis a;
+    lce_diag d;
+    const double Ly = 0.5e-3, bw = Ly / 6, dy = Ly / LCE_ANALYSIS_LINE;
+    int32_t t;
+    int k, changes = 0;
+    ENSURE(have_state());
+    ENSURE(lce_test_box(&mesh, 6, 24, 1, 1.5e-3, Ly, 0.05e-3, 0.0) == 0);
+    lce_params_default(&p);
+    p.load = LCE_LOAD_FILM;
+    p.angle_deg = 90;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    for (t = 0; t < world.n_tets; t++) {
+        double c[3];
+        int band;
+        centroid(t, c);
+        band = (int)floor(c[1] / bw);
+        world.nx[t] = (lce_real)((band % 2 ? -1 : 1) * 0.5);
+        world.ny[t] = (lce_real)0.8660254037844386;
+        world.nz[t] = 0;
+    }
+    ENSURE_OK(lce_analysis_measure(&world, &a, &d));
+    ENSURE(a.n_stripes == 6);
+    ENSURE_NEAR(a.line_width, Ly, 1e-12);
+    ENSURE_NEAR(a.line_sensed, 1.0, 1e-12);
+    ENSURE_NEAR(a.stripe_width, bw, 1e-12);
+    ENSURE_NEAR(a.stripe_width_centre, bw, dy);
+    ENSURE_NEAR(a.stripe_width_edge, bw, dy);
+    ENSURE_NEAR(a.dft_stripe_width, bw, 1e-12);
+    ENSURE_NEAR(a.rot_frac, 1.0, 1e-12);
+    ENSURE_NEAR(a.sense_balance, 0.0, 1e-12);
+    ENSURE_NEAR(a.rot_y, 0.5, 0.02);   /* spread uniformly across y */
+    for (k = 1; k < LCE_ANALYSIS_LINE; k++)
+        changes += a.line_s[k] != a.line_s[k - 1];
+    ENSURE(changes == 5);
+    /* one band of the other sense only at the free edges: nucleation at
+     * the edges reads rot_y near 1 */
+    for (t = 0; t < world.n_tets; t++) {
+        double c[3];
+        centroid(t, c);
+        if (c[1] > bw && c[1] < Ly - bw) {
+            world.nx[t] = 0;
+            world.ny[t] = 1;
+        }
+    }
+    ENSURE_OK(lce_analysis_measure(&world, &a, &d));
+    ENSURE(a.n_stripes == 2);
+    ENSURE_NEAR(a.rot_frac, 2.0 / 6.0, 1e-9);
+    ENSURE(a.rot_y > 0.8);
+    ENSURE_NEAR(a.stripe_width_edge, bw, dy);
+    ENSURE(a.stripe_width_centre == 0.0);
+}
+
+/* Disk: a radial field gives (n . r_hat)^2 = 1, the uniform initial field
+ * along y gives 0.5 (up to the mesh's discreteness), an azimuthal one 0. */
+static void radial_order_disk(void)
+{
+    lce_params p;
+    lce_analysis a;
+    lce_diag d;
+    int32_t t;
+    ENSURE(have_state());
+    ENSURE_OK(lce_mesh_read(&mesh, "meshes/disk_coarse.lcem", &d));
+    lce_params_default(&p);
+    p.load = LCE_LOAD_DISK;
+    p.angle_deg = 90;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    ENSURE_OK(lce_analysis_measure(&world, &a, &d));
+    ENSURE_NEAR(a.radial_order, 0.5, 0.01);
+    ENSURE_NEAR(a.rot_frac, 0.0, 1e-12);
+    for (t = 0; t < world.n_tets; t++) {
+        double c[3], r;
+        centroid(t, c);
+        c[0] -= world.disk_center[0];
+        c[1] -= world.disk_center[1];
+        r = sqrt(c[0] * c[0] + c[1] * c[1]);
+        world.nx[t] = (lce_real)(c[0] / r);
+        world.ny[t] = (lce_real)(c[1] / r);
+        world.nz[t] = 0;
+    }
+    ENSURE_OK(lce_analysis_measure(&world, &a, &d));
+    ENSURE_NEAR(a.radial_order, 1.0, 1e-9);
+    for (t = 0; t < world.n_tets; t++) {
+        lce_real x = world.nx[t];
+        world.nx[t] = -world.ny[t];
+        world.ny[t] = x;
+    }
+    ENSURE_OK(lce_analysis_measure(&world, &a, &d));
+    ENSURE_NEAR(a.radial_order, 0.0, 1e-9);
+}
+
+/* The report's CSV reader and the plateau finder on a made-up curve:
+ * slope 1e6 Pa to 10%, 1e4 Pa to 30%, 1e6 Pa after. */
+static void report_csv_plateau(void)
+{
+    char path[512];
+    FILE *f;
+    lce_diag d;
+    double slope0, start, end;
+    int i;
+    ENSURE(have_state());
+    snprintf(path, sizeof path, "%s/paper_curve.csv", lce_test_tmp);
+    f = fopen(path, "w");
+    ENSURE(f != NULL);
+    fprintf(f, "step,strain,stress_Pa\n");
+    for (i = 0; i <= 160; i++) {
+        double e = 0.0025 * i;
+        double s = e < 0.1 ? 1e6 * e
+                   : e < 0.3 ? 1e5 + 1e4 * (e - 0.1)
+                             : 1e5 + 2e3 + 1e6 * (e - 0.3);
+        fprintf(f, "%d,%.9g,%.9g\n", i, e, s);
+    }
+    ENSURE(fclose(f) == 0);
+    ENSURE_OK(lce_report_read_csv(path, &table, &d));
+    ENSURE(table.n_rows == 161 && table.n_cols == 3);
+    ENSURE(lce_report_col(&table, "stress_Pa") == 2);
+    ENSURE(lce_report_col(&table, "nope") == -1);
+    lce_report_plateau(&table.v[0][1], &table.v[0][2], table.n_rows,
+                       LCE_REPORT_MAX_COLS, &slope0, &start, &end);
+    ENSURE_REL(slope0, 1e6, 1e-9);
+    /* the +-0.5% window straddles the kink: the slope falls below 25% of
+     * slope0 between 10% and 10.5% */
+    ENSURE(start > 0.099 && start < 0.106);
+    ENSURE(end > 0.295 && end < 0.302);
+    /* a malformed row is refused with its line number */
+    f = fopen(path, "a");
+    ENSURE(f != NULL);
+    fprintf(f, "161,0.4025,abc\n");
+    ENSURE(fclose(f) == 0);
+    ENSURE(lce_report_read_csv(path, &table, &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, ":163:") != NULL);
+    remove(path);
+}
+
+/* Pulls the coarse film (3 853 tets, 0.2 m/s as meshes/scenes/paper/
+ * sens.scene) at angle_deg to strain e_end, recording strain, stress and
+ * <sin^2 phi> every 0.0025 and the analysis at e_look. */
+static int pull(double angle, double e_end, double e_look, int *n,
+                double *strain, double *stress, double *sin2,
+                lce_analysis *at, lce_diag *d)
+{
+    lce_params p;
+    lce_obs o;
+    double de_step, next = 0.0025;
+    int rc, looked = 0;
+    rc = lce_mesh_read(&mesh, "meshes/film_coarse.lcem", d);
+    if (rc != LCE_OK)
+        return rc;
+    lce_params_default(&p);
+    p.load = LCE_LOAD_FILM;
+    p.angle_deg = angle;
+    p.speed = 0.2;
+    rc = lce_world_init(&world, &mesh, &p, d);
+    if (rc != LCE_OK)
+        return rc;
+    de_step = p.speed * world.dt / world.gauge0;
+    *n = 0;
+    for (;;) {
+        double e = lce_world_strain(&world);
+        int64_t k = (int64_t)ceil((next - e) / de_step);
+        rc = lce_world_step(&world, k < 1 ? 1 : k, d);
+        if (rc != LCE_OK)
+            return rc;
+        lce_world_observe(&world, &o);
+        strain[*n] = o.strain;
+        stress[*n] = o.stress;
+        sin2[*n] = o.sin2phi;
+        (*n)++;
+        if (!looked && o.strain >= e_look - 0.5 * de_step) {
+            rc = lce_analysis_measure(&world, at, d);
+            if (rc != LCE_OK)
+                return rc;
+            looked = 1;
+        }
+        if (o.strain >= e_end - 0.5 * de_step || *n >= 200)
+            return LCE_OK;
+        next += 0.0025;
+    }
+}
+
+/* <sin^2 phi> at half the strain where it first exceeds 0.02 over its
+ * value there, or -1 if it never does (the report's threshold measure,
+ * with the level lowered from 0.05 to 0.02 so that the short 60-degree
+ * run reaches it: its director turns ~0.85 degrees per % of strain). */
+static double threshold_ratio(const double *e, const double *s2, int n)
+{
+    int i, j;
+    for (i = 0; i < n; i++)
+        if (s2[i] > 0.02) {
+            double h = 0.5 * e[i];
+            for (j = 0; j < i && e[j + 1] <= h; j++)
+                ;
+            return s2[j] / s2[i];
+        }
+    return -1;
+}
+
+static double e90[200], s90[200], p90[200], e60[200], s60[200], p60[200];
+
+/* The paper's signatures on the coarse film: 90 degrees gives a threshold
+ * (<sin^2 phi> ~ 0 until ~11%, then a jump), a plateau (the slope falls
+ * below a quarter of the initial one), and stripes: the sense alternates
+ * across the width (>= 3 runs on the mid-length line) with the two senses
+ * near balance; 60 degrees gives none of these: smooth rotation from the
+ * start, no plateau, one sense everywhere. */
+static void signatures_90_60(void)
+{
+    lce_analysis a90, a60;
+    lce_diag d;
+    int n90, n60;
+    double slope0, start, end, r90, r60;
+    ENSURE(have_state());
+    /* (the coarse film collapses at 17.7% at 90 degrees: SVK, src/README
+     * section 2) */
+    ENSURE_OK(pull(90, 0.145, 0.14, &n90, e90, s90, p90, &a90, &d));
+    ENSURE_OK(pull(60, 0.12, 0.12, &n60, e60, s60, p60, &a60, &d));
+    /* 90: threshold */
+    r90 = threshold_ratio(e90, p90, n90);
+    ENSURE(r90 >= 0 && r90 < 0.05);
+    ENSURE(p90[20] < 1e-3);                     /* 5% strain: ~3e-5 */
+    ENSURE(p90[n90 - 1] > 0.1);
+    /* 90: plateau */
+    lce_report_plateau(e90, s90, n90, 1, &slope0, &start, &end);
+    ENSURE(start > 0.05 && start < 0.15);
+    /* 90: stripes of alternating sense across the width */
+    ENSURE(a90.n_stripes >= 3);
+    ENSURE(a90.line_sensed > 0.5);
+    ENSURE(fabs(a90.sense_balance) < 0.5);
+    /* 60: no threshold, no plateau, one sense */
+    r60 = threshold_ratio(e60, p60, n60);
+    ENSURE(r60 > 0.1);
+    ENSURE(p60[20] > 2e-3);                     /* oracle: 5.8e-3 */
+    lce_report_plateau(e60, s60, n60, 1, &slope0, &start, &end);
+    ENSURE(start < 0);
+    ENSURE(a60.n_stripes <= 1);
+    ENSURE(a60.line_sensed > 0.5);
+    ENSURE(fabs(a60.sense_balance) > 0.9);
+}
+
+const lce_test_case lce_suite_paper[] = {
+    {"sense_is_even_in_n", sense_is_even_in_n},
+    {"stripes_bands", stripes_bands},
+    {"radial_order_disk", radial_order_disk},
+    {"report_csv_plateau", report_csv_plateau},
+    {"signatures_90_60", signatures_90_60},
+    {NULL, NULL},
+};
