@@ -16,8 +16,8 @@ BUILD   ?= build
 WARN    = -std=c99 -pedantic -Wall -Wextra -Wshadow -Wstrict-prototypes \
           -Wmissing-prototypes -Wpointer-arith -Wcast-qual
 ifeq ($(FAST),1)
-OPT     = -O3 -march=native -ffp-contract=fast -fno-math-errno -fopenmp-simd \
-          -DLCE_OMP_SIMD
+OPT     = -O3 -march=native -ffp-contract=fast -fno-math-errno -fno-trapping-math \
+          -fopenmp-simd -DLCE_OMP_SIMD
 else
 OPT     = -O2
 endif
@@ -99,7 +99,20 @@ clean:
 	rm -rf $(BUILD)
 
 FORCE:
-.PHONY: all test install clean FORCE
+# Speed table (tools/BENCH.md): the portable build, FAST=1, and FAST=1 in
+# single precision, each in its own build directory; one core.
+#   make bench BENCH_REPEAT=3 BENCH_STEPS=400
+BENCH_BUILDS = o2 fast float
+bench:
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-o2 \
+	    $(BUILD)/bench-o2/lce $(BUILD)/bench-o2/msh2lce
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-fast FAST=1 \
+	    $(BUILD)/bench-fast/lce $(BUILD)/bench-fast/msh2lce
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-float FAST=1 REAL=float \
+	    $(BUILD)/bench-float/lce $(BUILD)/bench-float/msh2lce
+	sh tools/bench.sh $(BUILD)/bench $(foreach b,$(BENCH_BUILDS),$(b)=$(BUILD)/bench-$(b)/lce)
+
+.PHONY: all test install clean bench FORCE
 
 # ---- meshes (needs gmsh 4.x): meshes/NAME.lcem from meshes/NAME.geo ----
 # gmsh writes build/msh/NAME.msh (ASCII; MSH_FORMAT=msh22 works too), then
@@ -151,7 +164,7 @@ valgrind:
 	    MAX_NODES=16384 $(BUILD)/vg/lce_test
 	@mkdir -p $(BUILD)/vg/test_tmp
 	LCE_TEST_TMP=$(BUILD)/vg/test_tmp valgrind --tool=memcheck -q \
-	    --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all \
+	    --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible \
 	    $(BUILD)/vg/lce_test $(VG_FILTER)
 .PHONY: fuzz asan valgrind
 

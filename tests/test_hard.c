@@ -14,6 +14,7 @@
 
 #include "lce/checkpoint.h"
 #include "lce/msh.h"
+#include "lce/output.h"
 #include "lce/scene.h"
 #include "test_util.h"
 
@@ -832,6 +833,147 @@ static void undamped_million_steps(void)
     ENSURE(dev <= 1.05 * dev_first);   /* bounded: no growth after 2e4 */
 }
 
+
+/* --- outputs: atomic, and refused before any work --- */
+
+static int exists(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return 0;
+    fclose(f);
+    return 1;
+}
+
+/* An output directory that cannot be made (its parent is a regular file)
+ * stops lce run before the mesh is read (the scene's mesh does not even
+ * exist) with exit 3 and the directory's name. */
+static void output_dir_unwritable_tiny(void)
+{
+    char args[1400], dir[600];
+    const char *sc = scratch("uw.scene", "mesh = missing.lcem\nload = film\n"
+                             "sample_every = 0.1\n");
+    ENSURE(sc != NULL);
+    ENSURE(scratch("uw_plain", "a file\n") != NULL);
+    snprintf(dir, sizeof dir, "%s/uw_plain/out", lce_test_tmp);
+    snprintf(args, sizeof args, "run %s --quiet --out %s", sc, dir);
+    ENSURE(cli(args) == 3);
+    ENSURE(strstr(err_text, "uw_plain/out: output directory cannot be "
+                  "created or is not writable") != NULL);
+    ENSURE(strstr(err_text, "missing.lcem") == NULL);
+}
+
+/* Writers go through PATH.tmp: while a CSV is open only the .tmp exists,
+ * an abort leaves neither, a close leaves only PATH; a checkpoint write
+ * leaves no .tmp behind. */
+static void outputs_atomic_tiny(void)
+{
+    char path[600], tmp[700];
+    lce_csv c;
+    lce_obs o;
+    lce_params p;
+    ENSURE(alloc_once());
+    ENSURE(film_setup(hm, &p, 0.2));
+    ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+    lce_world_observe(wa, &o);
+    snprintf(path, sizeof path, "%s/atomic.csv", lce_test_tmp);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    remove(path);
+    ENSURE(lce_csv_open(&c, path, &hd) == LCE_OK);
+    ENSURE(lce_csv_row(&c, &o, &hd) == LCE_OK);
+    ENSURE(exists(tmp) && !exists(path));
+    lce_csv_abort(&c);
+    ENSURE(!exists(tmp) && !exists(path));
+    ENSURE(lce_csv_open(&c, path, &hd) == LCE_OK);
+    ENSURE(lce_csv_row(&c, &o, &hd) == LCE_OK);
+    ENSURE(lce_csv_close(&c, &hd) == LCE_OK);
+    ENSURE(!exists(tmp) && exists(path));
+    snprintf(path, sizeof path, "%s/atomic.lcec", lce_test_tmp);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    ENSURE(lce_checkpoint_write(wa, NULL, NULL, path, &hd) == LCE_OK);
+    ENSURE(exists(path) && !exists(tmp));
+}
+
+/* --- the fuzzers' corpora and regression inputs --- */
+
+/* Feeds one file to its reader; returns the code (message in hd). */
+static int feed(const char *kind, const char *path)
+{
+    static unsigned char buf[1 << 20];
+    static lce_scene sc;
+    FILE *f;
+    size_t n;
+    hd.msg[0] = '\0';
+    if (strcmp(kind, "msh") == 0)
+        return lce_msh_read(hm, path, NULL, &hd);
+    f = fopen(path, "rb");
+    if (f == NULL)
+        return 1000;
+    n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    if (strcmp(kind, "lcem") == 0)
+        return lce_mesh_read_buffer(hm, buf, n, "regress", &hd);
+    if (strcmp(kind, "scene") == 0) {
+        buf[n] = 0;
+        lce_scene_default(&sc);
+        return lce_scene_parse(&sc, (const char *)buf, "regress", "", &hd);
+    }
+    if (strcmp(kind, "lcec") == 0) {
+        /* the world of tests/fuzz/fuzz_checkpoint.c */
+        lce_params p;
+        int rc;
+        if (lce_test_box(hm2, 2, 2, 1, 100e-6, 100e-6, 50e-6, 0.2) != 0)
+            return 1001;
+        lce_params_default(&p);
+        p.load = LCE_LOAD_FILM;
+        p.speed = 1.0;
+        rc = lce_world_init(wa, hm2, &p, &hd);
+        if (rc != LCE_OK)
+            return 1002;
+        return lce_checkpoint_read_buffer(wa, NULL, NULL, buf, n, "regress",
+                                          &hd);
+    }
+    return 1003;
+}
+
+/* tests/fuzz/LIST names every seed (expected to read: "ok") and every
+ * regression input (a crash or hang the fuzzers found: expected to fail
+ * cleanly, "err"), with its reader; "any" (the checkpoint seeds, which
+ * store lce_params_default and so stop matching when a default changes)
+ * must read or fail with a message. */
+static void fuzz_corpus_replay(void)
+{
+    static char text[16384];
+    char *line;
+    int n_ok = 0, n_err = 0;
+    ENSURE(alloc_once());
+    ENSURE(read_text("tests/fuzz/LIST", text, sizeof text) > 0);
+    for (line = strtok(text, "\n"); line != NULL; line = strtok(NULL, "\n")) {
+        char want[8], kind[8], file[256], path[300];
+        int rc;
+        if (line[0] == '#' || line[0] == '\0')
+            continue;
+        ENSURE(sscanf(line, "%7s %7s %255s", want, kind, file) == 3);
+        snprintf(path, sizeof path, "tests/fuzz/%s", file);
+        rc = feed(kind, path);
+        ENSURE(rc < 1000);   /* the file exists and the kind is known */
+        if (strcmp(want, "ok") == 0) {
+            if (rc != LCE_OK)
+                fprintf(stderr, "  %s: %s\n", path, hd.msg);
+            ENSURE(rc == LCE_OK);
+            n_ok++;
+        } else if (strcmp(want, "err") == 0) {
+            ENSURE(rc < 0 && hd.msg[0] != '\0');
+            n_err++;
+        } else {   /* "any": reads, or fails with a message */
+            ENSURE(strcmp(want, "any") == 0);
+            ENSURE(rc == LCE_OK || (rc < 0 && hd.msg[0] != '\0'));
+        }
+    }
+    ENSURE(n_ok >= 10);
+    (void)n_err;
+}
+
 /* --- determinism --- */
 
 /* The same world run twice gives the same hash; a change of one node by
@@ -871,4 +1013,7 @@ const lce_test_case lce_suite_hard[] = {
     {"director_90_degenerate_tiny", director_90_degenerate_tiny},
     {"dt_around_limit_tiny", dt_around_limit_tiny},
     {"undamped_million_steps", undamped_million_steps},
+    {"output_dir_unwritable_tiny", output_dir_unwritable_tiny},
+    {"outputs_atomic_tiny", outputs_atomic_tiny},
+    {"fuzz_corpus_replay", fuzz_corpus_replay},
     {NULL, NULL}};
