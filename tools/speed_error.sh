@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# speed_error.sh -- the speed-against-error study of the 90-degree film
+# (issue 6, tools/BENCH.md "Speed against error").
+#
+#   tools/speed_error.sh [OUTDIR]        (default build/speed_error)
+#
+# Runs the 90-degree film scene with one setting changed at a time, and
+# compares each run with a reference run at the highest fidelity in the
+# list: (a) relative L2 error of the engineering stress over the common
+# strain range, (b) relative error of the threshold strain (first strain at
+# which <sin^2 phi> exceeds 0.05), (c) relative error of the stripe width
+# at the centre (analysis.csv, column stripe_width_center_m, at the strain
+# STRIPE_AT) when the run driver writes it.  Prints a table (Markdown) and
+# writes OUTDIR/speed_error.md and OUTDIR/speed_error.svg (wall time against
+# the stress error).  Set JOBS=2 to run two variants side by side.
+set -u
+cd "$(dirname "$0")/.."
+OUT=${1:-build/speed_error}
+LCE=${LCE:-build/lce}
+LCE_FLOAT=${LCE_FLOAT:-build/float/lce}
+JOBS=${JOBS:-1}
+STRAIN_END=${STRAIN_END:-0.3}
+STRIPE_AT=${STRIPE_AT:-0.15}
+SCENE=meshes/scenes/film90_default.scene
+COMMON="vol_mode=j strain_end=$STRAIN_END images_at=none vtk_at=none sample_every=0.0025"
+mkdir -p "$OUT"
+[ -x "$LCE" ] || make -s
+[ -x "$LCE_FLOAT" ] || make -s REAL=float BUILD=build/float
+
+# name | binary | overrides (on top of COMMON)
+VARIANTS=$(cat <<'EOF'
+ref|D|mesh=meshes/film_medium.lcem speed=0.05 cfl_fraction=0.5
+medium_v0.1|D|mesh=meshes/film_medium.lcem speed=0.1
+medium_v0.2|D|mesh=meshes/film_medium.lcem speed=0.2
+coarse_v0.05|D|mesh=meshes/film_coarse.lcem speed=0.05
+coarse_v0.1|D|mesh=meshes/film_coarse.lcem speed=0.1
+coarse_v0.2|D|mesh=meshes/film_coarse.lcem speed=0.2
+coarse_v0.4|D|mesh=meshes/film_coarse.lcem speed=0.4
+coarse_cfl0.25|D|mesh=meshes/film_coarse.lcem speed=0.2 cfl_fraction=0.25
+coarse_cfl0.9|D|mesh=meshes/film_coarse.lcem speed=0.2 cfl_fraction=0.9
+coarse_ms4|D|mesh=meshes/film_coarse.lcem speed=0.1 mass_scale=4
+coarse_ms16|D|mesh=meshes/film_coarse.lcem speed=0.05 mass_scale=16
+coarse_relax4|D|mesh=meshes/film_coarse.lcem speed=0.2 relax_every=4
+coarse_float|F|mesh=meshes/film_coarse.lcem speed=0.2
+medium_float|F|mesh=meshes/film_medium.lcem speed=0.1
+EOF
+)
+
+run_one() {
+    local name=$1 bin=$2 over=$3 exe=$LCE
+    [ "$bin" = F ] && exe=$LCE_FLOAT
+    if [ -f "$OUT/$name/summary.txt" ]; then return 0; fi
+    # shellcheck disable=SC2086
+    nice "$exe" run "$SCENE" $COMMON $over --out "$OUT/$name" --force --quiet \
+        > "$OUT/$name.log" 2>&1 || true
+}
+
+n=0
+while IFS='|' read -r name bin over; do
+    [ -n "$name" ] || continue
+    run_one "$name" "$bin" "$over" &
+    n=$((n + 1))
+    if [ $((n % JOBS)) -eq 0 ]; then wait; fi
+done <<< "$VARIANTS"
+wait
+
+# threshold strain: first strain with sin2phi > 0.05 (linear interpolation)
+threshold() {
+    awk -F, 'NR > 1 { if ($5 > 0.05) { if (p != "") print pe + (0.05 - p) * ($3 - pe) / ($5 - p); else print $3; f = 1; exit } pe = $3; p = $5 }
+             END { if (!f) print "nan" }' "$1"
+}
+# relative L2 of stress against the reference on the reference's strains
+l2err() {
+    awk -F, 'FNR == 1 { file++; next }
+             file == 1 { re[++nr] = $3; rs[nr] = $4; next }
+             { e[++n] = $3; s[n] = $4 }
+             END { num = 0; den = 0; j = 1;
+                   for (i = 1; i <= nr; i++) {
+                       x = re[i]; if (x > e[n]) break;
+                       while (j < n && e[j + 1] < x) j++;
+                       if (j >= n) break;
+                       y = s[j] + (s[j + 1] - s[j]) * (x - e[j]) / (e[j + 1] - e[j]);
+                       num += (y - rs[i]) ^ 2; den += rs[i] ^ 2 }
+                   if (den > 0) print sqrt(num / den); else print "nan" }' "$1" "$2"
+}
+stripe() {
+    local f=$1/analysis.csv
+    [ -f "$f" ] || { echo nan; return; }
+    awk -F, -v at="$STRIPE_AT" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i ~ /^stripe_width_center/) c = i; next }
+         c && $3 + 0 >= at { print $c; f = 1; exit } END { if (!f) print "nan" }' "$f"
+}
+field() { awk -v k="$2:" '$1 == k { print $2 }' "$1/summary.txt" 2>/dev/null; }
+
+REF=$OUT/ref
+ref_th=$(threshold "$REF/series.csv")
+ref_sw=$(stripe "$REF")
+MD=$OUT/speed_error.md
+{
+    echo "| setting | status | final strain | wall s | element-steps/s | stress L2 err | threshold | threshold err | stripe width (m) | stripe err |"
+    echo "|---|---|---|---|---|---|---|---|---|---|"
+    while IFS='|' read -r name bin over; do
+        [ -n "$name" ] || continue
+        d=$OUT/$name
+        [ -f "$d/summary.txt" ] || { echo "| $name | missing | | | | | | | | |"; continue; }
+        th=$(threshold "$d/series.csv"); sw=$(stripe "$d")
+        l2=$(l2err "$REF/series.csv" "$d/series.csv")
+        the=$(awk -v a="$th" -v b="$ref_th" 'BEGIN { if (a == "nan" || b == "nan" || b == 0) print "nan"; else printf "%.3f", (a - b) / b }')
+        swe=$(awk -v a="$sw" -v b="$ref_sw" 'BEGIN { if (a == "nan" || b == "nan" || b == 0) print "nan"; else printf "%.3f", (a - b) / b }')
+        printf '| %s (%s) | %s | %s | %s | %s | %.4f | %s | %s | %s | %s |\n' \
+            "$name" "$over" "$(field "$d" status)" "$(field "$d" final_strain)" \
+            "$(field "$d" wall_time_s)" "$(field "$d" element_steps_per_s)" \
+            "$l2" "$th" "$the" "$sw" "$swe"
+    done <<< "$VARIANTS"
+} > "$MD"
+cat "$MD"
+
+# SVG: wall time (log x) against the stress error (log y), one labelled dot
+# per setting
+awk -F'|' 'NR > 2 { gsub(/ /, "", $5); gsub(/ /, "", $7); split($2, nm, " ");
+                    if ($5 + 0 > 0 && $7 + 0 > 0) { n++; t[n] = $5; e[n] = $7; l[n] = nm[1] } }
+     END { W = 640; H = 420; x0 = 80; y0 = 360; x1 = 600; y1 = 40;
+           lt0 = 0; lt1 = 4; le0 = -4; le1 = 0;
+           print "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" W "\" height=\"" H "\">";
+           print "<rect x=\"0\" y=\"0\" width=\"" W "\" height=\"" H "\" fill=\"#fff\"/>";
+           print "<rect x=\"" x0 "\" y=\"" y1 "\" width=\"" x1 - x0 "\" height=\"" y0 - y1 "\" fill=\"none\" stroke=\"#000\"/>";
+           for (k = lt0; k <= lt1; k++) { x = x0 + (k - lt0) / (lt1 - lt0) * (x1 - x0);
+               print "<text x=\"" x "\" y=\"" y0 + 18 "\" font-size=\"12\" text-anchor=\"middle\">1e" k "</text>" }
+           for (k = le0; k <= le1; k++) { y = y0 - (k - le0) / (le1 - le0) * (y0 - y1);
+               print "<text x=\"" x0 - 6 "\" y=\"" y + 4 "\" font-size=\"12\" text-anchor=\"end\">1e" k "</text>" }
+           print "<text x=\"" (x0 + x1) / 2 "\" y=\"" H - 12 "\" font-size=\"13\" text-anchor=\"middle\">wall time (s)</text>";
+           print "<text x=\"20\" y=\"" (y0 + y1) / 2 "\" font-size=\"13\" text-anchor=\"middle\" transform=\"rotate(-90 20 " (y0 + y1) / 2 ")\">relative L2 error of the stress-strain curve</text>";
+           y2 = y0 - (log(0.02) / log(10) - le0) / (le1 - le0) * (y0 - y1);
+           print "<line x1=\"" x0 "\" y1=\"" y2 "\" x2=\"" x1 "\" y2=\"" y2 "\" stroke=\"#c00\" stroke-dasharray=\"4,3\"/>";
+           print "<text x=\"" x1 - 4 "\" y=\"" y2 - 4 "\" font-size=\"11\" text-anchor=\"end\" fill=\"#c00\">2%</text>";
+           for (i = 1; i <= n; i++) {
+               lx = log(t[i]) / log(10); ly = log(e[i]) / log(10);
+               if (ly < le0) ly = le0;
+               x = x0 + (lx - lt0) / (lt1 - lt0) * (x1 - x0); y = y0 - (ly - le0) / (le1 - le0) * (y0 - y1);
+               print "<circle cx=\"" x "\" cy=\"" y "\" r=\"4\" fill=\"#22a\"/>";
+               print "<text x=\"" x + 6 "\" y=\"" y - 4 "\" font-size=\"10\">" l[i] "</text>" }
+           print "</svg>" }' "$MD" > "$OUT/speed_error.svg"
+echo "wrote $MD and $OUT/speed_error.svg"
