@@ -241,6 +241,28 @@ static int validate_tets(const lce_mesh *m, const char *name, lce_diag *d)
             return lce_diag_set(d, LCE_ERR_GEOMETRY,
                                 "%s: tet %ld has reference volume %.6g m^3 "
                                 "(must be > 0)", name, (long)t, vol);
+        {
+            /* The converter's degeneracy rule (src/msh_read.c): a volume
+             * that is only rounding noise would give a step limit of
+             * ~1e-22 s (tests/fuzz/FOUND.md). */
+            double lmax = 0.0;
+            int a, b;
+            for (a = 0; a < 4; a++)
+                for (b = a + 1; b < 4; b++) {
+                    double dx = m->x[v[a]] - m->x[v[b]];
+                    double dy = m->y[v[a]] - m->y[v[b]];
+                    double dz = m->z[v[a]] - m->z[v[b]];
+                    double l = sqrt(dx * dx + dy * dy + dz * dz);
+                    if (l > lmax)
+                        lmax = l;
+                }
+            if (!(vol > 1e-12 * lmax * lmax * lmax))
+                return lce_diag_set(d, LCE_ERR_GEOMETRY,
+                                    "%s: tet %ld is degenerate (volume %.6g "
+                                    "m^3, longest edge %.3g m; must exceed "
+                                    "1e-12 x edge^3)", name, (long)t, vol,
+                                    lmax);
+        }
         if (m->tet_group[t] < -1 || m->tet_group[t] >= m->n_groups)
             return lce_diag_set(d, LCE_ERR_RANGE,
                                 "%s: tet %ld group %ld outside -1..%ld", name,

@@ -974,6 +974,34 @@ static void fuzz_corpus_replay(void)
     (void)n_err;
 }
 
+
+/* A tet whose volume is rounding noise (relative 1e-16: one node moved
+ * onto the plane of a face) used to pass lce_mesh_validate and give a step
+ * limit of 3.7e-22 s, after which lce run said only "needs more than 9e15
+ * steps" (tests/fuzz/FOUND.md).  The reader now refuses it, naming the tet,
+ * as the converter does. */
+static void flat_tet_refused_tiny(void)
+{
+    size_t n = 0;
+    double h = 50e-6;
+    int32_t node = 2 + 5 * (1 + 3 * 1);
+    ENSURE(alloc_once());
+    ENSURE(lce_test_box(hm, 4, 2, 2, 200e-6, 100e-6, 100e-6, 0.0) == 0);
+    ENSURE(lce_mesh_validate(hm, "flat", &hd) == LCE_OK);
+    hm->x[node] += 0.5 * h;
+    hm->y[node] -= 0.5 * h;
+    ENSURE(lce_mesh_tet_volume(hm, 17) > 0);
+    ENSURE(lce_mesh_tet_volume(hm, 17) < 1e-15 * h * h * h);
+    ENSURE(lce_mesh_validate(hm, "flat", &hd) == LCE_ERR_GEOMETRY);
+    ENSURE(strncmp(hd.msg, "flat: tet 17 is degenerate (volume ", 35) == 0);
+    ENSURE(lce_mesh_write_buffer(hm, ck, sizeof ck, &n, &hd) != LCE_OK ||
+           lce_mesh_read_buffer(hm2, ck, n, "flat", &hd) ==
+               LCE_ERR_GEOMETRY);
+    ENSURE(feed("lcem", "tests/fuzz/regress/flat_tet.lcem") ==
+           LCE_ERR_GEOMETRY);
+    ENSURE(strstr(hd.msg, "regress: tet 17 is degenerate") == hd.msg);
+}
+
 /* --- determinism --- */
 
 /* The same world run twice gives the same hash; a change of one node by
@@ -1016,4 +1044,5 @@ const lce_test_case lce_suite_hard[] = {
     {"output_dir_unwritable_tiny", output_dir_unwritable_tiny},
     {"outputs_atomic_tiny", outputs_atomic_tiny},
     {"fuzz_corpus_replay", fuzz_corpus_replay},
+    {"flat_tet_refused_tiny", flat_tet_refused_tiny},
     {NULL, NULL}};
