@@ -2,8 +2,8 @@
  * fuzz_checkpoint.c -- libFuzzer harness for the checkpoint reader
  * (lce_checkpoint_read_buffer, include/lce/checkpoint.h).
  *
- * The world is a 2 x 2 x 1 box film (tests/test_util.c), rebuilt after
- * every input that loaded (a refused input must leave it untouched, which
+ * The world is a 2 x 2 x 1 box film (tests/test_util.c), restored from a
+ * pristine copy after every input that loaded (a refused input must leave it untouched, which
  * is checked).  Each input is read as given and with both CRCs recomputed (so
  * mutations get past the checksums to the count, mesh, parameter and value
  * checks); a failed read must leave the world untouched, a good one must
@@ -22,17 +22,17 @@ int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static lce_mesh m;
-static lce_world w;
+static lce_world w, w0;   /* the world, and its pristine copy */
 static lce_params p;
 static lce_run_result r;
 static unsigned char img[1 << 20];
 static lce_real x0[LCE_MAX_NODES];
 
+/* Restores the pristine world (a copy: lce_world_init under ASan costs
+ * ~30 ms, the copy of this small-capacity world well under 1 ms). */
 static void fresh(void)
 {
-    lce_diag d;
-    if (lce_world_init(&w, &m, &p, &d) != LCE_OK)
-        abort();
+    memcpy(&w, &w0, sizeof w);
 }
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
@@ -46,6 +46,8 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     lce_params_default(&p);
     p.load = LCE_LOAD_FILM;
     p.speed = 1.0;
+    if (lce_world_init(&w0, &m, &p, &d) != LCE_OK)
+        abort();
     fresh();
     memcpy(x0, w.x, sizeof(lce_real) * (size_t)w.n_nodes);
     if (dir != NULL) {
