@@ -177,32 +177,42 @@ demo: all
 # ---- reproduce the paper's experiments: make -j2 paper (issue 5) ----
 # Each run is one target, so -j2 runs two side by side (nice'd); then
 # `lce report` writes $(PAPER_OUT)/report.md with the paper's numbers beside
-# ours.  FIDELITY=default (meshes/scenes/paper/: film_medium, 200 x the
-# paper's speed; coarse mesh, one finer-mesh check; see
-# meshes/scenes/paper/README.md for the measured cost)
+# ours.  FIDELITY=default (meshes/scenes/paper/: film_coarse at 200 x the
+# paper's speed, one check on film_medium; ~10 min of processor time, see
+# meshes/scenes/paper/README.md), FIDELITY=medium (the same scenes on
+# film_medium, the check on film_paper; estimated ~45 min of processor
+# time, not measured)
 # or FIDELITY=full (meshes/scenes/*.scene: the paper's ~78k-tet mesh at
 # 1 and 5 mm/s: days).  A run whose summary.txt exists is not redone
 # (make paper-clean).  A run that stops unstable (the SVK collapse, exit 1)
 # is a result, not a build failure: its summary says status: unstable.
 PAPER_OUT ?= report
 FIDELITY  ?= default
+PAPER_MESH =
 ifeq ($(FIDELITY),full)
 PAPER_DIR  = meshes/scenes
 PAPER_HALF = speed=5e-4
 PAPER_FINE = mesh=meshes/film_big.lcem
+else ifeq ($(FIDELITY),medium)
+PAPER_DIR  = meshes/scenes/paper
+PAPER_MESH = mesh=meshes/film_medium.lcem
+PAPER_HALF = speed=0.1 strain_end=0.25
+PAPER_FINE = mesh=meshes/film_paper.lcem strain_end=0.2
 else
 PAPER_DIR  = meshes/scenes/paper
 PAPER_HALF = speed=0.1 strain_end=0.25
 PAPER_FINE = mesh=meshes/film_medium.lcem strain_end=0.2
 endif
-PAPER_MAIN = film90_fine film90_j film90_fast_j film60 film70 film80 \
-             film90 film90_half film90_fast disk
+PAPER_MAIN = film90_fine film90_j disk_j film90_fast_j film60 film70 \
+             film80 film90 film90_half film90_fast disk
 PAPER_SENS = sens_base sens_S08 sens_eta025 sens_eta2 sens_clamp100 \
              sens_pair sens_off sens_rho4 sens_speed01
 PAPER_SCN_film90_j      = $(PAPER_DIR)/film90.scene
 PAPER_OVR_film90_j      = vol_mode=j
 PAPER_SCN_film90_fast_j = $(PAPER_DIR)/film90_fast.scene
 PAPER_OVR_film90_fast_j = vol_mode=j
+PAPER_SCN_disk_j        = $(PAPER_DIR)/disk.scene
+PAPER_OVR_disk_j        = vol_mode=j
 PAPER_SCN_film90_half   = $(PAPER_DIR)/film90.scene
 PAPER_OVR_film90_half   = $(PAPER_HALF) images_at=0.09,0.15 vtk_at=none
 PAPER_SCN_film90_fine   = $(PAPER_DIR)/film90.scene
@@ -225,8 +235,9 @@ paper-runs: $(PAPER_MAIN:%=$(PAPER_OUT)/%/summary.txt) \
             $(PAPER_SENS:%=$(PAPER_OUT)/%/summary.txt)
 .SECONDEXPANSION:
 $(PAPER_OUT)/%/summary.txt: $$(call paper_scene,$$*) | all
-	-nice $(BUILD)/lce run $< $(PAPER_OVR_$*) --out $(PAPER_OUT)/$* \
-	    --force --quiet
+	-nice $(BUILD)/lce run $< $(PAPER_OVR_$*) \
+	    $(if $(filter disk disk_j sens_% film90_fine,$*),,$(PAPER_MESH)) \
+	    --out $(PAPER_OUT)/$* --force --quiet
 paper-clean:
 	rm -rf $(PAPER_OUT)
 .PHONY: paper paper-runs paper-clean

@@ -420,10 +420,10 @@ static const char help_report[] =
     "\n"
     "Reads DIR/<run>/series.csv, analysis.csv and summary.txt for the runs\n"
     "of `make paper` (film90, film80, film70, film60, film90_fast, disk,\n"
-    "film90_j, film90_fast_j, film90_half, sens_*) and writes DIR/report.md\n"
-    "(the paper's numbers beside ours, fidelity, date, definitions) and\n"
-    "DIR/rate.svg (the two pull speeds).  Missing runs are reported as not\n"
-    "run.\n"
+    "film90_j, film90_fast_j, film90_half, film90_fine, disk_j, sens_*)\n"
+    "and writes DIR/report.md (the paper's numbers beside ours, fidelity,\n"
+    "date, definitions) and DIR/rate.svg (the two pull speeds).  Missing\n"
+    "runs are reported as not run.\n"
     "exit codes: 0 ok, 2 bad CSV, 3 nothing to read or cannot write\n";
 
 /* --- report --- */

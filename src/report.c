@@ -153,7 +153,7 @@ typedef struct run_info {
 } run_info;
 
 enum { R_90, R_80, R_70, R_60, R_FAST, R_DISK, R_90J, R_FASTJ, R_HALF,
-       R_FINE, R_NMAIN };
+       R_FINE, R_DISKJ, R_NMAIN };
 
 static const run_info main_runs[R_NMAIN] = {
     {"film90", "90 deg, paper's SVK model"},
@@ -166,6 +166,7 @@ static const run_info main_runs[R_NMAIN] = {
     {"film90_fast_j", "90 deg, 5 x faster, vol_mode=j"},
     {"film90_half", "90 deg, half speed (fidelity check)"},
     {"film90_fine", "90 deg, finer mesh (fidelity check)"},
+    {"disk_j", "disk, vol_mode=j"},
 };
 
 #define N_SENS 9
@@ -504,7 +505,7 @@ static void fidelity_table(FILE *f, const metrics *mm, double *cpu_total)
             continue;
         }
         *cpu_total += m->cpu_s;
-        if (i == R_DISK)
+        if (i == R_DISK || i == R_DISKJ)
             fprintf(f, "| %s | %s | %s (%ld) | %g m/s (paper: not given) |"
                        " %g | %.3g s | %s | %.0f | %.0f |\n",
                     main_runs[i].name, main_runs[i].label, m->mesh, m->tets,
@@ -572,8 +573,8 @@ static void images(FILE *f, const char *dir, const char *name)
                  at[i]);
         if (!file_exists(path))
             continue;
-        fprintf(f, "%s[%s%%](%s/polariser_e%s.png)", any ? ", " : "",
-                at[i], name, at[i]);
+        fprintf(f, "%s[%g%%](%s/polariser_e%s.png)", any ? ", " : "",
+                100.0 * strtod(at[i], NULL), name, at[i]);
         any = 1;
     }
     if (!any)
@@ -730,15 +731,21 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
     fprintf(f, "\n![stress and rotation at the two speeds](rate.svg)\n");
 
     fprintf(f, "\n## Disk (paper Fig. 6: the director becomes radial)\n\n");
-    if (mm[R_DISK].present && mm[R_DISK].has_analysis)
-        fprintf(f, "Radial order <(n . r_hat)^2> (1 radial, 0.5 the uniform "
-                   "initial state): %.3f at the start, %.3f at %.1f%% "
-                   "radial strain (%s).\n",
-                mm[R_DISK].radial0, mm[R_DISK].radial_end,
-                100 * mm[R_DISK].final_strain,
-                status(b1, sizeof b1, &mm[R_DISK]));
-    else
-        fprintf(f, "not run\n");
+    fprintf(f, "Radial order <(n . r_hat)^2>: 1 radial, 0.5 the uniform "
+               "initial state.\n\n| run | at the start | at the end | "
+               "status |\n|---|---|---|---|\n");
+    {
+        static const int dk[2] = {R_DISK, R_DISKJ};
+        int k;
+        for (k = 0; k < 2; k++) {
+            const metrics *m = &mm[dk[k]];
+            if (m->present && m->has_analysis)
+                fprintf(f, "| %s | %.3f | %.3f | %s |\n", main_runs[dk[k]].name,
+                        m->radial0, m->radial_end, status(b1, sizeof b1, m));
+            else
+                fprintf(f, "| %s | | | not run |\n", main_runs[dk[k]].name);
+        }
+    }
 
     fprintf(f, "\n## Fidelity: the accelerations' measured effect\n\n");
     fprintf(f, "Each row is the difference of one acceleration against a "
