@@ -1,276 +1,550 @@
 /*
  * hotloop.c -- the fused element pass of the step loop, written for speed
- * (src/README.md section 8; bench numbers in tests/README.md).
+ * (src/README.md section 8; measurements and roofline in tools/BENCH.md).
  *
- * Per tet, all in registers:
+ * Per tet:
  *   gather 4 positions (+ 4 velocities)  ->  F = Ds Dm^-1, E = (F^T F - I)/2
  *   -> director: one Rayleigh-quotient step from the previous director
  *      (cubically convergent), checked to be the TOP eigenvector, falling
  *      back to the closed-form solver (director.c) when it is not
  *   -> S = lambda tr(E) I + 2 mu E - alpha (Q - Q0) + 2 eta sym(F^T Fdot)
  *   -> P = F S, f_a = -V0 P grad N_a, scatter-add.
- * It computes exactly what the reference kernels of tet.c compute for the
- * paper's St Venant-Kirchhoff energy (tests/test_model.c hotloop_matches);
- * the J-based variant goes through the reference path in sim.c.
- * Terms a scene switches off are compiled out of the loop by the flags,
- * which are loop-invariant (the compiler unswitches them).
+ * It computes what the reference kernels of tet.c compute for the paper's
+ * St Venant-Kirchhoff energy (tests/test_model.c hotloop_matches); the
+ * J-based variant goes through the reference path in sim.c.
+ *
+ * Layout (NOTES "Performance facts"): the per-tet reference data is copied
+ * once into blocks of B = 16 tets, structure of arrays within a block
+ * (w->hot_ref, w->hot_idx), so the lane loop over a block is a plain SIMD
+ * loop (`omp simd` with make FAST=1; a scalar loop otherwise).  A block is
+ * done in three phases:
+ *   1. lanes: everything up to the 12 force components of each tet, into
+ *      small local arrays (no stores to shared node data, so no conflicts);
+ *   2. the rare lanes whose Rayleigh step was not safe are redone one by
+ *      one with the closed-form solver;
+ *   3. the new directors are stored and the forces scatter-added.
+ * Because phase 1 reads the neighbours' directors before phase 3 stores the
+ * block's new ones, the relaxation is Gauss-Seidel between blocks and
+ * Jacobi inside one (hotloop.h).  The scene's switches are loop-invariant;
+ * each combination gets its own copy of the loop (pass_blocks is inlined
+ * with constant flags), so switched-off terms cost nothing.
  */
 #include "lce/hotloop.h"
 #include "lce/director.h"
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 
 typedef lce_real R;
 
-/* Rayleigh-quotient step for the top eigenvector of symmetric M (packed
- * m00 m11 m22 m01 m02 m12) from n; returns 1 and the new unit director in
- * n when n is (near) the top eigenvector, 0 when the closed-form solver is
- * needed.  With mu = n.M.n and A = M - mu I, adj(A) = sum_i prod_{j!=i}
- * (lam_j - mu) v_i v_i^T, so adj(A) n is dominated by the top eigenvector
- * with coefficient (lam2 - mu)(lam3 - mu) > 0 when mu is above lam2, lam3:
- * one step takes an error e to ~e^3. */
-static int rq_step(const R m[6], R n[3], R *q_old)
+/* Tets per block; must divide the 16 that sim.h sizes hot_ref/hot_idx by. */
+#define B 16
+
+/* Rows of a block of w->hot_ref (each row B reals, one per lane). */
+enum { HR_G = 0,   /* 9 rows: Dm^-1 row-major; row k of Dm^-1 = grad N_k+1 */
+       HR_V = 9,   /* reference volume, m^3 */
+       HR_FW = 10, /* 4 rows: neighbour weight per face, J (0: none) */
+       HR_ROWS = 14 };
+/* Rows of a block of w->hot_idx. */
+enum { HI_NODE = 0, /* 4 rows: node indices */
+       HI_ADJ = 4,  /* 4 rows: neighbour tet per face (the tet itself,
+                       with weight 0, where there is none) */
+       HI_ROWS = 8 };
+
+typedef char hot_ref_rows_match_sim_h[(sizeof(((lce_world *)0)->hot_ref) ==
+                                       sizeof(lce_real) *
+                                           ((LCE_MAX_TETS + 15) / 16 * 16) *
+                                           HR_ROWS) &&
+                                              16 % B == 0
+                                          ? 1
+                                          : -1];
+typedef char hot_idx_rows_match_sim_h[(sizeof(((lce_world *)0)->hot_idx) ==
+                                       sizeof(int32_t) *
+                                           ((LCE_MAX_TETS + 15) / 16 * 16) *
+                                           HI_ROWS)
+                                          ? 1
+                                          : -1];
+
+#if defined(LCE_OMP_SIMD)
+#define LANES _Pragma("omp simd")
+#else
+#define LANES
+#endif
+
+#if defined(__GNUC__)
+#define HOT_INLINE static inline __attribute__((always_inline))
+#else
+#define HOT_INLINE static inline
+#endif
+
+#ifdef LCE_REAL_FLOAT
+#define RSQRT(v) sqrtf(v)
+#else
+#define RSQRT(v) sqrt(v)
+#endif
+#define RABS(v) ((v) < 0 ? -(v) : (v))
+
+void lce_hotloop_prepare(lce_world *w)
 {
-    R n0 = n[0], n1 = n[1], n2 = n[2];
-    R Mn0 = m[0] * n0 + m[3] * n1 + m[4] * n2;
-    R Mn1 = m[3] * n0 + m[1] * n1 + m[5] * n2;
-    R Mn2 = m[4] * n0 + m[5] * n1 + m[2] * n2;
-    R mu = n0 * Mn0 + n1 * Mn1 + n2 * Mn2;
-    R a0 = m[0] - mu, a1 = m[1] - mu, a2 = m[2] - mu;
-    /* cofactors of the symmetric A */
-    R c00 = a1 * a2 - m[5] * m[5];
-    R c11 = a0 * a2 - m[4] * m[4];
-    R c22 = a0 * a1 - m[3] * m[3];
-    R c01 = m[4] * m[5] - m[3] * a2;
-    R c02 = m[3] * m[5] - m[4] * a1;
-    R c12 = m[3] * m[4] - a0 * m[5];
-    R x0 = c00 * n0 + c01 * n1 + c02 * n2;
-    R x1 = c01 * n0 + c11 * n1 + c12 * n2;
-    R x2 = c02 * n0 + c12 * n1 + c22 * n2;
-    R xx = x0 * x0 + x1 * x1 + x2 * x2;
-    R xn = x0 * n0 + x1 * n1 + x2 * n2;
-    /* projected 2x2 spectrum on n-perp: sum s, and (mu - l2)(mu - l3) =
-     * c00 + c11 + c22 (sum of the principal minors of A) */
-    R s = m[0] + m[1] + m[2] - mu;
-    R pm = c00 + c11 + c22;
-    R scale = (R)fabs((double)m[0]) + (R)fabs((double)m[1]) +
-              (R)fabs((double)m[2]) + (R)fabs((double)m[3]) +
-              (R)fabs((double)m[4]) + (R)fabs((double)m[5]);
-    *q_old = mu;
-    if (!(xn > 0) || !(pm > (R)1e-10 * scale * scale) || !(s < 2 * mu) ||
-        !(xx > 0))
-        return 0;
-    {
-        R inv = (R)(1.0 / sqrt((double)xx));
-        n[0] = x0 * inv;
-        n[1] = x1 * inv;
-        n[2] = x2 * inv;
+    const lce_mesh *m = w->mesh;
+    const int32_t nt = w->n_tets;
+    const int32_t nblk = (nt + B - 1) / B;
+    int32_t b;
+    for (b = 0; b < nblk; b++) {
+        lce_real(*ref)[B] = (lce_real(*)[B])(w->hot_ref + (size_t)b * B * HR_ROWS);
+        int32_t(*idx)[B] = (int32_t(*)[B])(w->hot_idx + (size_t)b * B * HI_ROWS);
+        int l, k;
+        for (l = 0; l < B; l++) {
+            int32_t t = b * B + l;
+            if (t < nt) {
+                for (k = 0; k < 9; k++)
+                    ref[HR_G + k][l] = w->dminv[t][k];
+                ref[HR_V][l] = w->vol0[t];
+                for (k = 0; k < 4; k++) {
+                    int32_t q = m->adj[t][k];
+                    idx[HI_NODE + k][l] = m->tet[t][k];
+                    idx[HI_ADJ + k][l] = q >= 0 ? q : t;
+                    ref[HR_FW + k][l] = q >= 0 ? w->fw[t][k] : 0;
+                }
+            } else { /* padding: never computed */
+                for (k = 0; k < HR_ROWS; k++)
+                    ref[k][l] = 0;
+                for (k = 0; k < HI_ROWS; k++)
+                    idx[k][l] = 0;
+            }
+        }
     }
-    return 1;
+    w->hot_mesh = m;
+    w->hot_tets = nt;
+}
+
+/* Loop-invariant constants of one pass. */
+typedef struct kconst {
+    R lam, mu2, eta2;     /* Lame lambda, 2 mu, 2 eta */
+    R ca;                 /* M: coefficient of V E   (3 S alpha / 2) */
+    R cbn[6];             /* M: V (9 S^2 beta / 2) n0 n0, packed 00 11 22 01 02 12 */
+    R cf;                 /* M: coefficient of w n_q n_q (9 S^2 / 2) */
+    R aq;                 /* stress: alpha 3S/2 */
+    R n00, n01, n02;      /* n0 */
+    R ebeta;              /* energy: beta 9 S^2 / 2 */
+    R gain_eps;           /* LCE_RELAX_GAIN_EPS */
+} kconst;
+
+/* Per-block results of phase 1 (one entry per lane). */
+typedef struct lanes_out {
+    R f[12][B];           /* forces on nodes 1, 2, 3, 0 (x y z each), N */
+    R n[3][B];            /* director after the step */
+    R J[B];               /* det F */
+    int redo[B];          /* Rayleigh step unsafe: redo with closed form */
+} lanes_out;
+
+/* Running sums of the pass, one per lane (reduced at the end). */
+typedef struct lanes_acc {
+    double e[B], diss[B], rel[B];
+    R dn1[B];             /* largest 1 - |cos| of an accepted move */
+    R minJ[B];
+} lanes_acc;
+
+/* One tet: lane l of block b (tet t).  Writes lane l of *lo and adds to
+ * lane l of *acc, except that a lane whose Rayleigh step is unsafe (only
+ * possible with closed = 0) adds nothing and is flagged in lo->redo; with
+ * closed = 1 the director step is the closed-form solver.  The flags are
+ * constants at every call, so each combination compiles to its own
+ * branch-free lane code. */
+HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
+                         const lce_real (*ref)[B], const int32_t (*idx)[B],
+                         int l, int32_t t, int nem, int relax, int frank,
+                         int visc, int closed, lanes_out *lo, lanes_acc *acc)
+{
+    const lce_real *restrict x = w->x, *restrict y = w->y, *restrict z = w->z;
+    const int32_t i0 = idx[HI_NODE + 0][l], i1 = idx[HI_NODE + 1][l],
+                  i2 = idx[HI_NODE + 2][l], i3 = idx[HI_NODE + 3][l];
+    const R g0 = ref[HR_G + 0][l], g1 = ref[HR_G + 1][l], g2 = ref[HR_G + 2][l],
+            g3 = ref[HR_G + 3][l], g4 = ref[HR_G + 4][l], g5 = ref[HR_G + 5][l],
+            g6 = ref[HR_G + 6][l], g7 = ref[HR_G + 7][l], g8 = ref[HR_G + 8][l];
+    const R V = ref[HR_V][l];
+    R F0, F1, F2, F3, F4, F5, F6, F7, F8, J;
+    R E00, E11, E22, E01, E02, E12, S00, S11, S22, S01, S02, S12, tr;
+    double e;
+    int ok = 1;
+    /* F_ij = sum_k (x_k - x_0)_i Dm^-1_kj */
+    {
+        R a0 = x[i1] - x[i0], a1 = x[i2] - x[i0], a2 = x[i3] - x[i0];
+        R b0 = y[i1] - y[i0], b1 = y[i2] - y[i0], b2 = y[i3] - y[i0];
+        R c0 = z[i1] - z[i0], c1 = z[i2] - z[i0], c2 = z[i3] - z[i0];
+        F0 = a0 * g0 + a1 * g3 + a2 * g6;
+        F1 = a0 * g1 + a1 * g4 + a2 * g7;
+        F2 = a0 * g2 + a1 * g5 + a2 * g8;
+        F3 = b0 * g0 + b1 * g3 + b2 * g6;
+        F4 = b0 * g1 + b1 * g4 + b2 * g7;
+        F5 = b0 * g2 + b1 * g5 + b2 * g8;
+        F6 = c0 * g0 + c1 * g3 + c2 * g6;
+        F7 = c0 * g1 + c1 * g4 + c2 * g7;
+        F8 = c0 * g2 + c1 * g5 + c2 * g8;
+    }
+    J = F0 * (F4 * F8 - F5 * F7) - F1 * (F3 * F8 - F5 * F6) +
+        F2 * (F3 * F7 - F4 * F6);
+    E00 = (R)0.5 * (F0 * F0 + F3 * F3 + F6 * F6 - 1);
+    E11 = (R)0.5 * (F1 * F1 + F4 * F4 + F7 * F7 - 1);
+    E22 = (R)0.5 * (F2 * F2 + F5 * F5 + F8 * F8 - 1);
+    E01 = (R)0.5 * (F0 * F1 + F3 * F4 + F6 * F7);
+    E02 = (R)0.5 * (F0 * F2 + F3 * F5 + F6 * F8);
+    E12 = (R)0.5 * (F1 * F2 + F4 * F5 + F7 * F8);
+    tr = E00 + E11 + E22;
+    S00 = k->lam * tr + k->mu2 * E00;
+    S11 = k->lam * tr + k->mu2 * E11;
+    S22 = k->lam * tr + k->mu2 * E22;
+    S01 = k->mu2 * E01;
+    S02 = k->mu2 * E02;
+    S12 = k->mu2 * E12;
+    e = (double)(V * ((R)0.5 * k->lam * tr * tr +
+                      (R)0.5 * k->mu2 *
+                          (E00 * E00 + E11 * E11 + E22 * E22 +
+                           2 * (E01 * E01 + E02 * E02 + E12 * E12))));
+    if (nem) {
+        R n0 = w->nx[t], n1 = w->ny[t], n2 = w->nz[t];
+        R dq00, dq11, dq22, dq01, dq02, dq12, ed, nn0;
+        if (relax) {
+            const R o0 = n0, o1 = n1, o2 = n2;
+            R m0, m1, m2, m3, m4, m5, q_old, q_new, sc, gain, cth;
+            int move;
+            m0 = V * (k->ca * E00 + k->cbn[0]);
+            m1 = V * (k->ca * E11 + k->cbn[1]);
+            m2 = V * (k->ca * E22 + k->cbn[2]);
+            m3 = V * (k->ca * E01 + k->cbn[3]);
+            m4 = V * (k->ca * E02 + k->cbn[4]);
+            m5 = V * (k->ca * E12 + k->cbn[5]);
+            if (frank) {
+                int j;
+                for (j = 0; j < 4; j++) {
+                    int32_t q = idx[HI_ADJ + j][l];
+                    R wq = k->cf * ref[HR_FW + j][l];
+                    R a = w->nx[q], bq = w->ny[q], cq = w->nz[q];
+                    R wa = wq * a, wb = wq * bq;
+                    m0 += wa * a;
+                    m1 += wb * bq;
+                    m2 += wq * cq * cq;
+                    m3 += wa * bq;
+                    m4 += wa * cq;
+                    m5 += wb * cq;
+                }
+            }
+            {
+                /* Rayleigh-quotient step for the top eigenvector of M from
+                 * n.  With mu = n.M.n and A = M - mu I, adj(A) =
+                 * sum_i prod_{j!=i} (lam_j - mu) v_i v_i^T, so adj(A) n is
+                 * dominated by the top eigenvector with coefficient
+                 * (lam2 - mu)(lam3 - mu) > 0 when mu is above lam2, lam3:
+                 * one step takes an error e to ~e^3.  Safe when adj(A) n
+                 * points along n, the projected 2x2 spectrum on n-perp is
+                 * below mu (sum s < 2 mu, product of (mu - lam) =
+                 * sum of the principal minors of A > 0). */
+                const R sa = RABS(m0) + RABS(m1) + RABS(m2) + RABS(m3) +
+                             RABS(m4) + RABS(m5);
+#ifdef LCE_REAL_FLOAT
+                /* in float x ~ |M|^2 and xx ~ |M|^4 would underflow (|M| ~
+                 * 1e-12 J): step on M / sum |M_ij| (the step is scale-free) */
+                const R u = sa > 0 ? 1 / sa : 0, us = sa;
+#else
+                const R u = 1, us = 1;
+#endif
+                const R p0 = m0 * u, p1 = m1 * u, p2 = m2 * u, p3 = m3 * u,
+                        p4 = m4 * u, p5 = m5 * u, sas = sa * u;
+                R Mn0 = p0 * o0 + p3 * o1 + p4 * o2;
+                R Mn1 = p3 * o0 + p1 * o1 + p5 * o2;
+                R Mn2 = p4 * o0 + p5 * o1 + p2 * o2;
+                R mu = o0 * Mn0 + o1 * Mn1 + o2 * Mn2;
+                R a0 = p0 - mu, a1 = p1 - mu, a2 = p2 - mu;
+                R c00 = a1 * a2 - p5 * p5;
+                R c11 = a0 * a2 - p4 * p4;
+                R c22 = a0 * a1 - p3 * p3;
+                R c01 = p4 * p5 - p3 * a2;
+                R c02 = p3 * p5 - p4 * a1;
+                R c12 = p3 * p4 - a0 * p5;
+                R x0 = c00 * o0 + c01 * o1 + c02 * o2;
+                R x1 = c01 * o0 + c11 * o1 + c12 * o2;
+                R x2 = c02 * o0 + c12 * o1 + c22 * o2;
+                R xx = x0 * x0 + x1 * x1 + x2 * x2;
+                R xn = x0 * o0 + x1 * o1 + x2 * o2;
+                R s = p0 + p1 + p2 - mu;
+                R pm = c00 + c11 + c22;
+                q_old = mu * us;
+                sc = RABS(m0) + RABS(m1) + RABS(m2) +
+                     2 * (RABS(m3) + RABS(m4) + RABS(m5));
+                if (closed) {
+                    double M[9], pv[3], nv[3];
+                    M[0] = m0; M[4] = m1; M[8] = m2;
+                    M[1] = M[3] = m3; M[2] = M[6] = m4; M[5] = M[7] = m5;
+                    pv[0] = o0; pv[1] = o1; pv[2] = o2;
+                    lce_director_solve(M, pv, nv);
+                    n0 = (R)nv[0]; n1 = (R)nv[1]; n2 = (R)nv[2];
+                } else {
+                    R inv;
+                    ok = (xn > 0) & (pm > (R)1e-10 * sas * sas) & (s < 2 * mu) &
+                         (xx > 0);
+                    inv = ok ? 1 / RSQRT(xx) : 0;
+                    n0 = ok ? x0 * inv : o0;
+                    n1 = ok ? x1 * inv : o1;
+                    n2 = ok ? x2 * inv : o2;
+                }
+            }
+            q_new = n0 * (m0 * n0 + m3 * n1 + m4 * n2) +
+                    n1 * (m3 * n0 + m1 * n1 + m5 * n2) +
+                    n2 * (m4 * n0 + m5 * n1 + m2 * n2);
+            gain = q_new - q_old;
+            /* a move is made only if it gains more than round-off (sim.c
+             * relax_one, director.h) */
+            move = gain > k->gain_eps * sc;
+            n0 = move ? n0 : o0;
+            n1 = move ? n1 : o1;
+            n2 = move ? n2 : o2;
+            cth = n0 * o0 + n1 * o1 + n2 * o2;
+            cth = RABS(cth);
+            {
+                /* 1 - cos ~ dn^2/2: the max is turned into an angle once.
+                 * (Selects, not branches, so the lane loop stays a SIMD
+                 * loop; a lane that is redone adds nothing here.) */
+                R d1 = (ok & move) ? 1 - cth : 0;
+                acc->rel[l] += (ok & move) ? (double)gain : 0.0;
+                acc->dn1[l] = d1 > acc->dn1[l] ? d1 : acc->dn1[l];
+            }
+            lo->n[0][l] = n0;
+            lo->n[1][l] = n1;
+            lo->n[2][l] = n2;
+            lo->redo[l] = !ok;
+        }
+        /* Q - Q0 = (3S/2)(n n - n0 n0) */
+        nn0 = n0 * k->n00 + n1 * k->n01 + n2 * k->n02;
+        dq00 = n0 * n0 - k->n00 * k->n00;
+        dq11 = n1 * n1 - k->n01 * k->n01;
+        dq22 = n2 * n2 - k->n02 * k->n02;
+        dq01 = n0 * n1 - k->n00 * k->n01;
+        dq02 = n0 * n2 - k->n00 * k->n02;
+        dq12 = n1 * n2 - k->n01 * k->n02;
+        S00 -= k->aq * dq00;
+        S11 -= k->aq * dq11;
+        S22 -= k->aq * dq22;
+        S01 -= k->aq * dq01;
+        S02 -= k->aq * dq02;
+        S12 -= k->aq * dq12;
+        ed = E00 * dq00 + E11 * dq11 + E22 * dq22 +
+             2 * (E01 * dq01 + E02 * dq02 + E12 * dq12);
+        /* -alpha (3S/2) E:(n n - n0 n0) + beta |Q - Q0|^2, with
+         * |Q - Q0|^2 = (9 S^2 / 2)(1 - (n.n0)^2) */
+        e += (double)(V * (-k->aq * ed + k->ebeta * (1 - nn0 * nn0)));
+    }
+    if (visc) {
+        const lce_real *restrict vx = w->vx, *restrict vy = w->vy,
+                                 *restrict vz = w->vz;
+        R a0 = vx[i1] - vx[i0], a1 = vx[i2] - vx[i0], a2 = vx[i3] - vx[i0];
+        R b0 = vy[i1] - vy[i0], b1 = vy[i2] - vy[i0], b2 = vy[i3] - vy[i0];
+        R c0 = vz[i1] - vz[i0], c1 = vz[i2] - vz[i0], c2 = vz[i3] - vz[i0];
+        R L0 = a0 * g0 + a1 * g3 + a2 * g6;
+        R L1 = a0 * g1 + a1 * g4 + a2 * g7;
+        R L2 = a0 * g2 + a1 * g5 + a2 * g8;
+        R L3 = b0 * g0 + b1 * g3 + b2 * g6;
+        R L4 = b0 * g1 + b1 * g4 + b2 * g7;
+        R L5 = b0 * g2 + b1 * g5 + b2 * g8;
+        R L6 = c0 * g0 + c1 * g3 + c2 * g6;
+        R L7 = c0 * g1 + c1 * g4 + c2 * g7;
+        R L8 = c0 * g2 + c1 * g5 + c2 * g8;
+        /* Edot = sym(F^T Fdot) */
+        R D00 = F0 * L0 + F3 * L3 + F6 * L6;
+        R D11 = F1 * L1 + F4 * L4 + F7 * L7;
+        R D22 = F2 * L2 + F5 * L5 + F8 * L8;
+        R D01 = (R)0.5 * (F0 * L1 + F3 * L4 + F6 * L7 + L0 * F1 + L3 * F4 + L6 * F7);
+        R D02 = (R)0.5 * (F0 * L2 + F3 * L5 + F6 * L8 + L0 * F2 + L3 * F5 + L6 * F8);
+        R D12 = (R)0.5 * (F1 * L2 + F4 * L5 + F7 * L8 + L1 * F2 + L4 * F5 + L7 * F8);
+        S00 += k->eta2 * D00;
+        S11 += k->eta2 * D11;
+        S22 += k->eta2 * D22;
+        S01 += k->eta2 * D01;
+        S02 += k->eta2 * D02;
+        S12 += k->eta2 * D12;
+        {
+            double dd = (double)(V * k->eta2 *
+                                 (D00 * D00 + D11 * D11 + D22 * D22 +
+                                  2 * (D01 * D01 + D02 * D02 + D12 * D12)));
+            acc->diss[l] += ok ? dd : 0.0;
+        }
+    }
+    {
+        /* P = F S; f_k = -V P grad N_k (k = 1..3), f_0 = -(f_1+f_2+f_3) */
+        R P0 = F0 * S00 + F1 * S01 + F2 * S02;
+        R P1 = F0 * S01 + F1 * S11 + F2 * S12;
+        R P2 = F0 * S02 + F1 * S12 + F2 * S22;
+        R P3 = F3 * S00 + F4 * S01 + F5 * S02;
+        R P4 = F3 * S01 + F4 * S11 + F5 * S12;
+        R P5 = F3 * S02 + F4 * S12 + F5 * S22;
+        R P6 = F6 * S00 + F7 * S01 + F8 * S02;
+        R P7 = F6 * S01 + F7 * S11 + F8 * S12;
+        R P8 = F6 * S02 + F7 * S12 + F8 * S22;
+        R h0 = -V * g0, h1 = -V * g1, h2 = -V * g2, h3 = -V * g3, h4 = -V * g4,
+          h5 = -V * g5, h6 = -V * g6, h7 = -V * g7, h8 = -V * g8;
+        R f0 = P0 * h0 + P1 * h1 + P2 * h2;
+        R f1 = P3 * h0 + P4 * h1 + P5 * h2;
+        R f2 = P6 * h0 + P7 * h1 + P8 * h2;
+        R f3 = P0 * h3 + P1 * h4 + P2 * h5;
+        R f4 = P3 * h3 + P4 * h4 + P5 * h5;
+        R f5 = P6 * h3 + P7 * h4 + P8 * h5;
+        R f6 = P0 * h6 + P1 * h7 + P2 * h8;
+        R f7 = P3 * h6 + P4 * h7 + P5 * h8;
+        R f8 = P6 * h6 + P7 * h7 + P8 * h8;
+        lo->f[0][l] = f0; lo->f[1][l] = f1; lo->f[2][l] = f2;
+        lo->f[3][l] = f3; lo->f[4][l] = f4; lo->f[5][l] = f5;
+        lo->f[6][l] = f6; lo->f[7][l] = f7; lo->f[8][l] = f8;
+        lo->f[9][l] = -(f0 + f3 + f6);
+        lo->f[10][l] = -(f1 + f4 + f7);
+        lo->f[11][l] = -(f2 + f5 + f8);
+    }
+    lo->J[l] = J;
+    acc->e[l] += ok ? e : 0.0;
+    acc->minJ[l] = (ok & (J < acc->minJ[l])) ? J : acc->minJ[l];
+}
+
+/* The pass over all blocks for one combination of the (constant) flags. */
+HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, lanes_acc *acc,
+                            int32_t *bad, int nem, int relax, int frank,
+                            int visc)
+{
+    const int32_t nt = w->n_tets, nblk = (nt + B - 1) / B;
+    lce_real(*restrict fa)[4] = w->hot_f;
+    lanes_out lo;
+    int32_t b;
+    int l;
+    for (l = 0; l < B; l++)
+        lo.redo[l] = 0;
+    for (b = 0; b < nblk; b++) {
+        const int32_t t0 = b * B;
+        const int nl = nt - t0 < B ? (int)(nt - t0) : B;
+        const lce_real(*ref)[B] =
+            (const lce_real(*)[B])(w->hot_ref + (size_t)b * B * HR_ROWS);
+        const int32_t(*idx)[B] =
+            (const int32_t(*)[B])(w->hot_idx + (size_t)b * B * HI_ROWS);
+        /* 1. lanes */
+        if (nl == B) {
+            LANES
+            for (l = 0; l < B; l++)
+                tet_lane(w, k, ref, idx, l, t0 + l, nem, relax, frank, visc, 0,
+                         &lo, acc);
+        } else {
+            for (l = 0; l < nl; l++)
+                tet_lane(w, k, ref, idx, l, t0 + l, nem, relax, frank, visc, 0,
+                         &lo, acc);
+        }
+        if (relax) {
+            int any = 0;
+            for (l = 0; l < nl; l++)
+                any |= lo.redo[l];
+            /* 2. unsafe Rayleigh steps: closed form (rare) */
+            if (any)
+                for (l = 0; l < nl; l++)
+                    if (lo.redo[l])
+                        tet_lane(w, k, ref, idx, l, t0 + l, nem, relax, frank,
+                                 visc, 1, &lo, acc);
+            /* 3a. the block's new directors */
+            for (l = 0; l < nl; l++) {
+                w->nx[t0 + l] = lo.n[0][l];
+                w->ny[t0 + l] = lo.n[1][l];
+                w->nz[t0 + l] = lo.n[2][l];
+            }
+        }
+        /* det F <= 0 (or NaN): the first such tet stops the run */
+        if (*bad < 0)
+            for (l = 0; l < nl; l++)
+                if (!(lo.J[l] > 0)) {
+                    *bad = t0 + l;
+                    break;
+                }
+        /* 3b. scatter-add, into x y z per node: fx, fy, fz are 2^k bytes
+         * apart, and read-modify-writes of fx[i], fy[i], fz[i] in a row
+         * would alias (same address bits below 4 KiB) */
+        for (l = 0; l < nl; l++) {
+            R *a0 = fa[idx[HI_NODE + 0][l]], *a1 = fa[idx[HI_NODE + 1][l]],
+              *a2 = fa[idx[HI_NODE + 2][l]], *a3 = fa[idx[HI_NODE + 3][l]];
+            a1[0] += lo.f[0][l]; a1[1] += lo.f[1][l]; a1[2] += lo.f[2][l];
+            a2[0] += lo.f[3][l]; a2[1] += lo.f[4][l]; a2[2] += lo.f[5][l];
+            a3[0] += lo.f[6][l]; a3[1] += lo.f[7][l]; a3[2] += lo.f[8][l];
+            a0[0] += lo.f[9][l]; a0[1] += lo.f[10][l]; a0[2] += lo.f[11][l];
+        }
+    }
 }
 
 void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
                       lce_hotloop_out *o)
 {
-    const lce_mesh *mesh = w->mesh;
-    const int32_t nt = w->n_tets;
-    const int relax = c->relax, visc = c->visc, nem = c->nematic,
-              frank = c->frank;
-    const R lam = (R)c->lambda, mu2 = (R)(2.0 * c->mu), eta2 = (R)(2.0 * c->eta);
-    const R ca = (R)(1.5 * c->S * c->alpha);       /* M: coefficient of E */
-    const R cb = (R)(4.5 * c->S * c->S * c->beta); /* M: of n0 n0 */
-    const R cf = (R)(4.5 * c->S * c->S);           /* M: of w n_q n_q */
-    const R aq = (R)(1.5 * c->S * c->alpha);       /* stress: alpha 3S/2 */
-    const R n00 = (R)w->n0[0], n01 = (R)w->n0[1], n02 = (R)w->n0[2];
-    const R alpha = (R)c->alpha, beta = (R)c->beta, S = (R)c->S;
-    double e_pot = 0.0, diss = 0.0, rel = 0.0, min_J = DBL_MAX, max_dn = 0.0;
-    int32_t bad = -1, t, i;
-    lce_real *restrict fx = w->fx, *restrict fy = w->fy, *restrict fz = w->fz;
-    const lce_real *restrict x = w->x, *restrict y = w->y, *restrict z = w->z;
-    const lce_real *restrict vx = w->vx, *restrict vy = w->vy,
-                             *restrict vz = w->vz;
+    kconst k;
+    lanes_acc acc;
+    double e_pot = 0.0, diss = 0.0, rel = 0.0, min_J = DBL_MAX, dn1 = 0.0;
+    const double n0[3] = {w->n0[0], w->n0[1], w->n0[2]};
+    const double cb = 4.5 * c->S * c->S * c->beta;
+    int32_t bad = -1, i;
+    int l;
+    const int nem = c->nematic != 0, relax = nem && c->relax,
+              frank = relax && c->frank, visc = c->visc != 0;
+    if (w->hot_mesh != w->mesh || w->hot_tets != w->n_tets || w->step == 0)
+        lce_hotloop_prepare(w);
+    k.lam = (R)c->lambda;
+    k.mu2 = (R)(2.0 * c->mu);
+    k.eta2 = (R)(2.0 * c->eta);
+    k.ca = (R)(1.5 * c->S * c->alpha);
+    k.cbn[0] = (R)(cb * n0[0] * n0[0]);
+    k.cbn[1] = (R)(cb * n0[1] * n0[1]);
+    k.cbn[2] = (R)(cb * n0[2] * n0[2]);
+    k.cbn[3] = (R)(cb * n0[0] * n0[1]);
+    k.cbn[4] = (R)(cb * n0[0] * n0[2]);
+    k.cbn[5] = (R)(cb * n0[1] * n0[2]);
+    k.cf = (R)(4.5 * c->S * c->S);
+    k.aq = (R)(1.5 * c->S * c->alpha);
+    k.n00 = (R)n0[0];
+    k.n01 = (R)n0[1];
+    k.n02 = (R)n0[2];
+    k.ebeta = (R)(4.5 * c->S * c->S * c->beta);
+    k.gain_eps = (R)LCE_RELAX_GAIN_EPS;
+    for (l = 0; l < B; l++) {
+        acc.e[l] = acc.diss[l] = acc.rel[l] = 0.0;
+        acc.dn1[l] = 0;
+#ifdef LCE_REAL_FLOAT
+        acc.minJ[l] = FLT_MAX;
+#else
+        acc.minJ[l] = DBL_MAX;
+#endif
+    }
     for (i = 0; i < w->n_nodes; i++)
-        fx[i] = fy[i] = fz[i] = 0;
-    for (t = 0; t < nt; t++) {
-        const int32_t *tv = mesh->tet[t];
-        const lce_real *g = w->dminv[t];
-        const int32_t i0 = tv[0], i1 = tv[1], i2 = tv[2], i3 = tv[3];
-        const R V = w->vol0[t];
-        R F[9], E00, E11, E22, E01, E02, E12, S00, S11, S22, S01, S02, S12;
-        R d[9], J;
-        int k;
-        /* F_ij = sum_k (x_k - x_0)_i Dm^-1_kj */
-        d[0] = x[i1] - x[i0]; d[1] = x[i2] - x[i0]; d[2] = x[i3] - x[i0];
-        d[3] = y[i1] - y[i0]; d[4] = y[i2] - y[i0]; d[5] = y[i3] - y[i0];
-        d[6] = z[i1] - z[i0]; d[7] = z[i2] - z[i0]; d[8] = z[i3] - z[i0];
-        for (k = 0; k < 3; k++) {
-            F[3 * k + 0] = d[3 * k] * g[0] + d[3 * k + 1] * g[3] + d[3 * k + 2] * g[6];
-            F[3 * k + 1] = d[3 * k] * g[1] + d[3 * k + 1] * g[4] + d[3 * k + 2] * g[7];
-            F[3 * k + 2] = d[3 * k] * g[2] + d[3 * k + 1] * g[5] + d[3 * k + 2] * g[8];
-        }
-        J = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
-            F[2] * (F[3] * F[7] - F[4] * F[6]);
-        if ((double)J < min_J)
-            min_J = (double)J;
-        if (!(J > 0) && bad < 0)
-            bad = t;
-        E00 = (R)0.5 * (F[0] * F[0] + F[3] * F[3] + F[6] * F[6] - 1);
-        E11 = (R)0.5 * (F[1] * F[1] + F[4] * F[4] + F[7] * F[7] - 1);
-        E22 = (R)0.5 * (F[2] * F[2] + F[5] * F[5] + F[8] * F[8] - 1);
-        E01 = (R)0.5 * (F[0] * F[1] + F[3] * F[4] + F[6] * F[7]);
-        E02 = (R)0.5 * (F[0] * F[2] + F[3] * F[5] + F[6] * F[8]);
-        E12 = (R)0.5 * (F[1] * F[2] + F[4] * F[5] + F[7] * F[8]);
-        {
-            R tr = E00 + E11 + E22;
-            S00 = lam * tr + mu2 * E00;
-            S11 = lam * tr + mu2 * E11;
-            S22 = lam * tr + mu2 * E22;
-            S01 = mu2 * E01;
-            S02 = mu2 * E02;
-            S12 = mu2 * E12;
-            e_pot += (double)(V * ((R)0.5 * lam * tr * tr +
-                                   (R)0.5 * mu2 * (E00 * E00 + E11 * E11 + E22 * E22 +
-                                                   2 * (E01 * E01 + E02 * E02 + E12 * E12))));
-        }
-        if (nem) {
-            R n[3], dq00, dq11, dq22, dq01, dq02, dq12, ed, qq, nn0;
-            n[0] = w->nx[t];
-            n[1] = w->ny[t];
-            n[2] = w->nz[t];
-            if (relax) {
-                R m[6], q_old, nold0 = n[0], nold1 = n[1], nold2 = n[2], cth;
-                m[0] = V * (ca * E00 + cb * n00 * n00);
-                m[1] = V * (ca * E11 + cb * n01 * n01);
-                m[2] = V * (ca * E22 + cb * n02 * n02);
-                m[3] = V * (ca * E01 + cb * n00 * n01);
-                m[4] = V * (ca * E02 + cb * n00 * n02);
-                m[5] = V * (ca * E12 + cb * n01 * n02);
-                if (frank) {
-                    const int32_t *adj = mesh->adj[t];
-                    const lce_real *fw = w->fw[t];
-                    for (k = 0; k < 4; k++) {
-                        int32_t q = adj[k];
-                        if (q >= 0) {
-                            R wq = cf * fw[k], a = w->nx[q], b = w->ny[q], cq = w->nz[q];
-                            m[0] += wq * a * a;
-                            m[1] += wq * b * b;
-                            m[2] += wq * cq * cq;
-                            m[3] += wq * a * b;
-                            m[4] += wq * a * cq;
-                            m[5] += wq * b * cq;
-                        }
-                    }
-                }
-                if (!rq_step(m, n, &q_old)) {
-                    double M[9], pv[3], nv[3];
-                    M[0] = m[0]; M[4] = m[1]; M[8] = m[2];
-                    M[1] = M[3] = m[3]; M[2] = M[6] = m[4]; M[5] = M[7] = m[5];
-                    pv[0] = nold0; pv[1] = nold1; pv[2] = nold2;
-                    lce_director_solve(M, pv, nv);
-                    n[0] = (R)nv[0]; n[1] = (R)nv[1]; n[2] = (R)nv[2];
-                }
-                {
-                    R q_new = n[0] * (m[0] * n[0] + m[3] * n[1] + m[4] * n[2]) +
-                              n[1] * (m[3] * n[0] + m[1] * n[1] + m[5] * n[2]) +
-                              n[2] * (m[4] * n[0] + m[5] * n[1] + m[2] * n[2]);
-                    R gain = q_new - q_old;
-                    R sc = (R)(fabs((double)m[0]) + fabs((double)m[1]) +
-                               fabs((double)m[2]) +
-                               2.0 * (fabs((double)m[3]) + fabs((double)m[4]) +
-                                      fabs((double)m[5])));
-                    if (gain > (R)LCE_RELAX_GAIN_EPS * sc) { /* sim.c relax_one */
-                        rel += (double)gain;
-                        w->nx[t] = n[0];
-                        w->ny[t] = n[1];
-                        w->nz[t] = n[2];
-                        cth = n[0] * nold0 + n[1] * nold1 + n[2] * nold2;
-                        cth = cth < 0 ? -cth : cth;
-                        /* 1 - cos ~ dn^2/2: compare without acos */
-                        if ((double)(1 - cth) > 0.5 * max_dn * max_dn)
-                            max_dn = sqrt(2.0 * (double)(1 - cth));
-                    } else {
-                        n[0] = nold0;
-                        n[1] = nold1;
-                        n[2] = nold2;
-                    }
-                }
-            }
-            /* Q - Q0 = (3S/2)(n n - n0 n0) */
-            nn0 = n[0] * n00 + n[1] * n01 + n[2] * n02;
-            dq00 = n[0] * n[0] - n00 * n00;
-            dq11 = n[1] * n[1] - n01 * n01;
-            dq22 = n[2] * n[2] - n02 * n02;
-            dq01 = n[0] * n[1] - n00 * n01;
-            dq02 = n[0] * n[2] - n00 * n02;
-            dq12 = n[1] * n[2] - n01 * n02;
-            S00 -= aq * dq00;
-            S11 -= aq * dq11;
-            S22 -= aq * dq22;
-            S01 -= aq * dq01;
-            S02 -= aq * dq02;
-            S12 -= aq * dq12;
-            ed = E00 * dq00 + E11 * dq11 + E22 * dq22 +
-                 2 * (E01 * dq01 + E02 * dq02 + E12 * dq12);
-            /* |Q - Q0|^2 = (9 S^2 / 2)(1 - (n.n0)^2) */
-            qq = (R)4.5 * S * S * (1 - nn0 * nn0);
-            e_pot += (double)(V * (-alpha * (R)1.5 * S * ed + beta * qq));
-        }
-        if (visc) {
-            R Fd[9], dv[9], D00, D11, D22, D01, D02, D12;
-            dv[0] = vx[i1] - vx[i0]; dv[1] = vx[i2] - vx[i0]; dv[2] = vx[i3] - vx[i0];
-            dv[3] = vy[i1] - vy[i0]; dv[4] = vy[i2] - vy[i0]; dv[5] = vy[i3] - vy[i0];
-            dv[6] = vz[i1] - vz[i0]; dv[7] = vz[i2] - vz[i0]; dv[8] = vz[i3] - vz[i0];
-            for (k = 0; k < 3; k++) {
-                Fd[3 * k + 0] = dv[3 * k] * g[0] + dv[3 * k + 1] * g[3] + dv[3 * k + 2] * g[6];
-                Fd[3 * k + 1] = dv[3 * k] * g[1] + dv[3 * k + 1] * g[4] + dv[3 * k + 2] * g[7];
-                Fd[3 * k + 2] = dv[3 * k] * g[2] + dv[3 * k + 1] * g[5] + dv[3 * k + 2] * g[8];
-            }
-            /* Edot = sym(F^T Fdot) */
-            D00 = F[0] * Fd[0] + F[3] * Fd[3] + F[6] * Fd[6];
-            D11 = F[1] * Fd[1] + F[4] * Fd[4] + F[7] * Fd[7];
-            D22 = F[2] * Fd[2] + F[5] * Fd[5] + F[8] * Fd[8];
-            D01 = (R)0.5 * (F[0] * Fd[1] + F[3] * Fd[4] + F[6] * Fd[7] +
-                            Fd[0] * F[1] + Fd[3] * F[4] + Fd[6] * F[7]);
-            D02 = (R)0.5 * (F[0] * Fd[2] + F[3] * Fd[5] + F[6] * Fd[8] +
-                            Fd[0] * F[2] + Fd[3] * F[5] + Fd[6] * F[8]);
-            D12 = (R)0.5 * (F[1] * Fd[2] + F[4] * Fd[5] + F[7] * Fd[8] +
-                            Fd[1] * F[2] + Fd[4] * F[5] + Fd[7] * F[8]);
-            S00 += eta2 * D00;
-            S11 += eta2 * D11;
-            S22 += eta2 * D22;
-            S01 += eta2 * D01;
-            S02 += eta2 * D02;
-            S12 += eta2 * D12;
-            diss += (double)(V * eta2 *
-                             (D00 * D00 + D11 * D11 + D22 * D22 +
-                              2 * (D01 * D01 + D02 * D02 + D12 * D12)));
-        }
-        {
-            /* P = F S; f_k = -V P grad N_k (k = 1..3), f_0 = -(f_1+f_2+f_3) */
-            R P[9], f[9];
-            for (k = 0; k < 3; k++) {
-                P[3 * k + 0] = F[3 * k] * S00 + F[3 * k + 1] * S01 + F[3 * k + 2] * S02;
-                P[3 * k + 1] = F[3 * k] * S01 + F[3 * k + 1] * S11 + F[3 * k + 2] * S12;
-                P[3 * k + 2] = F[3 * k] * S02 + F[3 * k + 1] * S12 + F[3 * k + 2] * S22;
-            }
-            for (k = 0; k < 3; k++) { /* row k of Dm^-1 is grad N_{k+1} */
-                f[3 * k + 0] = -V * (P[0] * g[3 * k] + P[1] * g[3 * k + 1] + P[2] * g[3 * k + 2]);
-                f[3 * k + 1] = -V * (P[3] * g[3 * k] + P[4] * g[3 * k + 1] + P[5] * g[3 * k + 2]);
-                f[3 * k + 2] = -V * (P[6] * g[3 * k] + P[7] * g[3 * k + 1] + P[8] * g[3 * k + 2]);
-            }
-            fx[i1] += f[0]; fy[i1] += f[1]; fz[i1] += f[2];
-            fx[i2] += f[3]; fy[i2] += f[4]; fz[i2] += f[5];
-            fx[i3] += f[6]; fy[i3] += f[7]; fz[i3] += f[8];
-            fx[i0] -= f[0] + f[3] + f[6];
-            fy[i0] -= f[1] + f[4] + f[7];
-            fz[i0] -= f[2] + f[5] + f[8];
-        }
+        w->hot_f[i][0] = w->hot_f[i][1] = w->hot_f[i][2] = w->hot_f[i][3] = 0;
+    /* one copy of the loop per combination of the switches */
+    if (!nem) {
+        if (visc) pass_blocks(w, &k, &acc, &bad, 0, 0, 0, 1);
+        else      pass_blocks(w, &k, &acc, &bad, 0, 0, 0, 0);
+    } else if (!relax) {
+        if (visc) pass_blocks(w, &k, &acc, &bad, 1, 0, 0, 1);
+        else      pass_blocks(w, &k, &acc, &bad, 1, 0, 0, 0);
+    } else if (!frank) {
+        if (visc) pass_blocks(w, &k, &acc, &bad, 1, 1, 0, 1);
+        else      pass_blocks(w, &k, &acc, &bad, 1, 1, 0, 0);
+    } else {
+        if (visc) pass_blocks(w, &k, &acc, &bad, 1, 1, 1, 1);
+        else      pass_blocks(w, &k, &acc, &bad, 1, 1, 1, 0);
+    }
+    for (i = 0; i < w->n_nodes; i++) {
+        w->fx[i] = w->hot_f[i][0];
+        w->fy[i] = w->hot_f[i][1];
+        w->fz[i] = w->hot_f[i][2];
+    }
+    for (l = 0; l < B; l++) {
+        e_pot += acc.e[l];
+        diss += acc.diss[l];
+        rel += acc.rel[l];
+        if ((double)acc.dn1[l] > dn1)
+            dn1 = (double)acc.dn1[l];
+        if ((double)acc.minJ[l] < min_J)
+            min_J = (double)acc.minJ[l];
     }
     o->e_pot = e_pot;
     o->diss = diss;
     o->relax = rel;
-    o->max_dn = max_dn;
+    o->max_dn = sqrt(2.0 * dn1);
     o->min_J = min_J;
     o->bad = bad;
 }

@@ -29,7 +29,17 @@ typedef struct lce_hotloop_out {
     int32_t bad;    /* first tet with det F <= 0, or -1 */
 } lce_hotloop_out;
 
-/* Zeroes w->fx.. and fills them with the nodal forces of every tet. */
+/* Builds w->hot_ref / w->hot_idx, the blocked copy of the per-tet
+ * reference data the pass reads, from w->mesh, w->dminv, w->vol0, w->fw.
+ * lce_hotloop_pass calls it itself when the copy is missing or may be
+ * stale (another mesh or tet count, or w->step == 0, which every
+ * lce_world_init leaves); call it after editing those arrays by hand. */
+void lce_hotloop_prepare(lce_world *w);
+
+/* Zeroes w->fx.. and fills them with the nodal forces of every tet.
+ * The director relaxation is Gauss-Seidel from block to block (blocks of
+ * 16 tets in mesh order) and Jacobi within a block: a tet sees the new
+ * directors of earlier blocks and the old ones of its own block. */
 void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
                       lce_hotloop_out *o);
 

@@ -118,6 +118,8 @@ typedef struct lce_world {
     int32_t hot_idx[(LCE_MAX_TETS + 15) / 16 * 16 * 8];
     const lce_mesh *hot_mesh;   /* mesh the copy was built from, or NULL */
     int32_t hot_tets;           /* tets in the copy */
+    lce_real hot_f[LCE_MAX_NODES][4]; /* the pass's force accumulator, x y z
+                                   per node (scratch), N */
 } lce_world;
 
 /* After the caller edits the state (positions, velocities, director):
