@@ -483,7 +483,7 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     int l;
     const int nem = c->nematic != 0, relax = nem && c->relax,
               frank = relax && c->frank, visc = c->visc != 0;
-    if (w->hot_mesh != w->mesh || w->hot_tets != w->n_tets || w->step == 0)
+    if (w->hot_mesh != w->mesh || w->hot_tets != w->n_tets)
         lce_hotloop_prepare(w);
     k.lam = (R)c->lambda;
     k.mu2 = (R)(2.0 * c->mu);

@@ -772,6 +772,7 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
         return lce_diag_set(d, LCE_ERR_RANGE, "mesh is empty");
     w->mesh = m;
     w->p = *p;
+    w->hot_tets = 0;
     w->n_nodes = m->n_nodes;
     w->n_tets = m->n_tets;
     w->t = 0.0;
@@ -845,6 +846,7 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     w->n_trac = p->load == LCE_LOAD_TRACTION ? w->n_trac : 0;
     w->pull_sign_area = w->area0 > 0.0 ? 1.0 / w->area0 : 0.0;
     setup_frank(w);
+    lce_hotloop_prepare(w); /* the fast loop's blocked copy of the above */
     w->ramp_time = (p->speed > 0.0 && w->gauge0 > 0.0)
                        ? 2.0 * p->ramp_strain * w->gauge0 / p->speed
                        : 0.0;

@@ -31,9 +31,9 @@ typedef struct lce_hotloop_out {
 
 /* Builds w->hot_ref / w->hot_idx, the blocked copy of the per-tet
  * reference data the pass reads, from w->mesh, w->dminv, w->vol0, w->fw.
- * lce_hotloop_pass calls it itself when the copy is missing or may be
- * stale (another mesh or tet count, or w->step == 0, which every
- * lce_world_init leaves); call it after editing those arrays by hand. */
+ * lce_world_init calls it; lce_hotloop_pass calls it itself when the copy
+ * belongs to another mesh or tet count; call it after editing those arrays
+ * by hand. */
 void lce_hotloop_prepare(lce_world *w);
 
 /* Zeroes w->fx.. and fills them with the nodal forces of every tet.
