@@ -363,6 +363,8 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(strcmp(hd.msg, "no/such/ck.lcec: cannot open checkpoint") == 0);
     ENSURE(lce_checkpoint_write(wa, NULL, NULL, "no/such/dir/ck.lcec",
                                 &hd) == LCE_ERR_IO);
+    ENSURE(strcmp(hd.msg, "no/such/dir/ck.lcec.tmp: cannot open for "
+                          "writing") == 0);
     /* a truncated file */
     snprintf(path, sizeof path, "%s/trunc.lcec", lce_test_tmp);
     {
