@@ -1000,12 +1000,20 @@ int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
         w->w_diss += dt * o.diss;
         w->w_relax += o.relax;
         if ((w->step % CHECK_EVERY) == 0) {
-            lce_obs ob;
-            double total, budget;
-            lce_world_observe(w, &ob);
-            total = ob.e_elastic + ob.e_nematic + ob.e_frank + ob.e_kinetic;
+            /* the pass's energy (no second element loop) + neighbour
+             * term + kinetic energy against the budget */
+            double total, budget, ke = 0.0;
+            for (i = 0; i < n; i++)
+                if (w->minv[i] > 0) {
+                    double vx2 = w->drive[i] == LCE_NODE_FREE
+                                     ? (double)w->vx[i] * w->vx[i] : 0.0;
+                    ke += 0.5 * (vx2 + (double)w->vy[i] * w->vy[i] +
+                                 (double)w->vz[i] * w->vz[i]) /
+                          (double)w->minv[i];
+                }
+            total = o.e_pot + frank_energy(w) + ke;
             budget = lce_world_budget(w);
-            if (!isfinite(total) || !isfinite(ob.max_speed))
+            if (!isfinite(total))
                 return fail(w, d, "non-finite state", -1);
             if (total - budget > w->p.energy_guard * (fabs(budget) + w->e_floor))
                 return fail(w, d, "energy growing without input (blow-up)", -1);
