@@ -609,8 +609,9 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
     fprintf(f, "\nThe paper: ~78 000 tets (film), 1 mm/s and 5 mm/s, "
                "dt = 1e-8 s, physical mass.  Total processor time of all "
                "runs here (including the sensitivity runs): %.0f s "
-               "(%.1f min; on 2 cores about half that in wall time when "
-               "the machine is otherwise idle).\n\n", cpu, cpu / 60);
+               "(%.1f min).  Wall times are per run, as each run measured "
+               "its own (make -j2 runs two at a time; a shared machine "
+               "stretches them).\n\n", cpu, cpu / 60);
 
     fprintf(f, "## The paper's numbers beside ours (90 degrees)\n\n");
     fprintf(f, "| quantity | paper | this code: SVK (the paper's model) | "
