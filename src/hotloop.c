@@ -122,6 +122,7 @@ void lce_hotloop_prepare(lce_world *w)
 /* Loop-invariant constants of one pass. */
 typedef struct kconst {
     R lam, mu2, eta2;     /* Lame lambda, 2 mu, 2 eta */
+    R bulk;               /* bulk modulus (J-based volume term) */
     R ca;                 /* M: coefficient of V E   (3 S alpha / 2) */
     R cbn[6];             /* M: V (9 S^2 beta / 2) n0 n0, packed 00 11 22 01 02 12 */
     R cf;                 /* M: coefficient of w n_q n_q (9 S^2 / 2) */
@@ -155,8 +156,11 @@ typedef struct lanes_acc {
 HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
                          const lce_real (*ref)[B], const int32_t (*idx)[B],
                          int l, int32_t t, int nem, int relax, int frank,
-                         int visc, int closed, lanes_out *lo, lanes_acc *acc)
+                         int vf, int closed, lanes_out *lo, lanes_acc *acc)
 {
+    /* vf: bit 0 viscous stress, bit 1 the J-based volume term (both
+     * constants at every call site) */
+    const int visc = vf & 1, volj = vf & 2;
     const lce_real *restrict x = w->x, *restrict y = w->y, *restrict z = w->z;
     const int32_t i0 = idx[HI_NODE + 0][l], i1 = idx[HI_NODE + 1][l],
                   i2 = idx[HI_NODE + 2][l], i3 = idx[HI_NODE + 3][l];
@@ -192,16 +196,36 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
     E02 = (R)0.5 * (F0 * F2 + F3 * F5 + F6 * F8);
     E12 = (R)0.5 * (F1 * F2 + F4 * F5 + F7 * F8);
     tr = E00 + E11 + E22;
-    S00 = k->lam * tr + k->mu2 * E00;
-    S11 = k->lam * tr + k->mu2 * E11;
-    S22 = k->lam * tr + k->mu2 * E22;
-    S01 = k->mu2 * E01;
-    S02 = k->mu2 * E02;
-    S12 = k->mu2 * E12;
-    e = (double)(V * ((R)0.5 * k->lam * tr * tr +
-                      (R)0.5 * k->mu2 *
-                          (E00 * E00 + E11 * E11 + E22 * E22 +
-                           2 * (E01 * E01 + E02 * E02 + E12 * E12))));
+    if (volj) {
+        /* W = B/2 (J-1)^2 + mu |dev E|^2, S = B (J-1) J C^-1 + 2 mu dev E,
+         * with J C^-1 = adj(C) / J (C = 2E + I, det C = J^2) */
+        const R C00 = 2 * E00 + 1, C11 = 2 * E11 + 1, C22 = 2 * E22 + 1;
+        const R C01 = 2 * E01, C02 = 2 * E02, C12 = 2 * E12;
+        const R fJ = J != 0 ? k->bulk * (J - 1) / J : 0;
+        const R t3 = tr / 3;
+        const R d00 = E00 - t3, d11 = E11 - t3, d22 = E22 - t3;
+        S00 = fJ * (C11 * C22 - C12 * C12) + k->mu2 * d00;
+        S11 = fJ * (C00 * C22 - C02 * C02) + k->mu2 * d11;
+        S22 = fJ * (C00 * C11 - C01 * C01) + k->mu2 * d22;
+        S01 = fJ * (C02 * C12 - C01 * C22) + k->mu2 * E01;
+        S02 = fJ * (C01 * C12 - C02 * C11) + k->mu2 * E02;
+        S12 = fJ * (C01 * C02 - C00 * C12) + k->mu2 * E12;
+        e = (double)(V * ((R)0.5 * k->bulk * (J - 1) * (J - 1) +
+                          (R)0.5 * k->mu2 *
+                              (d00 * d00 + d11 * d11 + d22 * d22 +
+                               2 * (E01 * E01 + E02 * E02 + E12 * E12))));
+    } else {
+        S00 = k->lam * tr + k->mu2 * E00;
+        S11 = k->lam * tr + k->mu2 * E11;
+        S22 = k->lam * tr + k->mu2 * E22;
+        S01 = k->mu2 * E01;
+        S02 = k->mu2 * E02;
+        S12 = k->mu2 * E12;
+        e = (double)(V * ((R)0.5 * k->lam * tr * tr +
+                          (R)0.5 * k->mu2 *
+                              (E00 * E00 + E11 * E11 + E22 * E22 +
+                               2 * (E01 * E01 + E02 * E02 + E12 * E12))));
+    }
     if (nem) {
         R n0 = w->nx[t], n1 = w->ny[t], n2 = w->nz[t];
         R dq00, dq11, dq22, dq01, dq02, dq12, ed, nn0;
@@ -486,6 +510,7 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     if (w->hot_mesh != w->mesh || w->hot_tets != w->n_tets)
         lce_hotloop_prepare(w);
     k.lam = (R)c->lambda;
+    k.bulk = (R)c->bulk;
     k.mu2 = (R)(2.0 * c->mu);
     k.eta2 = (R)(2.0 * c->eta);
     k.ca = (R)(1.5 * c->S * c->alpha);
@@ -513,20 +538,27 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     }
     for (i = 0; i < w->n_nodes; i++)
         w->hot_f[i][0] = w->hot_f[i][1] = w->hot_f[i][2] = w->hot_f[i][3] = 0;
-    /* one copy of the loop per combination of the switches */
-    if (!nem) {
-        if (visc) pass_blocks(w, &k, &acc, &bad, 0, 0, 0, 1);
-        else      pass_blocks(w, &k, &acc, &bad, 0, 0, 0, 0);
-    } else if (!relax) {
-        if (visc) pass_blocks(w, &k, &acc, &bad, 1, 0, 0, 1);
-        else      pass_blocks(w, &k, &acc, &bad, 1, 0, 0, 0);
-    } else if (!frank) {
-        if (visc) pass_blocks(w, &k, &acc, &bad, 1, 1, 0, 1);
-        else      pass_blocks(w, &k, &acc, &bad, 1, 1, 0, 0);
-    } else {
-        if (visc) pass_blocks(w, &k, &acc, &bad, 1, 1, 1, 1);
-        else      pass_blocks(w, &k, &acc, &bad, 1, 1, 1, 0);
-    }
+    /* one copy of the loop per combination of the switches (the last
+     * argument: bit 0 viscous, bit 1 J-based volume term) */
+#define LCE_PASS_VF(nm, rx, fr)                                            \
+    do {                                                                   \
+        if (c->volj) {                                                     \
+            if (visc) pass_blocks(w, &k, &acc, &bad, nm, rx, fr, 3);       \
+            else      pass_blocks(w, &k, &acc, &bad, nm, rx, fr, 2);       \
+        } else {                                                           \
+            if (visc) pass_blocks(w, &k, &acc, &bad, nm, rx, fr, 1);       \
+            else      pass_blocks(w, &k, &acc, &bad, nm, rx, fr, 0);       \
+        }                                                                  \
+    } while (0)
+    if (!nem)
+        LCE_PASS_VF(0, 0, 0);
+    else if (!relax)
+        LCE_PASS_VF(1, 0, 0);
+    else if (!frank)
+        LCE_PASS_VF(1, 1, 0);
+    else
+        LCE_PASS_VF(1, 1, 1);
+#undef LCE_PASS_VF
     for (i = 0; i < w->n_nodes; i++) {
         w->fx[i] = w->hot_f[i][0];
         w->fy[i] = w->hot_f[i][1];

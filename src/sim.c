@@ -154,8 +154,7 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
     const int relax = nem && (flags & PASS_RELAX);
     const int visc = (flags & PASS_VISCOUS) && w->p.eta > 0.0;
     const int after = w->p.relax_order == LCE_RELAX_PAPER;
-    if ((flags & PASS_ELASTIC) && w->p.vol_mode == LCE_VOL_SVK && !after &&
-        !w->p.reference_kernels) {
+    if ((flags & PASS_ELASTIC) && !after && !w->p.reference_kernels) {
         lce_hotloop_ctx c;
         c.lambda = lce_params_lambda(&w->p);
         c.mu = w->p.mu;
@@ -169,6 +168,8 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
                   (w->p.frank_mode == LCE_FRANK_AREA ? w->p.frank_K > 0.0
                                                      : w->p.gamma_pair > 0.0);
         c.visc = visc;
+        c.volj = w->p.vol_mode == LCE_VOL_J;
+        c.bulk = w->p.bulk;
         lce_hotloop_pass(w, &c, o);
         apply_traction(w);
         return;

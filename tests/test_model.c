@@ -501,7 +501,7 @@ static void test_cfl(void)
  * compute: one step from the same perturbed, stretched state with all terms
  * on gives the same positions, velocities and directors. */
 static lce_world world_ref;
-static void test_hotloop_matches(void)
+static void hotloop_matches_mode(int vol_mode)
 {
     lce_params p;
     lce_diag d;
@@ -513,6 +513,7 @@ static void test_hotloop_matches(void)
     p.eta = 0.05;
     p.frank_K = 1e-6;
     p.angle_deg = 75.0;
+    p.vol_mode = vol_mode;
     p.relax_tol = 1e-9; /* sweep every step to convergence in both paths */
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
     p.reference_kernels = 1;
@@ -559,6 +560,14 @@ static void test_hotloop_matches(void)
     }
     /* the director moved: the relaxation was exercised */
     ENSURE(fabs(world.nx[0] - cos(75.0 * PI / 180.0)) > 1e-3);
+}
+
+static void test_hotloop_matches(void)
+{
+    int before = lce_test_failures;
+    hotloop_matches_mode(LCE_VOL_SVK);
+    if (lce_test_failures == before)
+        hotloop_matches_mode(LCE_VOL_J);
 }
 
 /* ---- homogeneous oracle ------------------------------------------------ */

@@ -17,6 +17,8 @@ typedef struct lce_hotloop_ctx {
     int relax;             /* relax each director (Gauss-Seidel) first */
     int frank;             /* neighbour term in the relaxation */
     int visc;              /* viscous stress on */
+    int volj;              /* J-based volume term (LCE_VOL_J) instead of SVK */
+    double bulk;           /* bulk modulus, Pa (for volj) */
 } lce_hotloop_ctx;
 
 /* What it measured. */
