@@ -713,7 +713,7 @@ static int read_elements(reader *p)
             if (rc == LCE_OK)
                 rc = get_l(p, 0, 64, &ntags, "number of tags");
             for (j = 0; rc == LCE_OK && j < ntags; j++) {
-                long t;
+                long t = 0;
                 rc = get_l(p, -2147483647L, 2147483647L, &t, "element tag");
                 if (j == 0)
                     phys = t;

@@ -497,7 +497,7 @@ static void fidelity_table(FILE *f, const metrics *mm, double *cpu_total)
     fprintf(f, "|---|---|---|---|---|---|---|---|---|\n");
     for (i = 0; i < R_NMAIN; i++) {
         const metrics *m = &mm[i];
-        char st[64];
+        char st[96];
         double paper = i == R_FAST || i == R_FASTJ ? 5e-3 : 1e-3;
         if (!m->present) {
             fprintf(f, "| %s | %s | - | - | - | - | not run | - | - |\n",
