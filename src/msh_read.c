@@ -146,7 +146,7 @@ static int get_ll(reader *p, long long lo, long long hi, long long *v,
 /* Next integer as long (counts, types). */
 static int get_l(reader *p, long lo, long hi, long *v, const char *what)
 {
-    long long x;
+    long long x = 0;
     int rc = get_ll(p, lo, hi, &x, what);
     if (rc == LCE_OK)
         *v = (long)x;

@@ -523,7 +523,7 @@ static void fidelity_table(FILE *f, const metrics *mm, double *cpu_total)
 /* A short line of key numbers of a 90-degree run for the comparisons. */
 static void key_cols(FILE *f, const metrics *m)
 {
-    char a[32], b[32], c[32], e[32], g[32], h[32];
+    char a[32], b[32], c[32], e[32], g[32], h[96];
     if (!m->present) {
         fprintf(f, " not run | | | | | | | |\n");
         return;
