@@ -1,7 +1,7 @@
 /*
  * homog.h -- the homogeneous single-material-point oracle: uniaxial stretch
- * along x with every other component of F free (lateral faces traction-free,
- * shear free), minimised over F and the director.
+ * along x with every other component of F free: lateral faces traction-free,
+ * shear free; minimised over F and the director.
  */
 #ifndef LCE_HOMOG_H
 #define LCE_HOMOG_H
