@@ -697,7 +697,6 @@ static void install(lce_world *w, lce_run_result *r, lce_ckpt_cursor *c,
                     const scalars *v)
 {
     size_t nn = sizeof(lce_real) * (size_t)w->n_nodes;
-    size_t nt = sizeof(lce_real) * (size_t)w->n_tets;
     w->t = v->t;
     w->step = v->step;
     w->w_clamp = v->w_clamp;
@@ -716,21 +715,7 @@ static void install(lce_world *w, lce_run_result *r, lce_ckpt_cursor *c,
     w->react = v->react;
     w->e_start = v->e_start;
     /* the last good state is this one */
-    memcpy(w->gx, w->x, nn);
-    memcpy(w->gy, w->y, nn);
-    memcpy(w->gz, w->z, nn);
-    memcpy(w->gvx, w->vx, nn);
-    memcpy(w->gvy, w->vy, nn);
-    memcpy(w->gvz, w->vz, nn);
-    memcpy(w->gnx, w->nx, nt);
-    memcpy(w->gny, w->ny, nt);
-    memcpy(w->gnz, w->nz, nt);
-    w->g_t = w->t;
-    w->g_step = w->step;
-    w->g_w_clamp = w->w_clamp;
-    w->g_w_diss = w->w_diss;
-    w->g_w_relax = w->w_relax;
-    w->g_clamp_power = w->clamp_power;
+    lce_world_snapshot(w);
     if (r != NULL && c != NULL) {
         r->steps = w->step;
         r->max_stress = v->max_stress;
