@@ -30,8 +30,6 @@ mkdir -p "$OUT"
 # name | binary | overrides (on top of COMMON)
 VARIANTS=$(cat <<'EOF'
 ref|D|mesh=meshes/film_medium.lcem speed=0.05 cfl_fraction=0.5
-medium_v0.1|D|mesh=meshes/film_medium.lcem speed=0.1
-medium_v0.2|D|mesh=meshes/film_medium.lcem speed=0.2
 coarse_v0.05|D|mesh=meshes/film_coarse.lcem speed=0.05
 coarse_v0.1|D|mesh=meshes/film_coarse.lcem speed=0.1
 coarse_v0.2|D|mesh=meshes/film_coarse.lcem speed=0.2
@@ -42,6 +40,8 @@ coarse_ms4|D|mesh=meshes/film_coarse.lcem speed=0.1 mass_scale=4
 coarse_ms16|D|mesh=meshes/film_coarse.lcem speed=0.05 mass_scale=16
 coarse_relax4|D|mesh=meshes/film_coarse.lcem speed=0.2 relax_every=4
 coarse_float|F|mesh=meshes/film_coarse.lcem speed=0.2
+medium_v0.2|D|mesh=meshes/film_medium.lcem speed=0.2
+medium_v0.1|D|mesh=meshes/film_medium.lcem speed=0.1
 medium_float|F|mesh=meshes/film_medium.lcem speed=0.1
 EOF
 )
