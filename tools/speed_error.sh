@@ -9,7 +9,7 @@
 # list: (a) relative L2 error of the engineering stress over the common
 # strain range, (b) relative error of the threshold strain (first strain at
 # which <sin^2 phi> exceeds 0.05), (c) relative error of the stripe width
-# at the centre (analysis.csv, column stripe_width_center_m, at the strain
+# at the centre (analysis.csv, column stripe_width_centre_m, at the strain
 # STRIPE_AT) when the run driver writes it.  Prints a table (Markdown) and
 # writes OUTDIR/speed_error.md and OUTDIR/speed_error.svg (wall time against
 # the stress error).  Set JOBS=2 to run two variants side by side.
@@ -86,8 +86,8 @@ l2err() {
 stripe() {
     local f=$1/analysis.csv
     [ -f "$f" ] || { echo nan; return; }
-    awk -F, -v at="$STRIPE_AT" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i ~ /^stripe_width_center/) c = i; next }
-         c && $3 + 0 >= at { print $c; f = 1; exit } END { if (!f) print "nan" }' "$f"
+    awk -F, -v at="$STRIPE_AT" 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "stripe_width_centre_m") c = i; if ($i == "strain") e = i } next }
+         c && e && $e + 0 >= at { print ($c + 0 > 0 ? $c : "nan"); f = 1; exit } END { if (!f) print "nan" }' "$f"
 }
 field() { awk -v k="$2:" '$1 == k { print $2 }' "$1/summary.txt" 2>/dev/null; }
 
