@@ -18,41 +18,56 @@ static uint64_t s_key[KEYS];
 static int32_t s_ord[KEYS];    /* s_ord[new] = old */
 static int32_t s_newn[LCE_MAX_NODES];
 
-/* Sorts (s_key, s_ord)[0..n) by key. */
-static void sift(int32_t root, int32_t n)
+/* Sifts root down the heap key[0..n) (with idx moved alongside). */
+static void sift(uint64_t *key, int32_t *idx, int32_t root, int32_t n)
 {
     while (2 * (int64_t)root + 1 < n) {
         int32_t c = 2 * root + 1;
         uint64_t k;
         int32_t j;
-        if (c + 1 < n && s_key[c + 1] > s_key[c])
+        if (c + 1 < n && key[c + 1] > key[c])
             c++;
-        if (s_key[root] >= s_key[c])
+        if (key[root] >= key[c])
             return;
-        k = s_key[root];
-        s_key[root] = s_key[c];
-        s_key[c] = k;
-        j = s_ord[root];
-        s_ord[root] = s_ord[c];
-        s_ord[c] = j;
+        k = key[root];
+        key[root] = key[c];
+        key[c] = k;
+        j = idx[root];
+        idx[root] = idx[c];
+        idx[c] = j;
         root = c;
     }
 }
 
-static void heap_sort(int32_t n)
+void lce_sort_pairs(uint64_t *key, int32_t *idx, int32_t n)
 {
     int32_t i;
     for (i = n / 2 - 1; i >= 0; i--)
-        sift(i, n);
+        sift(key, idx, i, n);
     for (i = n - 1; i > 0; i--) {
-        uint64_t k = s_key[0];
-        int32_t j = s_ord[0];
-        s_key[0] = s_key[i];
-        s_ord[0] = s_ord[i];
-        s_key[i] = k;
-        s_ord[i] = j;
-        sift(0, i);
+        uint64_t k = key[0];
+        int32_t j = idx[0];
+        key[0] = key[i];
+        idx[0] = idx[i];
+        key[i] = k;
+        idx[i] = j;
+        sift(key, idx, 0, i);
     }
+}
+
+double lce_mesh_mean_span(const lce_mesh *m)
+{
+    double s = 0.0;
+    int32_t t;
+    for (t = 0; t < m->n_tets; t++) {
+        int a, b;
+        for (a = 0; a < 4; a++)
+            for (b = a + 1; b < 4; b++) {
+                long dd = (long)m->tet[t][a] - (long)m->tet[t][b];
+                s += (double)(dd < 0 ? -dd : dd);
+            }
+    }
+    return m->n_tets > 0 ? s / (6.0 * (double)m->n_tets) : 0.0;
 }
 
 /* Hilbert index of a point with 21-bit integer coordinates (Skilling's
@@ -211,7 +226,7 @@ int lce_mesh_reorder(lce_mesh *m, int order, uint32_t seed, lce_diag *d)
                                 quantise(m->y[i], lo[1], scale),
                                 quantise(m->z[i], lo[2], scale));
     }
-    heap_sort(m->n_nodes);
+    lce_sort_pairs(s_key, s_ord, m->n_nodes);
     for (i = 0; i < m->n_nodes; i++)
         s_newn[s_ord[i]] = i;
     permute_nodes(m);
@@ -229,7 +244,7 @@ int lce_mesh_reorder(lce_mesh *m, int order, uint32_t seed, lce_diag *d)
                        ? xorshift(&rng)
                        : ((uint64_t)(uint32_t)lo_n << 32) | (uint32_t)t;
     }
-    heap_sort(m->n_tets);
+    lce_sort_pairs(s_key, s_ord, m->n_tets);
     permute_tets(m);
     return lce_mesh_build_adjacency(m, d);
 }

@@ -39,7 +39,7 @@ typedef struct entity {
 
 /* Static state of one read (not re-entrant). */
 static ull s_tag[LCE_MAX_NODES];       /* gmsh tag of file node i */
-static ull s_stag[LCE_MAX_NODES];      /* sorted tags ... */
+static uint64_t s_stag[LCE_MAX_NODES];      /* sorted tags ... */
 static int32_t s_sidx[LCE_MAX_NODES];  /* ... and their file indices */
 static int32_t s_new[LCE_MAX_NODES];   /* compacted index, or -1 */
 static entity s_ent[LCE_MSH_MAX_ENTITIES];
@@ -398,27 +398,6 @@ static int node_xyz(reader *p, long i, int extra)
     return rc;
 }
 
-/* Heap sort of (s_stag, s_sidx) by tag: in place, no recursion. */
-static void sift(long root, long n)
-{
-    while (2 * root + 1 < n) {
-        long c = 2 * root + 1;
-        ull t;
-        int32_t j;
-        if (c + 1 < n && s_stag[c + 1] > s_stag[c])
-            c++;
-        if (s_stag[root] >= s_stag[c])
-            return;
-        t = s_stag[root];
-        s_stag[root] = s_stag[c];
-        s_stag[c] = t;
-        j = s_sidx[root];
-        s_sidx[root] = s_sidx[c];
-        s_sidx[c] = j;
-        root = c;
-    }
-}
-
 static int build_tag_map(reader *p)
 {
     long i, n = p->n_nodes;
@@ -426,24 +405,13 @@ static int build_tag_map(reader *p)
         s_stag[i] = s_tag[i];
         s_sidx[i] = (int32_t)i;
     }
-    if (!p->sorted) {
-        for (i = n / 2 - 1; i >= 0; i--)
-            sift(i, n);
-        for (i = n - 1; i > 0; i--) {
-            ull t = s_stag[0];
-            int32_t j = s_sidx[0];
-            s_stag[0] = s_stag[i];
-            s_sidx[0] = s_sidx[i];
-            s_stag[i] = t;
-            s_sidx[i] = j;
-            sift(0, i);
-        }
-    }
+    if (!p->sorted) /* n <= LCE_MAX_NODES */
+        lce_sort_pairs(s_stag, s_sidx, (int32_t)n);
     for (i = 1; i < n; i++)
         if (s_stag[i] == s_stag[i - 1])
             return lce_diag_set(p->d, LCE_ERR_PARSE,
                                 "%s: node tag %llu defined twice", p->path,
-                                s_stag[i]);
+                                (ull)s_stag[i]);
     p->have_nodes = 1;
     return LCE_OK;
 }

@@ -125,46 +125,10 @@ static int read_text(const char *path, char *buf, size_t cap)
 }
 
 
-/* --- the command line, in-process (as tests/test_scene.c does) --- */
-
-static char err_text[4096], out_text[16384];
-
-/* Runs `lce ARGS` (ARGS split at spaces); returns the exit code. */
-static int cli(const char *args)
-{
-    static char buf[2048];
-    char *argv[64];
-    int argc = 0, code;
-    char *p;
-    char op[512], ep[512];
-    FILE *out, *err;
-    size_t n;
-    snprintf(buf, sizeof buf, "lce %s", args);
-    for (p = strtok(buf, " "); p != NULL && argc < 63; p = strtok(NULL, " "))
-        argv[argc++] = p;
-    argv[argc] = NULL;
-    snprintf(op, sizeof op, "%s/hard_out.txt", lce_test_tmp);
-    snprintf(ep, sizeof ep, "%s/hard_err.txt", lce_test_tmp);
-    out = fopen(op, "w+b");
-    err = fopen(ep, "w+b");
-    if (out == NULL || err == NULL) {
-        if (out)
-            fclose(out);
-        if (err)
-            fclose(err);
-        return -1000;
-    }
-    code = lce_cli_main_io(argc, argv, out, err);
-    rewind(out);
-    rewind(err);
-    n = fread(out_text, 1, sizeof out_text - 1, out);
-    out_text[n] = '\0';
-    n = fread(err_text, 1, sizeof err_text - 1, err);
-    err_text[n] = '\0';
-    fclose(out);
-    fclose(err);
-    return code;
-}
+/* `lce ARGS` in-process (tests/test_util.c); output in out_text/err_text. */
+#define out_text lce_test_out
+#define err_text lce_test_err
+static int cli(const char *args) { return lce_test_cli(args, "hard"); }
 
 /* Writes text to lce_test_tmp/name; returns the path (static, two slots). */
 static const char *scratch(const char *name, const char *text)

@@ -601,21 +601,6 @@ static void test_msh_errors(void)
 
 /* Hilbert order: same mesh (volume, groups, validity), much better locality
  * than a shuffle; a shuffle keeps it valid too. */
-static double mean_span(const lce_mesh *m)
-{
-    double s = 0.0;
-    int32_t t;
-    for (t = 0; t < m->n_tets; t++) {
-        int a, b;
-        for (a = 0; a < 4; a++)
-            for (b = a + 1; b < 4; b++) {
-                long dd = (long)m->tet[t][a] - (long)m->tet[t][b];
-                s += (double)(dd < 0 ? -dd : dd);
-            }
-    }
-    return s / (6.0 * (double)m->n_tets);
-}
-
 static void test_reorder(void)
 {
     char p[512];
@@ -637,10 +622,10 @@ static void test_reorder(void)
     }
     ENSURE(lce_mesh_reorder(&ma, LCE_ORDER_RANDOM, 7u, &diag) == LCE_OK);
     ENSURE(lce_mesh_validate(&ma, "random", &diag) == LCE_OK);
-    span_r = mean_span(&ma);
+    span_r = lce_mesh_mean_span(&ma);
     ENSURE(lce_mesh_reorder(&ma, LCE_ORDER_HILBERT, 0u, &diag) == LCE_OK);
     ENSURE(lce_mesh_validate(&ma, "hilbert", &diag) == LCE_OK);
-    span_h = mean_span(&ma);
+    span_h = lce_mesh_mean_span(&ma);
     ENSURE(brute_adjacency_matches(&ma));
     for (i = 0; i < ma.n_nodes; i++) {
         sx2 += ma.x[i];

@@ -2,7 +2,50 @@
  * built independently of the gmsh converter. */
 #include "test_util.h"
 
+#include "test.h"
+#include "lce/scene.h"
+
+#include <stdio.h>
 #include <string.h>
+
+char lce_test_out[16384];
+char lce_test_err[4096];
+
+int lce_test_cli(const char *args, const char *tag)
+{
+    static char buf[2048];
+    char *argv[64];
+    int argc = 0, code;
+    char *p;
+    char op[512], ep[512];
+    FILE *out, *err;
+    size_t n;
+    snprintf(buf, sizeof buf, "lce %s", args);
+    for (p = strtok(buf, " "); p != NULL && argc < 63; p = strtok(NULL, " "))
+        argv[argc++] = p;
+    argv[argc] = NULL;
+    snprintf(op, sizeof op, "%s/%s_out.txt", lce_test_tmp, tag);
+    snprintf(ep, sizeof ep, "%s/%s_err.txt", lce_test_tmp, tag);
+    out = fopen(op, "w+b");
+    err = fopen(ep, "w+b");
+    if (out == NULL || err == NULL) {
+        if (out)
+            fclose(out);
+        if (err)
+            fclose(err);
+        return -1000;
+    }
+    code = lce_cli_main_io(argc, argv, out, err);
+    rewind(out);
+    rewind(err);
+    n = fread(lce_test_out, 1, sizeof lce_test_out - 1, out);
+    lce_test_out[n] = '\0';
+    n = fread(lce_test_err, 1, sizeof lce_test_err - 1, err);
+    lce_test_err[n] = '\0';
+    fclose(out);
+    fclose(err);
+    return code;
+}
 
 double lce_test_rand(unsigned *state)
 {

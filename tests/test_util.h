@@ -12,6 +12,15 @@
 int lce_test_box(lce_mesh *m, int nx, int ny, int nz, double Lx, double Ly,
                  double Lz, double jitter);
 
+/* Runs `lce ARGS` in-process (ARGS split at spaces) through
+ * lce_cli_main_io, capturing its standard output and message stream into
+ * lce_test_out / lce_test_err (scratch files under lce_test_tmp named after
+ * tag); returns the exit code, or -1000 if the scratch files cannot be
+ * opened. */
+int lce_test_cli(const char *args, const char *tag);
+extern char lce_test_out[16384];
+extern char lce_test_err[4096];
+
 /* Deterministic pseudo-random number in [-1, 1]. */
 double lce_test_rand(unsigned *state);
 

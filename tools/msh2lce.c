@@ -80,23 +80,6 @@ static double element_loop(const lce_mesh *m, int repeats, double *check)
     return (double)(clock() - c0) / CLOCKS_PER_SEC / repeats;
 }
 
-/* Mean |i - j| over the node pairs of every tet edge: a cheap locality
- * figure that does not depend on the machine. */
-static double mean_span(const lce_mesh *m)
-{
-    double s = 0.0;
-    int32_t t;
-    for (t = 0; t < m->n_tets; t++) {
-        int a, b;
-        for (a = 0; a < 4; a++)
-            for (b = a + 1; b < 4; b++) {
-                long dd = (long)m->tet[t][a] - (long)m->tet[t][b];
-                s += (double)(dd < 0 ? -dd : dd);
-            }
-    }
-    return s / (6.0 * (double)m->n_tets);
-}
-
 static int bench(const char *in, int repeats)
 {
     lce_diag d;
@@ -112,20 +95,20 @@ static int bench(const char *in, int repeats)
            "mean |i-j|");
     s = element_loop(&mesh, repeats, &chk);
     printf("%-8s %12.2f %12.1f %14.0f\n", "gmsh",
-           1e9 * s / mesh.n_tets, 1e-6 * mesh.n_tets / s, mean_span(&mesh));
+           1e9 * s / mesh.n_tets, 1e-6 * mesh.n_tets / s, lce_mesh_mean_span(&mesh));
     rc = lce_mesh_reorder(&mesh, LCE_ORDER_RANDOM, 12345u, &d);
     if (rc == LCE_OK) {
         s = element_loop(&mesh, repeats, &chk);
         printf("%-8s %12.2f %12.1f %14.0f\n", "random",
                1e9 * s / mesh.n_tets, 1e-6 * mesh.n_tets / s,
-               mean_span(&mesh));
+               lce_mesh_mean_span(&mesh));
         rc = lce_mesh_reorder(&mesh, LCE_ORDER_HILBERT, 0u, &d);
     }
     if (rc == LCE_OK) {
         s = element_loop(&mesh, repeats, &chk);
         printf("%-8s %12.2f %12.1f %14.0f\n", "hilbert",
                1e9 * s / mesh.n_tets, 1e-6 * mesh.n_tets / s,
-               mean_span(&mesh));
+               lce_mesh_mean_span(&mesh));
     }
     if (rc != LCE_OK) {
         fprintf(stderr, "msh2lce: %s\n", d.msg);

@@ -53,6 +53,14 @@ typedef struct lce_msh_report {
 int lce_msh_read(lce_mesh *m, const char *path, lce_msh_report *r,
                  lce_diag *d);
 
+/* Sorts the pairs (key[i], idx[i]), i < n, by key: in-place heap sort, no
+ * recursion, O(n log n). */
+void lce_sort_pairs(uint64_t *key, int32_t *idx, int32_t n);
+
+/* Mean |i - j| over the node pairs of every tet edge: a locality figure of
+ * the numbering that does not depend on the machine. */
+double lce_mesh_mean_span(const lce_mesh *m);
+
 /* Node orderings for lce_mesh_reorder. */
 enum {
     LCE_ORDER_HILBERT = 1, /* nodes along a 3-D Hilbert curve (21 bits per
