@@ -3,6 +3,9 @@
 #   make                 build/lce and build/msh2lce (portable -O2)
 #   make FAST=1          the same with -O3 -march=native and friends
 #   make REAL=float      single-precision hot state
+#   make OMP=1           run the element pass's partitions (scene key
+#                        threads) in parallel with OpenMP (links libgomp;
+#                        the default build has no OpenMP)
 #   make MAX_TETS=N MAX_NODES=N ...   other capacities (include/lce/config.h)
 #   make test            the test suite (what CI runs)
 #   make bench           speed table (no pass/fail)
@@ -22,8 +25,17 @@ else
 OPT     = -O2
 endif
 DEFS    =
+ifeq ($(OMP),1)
+OPT    += -fopenmp
+endif
 ifeq ($(REAL),float)
 DEFS   += -DLCE_REAL_FLOAT
+endif
+ifdef MAX_GHOSTS
+DEFS   += -DLCE_MAX_GHOSTS=$(MAX_GHOSTS)
+endif
+ifdef MAX_THREADS
+DEFS   += -DLCE_MAX_THREADS=$(MAX_THREADS)
 endif
 ifdef MAX_NODES
 DEFS   += -DLCE_MAX_NODES=$(MAX_NODES)
@@ -82,10 +94,27 @@ $(BUILD)/lce_test: $(TEST_OBJ) $(LIB_OBJ)
 test: all $(BUILD)/lce_test
 	@mkdir -p $(BUILD)/test_tmp
 	$(BUILD)/lce_test
-	$(MAKE) --no-print-directory BUILD=$(BUILD)/tiny MAX_NODES=64 MAX_TETS=128 \
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/tiny MAX_NODES=64 MAX_TETS=128 MAX_GHOSTS=4 \
 	    MAX_MSH_ENTRIES=512 MAX_SAMPLES=16 $(BUILD)/tiny/lce_test
 	@mkdir -p $(BUILD)/tiny/test_tmp
 	LCE_TEST_TMP=$(BUILD)/tiny/test_tmp $(BUILD)/tiny/lce_test tiny
+
+# The partitioned pass run in parallel (OpenMP, -O2) gives bitwise the
+# result of the same partitions run one after another in the default build:
+# the threads test in the OpenMP build, then a short film run with
+# threads=2 in both builds, whose series.csv must be identical.
+OMP_RUN = meshes/scenes/film90_default.scene strain_end=0.01 speed=0.4 \
+          images_at=none vtk_at=none threads=2 --force --quiet
+omp-check: all
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/omp-o2 OMP=1 \
+	    $(BUILD)/omp-o2/lce $(BUILD)/omp-o2/lce_test
+	@mkdir -p $(BUILD)/omp-o2/test_tmp
+	OMP_NUM_THREADS=2 LCE_TEST_TMP=$(BUILD)/omp-o2/test_tmp \
+	    $(BUILD)/omp-o2/lce_test model/hotloop
+	$(BUILD)/lce run $(OMP_RUN) --out $(BUILD)/omp-o2/seq
+	$(BUILD)/omp-o2/lce run $(OMP_RUN) --out $(BUILD)/omp-o2/par
+	cmp $(BUILD)/omp-o2/seq/series.csv $(BUILD)/omp-o2/par/series.csv
+	@echo 'omp-check: threads=2 in parallel == one after another (bitwise)'
 
 # Executables to PREFIX/bin; meshes and scenes to PREFIX/share/lce/meshes
 # (scenes keep their relative mesh paths: share/lce/meshes/scenes/*.scene).
@@ -112,7 +141,7 @@ bench:
 	    $(BUILD)/bench-float/lce $(BUILD)/bench-float/msh2lce
 	sh tools/bench.sh $(BUILD)/bench $(foreach b,$(BENCH_BUILDS),$(b)=$(BUILD)/bench-$(b)/lce)
 
-.PHONY: all test install clean bench FORCE
+.PHONY: all test install clean bench omp-check FORCE
 
 # ---- meshes (needs gmsh 4.x): meshes/NAME.lcem from meshes/NAME.geo ----
 # gmsh writes build/msh/NAME.msh (ASCII; MSH_FORMAT=msh22 works too), then

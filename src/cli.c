@@ -14,6 +14,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 /* The big state lives here, once: the program runs one thing at a time. */
 static lce_mesh cli_mesh;
@@ -345,7 +348,10 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     long steps = 200, warm;
     int i, rc;
     clock_t c0;
-    double sec;
+    double sec, wall = 0.0;
+#ifdef _OPENMP
+    double w0;
+#endif
     lce_scene_default(&s);
     for (i = 0; i < argc; i++) {
         const char *a = argv[i];
@@ -393,8 +399,16 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     if (rc != LCE_OK)
         return fail(err, "bench", rc, &d);
     c0 = clock();
+#ifdef _OPENMP
+    w0 = omp_get_wtime();
+#endif
     rc = lce_world_step(&cli_world, steps, &d);
     sec = (double)(clock() - c0) / CLOCKS_PER_SEC;
+#ifdef _OPENMP
+    /* threads: the rate is per second of wall time (C99 has no wall clock
+     * of that resolution; one thread's processor time is its wall time) */
+    wall = omp_get_wtime() - w0;
+#endif
     if (rc != LCE_OK)
         return fail(err, "bench", rc, &d);
     if (sec <= 0)
@@ -406,11 +420,24 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
             s.p.load == LCE_LOAD_DISK ? "disk" : "none");
     fprintf(out, "dt_s: %.6g\n", cli_world.dt);
     fprintf(out, "steps: %ld (after %ld warm-up)\n", steps, warm);
+    fprintf(out, "threads: %d (partitions of the element pass; %s)\n",
+            (int)cli_world.hot_parts,
+#ifdef _OPENMP
+            "in parallel, OpenMP build"
+#else
+            "one after another: build with OMP=1 to run them in parallel"
+#endif
+    );
     fprintf(out, "seconds: %.4f (processor time)\n", sec);
+    if (wall > 0.0) {
+        fprintf(out, "wall_seconds: %.4f\n", wall);
+        sec = wall;
+    }
     fprintf(out, "memory_reserved_bytes: %lu (sizeof(lce_world) + "
             "sizeof(lce_mesh))\n",
             (unsigned long)(sizeof(lce_world) + sizeof(lce_mesh)));
-    fprintf(out, "element_steps_per_s: %.6g\n",
+    fprintf(out, "element_steps_per_s: %.6g\n", /* per wall second with
+                                                   OpenMP, else processor */
             (double)cli_world.n_tets * (double)steps / sec);
     return ferror(out) ? LCE_EXIT_IO : LCE_EXIT_OK;
 }

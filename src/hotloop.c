@@ -85,16 +85,32 @@ typedef char hot_idx_rows_match_sim_h[(sizeof(((lce_world *)0)->hot_idx) ==
 #endif
 #define RABS(v) ((v) < 0 ? -(v) : (v))
 
-void lce_hotloop_prepare(lce_world *w)
+/* The blocked copy for np partitions; returns the ghosts needed if more
+ * than LCE_MAX_GHOSTS (the copy is then unusable), else 0. */
+static int32_t prepare_parts(lce_world *w, int32_t np)
 {
     const lce_mesh *m = w->mesh;
     const int32_t nt = w->n_tets;
     const int32_t nblk = (nt + B - 1) / B;
-    int32_t b;
+    int32_t b, r, need = 0;
+    int ok = 1;
+    /* partitions: contiguous ranges of whole blocks, no more than blocks */
+    if (np < 1)
+        np = 1;
+    if (np > LCE_MAX_THREADS)
+        np = LCE_MAX_THREADS;
+    if (np > nblk)
+        np = nblk > 0 ? nblk : 1;
+    for (r = 0; r <= np; r++)
+        w->hot_part_block[r] = (int32_t)((int64_t)nblk * r / np);
+    w->n_ghost = 0;
+    r = 0;
     for (b = 0; b < nblk; b++) {
         lce_real(*ref)[B] = (lce_real(*)[B])(w->hot_ref + (size_t)b * B * HR_ROWS);
         int32_t(*idx)[B] = (int32_t(*)[B])(w->hot_idx + (size_t)b * B * HI_ROWS);
         int l, k;
+        while (b >= w->hot_part_block[r + 1])
+            r++;
         for (l = 0; l < B; l++) {
             int32_t t = b * B + l;
             if (t < nt) {
@@ -102,10 +118,23 @@ void lce_hotloop_prepare(lce_world *w)
                     ref[HR_G + k][l] = w->dminv[t][k];
                 ref[HR_V][l] = w->vol0[t];
                 for (k = 0; k < 4; k++) {
-                    int32_t q = m->adj[t][k];
+                    int32_t q = m->adj[t][k], qb = q / B;
                     idx[HI_NODE + k][l] = m->tet[t][k];
                     idx[HI_ADJ + k][l] = q >= 0 ? q : t;
                     ref[HR_FW + k][l] = q >= 0 ? w->fw[t][k] : 0;
+                    if (q >= 0 && (qb < w->hot_part_block[r] ||
+                                   qb >= w->hot_part_block[r + 1])) {
+                        /* a neighbour in another partition: read its
+                         * director from a copy taken before the pass */
+                        need++;
+                        if (w->n_ghost < LCE_MAX_GHOSTS) {
+                            w->ghost_src[w->n_ghost] = q;
+                            idx[HI_ADJ + k][l] = LCE_MAX_TETS + w->n_ghost;
+                            w->n_ghost++;
+                        } else {
+                            ok = 0;
+                        }
+                    }
                 }
             } else { /* padding: never computed */
                 for (k = 0; k < HR_ROWS; k++)
@@ -115,8 +144,19 @@ void lce_hotloop_prepare(lce_world *w)
             }
         }
     }
+    w->hot_parts = np;
     w->hot_mesh = m;
     w->hot_tets = nt;
+    return ok ? 0 : need;
+}
+
+int32_t lce_hotloop_prepare(lce_world *w)
+{
+    int32_t need = prepare_parts(w, w->p.threads);
+    if (need > 0) /* too many ghosts: one partition (the caller reports it) */
+        prepare_parts(w, 1);
+    w->hot_want = w->p.threads;
+    return need;
 }
 
 /* Loop-invariant constants of one pass. */
@@ -428,18 +468,18 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
 }
 
 /* The pass over all blocks for one combination of the (constant) flags. */
-HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, lanes_acc *acc,
-                            int32_t *bad, int nem, int relax, int frank,
-                            int visc)
+HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
+                            int32_t b1, lce_real (*restrict fa)[4],
+                            lanes_acc *acc, int32_t *bad, int nem, int relax,
+                            int frank, int visc)
 {
-    const int32_t nt = w->n_tets, nblk = (nt + B - 1) / B;
-    lce_real(*restrict fa)[4] = w->hot_f;
+    const int32_t nt = w->n_tets;
     lanes_out lo;
     int32_t b;
     int l;
     for (l = 0; l < B; l++)
         lo.redo[l] = 0;
-    for (b = 0; b < nblk; b++) {
+    for (b = b0; b < b1; b++) {
         const int32_t t0 = b * B;
         const int nl = nt - t0 < B ? (int)(nt - t0) : B;
         const lce_real(*ref)[B] =
@@ -495,20 +535,75 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, lanes_acc *acc,
     }
 }
 
+/* Partition r of the pass: its blocks into its own accumulator and sums.
+ * One copy of the block loop per combination of the switches (vf: bit 0
+ * viscous, bit 1 J-based volume term). */
+static void pass_part(lce_world *w, const kconst *k, int32_t r, int nem,
+                      int relax, int frank, int vf, lanes_acc *acc,
+                      int32_t *bad)
+{
+    const int32_t b0 = w->hot_part_block[r], b1 = w->hot_part_block[r + 1];
+    lce_real(*fa)[4] = r == 0 ? w->hot_f : w->hot_fp[r - 1];
+    int32_t i;
+    int l;
+    for (l = 0; l < B; l++) {
+        acc->e[l] = acc->diss[l] = acc->rel[l] = 0.0;
+        acc->dn1[l] = 0;
+#ifdef LCE_REAL_FLOAT
+        acc->minJ[l] = FLT_MAX;
+#else
+        acc->minJ[l] = DBL_MAX;
+#endif
+    }
+    *bad = -1;
+    for (i = 0; i < w->n_nodes; i++)
+        fa[i][0] = fa[i][1] = fa[i][2] = fa[i][3] = 0;
+#define LCE_PASS_VF(nm, rx, fr)                                              \
+    do {                                                                     \
+        switch (vf) {                                                        \
+        case 0: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 0); break; \
+        case 1: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 1); break; \
+        case 2: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 2); break; \
+        default: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 3); break; \
+        }                                                                    \
+    } while (0)
+    if (!nem)
+        LCE_PASS_VF(0, 0, 0);
+    else if (!relax)
+        LCE_PASS_VF(1, 0, 0);
+    else if (!frank)
+        LCE_PASS_VF(1, 1, 0);
+    else
+        LCE_PASS_VF(1, 1, 1);
+#undef LCE_PASS_VF
+}
+
+#if defined(_OPENMP)
+#define PARTS_PARALLEL _Pragma("omp parallel for num_threads(np) schedule(static, 1)")
+#define NODES_PARALLEL _Pragma("omp parallel for num_threads(np) schedule(static)")
+#else
+#define PARTS_PARALLEL
+#define NODES_PARALLEL
+#endif
+
 void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
                       lce_hotloop_out *o)
 {
     kconst k;
-    lanes_acc acc;
+    lanes_acc acc[LCE_MAX_THREADS];
+    int32_t bad[LCE_MAX_THREADS];
     double e_pot = 0.0, diss = 0.0, rel = 0.0, min_J = DBL_MAX, dn1 = 0.0;
     const double n0[3] = {w->n0[0], w->n0[1], w->n0[2]};
     const double cb = 4.5 * c->S * c->S * c->beta;
-    int32_t bad = -1, i;
-    int l;
+    int32_t i, g, np;
+    int l, r;
     const int nem = c->nematic != 0, relax = nem && c->relax,
-              frank = relax && c->frank, visc = c->visc != 0;
-    if (w->hot_mesh != w->mesh || w->hot_tets != w->n_tets)
+              frank = relax && c->frank, visc = c->visc != 0,
+              vf = visc | (c->volj ? 2 : 0);
+    if (w->hot_mesh != w->mesh || w->hot_tets != w->n_tets ||
+        w->hot_want != w->p.threads)
         lce_hotloop_prepare(w);
+    np = w->hot_parts;
     k.lam = (R)c->lambda;
     k.bulk = (R)c->bulk;
     k.mu2 = (R)(2.0 * c->mu);
@@ -527,56 +622,46 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     k.n02 = (R)n0[2];
     k.ebeta = (R)(4.5 * c->S * c->S * c->beta);
     k.gain_eps = (R)LCE_RELAX_GAIN_EPS;
-    for (l = 0; l < B; l++) {
-        acc.e[l] = acc.diss[l] = acc.rel[l] = 0.0;
-        acc.dn1[l] = 0;
-#ifdef LCE_REAL_FLOAT
-        acc.minJ[l] = FLT_MAX;
-#else
-        acc.minJ[l] = DBL_MAX;
-#endif
+    /* ghosts: the directors other partitions will read, as they are now */
+    for (g = 0; g < w->n_ghost; g++) {
+        w->nx[LCE_MAX_TETS + g] = w->nx[w->ghost_src[g]];
+        w->ny[LCE_MAX_TETS + g] = w->ny[w->ghost_src[g]];
+        w->nz[LCE_MAX_TETS + g] = w->nz[w->ghost_src[g]];
     }
-    for (i = 0; i < w->n_nodes; i++)
-        w->hot_f[i][0] = w->hot_f[i][1] = w->hot_f[i][2] = w->hot_f[i][3] = 0;
-    /* one copy of the loop per combination of the switches (the last
-     * argument: bit 0 viscous, bit 1 J-based volume term) */
-#define LCE_PASS_VF(nm, rx, fr)                                            \
-    do {                                                                   \
-        if (c->volj) {                                                     \
-            if (visc) pass_blocks(w, &k, &acc, &bad, nm, rx, fr, 3);       \
-            else      pass_blocks(w, &k, &acc, &bad, nm, rx, fr, 2);       \
-        } else {                                                           \
-            if (visc) pass_blocks(w, &k, &acc, &bad, nm, rx, fr, 1);       \
-            else      pass_blocks(w, &k, &acc, &bad, nm, rx, fr, 0);       \
-        }                                                                  \
-    } while (0)
-    if (!nem)
-        LCE_PASS_VF(0, 0, 0);
-    else if (!relax)
-        LCE_PASS_VF(1, 0, 0);
-    else if (!frank)
-        LCE_PASS_VF(1, 1, 0);
-    else
-        LCE_PASS_VF(1, 1, 1);
-#undef LCE_PASS_VF
+    PARTS_PARALLEL
+    for (r = 0; r < np; r++)
+        pass_part(w, &k, r, nem, relax, frank, vf, &acc[r], &bad[r]);
+    /* forces: the partitions' accumulators, summed in partition order */
+    NODES_PARALLEL
     for (i = 0; i < w->n_nodes; i++) {
-        w->fx[i] = w->hot_f[i][0];
-        w->fy[i] = w->hot_f[i][1];
-        w->fz[i] = w->hot_f[i][2];
+        lce_real sx = w->hot_f[i][0], sy = w->hot_f[i][1], sz = w->hot_f[i][2];
+        int q;
+        for (q = 1; q < np; q++) {
+            sx += w->hot_fp[q - 1][i][0];
+            sy += w->hot_fp[q - 1][i][1];
+            sz += w->hot_fp[q - 1][i][2];
+        }
+        w->fx[i] = sx;
+        w->fy[i] = sy;
+        w->fz[i] = sz;
     }
-    for (l = 0; l < B; l++) {
-        e_pot += acc.e[l];
-        diss += acc.diss[l];
-        rel += acc.rel[l];
-        if ((double)acc.dn1[l] > dn1)
-            dn1 = (double)acc.dn1[l];
-        if ((double)acc.minJ[l] < min_J)
-            min_J = (double)acc.minJ[l];
+    o->bad = -1;
+    for (r = 0; r < np; r++) {
+        if (o->bad < 0)
+            o->bad = bad[r];
+        for (l = 0; l < B; l++) {
+            e_pot += acc[r].e[l];
+            diss += acc[r].diss[l];
+            rel += acc[r].rel[l];
+            if ((double)acc[r].dn1[l] > dn1)
+                dn1 = (double)acc[r].dn1[l];
+            if ((double)acc[r].minJ[l] < min_J)
+                min_J = (double)acc[r].minJ[l];
+        }
     }
     o->e_pot = e_pot;
     o->diss = diss;
     o->relax = rel;
     o->max_dn = sqrt(2.0 * dn1);
     o->min_J = min_J;
-    o->bad = bad;
 }

@@ -38,6 +38,7 @@ void lce_params_default(lce_params *p)
     p->cfl_fraction = 0.5;
     p->allow_unstable = 0;
     p->energy_guard = 10.0;
+    p->threads = 1;
 }
 
 double lce_params_lambda(const lce_params *p)

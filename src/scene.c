@@ -77,6 +77,7 @@ static const key_def keys[] = {
     REAL("cfl_fraction", cfl_fraction, 0, 100, LO_OPEN),
     INT("allow_unstable", allow_unstable, 0, 1),
     REAL("energy_guard", energy_guard, 0, 0, LO_OPEN | NO_HI),
+    INT("threads", threads, 1, LCE_MAX_THREADS),
     {"mesh", K_MESH, S(mesh), 0, 0, 0, NULL, LCE_SCENE_PATH, 0},
     {"title", K_STRING, S(title), 0, 0, 0, NULL, LCE_SCENE_TITLE, 0},
     {"out", K_STRING, S(out), 0, 0, 0, NULL, LCE_SCENE_PATH, 0},

@@ -755,6 +755,11 @@ static int check_params(const lce_params *p, lce_diag *d)
     if (p->relax_sweeps < 1 || p->relax_every < 1)
         return lce_diag_set(d, LCE_ERR_RANGE,
                             "relax_sweeps and relax_every must be >= 1");
+    if (p->threads < 1 || p->threads > LCE_MAX_THREADS)
+        return lce_diag_set(d, LCE_ERR_RANGE,
+                            "threads must be in 1..%d (LCE_MAX_THREADS; "
+                            "rebuild with make MAX_THREADS=N for more)",
+                            LCE_MAX_THREADS);
     return LCE_OK;
 }
 
@@ -847,7 +852,18 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     w->n_trac = p->load == LCE_LOAD_TRACTION ? w->n_trac : 0;
     w->pull_sign_area = w->area0 > 0.0 ? 1.0 / w->area0 : 0.0;
     setup_frank(w);
-    lce_hotloop_prepare(w); /* the fast loop's blocked copy of the above */
+    {
+        /* the fast loop's blocked copy of the above */
+        int32_t need = lce_hotloop_prepare(w);
+        if (need > 0)
+            return lce_diag_set(d, LCE_ERR_CAPACITY,
+                                "threads = %d needs %ld cross-partition "
+                                "neighbour faces, more than LCE_MAX_GHOSTS = "
+                                "%ld (rebuild with make MAX_GHOSTS=%ld, or "
+                                "use fewer threads)",
+                                p->threads, (long)need, (long)LCE_MAX_GHOSTS,
+                                (long)need);
+    }
     w->ramp_time = (p->speed > 0.0 && w->gauge0 > 0.0)
                        ? 2.0 * p->ramp_strain * w->gauge0 / p->speed
                        : 0.0;

@@ -223,7 +223,7 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(lce_world_step(wa, 40, &hd) == LCE_OK);
     ENSURE(lce_checkpoint_write_buffer(wa, NULL, NULL, ck, sizeof ck, &n,
                                        &hd) == LCE_OK);
-    ENSURE(n == 64 + 8 * 30 + 8 * 11 + 72 * 30 + 24 * 48 + 4);
+    ENSURE(n == 64 + 8 * 31 + 8 * 11 + 72 * 30 + 24 * 48 + 4);
     ENSURE(lce_world_init(wb, hm, &p, &hd) == LCE_OK);
     ENSURE(lce_world_step(wb, 7, &hd) == LCE_OK);
     h = world_hash(wb);
@@ -259,7 +259,7 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(refused(n, LCE_ERR_FORMAT, "reserved header byte 44", h));
     /* a NaN position with correct checksums */
     memcpy(ck2, ck, n);
-    memset(ck2 + 64 + 8 * 30 + 8 * 11 + 8 * 3, 0xFF, 8);
+    memset(ck2 + 64 + 8 * 31 + 8 * 11 + 8 * 3, 0xFF, 8);
     fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_CORRUPT, "non-finite state value (entry 3",
                    h));

@@ -501,6 +501,22 @@ static void test_cfl(void)
  * compute: one step from the same perturbed, stretched state with all terms
  * on gives the same positions, velocities and directors. */
 static lce_world world_ref;
+/* The same sheared, jittered state with random velocities in world and
+ * world_ref. */
+static void deform_both(unsigned seed)
+{
+    int32_t i;
+    for (i = 0; i < world.n_nodes; i++) {
+        double X = mesh.x[i], Y = mesh.y[i], Z = mesh.z[i];
+        world.x[i] = world_ref.x[i] = (lce_real)(1.12 * X + 0.05 * Y + 1e-6 * lce_test_rand(&seed));
+        world.y[i] = world_ref.y[i] = (lce_real)(0.93 * Y + 0.02 * X + 1e-6 * lce_test_rand(&seed));
+        world.z[i] = world_ref.z[i] = (lce_real)(0.97 * Z + 1e-6 * lce_test_rand(&seed));
+        world.vx[i] = world_ref.vx[i] = (lce_real)(0.3 * lce_test_rand(&seed));
+        world.vy[i] = world_ref.vy[i] = (lce_real)(0.3 * lce_test_rand(&seed));
+        world.vz[i] = world_ref.vz[i] = (lce_real)(0.3 * lce_test_rand(&seed));
+    }
+}
+
 static void hotloop_matches_mode(int vol_mode)
 {
     lce_params p;
@@ -518,15 +534,7 @@ static void hotloop_matches_mode(int vol_mode)
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
     p.reference_kernels = 1;
     ENSURE_OK(lce_world_init(&world_ref, &mesh, &p, &d));
-    for (i = 0; i < world.n_nodes; i++) {
-        double X = mesh.x[i], Y = mesh.y[i], Z = mesh.z[i];
-        world.x[i] = world_ref.x[i] = (lce_real)(1.12 * X + 0.05 * Y + 1e-6 * lce_test_rand(&seed));
-        world.y[i] = world_ref.y[i] = (lce_real)(0.93 * Y + 0.02 * X + 1e-6 * lce_test_rand(&seed));
-        world.z[i] = world_ref.z[i] = (lce_real)(0.97 * Z + 1e-6 * lce_test_rand(&seed));
-        world.vx[i] = world_ref.vx[i] = (lce_real)(0.3 * lce_test_rand(&seed));
-        world.vy[i] = world_ref.vy[i] = (lce_real)(0.3 * lce_test_rand(&seed));
-        world.vz[i] = world_ref.vz[i] = (lce_real)(0.3 * lce_test_rand(&seed));
-    }
+    deform_both(seed);
     /* start both from the relaxed director field */
     lce_world_relax(&world_ref, 3000, 1e-10, &d);
     for (t = 0; t < world.n_tets; t++) {
@@ -568,6 +576,95 @@ static void test_hotloop_matches(void)
     hotloop_matches_mode(LCE_VOL_SVK);
     if (lce_test_failures == before)
         hotloop_matches_mode(LCE_VOL_J);
+}
+
+/* The element pass split into partitions (threads = 3, run one after
+ * another in this build, in parallel with make OMP=1): a director read
+ * across a partition boundary comes from the copy taken at the start of
+ * the pass, and each partition sums its own forces.  Against threads = 1
+ * the forces differ only by the order of the sums, and after steps the
+ * directors by the order of the relaxation. */
+static void test_hotloop_threads(void)
+{
+    lce_params p;
+    lce_diag d;
+    unsigned seed = 11u;
+    int32_t i, t;
+    double fs = 0.0, dn = 0.0, r0, r0_ref;
+    ENSURE(small_box(6, 3, 2) == 0);
+    params_free(&p);
+    p.eta = 0.05;
+    p.frank_K = 1e-6;
+    p.angle_deg = 75.0;
+    p.relax_tol = 1e-9;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    p.threads = 3;
+    ENSURE_OK(lce_world_init(&world_ref, &mesh, &p, &d));
+    ENSURE(world.hot_parts == 1 && world.n_ghost == 0);
+    ENSURE(world_ref.hot_parts == 3 && world_ref.n_ghost > 0);
+    /* the partitions are whole blocks covering every tet once */
+    ENSURE(world_ref.hot_part_block[0] == 0 &&
+           world_ref.hot_part_block[3] == (world_ref.n_tets + 15) / 16);
+    deform_both(seed);
+    lce_world_relax(&world, 3000, 1e-10, &d);
+    for (t = 0; t < world.n_tets; t++) {
+        world_ref.nx[t] = world.nx[t];
+        world_ref.ny[t] = world.ny[t];
+        world_ref.nz[t] = world.nz[t];
+    }
+    lce_world_rebase(&world);
+    lce_world_rebase(&world_ref);
+    r0 = world.w_relax;
+    r0_ref = world_ref.w_relax;
+    for (i = 0; i < world.n_nodes; i++)
+        fs += fabs(world.fx[i]) + fabs(world.fy[i]) + fabs(world.fz[i]);
+    fs /= world.n_nodes;
+    for (i = 0; i < world.n_nodes; i++) {
+        ENSURE_NEAR(world_ref.fx[i], world.fx[i], 1e-12 * fs);
+        ENSURE_NEAR(world_ref.fy[i], world.fy[i], 1e-12 * fs);
+        ENSURE_NEAR(world_ref.fz[i], world.fz[i], 1e-12 * fs);
+    }
+    ENSURE_OK(lce_world_step(&world, 3, &d));
+    ENSURE_OK(lce_world_step(&world_ref, 3, &d));
+    for (t = 0; t < world.n_tets; t++) {
+        double e = fabs(world_ref.nx[t] - world.nx[t]) +
+                   fabs(world_ref.ny[t] - world.ny[t]) +
+                   fabs(world_ref.nz[t] - world.nz[t]);
+        if (e > dn)
+            dn = e;
+    }
+    ENSURE(dn < 1e-6);
+    for (i = 0; i < world.n_nodes; i++) {
+        ENSURE_NEAR(world_ref.x[i], world.x[i], 1e-10 * 200e-6);
+        ENSURE_NEAR(world_ref.vx[i], world.vx[i], 1e-6 * (1.0 + fabs(world.vx[i])));
+    }
+    /* the directors moved (the relaxation, and so the ghosts, mattered) */
+    ENSURE(fabs(world.nx[0] - cos(75.0 * PI / 180.0)) > 1e-3);
+    ENSURE(world.w_relax - r0 > 0.0);
+    ENSURE_REL(world_ref.w_relax - r0_ref, world.w_relax - r0, 1e-2);
+}
+
+/* More partitions than the ghost capacity holds is a capacity error that
+ * names the rebuild (the tiny build has MAX_GHOSTS=4); else it fits. */
+static void test_tiny_ghosts(void)
+{
+    lce_params p;
+    lce_diag d;
+    int rc;
+    ENSURE(lce_test_box(&mesh, 3, 2, 2, 200e-6, 100e-6, 50e-6, 0.25) == 0);
+    params_free(&p);
+    p.threads = 4;
+    rc = lce_world_init(&world, &mesh, &p, &d);
+    if (LCE_MAX_GHOSTS < 16) {
+        ENSURE(rc == LCE_ERR_CAPACITY);
+        ENSURE(strstr(d.msg, "make MAX_GHOSTS=") != NULL);
+    } else {
+        ENSURE_OK(rc);
+        ENSURE(world.hot_parts == 4 && world.n_ghost > 16);
+    }
+    p.threads = LCE_MAX_THREADS + 1;
+    ENSURE(lce_world_init(&world, &mesh, &p, &d) == LCE_ERR_RANGE);
+    ENSURE(strstr(d.msg, "MAX_THREADS") != NULL);
 }
 
 /* ---- homogeneous oracle ------------------------------------------------ */
@@ -818,6 +915,8 @@ const lce_test_case lce_suite_model[] = {
     {"momentum", test_momentum},
     {"cfl", test_cfl},
     {"hotloop_matches", test_hotloop_matches},
+    {"hotloop_threads", test_hotloop_threads},
+    {"tiny_ghosts", test_tiny_ghosts},
     {"frank_converges", test_frank_converges},
     {"homog_linear", test_homog_linear},
     {"fe_matches_homog", test_fe_matches_homog},

@@ -84,6 +84,7 @@ static const char good_scene[] =
     "cfl_fraction = 0.4\n"
     "allow_unstable = 1\n"
     "energy_guard = 20\n"
+    "threads = 2\n"
     "ramp_strain = 0.004\n"
     "roller = 1\n"
     "relax_order = paper\n"
@@ -128,6 +129,7 @@ static void parse_every_key(void)
     ENSURE(sc.p.cfl_fraction == 0.4);
     ENSURE(sc.p.allow_unstable == 1);
     ENSURE(sc.p.energy_guard == 20);
+    ENSURE(sc.p.threads == 2);
     ENSURE(sc.p.ramp_strain == 0.004);
     ENSURE(sc.p.roller == 1);
     ENSURE(sc.p.relax_order == LCE_RELAX_PAPER);

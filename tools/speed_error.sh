@@ -16,20 +16,21 @@
 set -u
 cd "$(dirname "$0")/.."
 OUT=${1:-build/speed_error}
-LCE=${LCE:-build/lce}
-LCE_FLOAT=${LCE_FLOAT:-build/float/lce}
+# the fast build (the physics is the portable build's; tests/README.md)
+LCE=${LCE:-build/fast/lce}
+LCE_FLOAT=${LCE_FLOAT:-build/fast-float/lce}
 JOBS=${JOBS:-1}
 STRAIN_END=${STRAIN_END:-0.3}
 STRIPE_AT=${STRIPE_AT:-0.15}
 SCENE=meshes/scenes/film90_default.scene
 COMMON="vol_mode=j strain_end=$STRAIN_END images_at=none vtk_at=none sample_every=0.0025"
 mkdir -p "$OUT"
-[ -x "$LCE" ] || make -s
-[ -x "$LCE_FLOAT" ] || make -s REAL=float BUILD=build/float
+[ -x "$LCE" ] || make -s FAST=1 BUILD=build/fast
+[ -x "$LCE_FLOAT" ] || make -s FAST=1 REAL=float BUILD=build/fast-float
 
 # name | binary | overrides (on top of COMMON)
 VARIANTS=$(cat <<'EOF'
-ref|D|mesh=meshes/film_medium.lcem speed=0.05 cfl_fraction=0.5
+ref|D|mesh=meshes/film_paper.lcem speed=0.05 cfl_fraction=0.9
 coarse_v0.05|D|mesh=meshes/film_coarse.lcem speed=0.05
 coarse_v0.1|D|mesh=meshes/film_coarse.lcem speed=0.1
 coarse_v0.2|D|mesh=meshes/film_coarse.lcem speed=0.2
@@ -42,7 +43,10 @@ coarse_relax4|D|mesh=meshes/film_coarse.lcem speed=0.2 relax_every=4
 coarse_float|F|mesh=meshes/film_coarse.lcem speed=0.2
 medium_v0.2|D|mesh=meshes/film_medium.lcem speed=0.2
 medium_v0.1|D|mesh=meshes/film_medium.lcem speed=0.1
+medium_v0.05|D|mesh=meshes/film_medium.lcem speed=0.05
 medium_float|F|mesh=meshes/film_medium.lcem speed=0.1
+paper_v0.4|D|mesh=meshes/film_paper.lcem speed=0.4
+paper_v0.2|D|mesh=meshes/film_paper.lcem speed=0.2
 EOF
 )
 

@@ -35,6 +35,23 @@
 #define LCE_MAX_SAMPLES 4096
 #endif
 
+/* Partitions of the element pass (scene key `threads`; src/hotloop.c).
+ * Each one beyond the first reserves a force accumulator of
+ * LCE_MAX_NODES x 32 bytes. */
+#ifndef LCE_MAX_THREADS
+#define LCE_MAX_THREADS 4
+#endif
+
+/* Neighbour faces that cross between partitions (each holds a copy of the
+ * neighbour's director taken at the start of the pass). */
+#ifndef LCE_MAX_GHOSTS
+#define LCE_MAX_GHOSTS (LCE_MAX_TETS / 16 + 64)
+#endif
+
+#if LCE_MAX_THREADS < 1
+#error "LCE_MAX_THREADS must be >= 1"
+#endif
+
 #if LCE_MAX_GROUPS > 32
 #error "LCE_MAX_GROUPS must be <= 32: node tags are a 32-bit mask"
 #endif

@@ -32,16 +32,25 @@ typedef struct lce_hotloop_out {
 } lce_hotloop_out;
 
 /* Builds w->hot_ref / w->hot_idx, the blocked copy of the per-tet
- * reference data the pass reads, from w->mesh, w->dminv, w->vol0, w->fw.
+ * reference data the pass reads, from w->mesh, w->dminv, w->vol0, w->fw,
+ * split into w->p.threads partitions (contiguous ranges of blocks; fewer
+ * if the mesh has fewer blocks).  A neighbour in another partition is read
+ * through a ghost: a copy of its director taken at the start of the pass.
+ * Returns 0, or the number of ghosts needed when that exceeds
+ * LCE_MAX_GHOSTS (the copy is then built with one partition).
  * lce_world_init calls it; lce_hotloop_pass calls it itself when the copy
- * belongs to another mesh or tet count; call it after editing those arrays
- * by hand. */
-void lce_hotloop_prepare(lce_world *w);
+ * belongs to another mesh, tet count or p.threads; call it after editing
+ * those arrays by hand. */
+int32_t lce_hotloop_prepare(lce_world *w);
 
 /* Zeroes w->fx.. and fills them with the nodal forces of every tet.
  * The director relaxation is Gauss-Seidel from block to block (blocks of
  * 16 tets in mesh order) and Jacobi within a block: a tet sees the new
- * directors of earlier blocks and the old ones of its own block. */
+ * directors of earlier blocks of its partition, the old ones of its own
+ * block and the old ones of other partitions.  The partitions run in
+ * parallel in a build with OpenMP (make OMP=1), one after another
+ * otherwise; each has its own force accumulator, summed in partition order
+ * at the end, so the result is the same either way. */
 void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
                       lce_hotloop_out *o);
 

@@ -92,6 +92,15 @@ typedef struct lce_params {
     int allow_unstable; /* 1: accept dt above the limit (for tests) */
     double energy_guard;/* stop if total energy exceeds input work by this
                            factor of the current energy scale (blow-up) */
+
+    /* --- execution --- */
+    int threads;        /* partitions of the element pass (1): the tets are
+                           split into this many contiguous ranges, each
+                           with its own force accumulator, whose directors
+                           see the other ranges' as they were at the start
+                           of the step; run in parallel in a build with
+                           OMP=1, one after another otherwise, with the
+                           same result (deterministic for a given value) */
 } lce_params;
 
 /* Fills p with the paper's values and the project's documented defaults. */

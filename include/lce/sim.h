@@ -71,8 +71,10 @@ typedef struct lce_world {
     lce_real dminv[LCE_MAX_TETS][9];/* inverse reference edge matrix Dm^-1,
                                        1/m (rows = grad N_1..3) */
     lce_real vol0[LCE_MAX_TETS];    /* reference volume, m^3 */
-    lce_real nx[LCE_MAX_TETS], ny[LCE_MAX_TETS], nz[LCE_MAX_TETS]; /* body-
-                                       frame director, unit */
+    lce_real nx[LCE_MAX_TETS + LCE_MAX_GHOSTS], ny[LCE_MAX_TETS + LCE_MAX_GHOSTS],
+        nz[LCE_MAX_TETS + LCE_MAX_GHOSTS]; /* body-frame director, unit;
+                                       entries from LCE_MAX_TETS on are the
+                                       fast loop's ghost copies (threads) */
     lce_real fw[LCE_MAX_TETS][4];   /* neighbour weight per face, J (0 on the
                                        boundary or when the term is off) */
 
@@ -120,6 +122,14 @@ typedef struct lce_world {
     int32_t hot_tets;           /* tets in the copy */
     lce_real hot_f[LCE_MAX_NODES][4]; /* the pass's force accumulator, x y z
                                    per node (scratch), N */
+    int32_t hot_parts;          /* partitions in the copy (p.threads, or
+                                   fewer on a small mesh) */
+    int32_t hot_want;           /* p.threads when the copy was built */
+    int32_t hot_part_block[LCE_MAX_THREADS + 1]; /* first block of each */
+    int32_t n_ghost;            /* neighbour faces across partitions */
+    int32_t ghost_src[LCE_MAX_GHOSTS]; /* tet whose director ghost k copies */
+    lce_real hot_fp[LCE_MAX_THREADS > 1 ? LCE_MAX_THREADS - 1 : 1]
+                   [LCE_MAX_NODES][4]; /* accumulators of partitions 1.., N */
 } lce_world;
 
 /* After the caller edits the state (positions, velocities, director):
