@@ -154,22 +154,27 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
     const int relax = nem && (flags & PASS_RELAX);
     const int visc = (flags & PASS_VISCOUS) && w->p.eta > 0.0;
     const int after = w->p.relax_order == LCE_RELAX_PAPER;
-    if ((flags & PASS_ELASTIC) && !after && !w->p.reference_kernels) {
+    const int elastic = (flags & PASS_ELASTIC) != 0;
+    if (!w->p.reference_kernels && (elastic ? !after : visc)) {
+        /* the fast loop; the viscous stress alone (the stability limit's
+         * damping operator) is the fast loop with the elastic constants
+         * and the director terms off */
         lce_hotloop_ctx c;
-        c.lambda = lce_params_lambda(&w->p);
-        c.mu = w->p.mu;
+        c.lambda = elastic ? lce_params_lambda(&w->p) : 0.0;
+        c.mu = elastic ? w->p.mu : 0.0;
         c.alpha = w->p.alpha;
         c.beta = w->p.beta;
         c.S = w->p.S;
         c.eta = w->p.eta;
-        c.nematic = nem && (w->p.alpha != 0.0 || w->p.beta != 0.0 || relax);
+        c.nematic = elastic && nem &&
+                    (w->p.alpha != 0.0 || w->p.beta != 0.0 || relax);
         c.relax = relax;
         c.frank = w->p.frank_mode != LCE_FRANK_OFF &&
                   (w->p.frank_mode == LCE_FRANK_AREA ? w->p.frank_K > 0.0
                                                      : w->p.gamma_pair > 0.0);
         c.visc = visc;
-        c.volj = w->p.vol_mode == LCE_VOL_J;
-        c.bulk = w->p.bulk;
+        c.volj = elastic && w->p.vol_mode == LCE_VOL_J;
+        c.bulk = elastic ? w->p.bulk : 0.0;
         lce_hotloop_pass(w, &c, o);
         apply_traction(w);
         return;
