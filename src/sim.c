@@ -938,11 +938,23 @@ static int fail(lce_world *w, lce_diag *d, const char *what, int32_t tet)
                         (long long)w->step);
 }
 
+/* The node loops of a step, on the pass's threads in a build with OpenMP
+ * (make OMP=1; each node is independent, so the result is the same). */
+#if defined(_OPENMP)
+#define NODES_PARALLEL \
+    _Pragma("omp parallel for num_threads(nthr) if (nthr > 1) schedule(static)")
+#else
+#define NODES_PARALLEL
+#endif
+
 int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
 {
     int64_t k;
     const double dt = w->dt, h = 0.5 * w->dt;
     int32_t i, n = w->n_nodes;
+#if defined(_OPENMP)
+    const int nthr = w->hot_parts;
+#endif
     for (k = 0; k < nsteps; k++) {
         pass_out o;
         double p_old = w->clamp_power;
@@ -952,6 +964,7 @@ int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
         w->t += dt;
         tn = w->t;
         sd = lce_world_drive_time(w, tn);
+        NODES_PARALLEL
         for (i = 0; i < n; i++) {
             lce_real mi = w->minv[i];
             if (w->drive[i] == LCE_NODE_FREE) {
@@ -1008,6 +1021,7 @@ int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
             return fail(w, d, "det F <= 0", o.bad);
         if (!isfinite(o.e_pot))
             return fail(w, d, "non-finite energy", -1);
+        NODES_PARALLEL
         for (i = 0; i < n; i++) {
             lce_real mi = w->minv[i];
             if (mi > 0) {
@@ -1038,7 +1052,14 @@ int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
             if (!isfinite(total))
                 return fail(w, d, "non-finite state", -1);
             if (total - budget > w->p.energy_guard * (fabs(budget) + w->e_floor))
-                return fail(w, d, "energy growing without input (blow-up)", -1);
+                return fail(w, d,
+                            w->dt > 0.6 * w->dt_limit
+                                ? "energy growing without input (blow-up; dt "
+                                  "is above 0.6 of the limit found at the "
+                                  "reference state, and a stretched mesh is "
+                                  "stiffer: try a smaller cfl_fraction)"
+                                : "energy growing without input (blow-up)",
+                            -1);
             lce_world_snapshot(w);
         }
     }
