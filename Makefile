@@ -128,10 +128,11 @@ clean:
 	rm -rf $(BUILD)
 
 FORCE:
-# Speed table (tools/BENCH.md): the portable build, FAST=1, and FAST=1 in
-# single precision, each in its own build directory; one core.
+# Speed table (tools/BENCH.md): the portable build, FAST=1, FAST=1 in
+# single precision (one core), and FAST=1 OMP=1 (threads=1 and 2), each in
+# its own build directory.
 #   make bench BENCH_REPEAT=3 BENCH_STEPS=400
-BENCH_BUILDS = o2 fast float
+BENCH_BUILDS = o2 fast float omp
 bench:
 	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-o2 \
 	    $(BUILD)/bench-o2/lce $(BUILD)/bench-o2/msh2lce
@@ -139,6 +140,8 @@ bench:
 	    $(BUILD)/bench-fast/lce $(BUILD)/bench-fast/msh2lce
 	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-float FAST=1 REAL=float \
 	    $(BUILD)/bench-float/lce $(BUILD)/bench-float/msh2lce
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-omp FAST=1 OMP=1 \
+	    $(BUILD)/bench-omp/lce $(BUILD)/bench-omp/msh2lce
 	sh tools/bench.sh $(BUILD)/bench $(foreach b,$(BENCH_BUILDS),$(b)=$(BUILD)/bench-$(b)/lce)
 
 .PHONY: all test install clean bench omp-check FORCE

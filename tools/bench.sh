@@ -14,7 +14,9 @@
 # on the big one), BENCH_REPEAT (1), BENCH_GMSH_MSH (build/msh/film_paper.msh
 # build/msh/film_big.msh, left by `make meshes`: those present are also
 # converted with msh2lce --no-reorder, gmsh's node order, to show what the
-# converter's Hilbert order buys).
+# converter's Hilbert order buys).  A LABEL starting with "omp" (an OpenMP
+# build, make OMP=1) gets the full step with threads=1 on core 0 and
+# threads=2 on cores 0 and 1 instead (per wall second: the scaling).
 set -u
 out=${1:?usage: bench.sh OUTDIR LABEL=BIN ...}
 shift
@@ -25,9 +27,12 @@ rep=${BENCH_REPEAT:-1}
 gmsh_msh=${BENCH_GMSH_MSH:-build/msh/film_paper.msh build/msh/film_big.msh}
 mkdir -p "$out"
 pin=""
+pin2=""
 if command -v taskset >/dev/null 2>&1 && taskset -c 0 true 2>/dev/null; then
     pin="taskset -c 0"
+    taskset -c 0,1 true 2>/dev/null && pin2="taskset -c 0,1"
 fi
+pin1=$pin
 
 # run BIN MESH STEPS ARGS...: prints "rate hwm_kb reserved_bytes"
 run() {
@@ -71,6 +76,20 @@ echo "|-------|------------------------|---------|-----------------|--------|---
 for lb in "$@"; do
     label=${lb%%=*}
     bin=${lb#*=}
+    case $label in omp*)
+        for m in "$paper" "$big"; do
+            [ -f "$m" ] || continue
+            st=$steps
+            [ "$m" = "$big" ] && { st=$((steps / 5)); [ $st -lt 5 ] && st=5; }
+            for th in 1 2; do
+                pin=$pin1; [ $th = 2 ] && [ -n "$pin2" ] && pin=$pin2
+                r=$(run "$bin" "$m" "$st" threads=$th)
+                row "$label" "$(basename "$m" .lcem)" "$(tets)" "threads=$th" "$r"
+            done
+        done
+        pin=$pin1
+        continue ;;
+    esac
     if [ -f "$paper" ]; then
         for c in "full" "nematic=0" "eta=0" "frank_mode=off" "relax_every=10" \
                  "nematic=0 eta=0"; do
