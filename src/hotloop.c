@@ -28,6 +28,13 @@
  * Jacobi inside one (hotloop.h).  The scene's switches are loop-invariant;
  * each combination gets its own copy of the loop (pass_blocks is inlined
  * with constant flags), so switched-off terms cost nothing.
+ *
+ * Partitions (scene key threads): the blocks are cut into contiguous
+ * ranges, each with its own force accumulator (w->hot_f, w->hot_fp) and
+ * running sums; a neighbour in another range is read through a ghost slot
+ * of w->nx.. (from LCE_MAX_TETS on) filled before the ranges start.  So
+ * the ranges share nothing they write, run in parallel under OpenMP
+ * (make OMP=1), and are summed in range order: the same bits either way.
  */
 #include "lce/hotloop.h"
 #include "lce/director.h"
