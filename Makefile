@@ -150,7 +150,7 @@ bench:
 # gmsh writes build/msh/NAME.msh (ASCII; MSH_FORMAT=msh22 works too), then
 # build/msh2lce orients, reorders (Hilbert) and writes the .lcem.  The
 # converter is an order-only prerequisite: `make -B meshes` forces a redo.
-MESHES     = box_small film_coarse film_medium film_paper film_big \
+MESHES     = box_small film_coarse film_medium film_paper film_big film_thin2 \
              disk_coarse disk_fine
 MSH_FORMAT = msh41
 meshes: $(MESHES:%=meshes/%.lcem)
