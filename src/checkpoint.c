@@ -41,7 +41,7 @@ static const field params[] = {
     FI(relax_every), FI(relax_order), FI(reference_kernels), FD(eta),
     FI(load), FD(speed), FD(strain_end), FD(clamp_depth), FD(ramp_strain),
     FD(stress_rate), FI(roller), FD(dt), FD(cfl_fraction), FI(allow_unstable),
-    FD(energy_guard), FI(threads)};
+    FD(energy_guard), FI(threads), FI(dt_cutbacks)};
 #define N_PARAMS ((int)(sizeof params / sizeof params[0]))
 
 int lce_checkpoint_param_count(void) { return N_PARAMS; }
@@ -577,10 +577,18 @@ static int check_values(const lce_world *w, const uint64_t *code,
                             params[i].name, (long long)(int64_t)code[i],
                             (long long)(int64_t)mine);
     }
-    if (f64_bits(v->dt) != f64_bits(w->dt))
-        return lce_diag_set(d, LCE_ERR_RANGE, "%s: time step differs "
-                            "(checkpoint %.17g s, this run %.17g s)", name,
-                            v->dt, w->dt);
+    {
+        /* the run's dt, or (after cutbacks, run.c) dt / 2^k, k <= the
+         * allowed cutbacks: halving is exact, so the bits match */
+        int k = 0;
+        while (k <= w->p.dt_cutbacks &&
+               f64_bits(v->dt) != f64_bits(ldexp(w->dt, -k)))
+            k++;
+        if (k > w->p.dt_cutbacks)
+            return lce_diag_set(d, LCE_ERR_RANGE, "%s: time step differs "
+                                "(checkpoint %.17g s, this run %.17g s)",
+                                name, v->dt, w->dt);
+    }
     if (bad >= 0)
         return lce_diag_set(d, LCE_ERR_CORRUPT, "%s: non-finite state value "
                             "(entry %ld of an array)", name, (long)bad);
@@ -697,6 +705,11 @@ static void install(lce_world *w, lce_run_result *r, lce_ckpt_cursor *c,
                     const scalars *v)
 {
     size_t nn = sizeof(lce_real) * (size_t)w->n_nodes;
+    /* a time step halved by cutbacks (checked in check_values) */
+    while (f64_bits(w->dt) != f64_bits(v->dt) && w->n_cutbacks < 64) {
+        w->dt *= 0.5;
+        w->n_cutbacks++;
+    }
     w->t = v->t;
     w->step = v->step;
     w->w_clamp = v->w_clamp;

@@ -39,6 +39,7 @@ void lce_params_default(lce_params *p)
     p->allow_unstable = 0;
     p->energy_guard = 10.0;
     p->threads = 1;
+    p->dt_cutbacks = 0;
 }
 
 double lce_params_lambda(const lce_params *p)

@@ -177,6 +177,7 @@ static int write_summary(const char *dir, const lce_scene *s,
     fprintf(f, "wall_time_s: %.0f\n", r->wall_s);
     fprintf(f, "element_steps_per_s: %.4g\n", r->elem_steps_per_s);
     fprintf(f, "dt_s: %.6g\n", w->dt);
+    fprintf(f, "dt_cutbacks: %d\n", (int)w->n_cutbacks);
     fprintf(f, "dt_limit_s: %.6g\n", w->dt_limit);
     fprintf(f, "speed_m_per_s: %.6g\n", s->p.speed);
     fprintf(f, "mass_scale: %.6g\n", s->p.mass_scale);
@@ -473,6 +474,11 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         next_sample = c.next_sample;
         next_img = c.next_img;
         next_vtk = c.next_vtk;
+        if (w->n_cutbacks > 0) { /* the checkpoint's halved dt */
+            de_step = s->p.speed * w->dt / w->gauge0;
+            max_steps = r->steps +
+                        (int64_t)(1.5 * s->p.strain_end / de_step) + 1000;
+        }
     }
     rc = join(path, sizeof path, r->out_dir, "series.csv", d);
     if (rc == LCE_OK)
@@ -542,6 +548,24 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         }
         rc = lce_world_step(w, n, d);
         r->steps = w->step;
+        if (rc == LCE_ERR_UNSTABLE && w->n_cutbacks < s->p.dt_cutbacks) {
+            /* dt_cutbacks: go on from the restored last good state with
+             * half the time step (the rows written since it stay) */
+            w->dt *= 0.5;
+            w->n_cutbacks++;
+            lce_world_observe(w, &o);
+            strain = o.strain;
+            de_step = s->p.speed * w->dt / w->gauge0;
+            max_steps = r->steps +
+                        (int64_t)(1.5 * (s->p.strain_end - strain) / de_step) +
+                        1000;
+            if (show)
+                fputc('\n', stderr);
+            fprintf(stderr, "lce run: %s; dt halved to %.6g s (cutback %d of "
+                    "%d)\n", d->msg, w->dt, (int)w->n_cutbacks,
+                    s->p.dt_cutbacks);
+            continue;
+        }
         if (rc != LCE_OK) {
             if (show)
                 fputc('\n', stderr);

@@ -78,6 +78,7 @@ static const key_def keys[] = {
     INT("allow_unstable", allow_unstable, 0, 1),
     REAL("energy_guard", energy_guard, 0, 0, LO_OPEN | NO_HI),
     INT("threads", threads, 1, LCE_MAX_THREADS),
+    INT("dt_cutbacks", dt_cutbacks, 0, 30),
     {"mesh", K_MESH, S(mesh), 0, 0, 0, NULL, LCE_SCENE_PATH, 0},
     {"title", K_STRING, S(title), 0, 0, 0, NULL, LCE_SCENE_TITLE, 0},
     {"out", K_STRING, S(out), 0, 0, 0, NULL, LCE_SCENE_PATH, 0},

@@ -223,7 +223,7 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(lce_world_step(wa, 40, &hd) == LCE_OK);
     ENSURE(lce_checkpoint_write_buffer(wa, NULL, NULL, ck, sizeof ck, &n,
                                        &hd) == LCE_OK);
-    ENSURE(n == 64 + 8 * 31 + 8 * 11 + 72 * 30 + 24 * 48 + 4);
+    ENSURE(n == 64 + 8 * 32 + 8 * 11 + 72 * 30 + 24 * 48 + 4);
     ENSURE(lce_world_init(wb, hm, &p, &hd) == LCE_OK);
     ENSURE(lce_world_step(wb, 7, &hd) == LCE_OK);
     h = world_hash(wb);
@@ -259,7 +259,7 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(refused(n, LCE_ERR_FORMAT, "reserved header byte 44", h));
     /* a NaN position with correct checksums */
     memcpy(ck2, ck, n);
-    memset(ck2 + 64 + 8 * 31 + 8 * 11 + 8 * 3, 0xFF, 8);
+    memset(ck2 + 64 + 8 * 32 + 8 * 11 + 8 * 3, 0xFF, 8);
     fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_CORRUPT, "non-finite state value (entry 3",
                    h));
@@ -459,6 +459,59 @@ static void restart_series_bitwise_tiny(void)
     ENSURE(strstr(err_text, "--checkpoint-every must be a number") != NULL);
     ENSURE(cli("run x.scene --restart") == 2);
     ENSURE(strstr(err_text, "--restart needs a checkpoint file") != NULL);
+}
+
+/* dt_cutbacks: a step 1.6x the stability limit (forced) blows up within a
+ * few steps; the run halves dt, goes on from the restored state and
+ * finishes, and says so.  A checkpoint after the cutback carries the halved
+ * dt: run to 0.01 + restart to 0.02 gives the straight run's CSV bit for
+ * bit.  Without cutbacks the same run stops as unstable. */
+static void cutback_restart_tiny(void)
+{
+    char args[2048], dir_a[600], dir_b[600], path[700];
+    const char *sc;
+    lce_params p;
+    int na, nb, i;
+    ENSURE(alloc_once());
+    ENSURE(film_setup(hm, &p, 0.2));
+    snprintf(path, sizeof path, "%s/cb_box.lcem", lce_test_tmp);
+    ENSURE(lce_mesh_write(hm, path, &hd) == LCE_OK);
+    sc = scratch("cb.scene", "mesh = cb_box.lcem\nload = film\nspeed = 1\n"
+                 "strain_end = 0.02\nsample_every = 0.002\n"
+                 "images_at = none\nvtk_at = none\n"
+                 "allow_unstable = 1\ncfl_fraction = 1.6\n");
+    ENSURE(sc != NULL);
+    snprintf(dir_a, sizeof dir_a, "%s/cb_a", lce_test_tmp);
+    snprintf(dir_b, sizeof dir_b, "%s/cb_b", lce_test_tmp);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s", sc, dir_a);
+    ENSURE(cli(args) == 1);
+    ENSURE(strstr(err_text, "run stopped at step") != NULL);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "dt_cutbacks=3", sc, dir_a);
+    i = cli(args);
+    if (i != 0)
+        fprintf(stderr, "  %s", err_text);
+    ENSURE(i == 0);
+    snprintf(path, sizeof path, "%s/summary.txt", dir_a);
+    ENSURE(read_text(path, txt_a, sizeof txt_a) > 0);
+    ENSURE(strstr(txt_a, "status: ok") != NULL);
+    ENSURE(strstr(txt_a, "dt_cutbacks: 1\n") != NULL);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "dt_cutbacks=3 strain_end=0.01 --checkpoint-every 0.003", sc,
+             dir_b);
+    ENSURE(cli(args) == 0);
+    snprintf(args, sizeof args, "run %s --quiet --out %s dt_cutbacks=3 "
+             "--restart %s/checkpoint.lcec", sc, dir_b, dir_b);
+    i = cli(args);
+    if (i != 0)
+        fprintf(stderr, "  %s", err_text);
+    ENSURE(i == 0);
+    snprintf(path, sizeof path, "%s/series.csv", dir_a);
+    na = read_text(path, txt_a, sizeof txt_a);
+    snprintf(path, sizeof path, "%s/series.csv", dir_b);
+    nb = read_text(path, txt_b, sizeof txt_b);
+    ENSURE(na > 200 && na == nb);
+    ENSURE(strcmp(txt_a, txt_b) == 0);
 }
 
 
@@ -998,6 +1051,7 @@ const lce_test_case lce_suite_hard[] = {
     {"checkpoint_refuses_bad_tiny", checkpoint_refuses_bad_tiny},
     {"checkpoint_params_complete", checkpoint_params_complete},
     {"restart_series_bitwise_tiny", restart_series_bitwise_tiny},
+    {"cutback_restart_tiny", cutback_restart_tiny},
     {"determinism_hash_tiny", determinism_hash_tiny},
     {"near_incompressible", near_incompressible},
     {"fast_pulling", fast_pulling},

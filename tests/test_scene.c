@@ -85,6 +85,7 @@ static const char good_scene[] =
     "allow_unstable = 1\n"
     "energy_guard = 20\n"
     "threads = 2\n"
+    "dt_cutbacks = 4\n"
     "ramp_strain = 0.004\n"
     "roller = 1\n"
     "relax_order = paper\n"
@@ -130,6 +131,7 @@ static void parse_every_key(void)
     ENSURE(sc.p.allow_unstable == 1);
     ENSURE(sc.p.energy_guard == 20);
     ENSURE(sc.p.threads == 2);
+    ENSURE(sc.p.dt_cutbacks == 4);
     ENSURE(sc.p.ramp_strain == 0.004);
     ENSURE(sc.p.roller == 1);
     ENSURE(sc.p.relax_order == LCE_RELAX_PAPER);

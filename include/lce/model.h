@@ -92,6 +92,9 @@ typedef struct lce_params {
     int allow_unstable; /* 1: accept dt above the limit (for tests) */
     double energy_guard;/* stop if total energy exceeds input work by this
                            factor of the current energy scale (blow-up) */
+    int dt_cutbacks;    /* lce run: blow-ups (det F <= 0, energy growth)
+                           survived by halving dt and continuing from the
+                           restored state (0: stop at the first) */
 
     /* --- execution --- */
     int threads;        /* partitions of the element pass (1): the tets are

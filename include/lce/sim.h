@@ -91,6 +91,7 @@ typedef struct lce_world {
     int32_t last_sweeps;
     int32_t bad_tet;        /* element that stopped the run, or -1 */
     int64_t relax_unconverged; /* steps whose sweeps ran out of the bound */
+    int32_t n_cutbacks;     /* times lce run halved dt (p.dt_cutbacks) */
     double clamp_power;     /* power of the clamps at the last pass, W */
     double e_start;         /* total energy at t = 0, J */
     double e_floor;         /* energy scale for the blow-up guard, J */
