@@ -383,6 +383,33 @@ static void checkpoint_params_complete(void)
  * the scene's 0.02 writes a series.csv identical, byte for byte, to the
  * uninterrupted run's, and the same image after the restart point. */
 static char txt_a[65536], txt_b[65536];
+/* Writes hm as TAG_box.lcem and a film scene TAG.scene on it (pulled at
+ * 1 m/s to 2%, a row every 0.2%) with EXTRA appended; returns its path. */
+static const char *film_scene(const char *tag, const char *extra)
+{
+    char path[700], text[1024], name[64];
+    snprintf(path, sizeof path, "%s/%s_box.lcem", lce_test_tmp, tag);
+    if (lce_mesh_write(hm, path, &hd) != LCE_OK)
+        return NULL;
+    snprintf(text, sizeof text, "mesh = %s_box.lcem\nload = film\nspeed = 1\n"
+             "strain_end = 0.02\nsample_every = 0.002\n%s", tag, extra);
+    snprintf(name, sizeof name, "%s.scene", tag);
+    return scratch(name, text);
+}
+
+/* Reads DIR_A/series.csv and DIR_B/series.csv into txt_a, txt_b; 1 if
+ * they are byte-identical (and longer than 200 bytes). */
+static int same_series(const char *dir_a, const char *dir_b)
+{
+    char path[700];
+    int na, nb;
+    snprintf(path, sizeof path, "%s/series.csv", dir_a);
+    na = read_text(path, txt_a, sizeof txt_a);
+    snprintf(path, sizeof path, "%s/series.csv", dir_b);
+    nb = read_text(path, txt_b, sizeof txt_b);
+    return na > 200 && na == nb && strcmp(txt_a, txt_b) == 0;
+}
+
 static void restart_series_bitwise_tiny(void)
 {
     char args[2048], dir_a[600], dir_b[600], path[700];
@@ -391,11 +418,7 @@ static void restart_series_bitwise_tiny(void)
     int na, nb, rows = 0, i;
     ENSURE(alloc_once());
     ENSURE(film_setup(hm, &p, 0.2));
-    snprintf(path, sizeof path, "%s/rs_box.lcem", lce_test_tmp);
-    ENSURE(lce_mesh_write(hm, path, &hd) == LCE_OK);
-    sc = scratch("rs.scene", "mesh = rs_box.lcem\nload = film\nspeed = 1\n"
-                 "strain_end = 0.02\nsample_every = 0.002\n"
-                 "images_at = 0.004, 0.014\npng_width = 32\n");
+    sc = film_scene("rs", "images_at = 0.004, 0.014\npng_width = 32\n");
     ENSURE(sc != NULL);
     snprintf(dir_a, sizeof dir_a, "%s/rs_a", lce_test_tmp);
     snprintf(dir_b, sizeof dir_b, "%s/rs_b", lce_test_tmp);
@@ -411,12 +434,7 @@ static void restart_series_bitwise_tiny(void)
     if (i != 0)
         fprintf(stderr, "  %s", err_text);
     ENSURE(i == 0);
-    snprintf(path, sizeof path, "%s/series.csv", dir_a);
-    na = read_text(path, txt_a, sizeof txt_a);
-    snprintf(path, sizeof path, "%s/series.csv", dir_b);
-    nb = read_text(path, txt_b, sizeof txt_b);
-    ENSURE(na > 200 && na == nb);
-    ENSURE(strcmp(txt_a, txt_b) == 0);
+    ENSURE(same_series(dir_a, dir_b));
     for (i = 0; txt_a[i] != '\0'; i++)
         rows += txt_a[i] == '\n';
     ENSURE(rows == 12);   /* header + strains 0, 0.002, ..., 0.02 */
@@ -429,11 +447,7 @@ static void restart_series_bitwise_tiny(void)
     snprintf(args, sizeof args, "run %s --quiet --force --out %s "
              "--checkpoint-every 0.0007", sc, dir_b);
     ENSURE(cli(args) == 0);
-    snprintf(path, sizeof path, "%s/series.csv", dir_a);
-    na = read_text(path, txt_a, sizeof txt_a);
-    snprintf(path, sizeof path, "%s/series.csv", dir_b);
-    nb = read_text(path, txt_b, sizeof txt_b);
-    ENSURE(na == nb && strcmp(txt_a, txt_b) == 0);
+    ENSURE(same_series(dir_a, dir_b));
     /* refusals: other parameters, a corrupt or missing checkpoint */
     snprintf(args, sizeof args, "run %s --quiet --out %s mu=6e5 --restart "
              "%s/checkpoint.lcec", sc, dir_b, dir_b);
@@ -471,15 +485,11 @@ static void cutback_restart_tiny(void)
     char args[2048], dir_a[600], dir_b[600], path[700];
     const char *sc;
     lce_params p;
-    int na, nb, i;
+    int i;
     ENSURE(alloc_once());
     ENSURE(film_setup(hm, &p, 0.2));
-    snprintf(path, sizeof path, "%s/cb_box.lcem", lce_test_tmp);
-    ENSURE(lce_mesh_write(hm, path, &hd) == LCE_OK);
-    sc = scratch("cb.scene", "mesh = cb_box.lcem\nload = film\nspeed = 1\n"
-                 "strain_end = 0.02\nsample_every = 0.002\n"
-                 "images_at = none\nvtk_at = none\n"
-                 "allow_unstable = 1\ncfl_fraction = 1.6\n");
+    sc = film_scene("cb", "images_at = none\nvtk_at = none\n"
+                    "allow_unstable = 1\ncfl_fraction = 1.6\n");
     ENSURE(sc != NULL);
     snprintf(dir_a, sizeof dir_a, "%s/cb_a", lce_test_tmp);
     snprintf(dir_b, sizeof dir_b, "%s/cb_b", lce_test_tmp);
@@ -506,12 +516,7 @@ static void cutback_restart_tiny(void)
     if (i != 0)
         fprintf(stderr, "  %s", err_text);
     ENSURE(i == 0);
-    snprintf(path, sizeof path, "%s/series.csv", dir_a);
-    na = read_text(path, txt_a, sizeof txt_a);
-    snprintf(path, sizeof path, "%s/series.csv", dir_b);
-    nb = read_text(path, txt_b, sizeof txt_b);
-    ENSURE(na > 200 && na == nb);
-    ENSURE(strcmp(txt_a, txt_b) == 0);
+    ENSURE(same_series(dir_a, dir_b));
 }
 
 

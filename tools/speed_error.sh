@@ -47,6 +47,7 @@ medium_v0.05|D|mesh=meshes/film_medium.lcem speed=0.05
 medium_float|F|mesh=meshes/film_medium.lcem speed=0.1
 paper_v0.4|D|mesh=meshes/film_paper.lcem speed=0.4
 paper_v0.2|D|mesh=meshes/film_paper.lcem speed=0.2
+paper_v0.1|D|mesh=meshes/film_paper.lcem speed=0.1
 paper_cfl0.9|D|mesh=meshes/film_paper.lcem speed=0.05 cfl_fraction=0.9
 thin2_v0.2|D|mesh=meshes/film_thin2.lcem speed=0.2
 thin2_v0.1|D|mesh=meshes/film_thin2.lcem speed=0.1
