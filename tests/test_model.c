@@ -517,13 +517,37 @@ static void deform_both(unsigned seed)
     }
 }
 
+/* Relaxes a's directors, gives b the same ones, rebases both and checks
+ * that their nodal forces agree to tol of the mean nodal force. */
+static void share_relaxed(lce_world *a, lce_world *b, double tol)
+{
+    lce_diag d;
+    double fs = 0.0;
+    int32_t i, t;
+    lce_world_relax(a, 3000, 1e-10, &d);
+    for (t = 0; t < a->n_tets; t++) {
+        b->nx[t] = a->nx[t];
+        b->ny[t] = a->ny[t];
+        b->nz[t] = a->nz[t];
+    }
+    lce_world_rebase(a);
+    lce_world_rebase(b);
+    for (i = 0; i < a->n_nodes; i++)
+        fs += fabs(a->fx[i]) + fabs(a->fy[i]) + fabs(a->fz[i]);
+    fs /= a->n_nodes;
+    for (i = 0; i < a->n_nodes; i++) {
+        ENSURE_NEAR(b->fx[i], a->fx[i], tol * fs);
+        ENSURE_NEAR(b->fy[i], a->fy[i], tol * fs);
+        ENSURE_NEAR(b->fz[i], a->fz[i], tol * fs);
+    }
+}
+
 static void hotloop_matches_mode(int vol_mode)
 {
     lce_params p;
     lce_diag d;
     unsigned seed = 5u;
     int32_t i, t;
-    double fs = 0.0;
     ENSURE(small_box(6, 3, 2) == 0);
     params_free(&p);
     p.eta = 0.05;
@@ -536,22 +560,7 @@ static void hotloop_matches_mode(int vol_mode)
     ENSURE_OK(lce_world_init(&world_ref, &mesh, &p, &d));
     deform_both(seed);
     /* start both from the relaxed director field */
-    lce_world_relax(&world_ref, 3000, 1e-10, &d);
-    for (t = 0; t < world.n_tets; t++) {
-        world.nx[t] = world_ref.nx[t];
-        world.ny[t] = world_ref.ny[t];
-        world.nz[t] = world_ref.nz[t];
-    }
-    lce_world_rebase(&world);
-    lce_world_rebase(&world_ref);
-    for (i = 0; i < world.n_nodes; i++)
-        fs += fabs(world_ref.fx[i]) + fabs(world_ref.fy[i]) + fabs(world_ref.fz[i]);
-    fs /= world.n_nodes;
-    for (i = 0; i < world.n_nodes; i++) {
-        ENSURE_NEAR(world.fx[i], world_ref.fx[i], 1e-9 * fs);
-        ENSURE_NEAR(world.fy[i], world_ref.fy[i], 1e-9 * fs);
-        ENSURE_NEAR(world.fz[i], world_ref.fz[i], 1e-9 * fs);
-    }
+    share_relaxed(&world_ref, &world, 1e-9);
     ENSURE_OK(lce_world_step(&world, 3, &d));
     ENSURE_OK(lce_world_step(&world_ref, 3, &d));
     /* directors agree to the resolution of the relaxation's move rule
@@ -590,7 +599,7 @@ static void test_hotloop_threads(void)
     lce_diag d;
     unsigned seed = 11u;
     int32_t i, t;
-    double fs = 0.0, dn = 0.0, r0, r0_ref;
+    double dn = 0.0, r0, r0_ref;
     ENSURE(small_box(6, 3, 2) == 0);
     params_free(&p);
     p.eta = 0.05;
@@ -606,24 +615,9 @@ static void test_hotloop_threads(void)
     ENSURE(world_ref.hot_part_block[0] == 0 &&
            world_ref.hot_part_block[3] == (world_ref.n_tets + 15) / 16);
     deform_both(seed);
-    lce_world_relax(&world, 3000, 1e-10, &d);
-    for (t = 0; t < world.n_tets; t++) {
-        world_ref.nx[t] = world.nx[t];
-        world_ref.ny[t] = world.ny[t];
-        world_ref.nz[t] = world.nz[t];
-    }
-    lce_world_rebase(&world);
-    lce_world_rebase(&world_ref);
+    share_relaxed(&world, &world_ref, 1e-12);
     r0 = world.w_relax;
     r0_ref = world_ref.w_relax;
-    for (i = 0; i < world.n_nodes; i++)
-        fs += fabs(world.fx[i]) + fabs(world.fy[i]) + fabs(world.fz[i]);
-    fs /= world.n_nodes;
-    for (i = 0; i < world.n_nodes; i++) {
-        ENSURE_NEAR(world_ref.fx[i], world.fx[i], 1e-12 * fs);
-        ENSURE_NEAR(world_ref.fy[i], world.fy[i], 1e-12 * fs);
-        ENSURE_NEAR(world_ref.fz[i], world.fz[i], 1e-12 * fs);
-    }
     ENSURE_OK(lce_world_step(&world, 3, &d));
     ENSURE_OK(lce_world_step(&world_ref, 3, &d));
     for (t = 0; t < world.n_tets; t++) {
