@@ -37,7 +37,8 @@
  * truncated or overlong file, counts over this build's capacities, a
  * different lce_real, a different mesh (counts or CRC), different
  * parameters (every field except strain_end, which a resumed run may raise),
- * a different time step, non-finite state or a run section that does not fit
+ * a different time step (other than the run's dt halved k <= dt_cutbacks
+ * times by lce run's cutbacks, which it takes over), non-finite state or a run section that does not fit
  * LCE_MAX_SAMPLES.  Files are written to PATH.tmp and renamed over PATH.
  */
 #ifndef LCE_CHECKPOINT_H
