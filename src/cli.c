@@ -14,6 +14,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+/* Only in the opt-in OpenMP build (make OMP=1; README): omp_get_wtime, the
+ * wall clock for lce bench's rate with threads.  The default build is libc
+ * + libm only and never sees this header. */
 #ifdef _OPENMP
 #include <omp.h>
 #endif
