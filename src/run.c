@@ -357,6 +357,16 @@ static int analysis_row(lce_analysis_csv *ac, const lce_world *w,
 
 /* Ends an unstable or failed run: the CSV so far, the last good state and
  * the summary.  Returns the original code, d keeping its message. */
+/* The strain per step at w's current dt (*de_step), and a bound on the
+ * steps to add `strain` more: 1.5x the steady-rate count + 1000 (the ramp
+ * is slower).  Before a run, after a restart and after a cutback. */
+static int64_t strain_steps(const lce_scene *s, const lce_world *w,
+                            double strain, double *de_step)
+{
+    *de_step = s->p.speed * w->dt / w->gauge0;
+    return (int64_t)(1.5 * strain / *de_step) + 1000;
+}
+
 static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
                     lce_csv *csv, lce_analysis_csv *ac, clock_t c0,
                     time_t t0, int code, lce_diag *d)
@@ -458,7 +468,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     if (s->p.strain_end / de_step > 9e15)
         return lce_diag_set(d, LCE_ERR_RANGE, "strain_end %g needs more "
                             "than 9e15 steps", s->p.strain_end);
-    max_steps = (int64_t)(1.5 * s->p.strain_end / de_step) + 1000;
+    max_steps = strain_steps(s, w, s->p.strain_end, &de_step);
     /* "Reached" a strain: within half a step, but never so loose that a
      * step larger than the whole run (a test of the blow-up guard) is
      * skipped or that two samples merge. */
@@ -474,11 +484,9 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         next_sample = c.next_sample;
         next_img = c.next_img;
         next_vtk = c.next_vtk;
-        if (w->n_cutbacks > 0) { /* the checkpoint's halved dt */
-            de_step = s->p.speed * w->dt / w->gauge0;
+        if (w->n_cutbacks > 0) /* the checkpoint's halved dt */
             max_steps = r->steps +
-                        (int64_t)(1.5 * s->p.strain_end / de_step) + 1000;
-        }
+                        strain_steps(s, w, s->p.strain_end, &de_step);
     }
     rc = join(path, sizeof path, r->out_dir, "series.csv", d);
     if (rc == LCE_OK)
@@ -555,10 +563,8 @@ int lce_run_checkpointed(const lce_scene *s, int force,
             w->n_cutbacks++;
             lce_world_observe(w, &o);
             strain = o.strain;
-            de_step = s->p.speed * w->dt / w->gauge0;
             max_steps = r->steps +
-                        (int64_t)(1.5 * (s->p.strain_end - strain) / de_step) +
-                        1000;
+                        strain_steps(s, w, s->p.strain_end - strain, &de_step);
             if (show)
                 fputc('\n', stderr);
             fprintf(stderr, "lce run: %s; dt halved to %.6g s (cutback %d of "
