@@ -2,6 +2,8 @@
 #
 #   make                 build/lce and build/msh2lce (portable -O2)
 #   make FAST=1          the same with -O3 -march=native and friends
+#   make CLONES=0        the portable build without the element loop's
+#                        load-time choice of AVX-512/AVX2/SSE2 code
 #   make REAL=float      single-precision hot state
 #   make OMP=1           run the element pass's partitions (scene key
 #                        threads) in parallel with OpenMP (links libgomp;
@@ -21,8 +23,25 @@ WARN    = -std=c99 -pedantic -Wall -Wextra -Wshadow -Wstrict-prototypes \
 ifeq ($(FAST),1)
 OPT     = -O3 -march=native -ffp-contract=fast -fno-math-errno -fno-trapping-math \
           -fopenmp-simd -DLCE_OMP_SIMD
+HOT_OPT =
 else
 OPT     = -O2
+# The element loop (src/hotloop.c) in the portable build: -O3 and the math
+# flags under which gcc vectorises its lane loop (none is machine-specific;
+# at -O2 gcc leaves it scalar: tools/BENCH.md "The portable build"), and,
+# with gcc on x86-64, clones for AVX-512, AVX2 and SSE2 picked at load time
+# (LCE_CLONES, hotloop.c; use_gather: let the clones use gather
+# instructions, which gcc's generic tuning avoids).  CLONES=0: one copy.
+HOT_OPT = -O3 -ffp-contract=fast -fno-math-errno -fno-trapping-math \
+          -fopenmp-simd -DLCE_OMP_SIMD
+CC_MACROS := $(shell $(CC) -dM -E -x c /dev/null 2>/dev/null)
+ifneq ($(CLONES),0)
+ifneq ($(filter __x86_64__,$(CC_MACROS)),)
+ifeq ($(filter __clang__,$(CC_MACROS)),)
+HOT_OPT += -DLCE_CLONES -mtune-ctrl=use_gather
+endif
+endif
+endif
 endif
 DEFS    =
 ifeq ($(OMP),1)
@@ -66,7 +85,10 @@ all: $(BUILD)/lce $(BUILD)/msh2lce
 # Rebuild everything when the flags change.
 $(BUILD)/flags: FORCE
 	@mkdir -p $(BUILD)
-	@echo '$(CC) $(CFLAGS_ALL)' | cmp -s - $@ || echo '$(CC) $(CFLAGS_ALL)' > $@
+	@echo '$(CC) $(CFLAGS_ALL) hot: $(HOT_OPT)' | cmp -s - $@ || \
+	    echo '$(CC) $(CFLAGS_ALL) hot: $(HOT_OPT)' > $@
+
+$(BUILD)/obj/hotloop.o: private OPT += $(HOT_OPT)
 
 $(BUILD)/obj/%.o: src/%.c $(HDRS) $(BUILD)/flags
 	@mkdir -p $(dir $@)
@@ -90,11 +112,13 @@ $(BUILD)/lce_test: $(TEST_OBJ) $(LIB_OBJ)
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS)
 
 # The test suite: the normal build, then a build with tiny capacities that
-# proves the limits are enforced (tests marked for it check the errors).
+# proves the limits are enforced (tests marked for it check the errors);
+# the tiny build has CLONES=0, so the plain copy of the element loop is
+# tested too (the normal build runs the clone this processor picks).
 test: all $(BUILD)/lce_test
 	@mkdir -p $(BUILD)/test_tmp
 	$(BUILD)/lce_test
-	$(MAKE) --no-print-directory BUILD=$(BUILD)/tiny MAX_NODES=64 MAX_TETS=128 MAX_GHOSTS=4 \
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/tiny CLONES=0 MAX_NODES=64 MAX_TETS=128 MAX_GHOSTS=4 \
 	    MAX_MSH_ENTRIES=512 MAX_SAMPLES=16 $(BUILD)/tiny/lce_test
 	@mkdir -p $(BUILD)/tiny/test_tmp
 	LCE_TEST_TMP=$(BUILD)/tiny/test_tmp $(BUILD)/tiny/lce_test tiny

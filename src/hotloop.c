@@ -16,7 +16,8 @@
  * Layout (NOTES "Performance facts"): the per-tet reference data is copied
  * once into blocks of B = 16 tets, structure of arrays within a block
  * (w->hot_ref, w->hot_idx), so the lane loop over a block is a plain SIMD
- * loop (`omp simd` with make FAST=1; a scalar loop otherwise).  A block is
+ * loop (`omp simd`: make FAST=1, and this file in the default build, see
+ * HOT_CLONES below).  A block is
  * done in three phases:
  *   1. lanes: everything up to the 12 force components of each tet, into
  *      small local arrays (no stores to shared node data, so no conflicts);
@@ -83,6 +84,23 @@ typedef char hot_idx_rows_match_sim_h[(sizeof(((lce_world *)0)->hot_idx) ==
 #define HOT_INLINE static inline __attribute__((always_inline))
 #else
 #define HOT_INLINE static inline
+#endif
+
+/* Runtime dispatch for the portable build (Makefile HOT_OPT, tools/BENCH.md
+ * "The portable build"): with LCE_CLONES (the default build, gcc on x86-64
+ * glibc) gcc compiles pass_part three times -- for x86-64-v4 (AVX-512),
+ * x86-64-v3 (AVX2, FMA) and the baseline x86-64 (SSE2) -- and the dynamic
+ * loader picks the best one the processor has (an ifunc, resolved by
+ * glibc).  The binary still runs on any x86-64; no machine-specific flag
+ * is given.  Each clone is this same C source.  Elsewhere (FAST=1, which
+ * compiles for the build machine; other compilers, CPUs or libcs; make
+ * CLONES=0) there is one plain copy. */
+#if defined(LCE_CLONES) && defined(__GNUC__) && !defined(__clang__) && \
+    defined(__x86_64__) && defined(__GLIBC__)
+#define HOT_CLONES \
+    __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define HOT_CLONES
 #endif
 
 #ifdef LCE_REAL_FLOAT
@@ -545,6 +563,7 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
 /* Partition r of the pass: its blocks into its own accumulator and sums.
  * One copy of the block loop per combination of the switches (vf: bit 0
  * viscous, bit 1 J-based volume term). */
+HOT_CLONES
 static void pass_part(lce_world *w, const kconst *k, int32_t r, int nem,
                       int relax, int frank, int vf, lanes_acc *acc,
                       int32_t *bad)
