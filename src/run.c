@@ -11,6 +11,7 @@
 #include "lce/output.h"
 #include "lce/checkpoint.h"
 #include "lce/analysis.h"
+#include "lce/quasistatic.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -178,6 +179,14 @@ static int write_summary(const char *dir, const lce_scene *s,
     fprintf(f, "element_steps_per_s: %.4g\n", r->elem_steps_per_s);
     fprintf(f, "dt_s: %.6g\n", w->dt);
     fprintf(f, "dt_cutbacks: %d\n", (int)w->n_cutbacks);
+    fprintf(f, "solver: %s\n",
+            s->p.solver == LCE_SOLVER_FIRE ? "fire" : "dynamic");
+    if (s->p.solver == LCE_SOLVER_FIRE) {
+        fprintf(f, "qs_strain_step: %.6g\n", s->p.qs_strain_step);
+        fprintf(f, "qs_iterations: %lld\n", (long long)w->qs_iters);
+        fprintf(f, "qs_increments_unconverged: %ld\n",
+                (long)w->qs_unconverged);
+    }
     fprintf(f, "dt_limit_s: %.6g\n", w->dt_limit);
     fprintf(f, "speed_m_per_s: %.6g\n", s->p.speed);
     fprintf(f, "mass_scale: %.6g\n", s->p.mass_scale);
@@ -202,6 +211,10 @@ static int write_summary(const char *dir, const lce_scene *s,
         fprintf(f, "energy_balance_rel_error: %.3g\n",
                 budget != 0.0 ? (total - budget) / budget : 0.0);
     }
+    if (w->qs_unconverged > 0)
+        fprintf(stderr, "lce run: warning: %ld increments were not balanced "
+                        "within qs_max_iter = %d FIRE iterations\n",
+                (long)w->qs_unconverged, s->p.qs_max_iter);
     if (w->relax_unconverged > 0)
         fprintf(stderr, "lce run: warning: director relaxation ran out of "
                         "its %d sweeps in %lld steps (relax_sweeps)\n",
@@ -339,8 +352,14 @@ static void stamp(lce_run_result *r, const lce_world *w, clock_t c0,
     r->cpu_s = (double)(clock() - c0) / CLOCKS_PER_SEC;
     r->wall_s = difftime(time(NULL), t0);
     r->strain = strain;
+    /* solver = fire: per FIRE iteration (one element pass each) */
     r->elem_steps_per_s =
-        r->cpu_s > 0 ? (double)w->n_tets * (double)r->steps / r->cpu_s : 0;
+        r->cpu_s > 0 ? (double)w->n_tets *
+                           (double)(w->p.solver == LCE_SOLVER_FIRE
+                                        ? w->qs_iters
+                                        : r->steps) /
+                           r->cpu_s
+                     : 0;
 }
 
 /* Measures the director field (lce_analysis_measure) and writes the row of
@@ -363,6 +382,10 @@ static int analysis_row(lce_analysis_csv *ac, const lce_world *w,
 static int64_t strain_steps(const lce_scene *s, const lce_world *w,
                             double strain, double *de_step)
 {
+    if (s->p.solver == LCE_SOLVER_FIRE) { /* a step is one increment */
+        *de_step = s->p.qs_strain_step;
+        return (int64_t)ceil(strain / *de_step) + 2;
+    }
     *de_step = s->p.speed * w->dt / w->gauge0;
     return (int64_t)(1.5 * strain / *de_step) + 1000;
 }
@@ -412,6 +435,23 @@ static int write_checkpoint(const lce_scene *s, const lce_world *w,
     c.next_img = next_img;
     c.next_vtk = next_vtk;
     return lce_checkpoint_write(w, r, &c, path, d);
+}
+
+/* solver = fire: n increments of de (the last one cut to end on
+ * strain_end). */
+static int qs_steps(const lce_scene *s, lce_world *w, int64_t n, double de,
+                    lce_diag *d)
+{
+    int64_t k;
+    for (k = 0; k < n; k++) {
+        lce_qs_info info;
+        double left = s->p.strain_end - lce_world_strain(w);
+        int rc = lce_qs_increment(w, left < de && left > 1e-9 * de ? left : de,
+                                  &info, d);
+        if (rc != LCE_OK)
+            return rc;
+    }
+    return LCE_OK;
 }
 
 /* The first multiple of every beyond strain + tol. */
@@ -554,9 +594,13 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                          (long long)r->steps, s->p.strain_end);
             return run_fail(s, w, r, &csv, &ac, c0, t0, LCE_ERR_NOCONV, d);
         }
-        rc = lce_world_step(w, n, d);
+        if (s->p.solver == LCE_SOLVER_FIRE)
+            rc = qs_steps(s, w, n, de_step, d);
+        else
+            rc = lce_world_step(w, n, d);
         r->steps = w->step;
-        if (rc == LCE_ERR_UNSTABLE && w->n_cutbacks < s->p.dt_cutbacks) {
+        if (rc == LCE_ERR_UNSTABLE && w->n_cutbacks < s->p.dt_cutbacks &&
+            s->p.solver != LCE_SOLVER_FIRE) {
             /* dt_cutbacks: go on from the restored last good state with
              * half the time step (the rows written since it stay) */
             w->dt *= 0.5;

@@ -760,6 +760,14 @@ static int check_params(const lce_params *p, lce_diag *d)
     if (p->relax_sweeps < 1 || p->relax_every < 1)
         return lce_diag_set(d, LCE_ERR_RANGE,
                             "relax_sweeps and relax_every must be >= 1");
+    if (p->solver == LCE_SOLVER_FIRE &&
+        !(p->load == LCE_LOAD_FILM || p->load == LCE_LOAD_DISK))
+        return lce_diag_set(d, LCE_ERR_RANGE,
+                            "solver = fire needs load = film or disk (the "
+                            "strain is imposed by the driven nodes)");
+    if (!(p->qs_strain_step > 0.0) || !(p->qs_tol > 0.0) || p->qs_max_iter < 1)
+        return lce_diag_set(d, LCE_ERR_RANGE, "qs_strain_step and qs_tol "
+                            "must be > 0, qs_max_iter >= 1");
     if (p->threads < 1 || p->threads > LCE_MAX_THREADS)
         return lce_diag_set(d, LCE_ERR_RANGE,
                             "threads must be in 1..%d (LCE_MAX_THREADS; "
@@ -794,6 +802,8 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     w->bad_tet = -1;
     w->relax_unconverged = 0;
     w->n_cutbacks = 0;
+    w->qs_iters = 0;
+    w->qs_unconverged = 0;
     w->area0 = 0.0;
     w->gauge0 = 0.0;
     a = p->angle_deg * M_PI_VALUE / 180.0;
@@ -1096,6 +1106,50 @@ double lce_world_forces(lce_world *w)
     clamp_measure(w);
     return o.e_pot + frank_energy(w);
 }
+
+int32_t lce_world_static_forces(lce_world *w, double *e_pot, double *max_dn)
+{
+    pass_out o;
+    element_pass(w, PASS_ELASTIC | PASS_NEMATIC | PASS_RELAX, &o);
+    clamp_measure(w);
+    w->w_relax += o.relax;
+    w->last_sweeps = w->p.nematic ? 1 : 0;
+    *e_pot = o.e_pot;
+    *max_dn = w->p.nematic ? o.max_dn : 0.0;
+    return isfinite(o.e_pot) ? o.bad : (o.bad >= 0 ? o.bad : 0);
+}
+
+void lce_world_drive_to(lce_world *w, double t)
+{
+    const double sd = lce_world_drive_time(w, t);
+    int32_t i;
+    w->t = t;
+    for (i = 0; i < w->n_nodes; i++) {
+        double u[3];
+        if (w->drive[i] == LCE_NODE_FREE)
+            continue;
+        drive_direction(w, i, u);
+        w->x[i] = (lce_real)(w->mesh->x[i] + u[0] * sd);
+        w->vx[i] = 0;
+        if (!(w->minv[i] > 0)) { /* fully clamped (not a roller) */
+            w->y[i] = (lce_real)(w->mesh->y[i] + u[1] * sd);
+            w->z[i] = (lce_real)(w->mesh->z[i] + u[2] * sd);
+            w->vy[i] = w->vz[i] = 0;
+        }
+    }
+}
+
+double lce_world_drive_time_inverse(const lce_world *w, double s)
+{
+    double T = w->ramp_time;
+    if (!(s > 0.0))
+        return 0.0;
+    if (T > 0.0 && s < 0.5 * T)
+        return sqrt(2.0 * T * s);
+    return T > 0.0 ? s + 0.5 * T : s;
+}
+
+void lce_world_restore(lce_world *w) { restore(w); }
 
 double lce_world_energy(const lce_world *w)
 {

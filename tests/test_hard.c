@@ -223,7 +223,7 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(lce_world_step(wa, 40, &hd) == LCE_OK);
     ENSURE(lce_checkpoint_write_buffer(wa, NULL, NULL, ck, sizeof ck, &n,
                                        &hd) == LCE_OK);
-    ENSURE(n == 64 + 8 * 32 + 8 * 11 + 72 * 30 + 24 * 48 + 4);
+    ENSURE(n == 64 + 8 * 36 + 8 * 11 + 72 * 30 + 24 * 48 + 4);
     ENSURE(lce_world_init(wb, hm, &p, &hd) == LCE_OK);
     ENSURE(lce_world_step(wb, 7, &hd) == LCE_OK);
     h = world_hash(wb);
@@ -259,7 +259,7 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(refused(n, LCE_ERR_FORMAT, "reserved header byte 44", h));
     /* a NaN position with correct checksums */
     memcpy(ck2, ck, n);
-    memset(ck2 + 64 + 8 * 32 + 8 * 11 + 8 * 3, 0xFF, 8);
+    memset(ck2 + 64 + 8 * 36 + 8 * 11 + 8 * 3, 0xFF, 8);
     fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_CORRUPT, "non-finite state value (entry 3",
                    h));
@@ -475,6 +475,31 @@ static void restart_series_bitwise_tiny(void)
     ENSURE(strstr(err_text, "--restart needs a checkpoint file") != NULL);
 }
 
+/* `lce ARGS`; prints the message stream when the exit code is not 0. */
+static int cli_ok(const char *args)
+{
+    int i = cli(args);
+    if (i != 0)
+        fprintf(stderr, "  %s", err_text);
+    return i == 0;
+}
+
+/* Scene sc with EXTRA run to strain_end = 0.01 with checkpoints every
+ * 0.004 into dir_b, then restarted from the last one to the scene's 0.02:
+ * 1 if that worked and gave dir_a's series.csv byte for byte. */
+static int split_matches(const char *sc, const char *extra,
+                         const char *dir_a, const char *dir_b)
+{
+    char args[2048];
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s %s "
+             "strain_end=0.01 --checkpoint-every 0.004", sc, dir_b, extra);
+    if (!cli_ok(args))
+        return 0;
+    snprintf(args, sizeof args, "run %s --quiet --out %s %s --restart "
+             "%s/checkpoint.lcec", sc, dir_b, extra, dir_b);
+    return cli_ok(args) && same_series(dir_a, dir_b);
+}
+
 /* dt_cutbacks: a step 1.6x the stability limit (forced) blows up within a
  * few steps; the run halves dt, goes on from the restored state and
  * finishes, and says so.  A checkpoint after the cutback carries the halved
@@ -485,7 +510,6 @@ static void cutback_restart_tiny(void)
     char args[2048], dir_a[600], dir_b[600], path[700];
     const char *sc;
     lce_params p;
-    int i;
     ENSURE(alloc_once());
     ENSURE(film_setup(hm, &p, 0.2));
     sc = film_scene("cb", "images_at = none\nvtk_at = none\n"
@@ -498,27 +522,45 @@ static void cutback_restart_tiny(void)
     ENSURE(strstr(err_text, "run stopped at step") != NULL);
     snprintf(args, sizeof args, "run %s --quiet --force --out %s "
              "dt_cutbacks=3", sc, dir_a);
-    i = cli(args);
-    if (i != 0)
-        fprintf(stderr, "  %s", err_text);
-    ENSURE(i == 0);
+    ENSURE(cli_ok(args));
     snprintf(path, sizeof path, "%s/summary.txt", dir_a);
     ENSURE(read_text(path, txt_a, sizeof txt_a) > 0);
     ENSURE(strstr(txt_a, "status: ok") != NULL);
     ENSURE(strstr(txt_a, "dt_cutbacks: 1\n") != NULL);
-    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
-             "dt_cutbacks=3 strain_end=0.01 --checkpoint-every 0.003", sc,
-             dir_b);
-    ENSURE(cli(args) == 0);
-    snprintf(args, sizeof args, "run %s --quiet --out %s dt_cutbacks=3 "
-             "--restart %s/checkpoint.lcec", sc, dir_b, dir_b);
-    i = cli(args);
-    if (i != 0)
-        fprintf(stderr, "  %s", err_text);
-    ENSURE(i == 0);
-    ENSURE(same_series(dir_a, dir_b));
+    ENSURE(split_matches(sc, "dt_cutbacks=3", dir_a, dir_b));
 }
 
+/* solver = fire through the CLI: the run balances every increment (summary
+ * says so), the series has a row per sample, and run to 0.01 with
+ * checkpoints + restart to 0.02 gives the straight run's CSV bit for bit
+ * (an increment depends only on the state a checkpoint holds). */
+static void qs_restart_tiny(void)
+{
+    char args[2048], dir_a[600], dir_b[600], path[700];
+    const char *sc, *q;
+    lce_params p;
+    int rows = 0;
+    ENSURE(alloc_once());
+    ENSURE(film_setup(hm, &p, 0.2));
+    sc = film_scene("qs", "images_at = none\nvtk_at = none\nsolver = fire\n"
+                    "qs_strain_step = 0.002\n");
+    ENSURE(sc != NULL);
+    snprintf(dir_a, sizeof dir_a, "%s/qs_a", lce_test_tmp);
+    snprintf(dir_b, sizeof dir_b, "%s/qs_b", lce_test_tmp);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s", sc, dir_a);
+    ENSURE(cli_ok(args));
+    snprintf(path, sizeof path, "%s/summary.txt", dir_a);
+    ENSURE(read_text(path, txt_a, sizeof txt_a) > 0);
+    ENSURE(strstr(txt_a, "status: ok") != NULL);
+    ENSURE(strstr(txt_a, "solver: fire\n") != NULL);
+    ENSURE(strstr(txt_a, "steps: 10\n") != NULL);
+    ENSURE(strstr(txt_a, "qs_increments_unconverged: 0\n") != NULL);
+    ENSURE(split_matches(sc, "", dir_a, dir_b));
+    /* header + 11 rows: strain 0, 0.002, ..., 0.02 */
+    for (q = txt_a; *q; q++)
+        rows += *q == '\n';
+    ENSURE(rows == 12);
+}
 
 /* --- hard numerical cases --- */
 
@@ -1057,6 +1099,7 @@ const lce_test_case lce_suite_hard[] = {
     {"checkpoint_params_complete", checkpoint_params_complete},
     {"restart_series_bitwise_tiny", restart_series_bitwise_tiny},
     {"cutback_restart_tiny", cutback_restart_tiny},
+    {"qs_restart_tiny", qs_restart_tiny},
     {"determinism_hash_tiny", determinism_hash_tiny},
     {"near_incompressible", near_incompressible},
     {"fast_pulling", fast_pulling},

@@ -7,6 +7,7 @@
 
 #include "lce/director.h"
 #include "lce/homog.h"
+#include "lce/quasistatic.h"
 #include "lce/sim.h"
 #include "lce/tet.h"
 
@@ -896,6 +897,155 @@ static void test_frank_converges(void)
     ENSURE(p2 / p1 > 1.6 && p3 / p2 > 1.6);
 }
 
+/* ---- quasi-static solver (solver = fire) -------------------------------- */
+
+/* Stress of the oracle curve at strain e (linear interpolation). */
+static double homog_stress_at(const lce_homog_point *q, int n, double e)
+{
+    int j;
+    for (j = 0; j + 1 < n; j++)
+        if (q[j + 1].strain >= e)
+            return q[j].stress + (q[j + 1].stress - q[j].stress) *
+                                     (e - q[j].strain) /
+                                     (q[j + 1].strain - q[j].strain);
+    return NAN;
+}
+
+/* Largest force on a free degree of freedom (a roller: y, z), computed
+ * here from the world's forces, N. */
+static double free_force_max(const lce_world *w)
+{
+    double r = 0.0;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        if (!(w->minv[i] > 0))
+            continue;
+        if (w->drive[i] == LCE_NODE_FREE && fabs((double)w->fx[i]) > r)
+            r = fabs((double)w->fx[i]);
+        if (fabs((double)w->fy[i]) > r)
+            r = fabs((double)w->fy[i]);
+        if (fabs((double)w->fz[i]) > r)
+            r = fabs((double)w->fz[i]);
+    }
+    return r;
+}
+
+/* With rollers at both ends (free to slide across the pull) the film's
+ * equilibrium is the homogeneous uniaxial state, so each balanced
+ * increment must give the oracle's stress at its strain: director along
+ * the pull (0 deg: no rotation, the coupling and memory terms load the
+ * stress) and across it below the threshold (90 deg), and the pure
+ * elastomer.  Each increment ends at rest with every free nodal force,
+ * recomputed here, below the balance tolerance. */
+static void test_qs_matches_homog(void)
+{
+    static const double ang[3] = {0.0, 90.0, 90.0};
+    static const int nem[3] = {1, 1, 0};
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    int c, k, n;
+    ENSURE(lce_test_box(&mesh, 8, 2, 2, 400e-6, 100e-6, 50e-6, 0.25) == 0);
+    for (c = 0; c < 3; c++) {
+        lce_qs_info info;
+        params_free(&p);
+        p.load = LCE_LOAD_FILM;
+        p.roller = 1;
+        p.angle_deg = ang[c];
+        p.nematic = nem[c];
+        p.solver = LCE_SOLVER_FIRE;
+        p.qs_tol = 1e-6;
+        p.relax_tol = 1e-6;
+        ENSURE(lce_homog_sweep(&p, 0.07, 0.0025, pts, 400, &n, &d) == 0);
+        ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+        for (k = 1; k <= 6; k++) {
+            double s_h;
+            ENSURE_OK(lce_qs_increment(&world, 0.01, &info, &d));
+            ENSURE(info.converged);
+            lce_world_observe(&world, &o);
+            ENSURE_NEAR(o.strain, 0.01 * k, 1e-12);
+            s_h = homog_stress_at(pts, n, o.strain);
+            ENSURE_REL(o.stress, s_h, 2e-4);
+            ENSURE(o.e_kinetic == 0.0);
+        }
+        (void)lce_world_forces(&world);
+        ENSURE(free_force_max(&world) < lce_qs_force_tol(&world));
+        ENSURE(world.qs_iters > 6 && world.qs_unconverged == 0);
+        if (c == 0) { /* the director along the pull stays there */
+            ENSURE(o.sin2phi < 1e-9);
+        }
+    }
+}
+
+/* Fully clamped film (inhomogeneous: the clamps stop the lateral
+ * contraction at the ends): a slow dynamic pull (strain rate 125 /s, the
+ * waves cross the film in ~2 us) passes through near-equilibrium states,
+ * so its stress must agree with the quasi-static curve; the clamp work of
+ * the increments must equal the stored energy (nothing is dissipated but
+ * the director relaxation's small release). */
+static void test_qs_matches_dynamic(void)
+{
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    double s_qs[3], e_at[3] = {0.01, 0.02, 0.03};
+    int k;
+    ENSURE(lce_test_box(&mesh, 8, 2, 2, 400e-6, 100e-6, 50e-6, 0.25) == 0);
+    params_free(&p);
+    p.load = LCE_LOAD_FILM;
+    p.speed = 0.05;
+    p.solver = LCE_SOLVER_FIRE;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    for (k = 0; k < 3; k++) {
+        lce_qs_info info;
+        ENSURE_OK(lce_qs_increment(&world, 0.01, &info, &d));
+        ENSURE(info.converged);
+        lce_world_observe(&world, &o);
+        s_qs[k] = o.stress;
+    }
+    ENSURE(s_qs[0] > 1e3 && s_qs[1] > s_qs[0] && s_qs[2] > s_qs[1]);
+    ENSURE_REL(o.e_elastic + o.e_nematic + o.e_frank,
+               world.w_clamp - world.w_relax, 0.01);
+    p.solver = LCE_SOLVER_DYNAMIC;
+    p.eta = 0.05; /* viscous stress ~3 eta 125/s ~ 0.1% of the stress */
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    for (k = 0; k < 3; k++) {
+        int64_t j;
+        double sum = 0.0;
+        int cnt = 0;
+        /* the stress averaged over +-0.1% strain around e (the ramp leaves
+         * a small oscillation) */
+        for (j = 0; j < 1000000 && lce_world_strain(&world) < e_at[k] + 1e-3;
+             j++) {
+            ENSURE_OK(lce_world_step(&world, 1, &d));
+            if (lce_world_strain(&world) > e_at[k] - 1e-3) {
+                lce_world_observe(&world, &o);
+                sum += o.stress;
+                cnt++;
+            }
+        }
+        ENSURE(cnt > 10);
+        ENSURE_REL(sum / cnt, s_qs[k], 0.003);
+    }
+}
+
+/* solver = fire needs driven nodes to impose the strain; bad settings are
+ * range errors that name the key. */
+static void test_qs_refuses(void)
+{
+    lce_params p;
+    lce_diag d;
+    ENSURE(lce_test_box(&mesh, 3, 2, 2, 200e-6, 100e-6, 50e-6, 0.25) == 0);
+    params_free(&p);
+    p.solver = LCE_SOLVER_FIRE;
+    ENSURE(lce_world_init(&world, &mesh, &p, &d) == LCE_ERR_RANGE);
+    ENSURE(strstr(d.msg, "solver = fire needs load = film or disk") != NULL);
+    p.load = LCE_LOAD_FILM;
+    p.qs_tol = 0.0;
+    ENSURE(lce_world_init(&world, &mesh, &p, &d) == LCE_ERR_RANGE);
+    ENSURE(strstr(d.msg, "qs_tol") != NULL);
+}
+
 const lce_test_case lce_suite_model[] = {
     {"director_bruteforce", test_director_bruteforce},
     {"director_degenerate", test_director_degenerate},
@@ -916,4 +1066,7 @@ const lce_test_case lce_suite_model[] = {
     {"fe_matches_homog", test_fe_matches_homog},
     {"homog_threshold", test_homog_threshold},
     {"homog_stability_bound", test_homog_stability_bound},
+    {"qs_matches_homog", test_qs_matches_homog},
+    {"qs_matches_dynamic", test_qs_matches_dynamic},
+    {"qs_refuses", test_qs_refuses},
     {NULL, NULL}};

@@ -86,6 +86,10 @@ static const char good_scene[] =
     "energy_guard = 20\n"
     "threads = 2\n"
     "dt_cutbacks = 4\n"
+    "solver = fire\n"
+    "qs_strain_step = 0.005\n"
+    "qs_tol = 3e-5\n"
+    "qs_max_iter = 5000\n"
     "ramp_strain = 0.004\n"
     "roller = 1\n"
     "relax_order = paper\n"
@@ -132,6 +136,10 @@ static void parse_every_key(void)
     ENSURE(sc.p.energy_guard == 20);
     ENSURE(sc.p.threads == 2);
     ENSURE(sc.p.dt_cutbacks == 4);
+    ENSURE(sc.p.solver == LCE_SOLVER_FIRE);
+    ENSURE(sc.p.qs_strain_step == 0.005);
+    ENSURE(sc.p.qs_tol == 3e-5);
+    ENSURE(sc.p.qs_max_iter == 5000);
     ENSURE(sc.p.ramp_strain == 0.004);
     ENSURE(sc.p.roller == 1);
     ENSURE(sc.p.relax_order == LCE_RELAX_PAPER);

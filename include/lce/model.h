@@ -31,6 +31,13 @@ enum {
                                  energy relaxation releases is dissipated */
 };
 
+/* How the loading is followed (scene key solver; src/quasistatic.c). */
+enum {
+    LCE_SOLVER_DYNAMIC = 0, /* the paper: elastodynamics at the pull speed */
+    LCE_SOLVER_FIRE = 1     /* quasi-static: strain increments, each relaxed
+                               to a force balance by FIRE minimisation */
+};
+
 /* Loading geometry: which nodes are driven and how. */
 enum {
     LCE_LOAD_NONE = 0,    /* free body */
@@ -95,6 +102,17 @@ typedef struct lce_params {
     int dt_cutbacks;    /* lce run: blow-ups (det F <= 0, energy growth)
                            survived by halving dt and continuing from the
                            restored state (0: stop at the first) */
+
+    /* --- quasi-static loading (solver = fire, src/quasistatic.c) --- */
+    int solver;         /* LCE_SOLVER_* */
+    double qs_strain_step; /* applied strain per load increment (0.0025) */
+    double qs_tol;      /* an increment is balanced when every free nodal
+                           force is below qs_tol mu a^2, a^3 the mean volume
+                           per node, and every director moved < relax_tol
+                           in the last iteration (1e-4) */
+    int qs_max_iter;    /* FIRE iterations allowed per increment (20000);
+                           an increment that uses them all is counted as
+                           unconverged, and the run goes on */
 
     /* --- execution --- */
     int threads;        /* partitions of the element pass (1): the tets are

@@ -92,6 +92,9 @@ typedef struct lce_world {
     int32_t bad_tet;        /* element that stopped the run, or -1 */
     int64_t relax_unconverged; /* steps whose sweeps ran out of the bound */
     int32_t n_cutbacks;     /* times lce run halved dt (p.dt_cutbacks) */
+    int64_t qs_iters;       /* solver = fire: FIRE iterations so far (since
+                               the start or the restart) */
+    int32_t qs_unconverged; /* increments that used all qs_max_iter */
     double clamp_power;     /* power of the clamps at the last pass, W */
     double e_start;         /* total energy at t = 0, J */
     double e_floor;         /* energy scale for the blow-up guard, J */
@@ -170,6 +173,24 @@ void lce_world_observe(const lce_world *w, lce_obs *o);
 /* Forces of the current state into w->fx.. (elastic + nematic + damping);
  * returns the potential energy, J. */
 double lce_world_forces(lce_world *w);
+
+/* For the quasi-static solver (src/quasistatic.c): one director
+ * relaxation step at the current positions, then the forces into w->fx..
+ * with the viscous term off, and the clamp reaction.  *e_pot: elastic +
+ * nematic energy (no neighbour term), J; *max_dn: the largest director
+ * change of the relaxation step, rad.  Returns a tet with det F <= 0 (or
+ * 0 if the energy is not finite), else -1. */
+int32_t lce_world_static_forces(lce_world *w, double *e_pot, double *max_dn);
+
+/* Sets the time to t and puts the driven nodes where their path has them
+ * at t, at rest (a roller's free y, z components are left alone). */
+void lce_world_drive_to(lce_world *w, double t);
+
+/* The time t at which lce_world_drive_time(w, t) = s, s (s >= 0). */
+double lce_world_drive_time_inverse(const lce_world *w, double s);
+
+/* Restores the last good state (lce_world_snapshot) and its forces. */
+void lce_world_restore(lce_world *w);
 
 /* Potential energy (elastic + nematic + Frank) of the current state, J. */
 double lce_world_energy(const lce_world *w);

@@ -1,0 +1,249 @@
+/*
+ * quasistatic.c -- the quasi-static solver (scene key solver = fire;
+ * src/README.md section 9).
+ *
+ * The paper pulls at a finite speed and integrates the dynamics; when the
+ * pull is slow the body passes through near-equilibrium states, and the
+ * stress-strain curve is the sequence of minima of the potential energy
+ *     U(x) = min_n [ W_elastic + W_nematic + W_Frank ]     (eqs. 1-2)
+ * under the imposed clamp positions.  This module follows that sequence
+ * directly: raise the strain by one increment, predict the free nodes by
+ * the same affine stretch, then minimise U by FIRE (Fast Inertial
+ * Relaxation Engine: Bitzek, Koskinen, Gaehler, Moseler & Gumbsch, PRL 97,
+ * 170201 (2006); here the "FIRE 2.0" variant of Guenole et al., Comput.
+ * Mater. Sci. 175, 109584 (2020), Algorithm 2 with semi-implicit Euler):
+ *
+ *   P = f . v
+ *   P > 0: after N_delay such steps dt <- min(f_inc dt, dt_max),
+ *          alpha <- f_alpha alpha
+ *   P <= 0: dt <- f_dec dt (not below dt_min), alpha <- alpha_0,
+ *          x <- x - dt/2 v, v <- 0                       (a restart)
+ *   v <- v + dt M^-1 f
+ *   v <- (1 - alpha) v + alpha |v| f / |f|               (steer downhill)
+ *   x <- x + dt v
+ *   f <- -dU/dx at the new x, after one director relaxation step
+ *
+ * i.e. damped dynamics with the lumped masses whose damping is switched
+ * off while the motion goes downhill and that stops dead when it goes
+ * uphill.  The director is relaxed once per force evaluation (the Rayleigh
+ * step of the fast loop, hotloop.c), so it converges along with the
+ * positions.  The increment is balanced when the largest free nodal force
+ * is below qs_tol mu a^2 (a^3 the mean volume per node: a stress error of
+ * ~qs_tol mu on a node's share of area) and the last director change is
+ * below relax_tol.
+ *
+ * What this leaves out, by design: inertia and the viscous stress (so no
+ * rate dependence: a run at any speed gives the same curve; speed only
+ * maps strain to the reported time), and the dynamic selection between
+ * competing minima (near the stripe threshold the minimiser follows the
+ * branch it is on until it becomes unstable, where the dynamics may
+ * switch earlier).  The error this makes against the dynamic reference is
+ * measured in tools/BENCH.md, not assumed.
+ */
+#include "lce/quasistatic.h"
+
+#include <math.h>
+
+/* FIRE 2.0 constants (Guenole et al. 2020, Table 1). */
+#define FIRE_N_DELAY 5      /* downhill steps before dt may grow */
+#define FIRE_F_INC 1.1      /* dt growth */
+#define FIRE_F_DEC 0.5      /* dt cut on a restart */
+#define FIRE_ALPHA0 0.25    /* initial steering weight */
+#define FIRE_F_ALPHA 0.99   /* steering decay */
+#define FIRE_DT_MIN 0.02    /* dt_min as a fraction of the start dt */
+
+static int is_free_x(const lce_world *w, int32_t i)
+{
+    return w->drive[i] == LCE_NODE_FREE;
+}
+
+double lce_qs_residual(const lce_world *w)
+{
+    double r = 0.0;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        double a;
+        if (!(w->minv[i] > 0))
+            continue;
+        if (is_free_x(w, i)) {
+            a = fabs((double)w->fx[i]);
+            if (a > r)
+                r = a;
+        }
+        a = fabs((double)w->fy[i]);
+        if (a > r)
+            r = a;
+        a = fabs((double)w->fz[i]);
+        if (a > r)
+            r = a;
+    }
+    return r;
+}
+
+double lce_qs_force_tol(const lce_world *w)
+{
+    double v = 0.0, a;
+    int32_t t;
+    for (t = 0; t < w->n_tets; t++)
+        v += (double)w->vol0[t];
+    a = cbrt(v / (w->n_nodes > 0 ? w->n_nodes : 1));
+    return w->p.qs_tol * w->p.mu * a * a;
+}
+
+/* The free nodes follow the new applied strain affinely: film, x about the
+ * clamps' mid-plane; disk, x and y about the centre. */
+static void predict(lce_world *w, double e_old, double e_new)
+{
+    const double s = (1.0 + e_new) / (1.0 + e_old);
+    double cx = 0.0, cy = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL;
+    int32_t i;
+    if (w->p.load == LCE_LOAD_DISK) {
+        cx = w->disk_center[0];
+        cy = w->disk_center[1];
+    } else {
+        for (i = 0; i < w->n_nodes; i++) {
+            double X = w->mesh->x[i];
+            if (X < lo)
+                lo = X;
+            if (X > hi)
+                hi = X;
+        }
+        cx = 0.5 * (lo + hi);
+    }
+    for (i = 0; i < w->n_nodes; i++) {
+        if (!is_free_x(w, i))
+            continue;
+        w->x[i] = (lce_real)(cx + ((double)w->x[i] - cx) * s);
+        if (w->p.load == LCE_LOAD_DISK)
+            w->y[i] = (lce_real)(cy + ((double)w->y[i] - cy) * s);
+    }
+}
+
+/* P = f . v over the free degrees of freedom, and |f|, |v|. */
+static void powers(const lce_world *w, double *P, double *fn, double *vn)
+{
+    double p = 0.0, ff = 0.0, vv = 0.0;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        double fx, vx;
+        if (!(w->minv[i] > 0))
+            continue;
+        fx = is_free_x(w, i) ? (double)w->fx[i] : 0.0;
+        vx = is_free_x(w, i) ? (double)w->vx[i] : 0.0;
+        p += fx * vx + (double)w->fy[i] * w->vy[i] + (double)w->fz[i] * w->vz[i];
+        ff += fx * fx + (double)w->fy[i] * w->fy[i] +
+              (double)w->fz[i] * w->fz[i];
+        vv += vx * vx + (double)w->vy[i] * w->vy[i] +
+              (double)w->vz[i] * w->vz[i];
+    }
+    *P = p;
+    *fn = sqrt(ff);
+    *vn = sqrt(vv);
+}
+
+static void zero_velocities(lce_world *w)
+{
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++)
+        w->vx[i] = w->vy[i] = w->vz[i] = 0;
+}
+
+int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
+                     lce_diag *d)
+{
+    const double e_old = lce_world_strain(w), e_new = e_old + de;
+    const double react_old = w->react;
+    const double dt0 = w->dt, dt_max = w->dt_limit,
+                 dt_min = FIRE_DT_MIN * w->dt;
+    const double ftol = lce_qs_force_tol(w);
+    double dt = dt0, alpha = FIRE_ALPHA0, e_pot, dn = HUGE_VAL;
+    int32_t n_pos = 0, it, bad, i;
+
+    info->iters = 0;
+    info->converged = 0;
+    info->resets = 0;
+    info->force_tol = ftol;
+    lce_world_snapshot(w);
+    predict(w, e_old, e_new);
+    lce_world_drive_to(w, lce_world_drive_time_inverse(
+                              w, e_new * w->gauge0 / w->p.speed));
+    zero_velocities(w);
+    bad = lce_world_static_forces(w, &e_pot, &dn);
+    for (it = 0; bad < 0; it++) {
+        double P, fn, vn, mix;
+        info->residual = lce_qs_residual(w);
+        if (info->residual < ftol && dn < w->p.relax_tol) {
+            info->converged = 1;
+            break;
+        }
+        if (it >= w->p.qs_max_iter)
+            break;
+        powers(w, &P, &fn, &vn);
+        if (P > 0.0) {
+            if (++n_pos > FIRE_N_DELAY) {
+                dt = fmin(dt * FIRE_F_INC, dt_max);
+                alpha *= FIRE_F_ALPHA;
+            }
+        } else {
+            n_pos = 0;
+            if (it >= FIRE_N_DELAY) { /* FIRE 2.0: no cuts at the start */
+                if (dt * FIRE_F_DEC >= dt_min)
+                    dt *= FIRE_F_DEC;
+                alpha = FIRE_ALPHA0;
+            }
+            for (i = 0; i < w->n_nodes; i++) { /* back half a step */
+                w->x[i] -= (lce_real)(0.5 * dt) * w->vx[i];
+                w->y[i] -= (lce_real)(0.5 * dt) * w->vy[i];
+                w->z[i] -= (lce_real)(0.5 * dt) * w->vz[i];
+            }
+            zero_velocities(w);
+            info->resets++;
+        }
+        /* semi-implicit Euler, then steer the velocity towards the force
+         * (mix uses |v| after the kick, as in FIRE 2.0) */
+        for (i = 0; i < w->n_nodes; i++) {
+            lce_real mi = w->minv[i];
+            if (!(mi > 0))
+                continue;
+            if (is_free_x(w, i))
+                w->vx[i] += (lce_real)dt * mi * w->fx[i];
+            w->vy[i] += (lce_real)dt * mi * w->fy[i];
+            w->vz[i] += (lce_real)dt * mi * w->fz[i];
+        }
+        powers(w, &P, &fn, &vn);
+        mix = fn > 0.0 ? alpha * vn / fn : 0.0;
+        for (i = 0; i < w->n_nodes; i++) {
+            if (!(w->minv[i] > 0))
+                continue;
+            if (is_free_x(w, i))
+                w->vx[i] = (lce_real)((1.0 - alpha) * w->vx[i] + mix * w->fx[i]);
+            w->vy[i] = (lce_real)((1.0 - alpha) * w->vy[i] + mix * w->fy[i]);
+            w->vz[i] = (lce_real)((1.0 - alpha) * w->vz[i] + mix * w->fz[i]);
+            w->x[i] += (lce_real)dt * w->vx[i];
+            w->y[i] += (lce_real)dt * w->vy[i];
+            w->z[i] += (lce_real)dt * w->vz[i];
+        }
+        bad = lce_world_static_forces(w, &e_pot, &dn);
+    }
+    info->iters = it;
+    info->max_dn = dn;
+    w->qs_iters += it;
+    if (bad >= 0) {
+        int64_t k = w->step + 1;
+        w->bad_tet = bad;
+        lce_world_restore(w);
+        return lce_diag_set(d, LCE_ERR_UNSTABLE,
+                            "solver fire: increment %lld (strain %.6g -> "
+                            "%.6g): det F <= 0 in tet %ld after %ld "
+                            "iterations; state restored to strain %.6g (try "
+                            "a smaller qs_strain_step)",
+                            (long long)k, e_old, e_new, (long)bad, (long)it,
+                            e_old);
+    }
+    if (!info->converged)
+        w->qs_unconverged++;
+    zero_velocities(w);
+    w->step++;
+    w->w_clamp += 0.5 * (react_old + w->react) * w->gauge0 * de;
+    return LCE_OK;
+}
