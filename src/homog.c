@@ -1,6 +1,6 @@
 /*
  * homog.c -- the homogeneous single-material-point oracle (src/README.md
- * section 9).
+ * section 11).
  *
  * Uniaxial stretch along x: F_xx = 1 + e is prescribed and every other
  * component is free, i.e. the lateral faces are traction-free and shear is

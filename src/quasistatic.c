@@ -1,6 +1,6 @@
 /*
  * quasistatic.c -- the quasi-static solver (scene key solver = fire;
- * src/README.md section 9).
+ * src/README.md section 13).
  *
  * The paper pulls at a finite speed and integrates the dynamics; when the
  * pull is slow the body passes through near-equilibrium states, and the
@@ -90,13 +90,32 @@ double lce_qs_force_tol(const lce_world *w)
     return w->p.qs_tol * w->p.mu * a * a;
 }
 
-/* The free nodes follow the new applied strain affinely: film, x about the
- * clamps' mid-plane; disk, x and y about the centre. */
-static void predict(lce_world *w, double e_old, double e_new)
+/* The first guess of the free nodes at the new strain.  After an increment
+ * the velocities hold the quasi-static rate dx/dt of the last one, and the
+ * guess is the secant x + v dt (a linear extrapolation along the path,
+ * which carries the lateral contraction and any growing pattern).  At the
+ * start (all at rest) the nodes follow the applied strain affinely: film,
+ * x about the clamps' mid-plane; disk, x and y about the centre. */
+static void predict(lce_world *w, double e_old, double e_new, double dt)
 {
     const double s = (1.0 + e_new) / (1.0 + e_old);
     double cx = 0.0, cy = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL;
     int32_t i;
+    int moving = 0;
+    for (i = 0; i < w->n_nodes && !moving; i++)
+        moving = w->minv[i] > 0 && (w->vx[i] != 0 || w->vy[i] != 0 ||
+                                    w->vz[i] != 0);
+    if (moving) {
+        for (i = 0; i < w->n_nodes; i++) {
+            if (!(w->minv[i] > 0))
+                continue;
+            if (is_free_x(w, i))
+                w->x[i] += (lce_real)dt * w->vx[i];
+            w->y[i] += (lce_real)dt * w->vy[i];
+            w->z[i] += (lce_real)dt * w->vz[i];
+        }
+        return;
+    }
     if (w->p.load == LCE_LOAD_DISK) {
         cx = w->disk_center[0];
         cy = w->disk_center[1];
@@ -152,11 +171,11 @@ int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
                      lce_diag *d)
 {
     const double e_old = lce_world_strain(w), e_new = e_old + de;
-    const double react_old = w->react;
+    const double react_old = w->react, t_old = w->t;
     const double dt0 = w->dt, dt_max = w->dt_limit,
                  dt_min = FIRE_DT_MIN * w->dt;
     const double ftol = lce_qs_force_tol(w);
-    double dt = dt0, alpha = FIRE_ALPHA0, e_pot, dn = HUGE_VAL;
+    double dt = dt0, alpha = FIRE_ALPHA0, e_pot, dn = HUGE_VAL, t_new, h;
     int32_t n_pos = 0, it, bad, i;
 
     info->iters = 0;
@@ -164,9 +183,10 @@ int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
     info->resets = 0;
     info->force_tol = ftol;
     lce_world_snapshot(w);
-    predict(w, e_old, e_new);
-    lce_world_drive_to(w, lce_world_drive_time_inverse(
-                              w, e_new * w->gauge0 / w->p.speed));
+    t_new = lce_world_drive_time_inverse(w, e_new * w->gauge0 / w->p.speed);
+    h = t_new - t_old;
+    predict(w, e_old, e_new, h);
+    lce_world_drive_to(w, t_new);
     zero_velocities(w);
     bad = lce_world_static_forces(w, &e_pot, &dn);
     for (it = 0; bad < 0; it++) {
@@ -242,7 +262,16 @@ int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
     }
     if (!info->converged)
         w->qs_unconverged++;
-    zero_velocities(w);
+    /* the quasi-static velocity of the increment, for the next guess (and
+     * for the outputs: the nodes' rate under the pull at speed) */
+    for (i = 0; i < w->n_nodes; i++) {
+        if (!(w->minv[i] > 0))
+            continue;
+        if (is_free_x(w, i))
+            w->vx[i] = (lce_real)(((double)w->x[i] - w->gx[i]) / h);
+        w->vy[i] = (lce_real)(((double)w->y[i] - w->gy[i]) / h);
+        w->vz[i] = (lce_real)(((double)w->z[i] - w->gz[i]) / h);
+    }
     w->step++;
     w->w_clamp += 0.5 * (react_old + w->react) * w->gauge0 * de;
     return LCE_OK;

@@ -966,8 +966,12 @@ static void test_qs_matches_homog(void)
             ENSURE_NEAR(o.strain, 0.01 * k, 1e-12);
             s_h = homog_stress_at(pts, n, o.strain);
             ENSURE_REL(o.stress, s_h, 2e-4);
-            ENSURE(o.e_kinetic == 0.0);
+            ENSURE(o.e_kinetic < 1e-4 * o.e_elastic); /* the rate, slow */
         }
+        /* the forces at rest (the velocities hold the quasi-static rate,
+         * which the viscous term would see) */
+        for (k = 0; k < world.n_nodes; k++)
+            world.vx[k] = world.vy[k] = world.vz[k] = 0;
         (void)lce_world_forces(&world);
         ENSURE(free_force_max(&world) < lce_qs_force_tol(&world));
         ENSURE(world.qs_iters > 6 && world.qs_unconverged == 0);
@@ -981,8 +985,8 @@ static void test_qs_matches_homog(void)
  * contraction at the ends): a slow dynamic pull (strain rate 125 /s, the
  * waves cross the film in ~2 us) passes through near-equilibrium states,
  * so its stress must agree with the quasi-static curve; the clamp work of
- * the increments must equal the stored energy (nothing is dissipated but
- * the director relaxation's small release). */
+ * the increments (trapezoid rule on the reaction) must equal the stored
+ * energy: the path of minima of the relaxed energy is conservative. */
 static void test_qs_matches_dynamic(void)
 {
     lce_params p;
@@ -1004,8 +1008,7 @@ static void test_qs_matches_dynamic(void)
         s_qs[k] = o.stress;
     }
     ENSURE(s_qs[0] > 1e3 && s_qs[1] > s_qs[0] && s_qs[2] > s_qs[1]);
-    ENSURE_REL(o.e_elastic + o.e_nematic + o.e_frank,
-               world.w_clamp - world.w_relax, 0.01);
+    ENSURE_REL(o.e_elastic + o.e_nematic + o.e_frank, world.w_clamp, 0.005);
     p.solver = LCE_SOLVER_DYNAMIC;
     p.eta = 0.05; /* viscous stress ~3 eta 125/s ~ 0.1% of the stress */
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));

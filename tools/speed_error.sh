@@ -13,6 +13,8 @@
 # STRIPE_AT) when the run driver writes it.  Prints a table (Markdown) and
 # writes OUTDIR/speed_error.md and OUTDIR/speed_error.svg (wall time against
 # the stress error).  Set JOBS=2 to run two variants side by side.
+# The *_qs variants are the quasi-static solver (solver = fire,
+# src/quasistatic.c): no speed, no inertia, the same reference.
 set -u
 cd "$(dirname "$0")/.."
 OUT=${1:-build/speed_error}
@@ -51,6 +53,12 @@ paper_v0.1|D|mesh=meshes/film_paper.lcem speed=0.1
 paper_cfl0.9|D|mesh=meshes/film_paper.lcem speed=0.05 cfl_fraction=0.9
 thin2_v0.2|D|mesh=meshes/film_thin2.lcem speed=0.2
 thin2_v0.1|D|mesh=meshes/film_thin2.lcem speed=0.1
+coarse_qs|D|mesh=meshes/film_coarse.lcem solver=fire
+medium_qs|D|mesh=meshes/film_medium.lcem solver=fire
+paper_qs|D|mesh=meshes/film_paper.lcem solver=fire
+paper_qs_tol1e-3|D|mesh=meshes/film_paper.lcem solver=fire qs_tol=1e-3
+paper_qs_de0.005|D|mesh=meshes/film_paper.lcem solver=fire qs_strain_step=0.005
+paper_qs_float|F|mesh=meshes/film_paper.lcem solver=fire
 EOF
 )
 

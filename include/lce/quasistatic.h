@@ -5,7 +5,7 @@
  * minimisation of the potential energy.  No inertia, no viscosity, no pull
  * speed: the rate-independent limit of the paper's experiments, an
  * accelerator to be measured against the dynamic reference
- * (tools/BENCH.md "Speed against error").  src/README.md section 9.
+ * (tools/BENCH.md "Speed against error").  src/README.md section 13.
  */
 #ifndef LCE_QUASISTATIC_H
 #define LCE_QUASISTATIC_H
@@ -28,7 +28,10 @@ typedef struct lce_qs_info {
  * "FIRE 2.0" form of Guenole et al., Comput. Mater. Sci. 175, 109584
  * (2020)) on the free degrees of freedom with the lumped masses, time
  * steps up to the stability limit, one director relaxation step per force
- * evaluation.  Ends at rest (v = 0) with w->step one more, the clamp work
+ * evaluation (the first guess: the secant along the last increment, or an
+ * affine stretch at the start).  Ends with the velocities holding the
+ * quasi-static rate (x_new - x_old) / (t_new - t_old) of the free nodes
+ * (driven ones 0), w->step one more, the clamp work
  * (trapezoid on the reaction) booked in w->w_clamp and w->qs_iters,
  * w->qs_unconverged updated.  LCE_ERR_UNSTABLE (state restored to the
  * start of the increment) if an element inverts. */
