@@ -51,6 +51,8 @@
 #define FIRE_ALPHA0 0.25    /* initial steering weight */
 #define FIRE_F_ALPHA 0.99   /* steering decay */
 #define FIRE_DT_MIN 0.02    /* dt_min as a fraction of the start dt */
+/* Halvings of an increment after an element inverted in it. */
+#define QS_MAX_CUTS 6
 
 static int is_free_x(const lce_world *w, int32_t i)
 {
@@ -167,8 +169,10 @@ static void zero_velocities(lce_world *w)
         w->vx[i] = w->vy[i] = w->vz[i] = 0;
 }
 
-int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
-                     lce_diag *d)
+/* One try at raising the strain by de: guess, FIRE, and on success the
+ * rate and the clamp work; adds to info.  Returns -1, or the tet found
+ * inverted (the state is then restored to that at the call). */
+static int32_t attempt(lce_world *w, double de, lce_qs_info *info)
 {
     const double e_old = lce_world_strain(w), e_new = e_old + de;
     const double react_old = w->react, t_old = w->t;
@@ -178,10 +182,8 @@ int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
     double dt = dt0, alpha = FIRE_ALPHA0, e_pot, dn = HUGE_VAL, t_new, h;
     int32_t n_pos = 0, it, bad, i;
 
-    info->iters = 0;
-    info->converged = 0;
-    info->resets = 0;
     info->force_tol = ftol;
+    info->converged = 0;
     lce_world_snapshot(w);
     t_new = lce_world_drive_time_inverse(w, e_new * w->gauge0 / w->p.speed);
     h = t_new - t_old;
@@ -245,23 +247,14 @@ int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
         }
         bad = lce_world_static_forces(w, &e_pot, &dn);
     }
-    info->iters = it;
+    info->iters += it;
     info->max_dn = dn;
     w->qs_iters += it;
     if (bad >= 0) {
-        int64_t k = w->step + 1;
         w->bad_tet = bad;
         lce_world_restore(w);
-        return lce_diag_set(d, LCE_ERR_UNSTABLE,
-                            "solver fire: increment %lld (strain %.6g -> "
-                            "%.6g): det F <= 0 in tet %ld after %ld "
-                            "iterations; state restored to strain %.6g (try "
-                            "a smaller qs_strain_step)",
-                            (long long)k, e_old, e_new, (long)bad, (long)it,
-                            e_old);
+        return bad;
     }
-    if (!info->converged)
-        w->qs_unconverged++;
     /* the quasi-static velocity of the increment, for the next guess (and
      * for the outputs: the nodes' rate under the pull at speed) */
     for (i = 0; i < w->n_nodes; i++) {
@@ -272,7 +265,52 @@ int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
         w->vy[i] = (lce_real)(((double)w->y[i] - w->gy[i]) / h);
         w->vz[i] = (lce_real)(((double)w->z[i] - w->gz[i]) / h);
     }
-    w->step++;
     w->w_clamp += 0.5 * (react_old + w->react) * w->gauge0 * de;
+    return -1;
+}
+
+int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
+                     lce_diag *d)
+{
+    const double e_old = lce_world_strain(w);
+    double left = de, sub = de;
+    int all_converged = 1;
+    info->iters = 0;
+    info->resets = 0;
+    info->cuts = 0;
+    /* Load-step cutback: an inverted element sends the increment back to
+     * its start, and it is redone in halves (a quarter, ...) from rest
+     * (the affine guess), at most QS_MAX_CUTS times.  Each part is
+     * balanced before the next; the increment is one step. */
+    while (left > 1e-12 * de) {
+        double part = sub < left ? sub : left;
+        int32_t bad = attempt(w, part, info);
+        if (bad >= 0) {
+            if (info->cuts >= QS_MAX_CUTS)
+                return lce_diag_set(
+                    d, LCE_ERR_UNSTABLE,
+                    "solver fire: increment %lld (strain %.6g -> %.6g): det "
+                    "F <= 0 in tet %ld even in parts of 1/%d; state "
+                    "restored to strain %.6g (try a smaller "
+                    "qs_strain_step)",
+                    (long long)(w->step + 1), e_old, e_old + de, (long)bad,
+                    1 << QS_MAX_CUTS, lce_world_strain(w));
+            info->cuts++;
+            w->qs_cuts++;
+            sub *= 0.5;
+            zero_velocities(w);
+            { /* the reaction at rest, for the clamp work of the next try */
+                double e_pot, dn;
+                (void)lce_world_static_forces(w, &e_pot, &dn);
+            }
+            continue;
+        }
+        all_converged &= info->converged;
+        left -= part;
+    }
+    info->converged = all_converged;
+    if (!all_converged)
+        w->qs_unconverged++;
+    w->step++;
     return LCE_OK;
 }

@@ -186,6 +186,7 @@ static int write_summary(const char *dir, const lce_scene *s,
         fprintf(f, "qs_iterations: %lld\n", (long long)w->qs_iters);
         fprintf(f, "qs_increments_unconverged: %ld\n",
                 (long)w->qs_unconverged);
+        fprintf(f, "qs_cutbacks: %ld\n", (long)w->qs_cuts);
     }
     fprintf(f, "dt_limit_s: %.6g\n", w->dt_limit);
     fprintf(f, "speed_m_per_s: %.6g\n", s->p.speed);

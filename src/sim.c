@@ -804,6 +804,7 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     w->n_cutbacks = 0;
     w->qs_iters = 0;
     w->qs_unconverged = 0;
+    w->qs_cuts = 0;
     w->area0 = 0.0;
     w->gauge0 = 0.0;
     a = p->angle_deg * M_PI_VALUE / 180.0;

@@ -1033,11 +1033,15 @@ static void test_qs_matches_dynamic(void)
 }
 
 /* solver = fire needs driven nodes to impose the strain; bad settings are
- * range errors that name the key. */
+ * range errors that name the key; an inverted element stops the increment
+ * with the state as it was before it. */
 static void test_qs_refuses(void)
 {
     lce_params p;
     lce_diag d;
+    lce_qs_info info;
+    static lce_real x0[LCE_MAX_NODES];
+    int32_t i, c = -1;
     ENSURE(lce_test_box(&mesh, 3, 2, 2, 200e-6, 100e-6, 50e-6, 0.25) == 0);
     params_free(&p);
     p.solver = LCE_SOLVER_FIRE;
@@ -1047,6 +1051,27 @@ static void test_qs_refuses(void)
     p.qs_tol = 0.0;
     ENSURE(lce_world_init(&world, &mesh, &p, &d) == LCE_ERR_RANGE);
     ENSURE(strstr(d.msg, "qs_tol") != NULL);
+    p.qs_tol = 1e-4;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    for (i = 0; i < world.n_nodes && c < 0; i++)
+        if (world.drive[i] == LCE_NODE_FREE && mesh.x[i] > 50e-6 &&
+            mesh.x[i] < 150e-6 && mesh.y[i] > 0 && mesh.y[i] < 100e-6 &&
+            mesh.z[i] > 0 && mesh.z[i] < 50e-6)
+            c = i; /* an interior node */
+    ENSURE(c >= 0);
+    world.x[c] += (lce_real)150e-6; /* through its neighbours */
+    for (i = 0; i < world.n_nodes; i++)
+        x0[i] = world.x[i];
+    ENSURE(lce_qs_increment(&world, 0.01, &info, &d) == LCE_ERR_UNSTABLE);
+    ENSURE(strstr(d.msg, "solver fire: increment 1 (strain 0 -> 0.01): det F "
+                         "<= 0 in tet") != NULL);
+    ENSURE(strstr(d.msg, "even in parts of 1/64; state restored to strain 0 ")
+           != NULL);
+    ENSURE(world.qs_cuts == 6);
+    ENSURE(strstr(d.msg, "try a smaller qs_strain_step") != NULL);
+    ENSURE(world.step == 0 && lce_world_strain(&world) == 0.0);
+    for (i = 0; i < world.n_nodes; i++)
+        ENSURE(world.x[i] == x0[i]);
 }
 
 const lce_test_case lce_suite_model[] = {

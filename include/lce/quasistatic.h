@@ -20,6 +20,8 @@ typedef struct lce_qs_info {
     double force_tol;   /* the force it had to be below, N */
     double max_dn;      /* director change of the last iteration, rad */
     int32_t resets;     /* FIRE restarts (power F.v <= 0) */
+    int32_t cuts;       /* times the increment was halved after an
+                           element inverted in it */
 } lce_qs_info;
 
 /* Raises the applied strain by de (film: clamp separation; disk: rim
@@ -33,8 +35,10 @@ typedef struct lce_qs_info {
  * quasi-static rate (x_new - x_old) / (t_new - t_old) of the free nodes
  * (driven ones 0), w->step one more, the clamp work
  * (trapezoid on the reaction) booked in w->w_clamp and w->qs_iters,
- * w->qs_unconverged updated.  LCE_ERR_UNSTABLE (state restored to the
- * start of the increment) if an element inverts. */
+ * w->qs_unconverged updated.  If an element inverts, the increment goes
+ * back to its start and is redone in halves from rest (load-step
+ * cutback, up to 6 halvings, w->qs_cuts); LCE_ERR_UNSTABLE if it still
+ * inverts, with the state the last balanced one. */
 int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
                      lce_diag *d);
 

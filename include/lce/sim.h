@@ -95,6 +95,7 @@ typedef struct lce_world {
     int64_t qs_iters;       /* solver = fire: FIRE iterations so far (since
                                the start or the restart) */
     int32_t qs_unconverged; /* increments that used all qs_max_iter */
+    int32_t qs_cuts;        /* halvings of increments (element inverted) */
     double clamp_power;     /* power of the clamps at the last pass, W */
     double e_start;         /* total energy at t = 0, J */
     double e_floor;         /* energy scale for the blow-up guard, J */
