@@ -58,7 +58,9 @@ medium_qs|D|mesh=meshes/film_medium.lcem solver=fire
 paper_qs|D|mesh=meshes/film_paper.lcem solver=fire
 paper_qs_tol1e-3|D|mesh=meshes/film_paper.lcem solver=fire qs_tol=1e-3
 paper_qs_de0.005|D|mesh=meshes/film_paper.lcem solver=fire qs_strain_step=0.005
-paper_qs_float|F|mesh=meshes/film_paper.lcem solver=fire
+paper_qs_de0.01|D|mesh=meshes/film_paper.lcem solver=fire qs_strain_step=0.01
+paper_qs_tol3e-4|D|mesh=meshes/film_paper.lcem solver=fire qs_tol=3e-4
+coarse_qs_float|F|mesh=meshes/film_coarse.lcem solver=fire
 EOF
 )
 
