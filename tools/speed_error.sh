@@ -33,6 +33,7 @@ mkdir -p "$OUT"
 # name | binary | overrides (on top of COMMON)
 VARIANTS=$(cat <<'EOF'
 ref|D|mesh=meshes/film_paper.lcem speed=0.05
+big_qs|D|mesh=meshes/film_big.lcem solver=fire
 coarse_v0.05|D|mesh=meshes/film_coarse.lcem speed=0.05
 coarse_v0.1|D|mesh=meshes/film_coarse.lcem speed=0.1
 coarse_v0.2|D|mesh=meshes/film_coarse.lcem speed=0.2
@@ -107,6 +108,10 @@ stripe() {
     awk -F, -v at="$STRIPE_AT" 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "stripe_width_centre_m") c = i; if ($i == "strain") e = i } next }
          c && e && $e + 0 >= at { print ($c + 0 > 0 ? $c : "nan"); f = 1; exit } END { if (!f) print "nan" }' "$f"
 }
+# relative difference (a - b) / b, or nan
+relerr() {
+    awk -v a="$1" -v b="$2" 'BEGIN { if (a == "nan" || b == "nan" || b == 0) print "nan"; else printf "%.3f", (a - b) / b }'
+}
 field() { awk -v k="$2:" '$1 == k { print $2 }' "$1/summary.txt" 2>/dev/null; }
 
 REF=$OUT/ref
@@ -122,19 +127,41 @@ MD=$OUT/speed_error.md
         [ -f "$d/summary.txt" ] || { echo "| $name | missing | | | | | | | | |"; continue; }
         th=$(threshold "$d/series.csv"); sw=$(stripe "$d")
         l2=$(l2err "$REF/series.csv" "$d/series.csv")
-        the=$(awk -v a="$th" -v b="$ref_th" 'BEGIN { if (a == "nan" || b == "nan" || b == 0) print "nan"; else printf "%.3f", (a - b) / b }')
-        swe=$(awk -v a="$sw" -v b="$ref_sw" 'BEGIN { if (a == "nan" || b == "nan" || b == 0) print "nan"; else printf "%.3f", (a - b) / b }')
+        the=$(relerr "$th" "$ref_th")
+        swe=$(relerr "$sw" "$ref_sw")
         printf '| %s (%s) | %s | %s | %s | %s | %.4f | %s | %s | %s | %s |\n' \
             "$name" "$over" "$(field "$d" status)" "$(field "$d" final_strain)" \
             "$(field "$d" wall_time_s)" "$(field "$d" element_steps_per_s)" \
             "$l2" "$th" "$the" "$sw" "$swe"
     done <<< "$VARIANTS"
 } > "$MD"
+# The mesh check: the runs on film_paper and coarser against big_qs (film_big,
+# 6.6x the tets, quasi-static: the finest run this machine affords, ~1.5 h)
+BIG=$OUT/big_qs
+if [ -f "$BIG/summary.txt" ]; then
+    big_th=$(threshold "$BIG/series.csv")
+    big_sw=$(stripe "$BIG")
+    {
+        echo
+        echo "Against big_qs (film_big, quasi-static): threshold $big_th, stripe width $big_sw m"
+        echo
+        echo "| setting | stress L2 err | threshold err | stripe err |"
+        echo "|---|---|---|---|"
+        for name in ref paper_v0.1 paper_qs paper_qs_de0.01 medium_qs medium_v0.05 coarse_qs coarse_v0.05; do
+            d=$OUT/$name
+            [ -f "$d/summary.txt" ] || continue
+            th=$(threshold "$d/series.csv"); sw=$(stripe "$d")
+            printf '| %s | %.4f | %s | %s |\n' "$name" \
+                "$(l2err "$BIG/series.csv" "$d/series.csv")" \
+                "$(relerr "$th" "$big_th")" "$(relerr "$sw" "$big_sw")"
+        done
+    } >> "$MD"
+fi
 cat "$MD"
 
 # SVG: wall time (log x) against the stress error (log y), one labelled dot
 # per setting
-awk -F'|' 'NR > 2 { gsub(/ /, "", $5); gsub(/ /, "", $7); split($2, nm, " ");
+awk -F'|' '/^$/ { stop = 1 } NR > 2 && !stop { gsub(/ /, "", $5); gsub(/ /, "", $7); split($2, nm, " ");
                     if ($5 + 0 > 0 && $7 + 0 > 0) { n++; t[n] = $5; e[n] = $7; l[n] = nm[1] } }
      END { W = 640; H = 420; x0 = 80; y0 = 360; x1 = 600; y1 = 40;
            lt0 = 0; lt1 = 4; le0 = -4; le1 = 0;
