@@ -42,6 +42,7 @@
  */
 #include "lce/quasistatic.h"
 
+#include <float.h>
 #include <math.h>
 
 /* FIRE 2.0 constants (Guenole et al. 2020, Table 1). */
@@ -90,6 +91,31 @@ double lce_qs_force_tol(const lce_world *w)
         v += (double)w->vol0[t];
     a = cbrt(v / (w->n_nodes > 0 ? w->n_nodes : 1));
     return w->p.qs_tol * w->p.mu * a * a;
+}
+
+double lce_qs_force_floor(const lce_world *w)
+{
+#ifdef LCE_REAL_FLOAT
+    const double eps = FLT_EPSILON;
+#else
+    const double eps = DBL_EPSILON;
+#endif
+    double v = 0.0, xmax = 0.0, a;
+    int32_t t, i;
+    for (t = 0; t < w->n_tets; t++)
+        v += (double)w->vol0[t];
+    for (i = 0; i < w->n_nodes; i++) {
+        double r = fabs((double)w->x[i]);
+        if (fabs((double)w->y[i]) > r)
+            r = fabs((double)w->y[i]);
+        if (fabs((double)w->z[i]) > r)
+            r = fabs((double)w->z[i]);
+        if (r > xmax)
+            xmax = r;
+    }
+    a = cbrt(v / (w->n_nodes > 0 ? w->n_nodes : 1));
+    /* strain noise eps xmax / a, stress noise B times that, on area a^2 */
+    return a > 0.0 ? w->p.bulk * eps * xmax * a : 0.0;
 }
 
 /* The first guess of the free nodes at the new strain.  After an increment

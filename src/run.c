@@ -510,6 +510,16 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         return lce_diag_set(d, LCE_ERR_RANGE, "strain_end %g needs more "
                             "than 9e15 steps", s->p.strain_end);
     max_steps = strain_steps(s, w, s->p.strain_end, &de_step);
+    if (s->p.solver == LCE_SOLVER_FIRE &&
+        lce_qs_force_tol(w) < 2.0 * lce_qs_force_floor(w))
+        fprintf(stderr, "lce run: warning: qs_tol = %g is near the round-off "
+                        "floor of this build's %d-byte reals (~%.2g): "
+                        "increments may not balance; use qs_tol >= %.2g or "
+                        "a double build\n",
+                s->p.qs_tol, (int)sizeof(lce_real),
+                s->p.qs_tol * lce_qs_force_floor(w) / lce_qs_force_tol(w),
+                s->p.qs_tol * 4.0 * lce_qs_force_floor(w) /
+                    lce_qs_force_tol(w));
     /* "Reached" a strain: within half a step, but never so loose that a
      * step larger than the whole run (a test of the blow-up guard) is
      * skipped or that two samples merge. */

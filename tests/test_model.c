@@ -975,6 +975,10 @@ static void test_qs_matches_homog(void)
         (void)lce_world_forces(&world);
         ENSURE(free_force_max(&world) < lce_qs_force_tol(&world));
         ENSURE(world.qs_iters > 6 && world.qs_unconverged == 0);
+        /* the round-off floor of the balance is far below this test's
+         * tolerance in double (~B eps |x| a against qs_tol mu a^2) */
+        if (sizeof(lce_real) == 8)
+            ENSURE(lce_qs_force_floor(&world) < 1e-3 * lce_qs_force_tol(&world));
         if (c == 0) { /* the director along the pull stays there */
             ENSURE(o.sin2phi < 1e-9);
         }

@@ -50,4 +50,10 @@ double lce_qs_residual(const lce_world *w);
  * reference volume per node, N. */
 double lce_qs_force_tol(const lce_world *w);
 
+/* The round-off floor of the balance: positions rounded to the reals of
+ * this build (relative eps, at |x| up to xmax) give strains wrong by
+ * ~eps xmax / a and nodal forces by ~B eps xmax a, N.  A balance tolerance
+ * below it cannot be met reliably (float: ~2e-4 mu a^2 on film_paper). */
+double lce_qs_force_floor(const lce_world *w);
+
 #endif
