@@ -45,11 +45,14 @@
 #include <float.h>
 #include <math.h>
 
-/* FIRE 2.0 constants (Guenole et al. 2020, Table 1). */
+/* FIRE constants (Guenole et al. 2020, Table 1), except alpha_0: 0.1, the
+ * value of Bitzek et al. 2006, took 2.6x fewer iterations than FIRE 2.0's
+ * 0.25 on film_coarse to 30% (20k against 54k), 1.3x fewer on film_paper,
+ * the same on film_medium (tools/BENCH.md "Speed against error"). */
 #define FIRE_N_DELAY 5      /* downhill steps before dt may grow */
 #define FIRE_F_INC 1.1      /* dt growth */
 #define FIRE_F_DEC 0.5      /* dt cut on a restart */
-#define FIRE_ALPHA0 0.25    /* initial steering weight */
+#define FIRE_ALPHA0 0.1     /* initial steering weight */
 #define FIRE_F_ALPHA 0.99   /* steering decay */
 #define FIRE_DT_MIN 0.02    /* dt_min as a fraction of the start dt */
 /* Halvings of an increment after an element inverted in it. */
