@@ -14,7 +14,9 @@
 # writes OUTDIR/speed_error.md and OUTDIR/speed_error.svg (wall time against
 # the stress error).  Set JOBS=2 to run two variants side by side.
 # The *_qs variants are the quasi-static solver (solver = fire,
-# src/quasistatic.c): no speed, no inertia, the same reference.
+# src/quasistatic.c): no speed, no inertia, the same reference.  big_qs
+# (film_big, quasi-static, ~2.5 h on one core) is the mesh check: the
+# paper-mesh and coarser runs are compared with it in a second table.
 set -u
 cd "$(dirname "$0")/.."
 OUT=${1:-build/speed_error}
