@@ -86,13 +86,19 @@ double lce_qs_residual(const lce_world *w)
     return r;
 }
 
-double lce_qs_force_tol(const lce_world *w)
+/* The mean node spacing a, a^3 the reference volume per node, m. */
+static double node_spacing(const lce_world *w)
 {
-    double v = 0.0, a;
+    double v = 0.0;
     int32_t t;
     for (t = 0; t < w->n_tets; t++)
         v += (double)w->vol0[t];
-    a = cbrt(v / (w->n_nodes > 0 ? w->n_nodes : 1));
+    return cbrt(v / (w->n_nodes > 0 ? w->n_nodes : 1));
+}
+
+double lce_qs_force_tol(const lce_world *w)
+{
+    const double a = node_spacing(w);
     return w->p.qs_tol * w->p.mu * a * a;
 }
 
@@ -103,10 +109,9 @@ double lce_qs_force_floor(const lce_world *w)
 #else
     const double eps = DBL_EPSILON;
 #endif
-    double v = 0.0, xmax = 0.0, a;
-    int32_t t, i;
-    for (t = 0; t < w->n_tets; t++)
-        v += (double)w->vol0[t];
+    const double a = node_spacing(w);
+    double xmax = 0.0;
+    int32_t i;
     for (i = 0; i < w->n_nodes; i++) {
         double r = fabs((double)w->x[i]);
         if (fabs((double)w->y[i]) > r)
@@ -116,7 +121,6 @@ double lce_qs_force_floor(const lce_world *w)
         if (r > xmax)
             xmax = r;
     }
-    a = cbrt(v / (w->n_nodes > 0 ? w->n_nodes : 1));
     /* strain noise eps xmax / a, stress noise B times that, on area a^2 */
     return a > 0.0 ? w->p.bulk * eps * xmax * a : 0.0;
 }
