@@ -292,7 +292,12 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
                                2 * (E01 * E01 + E02 * E02 + E12 * E12))));
     }
     if (nem) {
-        R n0 = w->nx[t], n1 = w->ny[t], n2 = w->nz[t];
+        /* through restrict pointers: gcc's AVX2 copy cannot gather from
+         * w->nx[q] directly ("not suitable for gather load"; it then left
+         * the lane loop of the relax + Frank copies scalar) */
+        const lce_real *restrict dnx = w->nx, *restrict dny = w->ny,
+                                 *restrict dnz = w->nz;
+        R n0 = dnx[t], n1 = dny[t], n2 = dnz[t];
         R dq00, dq11, dq22, dq01, dq02, dq12, ed, nn0;
         if (relax) {
             const R o0 = n0, o1 = n1, o2 = n2;
@@ -309,7 +314,7 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
                 for (j = 0; j < 4; j++) {
                     int32_t q = idx[HI_ADJ + j][l];
                     R wq = k->cf * ref[HR_FW + j][l];
-                    R a = w->nx[q], bq = w->ny[q], cq = w->nz[q];
+                    R a = dnx[q], bq = dny[q], cq = dnz[q];
                     R wa = wq * a, wb = wq * bq;
                     m0 += wa * a;
                     m1 += wb * bq;
