@@ -173,24 +173,58 @@ static void predict(lce_world *w, double e_old, double e_new, double dt)
     }
 }
 
-/* P = f . v over the free degrees of freedom, and |f|, |v|. */
-static void powers(const lce_world *w, double *P, double *fn, double *vn)
+/* The largest free nodal force (lce_qs_residual) and the power P = f . v
+ * over the free degrees of freedom, in one pass over the nodes. */
+static double residual_power(const lce_world *w, double *P)
 {
-    double p = 0.0, ff = 0.0, vv = 0.0;
+    double r = 0.0, p = 0.0;
     int32_t i;
     for (i = 0; i < w->n_nodes; i++) {
-        double fx, vx;
+        double ax = 0.0, ay, az, fx = 0.0, vx = 0.0;
         if (!(w->minv[i] > 0))
             continue;
-        fx = is_free_x(w, i) ? (double)w->fx[i] : 0.0;
-        vx = is_free_x(w, i) ? (double)w->vx[i] : 0.0;
+        if (is_free_x(w, i)) {
+            fx = (double)w->fx[i];
+            vx = (double)w->vx[i];
+            ax = fabs(fx);
+        }
+        ay = fabs((double)w->fy[i]);
+        az = fabs((double)w->fz[i]);
+        if (ax > r)
+            r = ax;
+        if (ay > r)
+            r = ay;
+        if (az > r)
+            r = az;
         p += fx * vx + (double)w->fy[i] * w->vy[i] + (double)w->fz[i] * w->vz[i];
+    }
+    *P = p;
+    return r;
+}
+
+/* v <- v + dt M^-1 f on the free degrees of freedom, and the norms |f|
+ * and |v| (after the kick) over them, in one pass over the nodes. */
+static void kick(lce_world *w, double dt, double *fn, double *vn)
+{
+    double ff = 0.0, vv = 0.0;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        lce_real mi = w->minv[i];
+        double fx = 0.0, vx = 0.0;
+        if (!(mi > 0))
+            continue;
+        if (is_free_x(w, i)) {
+            w->vx[i] += (lce_real)dt * mi * w->fx[i];
+            fx = (double)w->fx[i];
+            vx = (double)w->vx[i];
+        }
+        w->vy[i] += (lce_real)dt * mi * w->fy[i];
+        w->vz[i] += (lce_real)dt * mi * w->fz[i];
         ff += fx * fx + (double)w->fy[i] * w->fy[i] +
               (double)w->fz[i] * w->fz[i];
         vv += vx * vx + (double)w->vy[i] * w->vy[i] +
               (double)w->vz[i] * w->vz[i];
     }
-    *P = p;
     *fn = sqrt(ff);
     *vn = sqrt(vv);
 }
@@ -226,14 +260,13 @@ static int32_t attempt(lce_world *w, double de, lce_qs_info *info)
     bad = lce_world_static_forces(w, &e_pot, &dn);
     for (it = 0; bad < 0; it++) {
         double P, fn, vn, mix;
-        info->residual = lce_qs_residual(w);
+        info->residual = residual_power(w, &P);
         if (info->residual < ftol && dn < w->p.relax_tol) {
             info->converged = 1;
             break;
         }
         if (it >= w->p.qs_max_iter)
             break;
-        powers(w, &P, &fn, &vn);
         if (P > 0.0) {
             if (++n_pos > FIRE_N_DELAY) {
                 dt = fmin(dt * FIRE_F_INC, dt_max);
@@ -256,16 +289,7 @@ static int32_t attempt(lce_world *w, double de, lce_qs_info *info)
         }
         /* semi-implicit Euler, then steer the velocity towards the force
          * (mix uses |v| after the kick, as in FIRE 2.0) */
-        for (i = 0; i < w->n_nodes; i++) {
-            lce_real mi = w->minv[i];
-            if (!(mi > 0))
-                continue;
-            if (is_free_x(w, i))
-                w->vx[i] += (lce_real)dt * mi * w->fx[i];
-            w->vy[i] += (lce_real)dt * mi * w->fy[i];
-            w->vz[i] += (lce_real)dt * mi * w->fz[i];
-        }
-        powers(w, &P, &fn, &vn);
+        kick(w, dt, &fn, &vn);
         mix = fn > 0.0 ? alpha * vn / fn : 0.0;
         for (i = 0; i < w->n_nodes; i++) {
             if (!(w->minv[i] > 0))
