@@ -14,9 +14,10 @@
 # writes OUTDIR/speed_error.md and OUTDIR/speed_error.svg (wall time against
 # the stress error).  Set JOBS=2 to run two variants side by side.
 # The *_qs variants are the quasi-static solver (solver = fire,
-# src/quasistatic.c): no speed, no inertia, the same reference.  big_qs
-# (film_big, quasi-static, ~2.5 h on one core) is the mesh check: the
-# paper-mesh and coarser runs are compared with it in a second table.
+# src/quasistatic.c): no speed, no inertia, the same reference.
+# big_qs_de0.01 (film_big, quasi-static in 1% increments, ~2.5 h on one
+# core) is the mesh check: the paper-mesh and coarser runs are compared with
+# it in a second table.
 set -u
 cd "$(dirname "$0")/.."
 OUT=${1:-build/speed_error}
@@ -35,7 +36,7 @@ mkdir -p "$OUT"
 # name | binary | overrides (on top of COMMON)
 VARIANTS=$(cat <<'EOF'
 ref|D|mesh=meshes/film_paper.lcem speed=0.05
-big_qs|D|mesh=meshes/film_big.lcem solver=fire
+big_qs_de0.01|D|mesh=meshes/film_big.lcem solver=fire qs_strain_step=0.01
 coarse_v0.05|D|mesh=meshes/film_coarse.lcem speed=0.05
 coarse_v0.1|D|mesh=meshes/film_coarse.lcem speed=0.1
 coarse_v0.2|D|mesh=meshes/film_coarse.lcem speed=0.2
@@ -63,6 +64,7 @@ paper_qs_tol1e-3|D|mesh=meshes/film_paper.lcem solver=fire qs_tol=1e-3
 paper_qs_de0.005|D|mesh=meshes/film_paper.lcem solver=fire qs_strain_step=0.005
 paper_qs_de0.01|D|mesh=meshes/film_paper.lcem solver=fire qs_strain_step=0.01
 paper_qs_tol3e-4|D|mesh=meshes/film_paper.lcem solver=fire qs_tol=3e-4
+paper_qs_de0.01_tol1e-5|D|mesh=meshes/film_paper.lcem solver=fire qs_strain_step=0.01 qs_tol=1e-5
 coarse_qs_float|F|mesh=meshes/film_coarse.lcem solver=fire
 EOF
 )
@@ -137,19 +139,20 @@ MD=$OUT/speed_error.md
             "$l2" "$th" "$the" "$sw" "$swe"
     done <<< "$VARIANTS"
 } > "$MD"
-# The mesh check: the runs on film_paper and coarser against big_qs (film_big,
-# 6.6x the tets, quasi-static: the finest run this machine affords, ~1.5 h)
-BIG=$OUT/big_qs
+# The mesh check: the runs on film_paper and coarser against big_qs_de0.01
+# (film_big, 6.6x the tets, quasi-static: the finest run this machine
+# affords)
+BIG=$OUT/big_qs_de0.01
 if [ -f "$BIG/summary.txt" ]; then
     big_th=$(threshold "$BIG/series.csv")
     big_sw=$(stripe "$BIG")
     {
         echo
-        echo "Against big_qs (film_big, quasi-static): threshold $big_th, stripe width $big_sw m"
+        echo "Against big_qs_de0.01 (film_big, quasi-static): threshold $big_th, stripe width $big_sw m"
         echo
         echo "| setting | stress L2 err | threshold err | stripe err |"
         echo "|---|---|---|---|"
-        for name in ref paper_v0.1 paper_qs paper_qs_de0.01 medium_qs medium_v0.05 coarse_qs coarse_v0.05; do
+        for name in ref paper_v0.1 paper_qs paper_qs_de0.01 paper_qs_de0.005 paper_qs_de0.01_tol1e-5 medium_qs medium_v0.05 coarse_qs coarse_v0.05; do
             d=$OUT/$name
             [ -f "$d/summary.txt" ] || continue
             th=$(threshold "$d/series.csv"); sw=$(stripe "$d")
