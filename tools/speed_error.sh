@@ -15,7 +15,7 @@
 # the stress error).  Set JOBS=2 to run two variants side by side.
 # The *_qs variants are the quasi-static solver (solver = fire,
 # src/quasistatic.c): no speed, no inertia, the same reference.
-# big_qs_de0.01 (film_big, quasi-static in 1% increments, ~2.5 h on one
+# big_qs_de0.01 (film_big, quasi-static in 1% increments, ~1.7 h on one
 # core) is the mesh check: the paper-mesh and coarser runs are compared with
 # it in a second table.
 set -u
