@@ -63,29 +63,6 @@ static int is_free_x(const lce_world *w, int32_t i)
     return w->drive[i] == LCE_NODE_FREE;
 }
 
-double lce_qs_residual(const lce_world *w)
-{
-    double r = 0.0;
-    int32_t i;
-    for (i = 0; i < w->n_nodes; i++) {
-        double a;
-        if (!(w->minv[i] > 0))
-            continue;
-        if (is_free_x(w, i)) {
-            a = fabs((double)w->fx[i]);
-            if (a > r)
-                r = a;
-        }
-        a = fabs((double)w->fy[i]);
-        if (a > r)
-            r = a;
-        a = fabs((double)w->fz[i]);
-        if (a > r)
-            r = a;
-    }
-    return r;
-}
-
 /* The mean node spacing a, a^3 the reference volume per node, m. */
 static double node_spacing(const lce_world *w)
 {
@@ -173,8 +150,8 @@ static void predict(lce_world *w, double e_old, double e_new, double dt)
     }
 }
 
-/* The largest free nodal force (lce_qs_residual) and the power P = f . v
- * over the free degrees of freedom, in one pass over the nodes. */
+/* The largest free nodal force (a roller: y and z only) and the power
+ * P = f . v over the free degrees of freedom, in one pass over the nodes. */
 static double residual_power(const lce_world *w, double *P)
 {
     double r = 0.0, p = 0.0;
@@ -200,6 +177,12 @@ static double residual_power(const lce_world *w, double *P)
     }
     *P = p;
     return r;
+}
+
+double lce_qs_residual(const lce_world *w)
+{
+    double P;
+    return residual_power(w, &P);
 }
 
 /* v <- v + dt M^-1 f on the free degrees of freedom, and the norms |f|
