@@ -497,6 +497,30 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
     acc->minJ[l] = (ok & (J < acc->minJ[l])) ? J : acc->minJ[l];
 }
 
+/* Software prefetch of a later block's reference rows and indices (2.3 KB,
+ * 36 cache lines, read once per pass): the median of alternated pairs
+ * was +3-8% on film_paper (FAST=1 and the portable build, 8-12 pairs each)
+ * and the best of 3 +5% on film_big, at the edge of this machine's noise
+ * (tools/BENCH.md).  The hardware prefetcher follows the stream too.  Two
+ * blocks ahead is ~2,600 cycles; 1, 4 and 8 measured the same.  It changes
+ * no result. */
+#define PREFETCH_AHEAD 2
+HOT_INLINE void prefetch_block(const lce_world *w, int32_t b)
+{
+#if defined(__GNUC__)
+    const char *pr = (const char *)(w->hot_ref + (size_t)b * B * HR_ROWS);
+    const char *pi = (const char *)(w->hot_idx + (size_t)b * B * HI_ROWS);
+    size_t c;
+    for (c = 0; c < B * HR_ROWS * sizeof(lce_real); c += 64)
+        __builtin_prefetch(pr + c);
+    for (c = 0; c < B * HI_ROWS * sizeof(int32_t); c += 64)
+        __builtin_prefetch(pi + c);
+#else
+    (void)w;
+    (void)b;
+#endif
+}
+
 /* The pass over all blocks for one combination of the (constant) flags. */
 HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
                             int32_t b1, lce_real (*restrict fa)[4],
@@ -516,6 +540,8 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
             (const lce_real(*)[B])(w->hot_ref + (size_t)b * B * HR_ROWS);
         const int32_t(*idx)[B] =
             (const int32_t(*)[B])(w->hot_idx + (size_t)b * B * HI_ROWS);
+        if (b + PREFETCH_AHEAD < b1)
+            prefetch_block(w, b + PREFETCH_AHEAD);
         /* 1. lanes */
         if (nl == B) {
             LANES
