@@ -155,7 +155,7 @@ FORCE:
 # Speed table (tools/BENCH.md): the portable build, FAST=1, FAST=1 in
 # single precision (one core), and FAST=1 OMP=1 (threads=1 and 2), each in
 # its own build directory.
-#   make bench BENCH_REPEAT=3 BENCH_STEPS=400
+#   make bench BENCH_REPEAT=5 BENCH_STEPS=400   (rounds, default 3)
 BENCH_BUILDS = o2 fast float omp
 bench:
 	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-o2 \

@@ -5,13 +5,16 @@
 #
 # Runs `BIN bench MESH ... steps=N` on one core (taskset -c 0 when present)
 # for the full step and with each optional term switched off, and prints a
-# table of element-steps/s (best of BENCH_REPEAT runs) with the world's
-# reserved size and the process's peak resident memory (VmHWM, read here
-# from /proc, not by the simulator).  No pass/fail.
+# table of element-steps/s (best and worst of BENCH_REPEAT runs) with the
+# world's reserved size and the process's peak resident memory (VmHWM, read
+# here from /proc, not by the simulator).  No pass/fail.  The repeats are
+# interleaved: round 1 runs every row once, then round 2, ..., so a slow
+# spell of a shared machine costs a row at most one of its runs (best of
+# N back to back would let it take all N).
 #
 # Environment: BENCH_PAPER (meshes/film_paper.lcem), BENCH_BIG
 # (meshes/film_big.lcem), BENCH_STEPS (200 on the paper mesh; a fifth of it
-# on the big one), BENCH_REPEAT (1), BENCH_GMSH_MSH (build/msh/film_paper.msh
+# on the big one), BENCH_REPEAT (3), BENCH_GMSH_MSH (build/msh/film_paper.msh
 # build/msh/film_big.msh, left by `make meshes`: those present are also
 # converted with msh2lce --no-reorder, gmsh's node order, to show what the
 # converter's Hilbert order buys).  A LABEL starting with "omp" (an OpenMP
@@ -23,7 +26,7 @@ shift
 paper=${BENCH_PAPER:-meshes/film_paper.lcem}
 big=${BENCH_BIG:-meshes/film_big.lcem}
 steps=${BENCH_STEPS:-200}
-rep=${BENCH_REPEAT:-1}
+rep=${BENCH_REPEAT:-3}
 gmsh_msh=${BENCH_GMSH_MSH:-build/msh/film_paper.msh build/msh/film_big.msh}
 mkdir -p "$out"
 pin=""
@@ -34,93 +37,123 @@ if command -v taskset >/dev/null 2>&1 && taskset -c 0 true 2>/dev/null; then
 fi
 pin1=$pin
 
-# run BIN MESH STEPS ARGS...: prints "rate hwm_kb reserved_bytes"
-run() {
-    bin=$1; mesh=$2; st=$3; shift 3
-    best=0; hwm=0; res=0; i=0
-    while [ $i -lt "$rep" ]; do
-        i=$((i + 1))
-        $pin "$bin" bench "$mesh" steps="$st" "$@" >"$out/run.txt" 2>&1 &
-        pid=$!
-        h=0
-        while kill -0 $pid 2>/dev/null; do
-            v=$(sed -n 's/^VmHWM:[[:space:]]*\([0-9]*\).*/\1/p' \
-                /proc/$pid/status 2>/dev/null)
-            [ -n "$v" ] && h=$v
-            sleep 0.1
-        done
-        wait $pid || { echo "FAILED: $bin bench $mesh $*" >&2; \
-                       cat "$out/run.txt" >&2; echo "0 0 0"; return; }
-        r=$(sed -n 's/^element_steps_per_s: //p' "$out/run.txt")
-        res=$(sed -n 's/^memory_reserved_bytes: \([0-9]*\).*/\1/p' "$out/run.txt")
-        best=$(awk -v a="$r" -v b="$best" 'BEGIN { print (a + 0 > b + 0) ? a : b }')
-        [ "$h" -gt "$hwm" ] && hwm=$h
+jobs=$out/jobs.txt
+: >"$jobs"
+nj=0
+# job LABEL BIN MESHFILE MESHNAME STEPS CASE PIN ARGS...: one row of the table
+job() {
+    nj=$((nj + 1))
+    printf '%s|%s|%s|%s|%s|%s|%s|%s\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" \
+        "$8" >>"$jobs"
+    : >"$out/job$nj.rates"
+    echo 0 >"$out/job$nj.hwm"
+}
+
+# once N BIN MESH STEPS PIN ARGS...: one run of job N, its rate appended to
+# job N's list, its peak resident memory kept if larger
+once() {
+    n=$1; bin=$2; mesh=$3; st=$4; pn=$5; shift 5
+    # shellcheck disable=SC2086
+    $pn "$bin" bench "$mesh" steps="$st" "$@" >"$out/run.txt" 2>&1 </dev/null &
+    pid=$!
+    h=0
+    while kill -0 $pid 2>/dev/null; do
+        v=$(sed -n 's/^VmHWM:[[:space:]]*\([0-9]*\).*/\1/p' \
+            /proc/$pid/status 2>/dev/null)
+        [ -n "$v" ] && h=$v
+        sleep 0.1
     done
-    echo "$best $hwm $res"
+    if ! wait $pid; then
+        echo "FAILED: $bin bench $mesh $*" >&2
+        cat "$out/run.txt" >&2
+        return
+    fi
+    sed -n 's/^element_steps_per_s: //p' "$out/run.txt" >>"$out/job$n.rates"
+    sed -n 's/^memory_reserved_bytes: \([0-9]*\).*/\1/p' "$out/run.txt" \
+        >"$out/job$n.res"
+    sed -n 's/^tets: //p' "$out/run.txt" >"$out/job$n.tets"
+    [ "$h" -gt "$(cat "$out/job$n.hwm")" ] && echo "$h" >"$out/job$n.hwm"
 }
 
-row() { # LABEL MESHNAME TETS CASE RESULT
-    set -- "$1" "$2" "$3" "$4" $5
-    awk -v b="$1" -v m="$2" -v t="$3" -v c="$4" -v r="$5" -v h="$6" -v s="$7" \
-        'BEGIN { printf "| %-5s | %-22s | %7s | %-15s | %6.1f | %9.0f | %9.0f |\n",
-                 b, m, t, c, r / 1e6, s / 1048576, h / 1024 }'
-}
-
-tets() { sed -n 's/^tets: //p' "$out/run.txt"; }
-
-echo "one core ($pin), steps=$steps on the paper mesh, best of $rep;"
-echo "M/s = million element-steps per second of the whole step (lce_world_step)"
-echo
-echo "| build | mesh                   |    tets | case            |    M/s | world MiB | VmHWM MiB |"
-echo "|-------|------------------------|---------|-----------------|--------|-----------|-----------|"
+bigsteps=$((steps / 5)); [ $bigsteps -lt 5 ] && bigsteps=5
 for lb in "$@"; do
     label=${lb%%=*}
     bin=${lb#*=}
     case $label in omp*)
         for m in "$paper" "$big"; do
             [ -f "$m" ] || continue
-            st=$steps
-            [ "$m" = "$big" ] && { st=$((steps / 5)); [ $st -lt 5 ] && st=5; }
+            st=$steps; [ "$m" = "$big" ] && st=$bigsteps
             for th in 1 2; do
-                pin=$pin1; [ $th = 2 ] && [ -n "$pin2" ] && pin=$pin2
-                r=$(run "$bin" "$m" "$st" threads=$th)
-                row "$label" "$(basename "$m" .lcem)" "$(tets)" "threads=$th" "$r"
+                pn=$pin1; [ $th = 2 ] && [ -n "$pin2" ] && pn=$pin2
+                job "$label" "$bin" "$m" "$(basename "$m" .lcem)" "$st" \
+                    "threads=$th" "$pn" "threads=$th"
             done
         done
-        pin=$pin1
         continue ;;
     esac
     if [ -f "$paper" ]; then
         for c in "full" "nematic=0" "eta=0" "frank_mode=off" "relax_every=10" \
                  "nematic=0 eta=0"; do
             if [ "$c" = full ]; then args=""; else args=$c; fi
-            # shellcheck disable=SC2086
-            r=$(run "$bin" "$paper" "$steps" $args)
-            row "$label" "$(basename "$paper" .lcem)" "$(tets)" "$c" "$r"
+            job "$label" "$bin" "$paper" "$(basename "$paper" .lcem)" \
+                "$steps" "$c" "$pin1" "$args"
         done
     else
-        echo "| $label | (no $paper) | | | | | |"
+        job "$label" "" "" "(no $paper)" 0 "" "" ""
     fi
     if [ -f "$big" ]; then
-        bs=$((steps / 5)); [ $bs -lt 5 ] && bs=5
         for c in "full" "nematic=0 eta=0"; do
             if [ "$c" = full ]; then args=""; else args=$c; fi
-            # shellcheck disable=SC2086
-            r=$(run "$bin" "$big" "$bs" $args)
-            row "$label" "$(basename "$big" .lcem)" "$(tets)" "$c" "$r"
+            job "$label" "$bin" "$big" "$(basename "$big" .lcem)" \
+                "$bigsteps" "$c" "$pin1" "$args"
         done
     else
-        echo "| $label | (no $big: make meshes) | | | | | |"
+        job "$label" "" "" "(no $big: make meshes)" 0 "" "" ""
     fi
     conv=$(dirname "$bin")/msh2lce
     for msh in $gmsh_msh; do
         [ -f "$msh" ] && [ -x "$conv" ] || continue
         name=$(basename "$msh" .msh)
         st=$steps
-        case $name in *big*) st=$((steps / 5)); [ $st -lt 5 ] && st=5 ;; esac
+        case $name in *big*) st=$bigsteps ;; esac
         "$conv" --no-reorder "$msh" "$out/${name}_gmsh.lcem" >/dev/null 2>&1 &&
-        r=$(run "$bin" "$out/${name}_gmsh.lcem" "$st") &&
-        row "$label" "$name/gmsh-order" "$(tets)" "full" "$r"
+            job "$label" "$bin" "$out/${name}_gmsh.lcem" "$name/gmsh-order" \
+                "$st" "full" "$pin1" ""
     done
 done
-rm -f "$out/run.txt"
+
+# the rounds: every row once per round
+r=0
+while [ $r -lt "$rep" ]; do
+    r=$((r + 1))
+    n=0
+    while IFS='|' read -r label bin mesh name st c pn args; do
+        n=$((n + 1))
+        [ -n "$bin" ] || continue
+        # shellcheck disable=SC2086
+        once $n "$bin" "$mesh" "$st" "$pn" $args
+    done <"$jobs"
+done
+
+echo "one core ($pin1), steps=$steps on the paper mesh, $rep interleaved rounds;"
+echo "M/s = million element-steps per second of the whole step (lce_world_step):"
+echo "the best round, and the worst (the machine's noise)"
+echo
+echo "| build | mesh                   |    tets | case            |    M/s | worst M/s | world MiB | VmHWM MiB |"
+echo "|-------|------------------------|---------|-----------------|--------|-----------|-----------|-----------|"
+n=0
+while IFS='|' read -r label bin mesh name st c pn args; do
+    n=$((n + 1))
+    if [ -z "$bin" ] || [ ! -s "$out/job$n.rates" ]; then
+        echo "| $label | $name | | $c | (failed or missing) | | | |"
+        continue
+    fi
+    awk -v b="$label" -v m="$name" -v t="$(cat "$out/job$n.tets")" -v c="$c" \
+        -v h="$(cat "$out/job$n.hwm")" -v s="$(cat "$out/job$n.res")" '
+        { if (NR == 1 || $1 > hi) hi = $1; if (NR == 1 || $1 < lo) lo = $1 }
+        END { printf "| %-5s | %-22s | %7s | %-15s | %6.1f | %9.1f | %9.0f | %9.0f |\n",
+                     b, m, t, c, hi / 1e6, lo / 1e6, s / 1048576, h / 1024 }' \
+        "$out/job$n.rates"
+done <"$jobs"
+rm -f "$out/run.txt" "$out"/job*.rates "$out"/job*.hwm "$out"/job*.res \
+    "$out"/job*.tets "$jobs"
