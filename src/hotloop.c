@@ -18,7 +18,7 @@
  * (w->hot_ref, w->hot_idx), so the lane loop over a block is a plain SIMD
  * loop (`omp simd`: make FAST=1, and this file in the default build, see
  * HOT_CLONES below).  A block is
- * done in three phases:
+ * done in three phases (after a prefetch of the block two ahead):
  *   1. lanes: everything up to the 12 force components of each tet, into
  *      small local arrays (no stores to shared node data, so no conflicts);
  *   2. the rare lanes whose Rayleigh step was not safe are redone one by
