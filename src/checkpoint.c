@@ -21,6 +21,11 @@
 #define N_SCALARS 11     /* 8 f64 + 3 i64 world scalars */
 #define OBS_FIELDS 15    /* step, 13 f64, relax_sweeps */
 #define RUN_SCALARS 6    /* 4 f64 + 2 i64 */
+/* Largest step count (and count of unconverged relaxations) a checkpoint
+ * may hold: far above any run (2^62 steps of 1e-9 s is ~150 years), far
+ * enough below INT64_MAX that stepping on cannot overflow the counters
+ * (w->step++ in sim.c and quasistatic.c, relax_unconverged++). */
+#define MAX_STEP ((int64_t)1 << 62)
 
 static const unsigned char magic[8] = {'L', 'C', 'E', 'C', 'K', 'P', 'T', 0};
 
@@ -594,7 +599,8 @@ static int check_values(const lce_world *w, const uint64_t *code,
         return lce_diag_set(d, LCE_ERR_CORRUPT, "%s: non-finite state value "
                             "(entry %ld of an array)", name, (long)bad);
     if (!isfinite(v->t) || !(v->t >= 0) || v->step < 0 ||
-        v->relax_unconverged < 0 || v->last_sweeps < 0 ||
+        v->step > MAX_STEP || v->relax_unconverged < 0 ||
+        v->relax_unconverged > MAX_STEP || v->last_sweeps < 0 ||
         v->last_sweeps > 1000000000 || !isfinite(v->w_clamp) ||
         !isfinite(v->w_diss) || !isfinite(v->w_relax) ||
         !isfinite(v->clamp_power) || !isfinite(v->react) ||

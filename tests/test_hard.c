@@ -263,6 +263,28 @@ static void checkpoint_refuses_bad_tiny(void)
     fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_CORRUPT, "non-finite state value (entry 3",
                    h));
+    /* step counts so large that stepping on would overflow w->step and
+     * relax_unconverged (int64; found by hand in session 5's fuzz campaign:
+     * UBSan's signed overflow at w->step++); 2^62 is still accepted */
+    memcpy(ck2, ck, n);
+    put32(ck2 + 64 + 8 * 36 + 8 * 8, 0xFFFFFFFFu);
+    put32(ck2 + 64 + 8 * 36 + 8 * 8 + 4, 0x7FFFFFFFu);
+    fix_crcs(ck2, n);
+    ENSURE(refused(n, LCE_ERR_CORRUPT, "bad time, step count or energy", h));
+    memcpy(ck2, ck, n);
+    put32(ck2 + 64 + 8 * 36 + 8 * 9, 0xFFFFFFFFu);
+    put32(ck2 + 64 + 8 * 36 + 8 * 9 + 4, 0x7FFFFFFFu);
+    fix_crcs(ck2, n);
+    ENSURE(refused(n, LCE_ERR_CORRUPT, "bad time, step count or energy", h));
+    memcpy(ck2, ck, n);
+    put32(ck2 + 64 + 8 * 36 + 8 * 8, 0u);
+    put32(ck2 + 64 + 8 * 36 + 8 * 8 + 4, 0x40000000u);
+    fix_crcs(ck2, n);
+    ENSURE(lce_checkpoint_read_buffer(wb, NULL, NULL, ck2, n, "big", &hd) ==
+           LCE_OK);
+    ENSURE(wb->step == (int64_t)1 << 62);
+    ENSURE(lce_world_init(wb, hm, &p, &hd) == LCE_OK);
+    ENSURE(lce_world_step(wb, 7, &hd) == LCE_OK);
     /* a different mesh of the same size (other jitter) */
     ENSURE(film_setup(hm2, &q, 0.1));
     ENSURE(lce_world_init(wb, hm2, &p, &hd) == LCE_OK);
@@ -1004,9 +1026,11 @@ static int feed(const char *kind, const char *path)
 
 /* tests/fuzz/LIST names every seed (expected to read: "ok") and every
  * regression input (a crash or hang the fuzzers found: expected to fail
- * cleanly, "err"), with its reader; "any" (the checkpoint seeds, which
- * store lce_params_default and so stop matching when a default changes)
- * must read or fail with a message. */
+ * cleanly, "err"), with its reader; "any" must read or fail with a
+ * message; "seed" (the checkpoint seeds, which store lce_params_default)
+ * must read or be refused only for the build-dependent last bits of the
+ * time step, so a new parameter or default fails here until they are
+ * regenerated. */
 static void fuzz_corpus_replay(void)
 {
     static char text[16384];
@@ -1031,6 +1055,16 @@ static void fuzz_corpus_replay(void)
         } else if (strcmp(want, "err") == 0) {
             ENSURE(rc < 0 && hd.msg[0] != '\0');
             n_err++;
+        } else if (strcmp(want, "seed") == 0) {
+            /* a checkpoint seed: reads, or is refused only for the time
+             * step, whose last bits depend on the build (the seeds are
+             * written by the clang -O1 fuzz harness); a stale seed (a
+             * parameter added or a default changed) fails here */
+            if (rc != LCE_OK && strstr(hd.msg, "time step differs") == NULL)
+                fprintf(stderr, "  %s: %s (a stale checkpoint seed: "
+                        "regenerate with LCE_FUZZ_SEED_DIR, "
+                        "tests/fuzz/README.md)\n", path, hd.msg);
+            ENSURE(rc == LCE_OK || strstr(hd.msg, "time step differs") != NULL);
         } else {   /* "any": reads, or fails with a message */
             ENSURE(strcmp(want, "any") == 0);
             ENSURE(rc == LCE_OK || (rc < 0 && hd.msg[0] != '\0'));

@@ -92,8 +92,10 @@ for lb in "$@"; do
         continue ;;
     esac
     if [ -f "$paper" ]; then
-        for c in "full" "nematic=0" "eta=0" "frank_mode=off" "relax_every=10" \
-                 "nematic=0 eta=0"; do
+        # "eta=0 frank_mode=off": the director relaxed every step without the
+        # two optional terms, the prototype's workload (shared NOTES)
+        for c in "full" "nematic=0" "eta=0" "frank_mode=off" \
+                 "eta=0 frank_mode=off" "relax_every=10" "nematic=0 eta=0"; do
             if [ "$c" = full ]; then args=""; else args=$c; fi
             job "$label" "$bin" "$paper" "$(basename "$paper" .lcem)" \
                 "$steps" "$c" "$pin1" "$args"
@@ -139,8 +141,8 @@ echo "one core ($pin1), steps=$steps on the paper mesh, $rep interleaved rounds;
 echo "M/s = million element-steps per second of the whole step (lce_world_step):"
 echo "the best round, and the worst (the machine's noise)"
 echo
-echo "| build | mesh                   |    tets | case            |    M/s | worst M/s | world MiB | VmHWM MiB |"
-echo "|-------|------------------------|---------|-----------------|--------|-----------|-----------|-----------|"
+echo "| build | mesh                   |    tets | case                 |    M/s | worst M/s | world MiB | VmHWM MiB |"
+echo "|-------|------------------------|---------|----------------------|--------|-----------|-----------|-----------|"
 n=0
 while IFS='|' read -r label bin mesh name st c pn args; do
     n=$((n + 1))
@@ -151,7 +153,7 @@ while IFS='|' read -r label bin mesh name st c pn args; do
     awk -v b="$label" -v m="$name" -v t="$(cat "$out/job$n.tets")" -v c="$c" \
         -v h="$(cat "$out/job$n.hwm")" -v s="$(cat "$out/job$n.res")" '
         { if (NR == 1 || $1 > hi) hi = $1; if (NR == 1 || $1 < lo) lo = $1 }
-        END { printf "| %-5s | %-22s | %7s | %-15s | %6.1f | %9.1f | %9.0f | %9.0f |\n",
+        END { printf "| %-5s | %-22s | %7s | %-20s | %6.1f | %9.1f | %9.0f | %9.0f |\n",
                      b, m, t, c, hi / 1e6, lo / 1e6, s / 1048576, h / 1024 }' \
         "$out/job$n.rates"
 done <"$jobs"

@@ -18,6 +18,10 @@
 #include "lce/checkpoint.h"
 #include "../test_util.c"
 
+/* test_util.c's helpers refer to the suite's scratch directory, which
+ * test_main.c (not linked here) defines. */
+const char *lce_test_tmp = "build/fuzz";
+
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
