@@ -48,6 +48,18 @@ static void put32(unsigned char *p, uint32_t v)
     p[3] = (unsigned char)((v >> 24) & 0xFFu);
 }
 
+/* Little-endian 64-bit store, as the checkpoint writer does. */
+static void put64(unsigned char *p, uint64_t v)
+{
+    put32(p, (uint32_t)v);
+    put32(p + 4, (uint32_t)(v >> 32));
+}
+
+/* Offset of the int64 step count in a checkpoint: the 64-byte header, the
+ * 36 parameters and the world's first 8 scalars (t, dt, 6 energies and
+ * powers; src/checkpoint.c); relax_unconverged follows it. */
+#define CK_STEP (64 + 8 * 36 + 8 * 8)
+
 /* Recomputes both CRCs of an n-byte checkpoint image. */
 static void fix_crcs(unsigned char *b, size_t n)
 {
@@ -265,26 +277,23 @@ static void checkpoint_refuses_bad_tiny(void)
                    h));
     /* step counts so large that stepping on would overflow w->step and
      * relax_unconverged (int64; found by hand in session 5's fuzz campaign:
-     * UBSan's signed overflow at w->step++); 2^62 is still accepted */
+     * UBSan's signed overflow at w->step++); 2^62 is still accepted and
+     * steps on */
     memcpy(ck2, ck, n);
-    put32(ck2 + 64 + 8 * 36 + 8 * 8, 0xFFFFFFFFu);
-    put32(ck2 + 64 + 8 * 36 + 8 * 8 + 4, 0x7FFFFFFFu);
+    put64(ck2 + CK_STEP, (uint64_t)INT64_MAX);
     fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_CORRUPT, "bad time, step count or energy", h));
     memcpy(ck2, ck, n);
-    put32(ck2 + 64 + 8 * 36 + 8 * 9, 0xFFFFFFFFu);
-    put32(ck2 + 64 + 8 * 36 + 8 * 9 + 4, 0x7FFFFFFFu);
+    put64(ck2 + CK_STEP + 8, (uint64_t)INT64_MAX);   /* relax_unconverged */
     fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_CORRUPT, "bad time, step count or energy", h));
     memcpy(ck2, ck, n);
-    put32(ck2 + 64 + 8 * 36 + 8 * 8, 0u);
-    put32(ck2 + 64 + 8 * 36 + 8 * 8 + 4, 0x40000000u);
+    put64(ck2 + CK_STEP, (uint64_t)1 << 62);
     fix_crcs(ck2, n);
     ENSURE(lce_checkpoint_read_buffer(wb, NULL, NULL, ck2, n, "big", &hd) ==
            LCE_OK);
-    ENSURE(wb->step == (int64_t)1 << 62);
-    ENSURE(lce_world_init(wb, hm, &p, &hd) == LCE_OK);
     ENSURE(lce_world_step(wb, 7, &hd) == LCE_OK);
+    ENSURE(wb->step == ((int64_t)1 << 62) + 7);
     /* a different mesh of the same size (other jitter) */
     ENSURE(film_setup(hm2, &q, 0.1));
     ENSURE(lce_world_init(wb, hm2, &p, &hd) == LCE_OK);
@@ -1060,11 +1069,13 @@ static void fuzz_corpus_replay(void)
              * step, whose last bits depend on the build (the seeds are
              * written by the clang -O1 fuzz harness); a stale seed (a
              * parameter added or a default changed) fails here */
-            if (rc != LCE_OK && strstr(hd.msg, "time step differs") == NULL)
+            const int fine =
+                rc == LCE_OK || strstr(hd.msg, "time step differs") != NULL;
+            if (!fine)
                 fprintf(stderr, "  %s: %s (a stale checkpoint seed: "
                         "regenerate with LCE_FUZZ_SEED_DIR, "
                         "tests/fuzz/README.md)\n", path, hd.msg);
-            ENSURE(rc == LCE_OK || strstr(hd.msg, "time step differs") != NULL);
+            ENSURE(fine);
         } else {   /* "any": reads, or fails with a message */
             ENSURE(strcmp(want, "any") == 0);
             ENSURE(rc == LCE_OK || (rc < 0 && hd.msg[0] != '\0'));

@@ -35,7 +35,6 @@ if command -v taskset >/dev/null 2>&1 && taskset -c 0 true 2>/dev/null; then
     pin="taskset -c 0"
     taskset -c 0,1 true 2>/dev/null && pin2="taskset -c 0,1"
 fi
-pin1=$pin
 
 jobs=$out/jobs.txt
 : >"$jobs"
@@ -84,7 +83,7 @@ for lb in "$@"; do
             [ -f "$m" ] || continue
             st=$steps; [ "$m" = "$big" ] && st=$bigsteps
             for th in 1 2; do
-                pn=$pin1; [ $th = 2 ] && [ -n "$pin2" ] && pn=$pin2
+                pn=$pin; [ $th = 2 ] && [ -n "$pin2" ] && pn=$pin2
                 job "$label" "$bin" "$m" "$(basename "$m" .lcem)" "$st" \
                     "threads=$th" "$pn" "threads=$th"
             done
@@ -98,7 +97,7 @@ for lb in "$@"; do
                  "eta=0 frank_mode=off" "relax_every=10" "nematic=0 eta=0"; do
             if [ "$c" = full ]; then args=""; else args=$c; fi
             job "$label" "$bin" "$paper" "$(basename "$paper" .lcem)" \
-                "$steps" "$c" "$pin1" "$args"
+                "$steps" "$c" "$pin" "$args"
         done
     else
         job "$label" "" "" "(no $paper)" 0 "" "" ""
@@ -107,7 +106,7 @@ for lb in "$@"; do
         for c in "full" "nematic=0 eta=0"; do
             if [ "$c" = full ]; then args=""; else args=$c; fi
             job "$label" "$bin" "$big" "$(basename "$big" .lcem)" \
-                "$bigsteps" "$c" "$pin1" "$args"
+                "$bigsteps" "$c" "$pin" "$args"
         done
     else
         job "$label" "" "" "(no $big: make meshes)" 0 "" "" ""
@@ -120,7 +119,7 @@ for lb in "$@"; do
         case $name in *big*) st=$bigsteps ;; esac
         "$conv" --no-reorder "$msh" "$out/${name}_gmsh.lcem" >/dev/null 2>&1 &&
             job "$label" "$bin" "$out/${name}_gmsh.lcem" "$name/gmsh-order" \
-                "$st" "full" "$pin1" ""
+                "$st" "full" "$pin" ""
     done
 done
 
@@ -137,7 +136,7 @@ while [ $r -lt "$rep" ]; do
     done <"$jobs"
 done
 
-echo "one core ($pin1), steps=$steps on the paper mesh, $rep interleaved rounds;"
+echo "one core ($pin), steps=$steps on the paper mesh, $rep interleaved rounds;"
 echo "M/s = million element-steps per second of the whole step (lce_world_step):"
 echo "the best round, and the worst (the machine's noise)"
 echo
