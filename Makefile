@@ -80,7 +80,7 @@ TEST_SRC = $(wildcard tests/test_*.c)
 TEST_OBJ = $(TEST_SRC:tests/%.c=$(BUILD)/obj/tests/%.o)
 HDRS     = $(wildcard include/lce/*.h) tests/test.h
 
-all: $(BUILD)/lce $(BUILD)/msh2lce
+all: $(BUILD)/lce $(BUILD)/msh2lce $(BUILD)/lce_peak
 
 # Rebuild everything when the flags change.
 $(BUILD)/flags: FORCE
@@ -106,6 +106,11 @@ $(BUILD)/lce: $(BUILD)/obj/main.o $(LIB_OBJ)
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS)
 
 $(BUILD)/msh2lce: $(BUILD)/obj/tools/msh2lce.o $(LIB_OBJ)
+	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS)
+
+# The machine's ceilings for the roofline (tools/peak.c; make bench runs the
+# FAST=1 copy, whose flags are what the element loop is compiled with).
+$(BUILD)/lce_peak: $(BUILD)/obj/tools/peak.o
 	$(CC) $(CFLAGS_ALL) -o $@ $^ $(LDLIBS)
 
 $(BUILD)/lce_test: $(TEST_OBJ) $(LIB_OBJ)
@@ -161,12 +166,14 @@ bench:
 	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-o2 \
 	    $(BUILD)/bench-o2/lce $(BUILD)/bench-o2/msh2lce
 	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-fast FAST=1 \
-	    $(BUILD)/bench-fast/lce $(BUILD)/bench-fast/msh2lce
+	    $(BUILD)/bench-fast/lce $(BUILD)/bench-fast/msh2lce \
+	    $(BUILD)/bench-fast/lce_peak
 	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-float FAST=1 REAL=float \
 	    $(BUILD)/bench-float/lce $(BUILD)/bench-float/msh2lce
 	$(MAKE) --no-print-directory BUILD=$(BUILD)/bench-omp FAST=1 OMP=1 \
 	    $(BUILD)/bench-omp/lce $(BUILD)/bench-omp/msh2lce
-	sh tools/bench.sh $(BUILD)/bench $(foreach b,$(BENCH_BUILDS),$(b)=$(BUILD)/bench-$(b)/lce)
+	BENCH_PEAK=$(BUILD)/bench-fast/lce_peak \
+	    sh tools/bench.sh $(BUILD)/bench $(foreach b,$(BENCH_BUILDS),$(b)=$(BUILD)/bench-$(b)/lce)
 
 .PHONY: all test install clean bench omp-check FORCE
 

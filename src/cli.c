@@ -351,7 +351,7 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     long steps = 200, warm;
     int i, rc;
     clock_t c0;
-    double sec, wall = 0.0;
+    double sec, wall = 0.0, rate, flops, bytes;
 #ifdef _OPENMP
     double w0;
 #endif
@@ -439,9 +439,20 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     fprintf(out, "memory_reserved_bytes: %lu (sizeof(lce_world) + "
             "sizeof(lce_mesh))\n",
             (unsigned long)(sizeof(lce_world) + sizeof(lce_mesh)));
+    rate = (double)cli_world.n_tets * (double)steps / sec;
+    if (lce_world_cost(&cli_world, &flops, &bytes)) {
+        /* the roofline's inputs (tools/BENCH.md; lce_peak measures the
+         * machine's side) */
+        fprintf(out, "flops_per_element_step: %.0f (counted by hand, "
+                "src/hotloop.c)\n", flops);
+        fprintf(out, "bytes_per_element_step: %.0f (streamed per tet, node "
+                "passes included)\n", bytes);
+        fprintf(out, "gflops_per_s: %.2f\n", rate * flops / 1e9);
+        fprintf(out, "gbytes_per_s: %.2f\n", rate * bytes / 1e9);
+    }
     fprintf(out, "element_steps_per_s: %.6g\n", /* per wall second with
                                                    OpenMP, else processor */
-            (double)cli_world.n_tets * (double)steps / sec);
+            rate);
     return ferror(out) ? LCE_EXIT_IO : LCE_EXIT_OK;
 }
 

@@ -722,3 +722,43 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     o->max_dn = sqrt(2.0 * dn1);
     o->min_J = min_J;
 }
+
+/* Flops per tet of each part of tet_lane, counted from the code above
+ * (FMA = 2; common subexpressions once; loop-invariant products of kconst
+ * not counted). */
+enum {
+    FL_F = 54,        /* 9 differences, F = Ds Dm^-1: 9 x (3 mul + 2 add) */
+    FL_E = 55,        /* det F 14, E 39, tr E 2 */
+    FL_SVK = 30,      /* S = lambda tr E I + 2 mu E 10, energy 20 */
+    FL_VOLJ = 71,     /* C 9, B (J-1)/J 3, dev E 4, S 36, energy 19 */
+    FL_NEM = 49,      /* n.n0 5, Q - Q0 12, stress 12, E:dQ 12, energy 8 */
+    FL_M = 18,        /* M = V (ca E + cb n0 n0): 6 x 3 */
+    FL_FRANK = 64,    /* 4 neighbours x (w 1, w a, w b 2, 6 updates 13) */
+    FL_RAYLEIGH = 84, /* Mn, mu, adj(M - mu I) n, |x|^2, tests, 1/sqrt, n */
+    FL_GAIN = 30,     /* n.M.n 15, gain and its test 3, cos and sums 12 */
+    FL_VISC = 132,    /* L 54, Edot 51, stress 12, dissipation 15 */
+    FL_FORCE = 117    /* P = F S 45, -V grad N 9, f 45, f0 6, 12 adds */
+};
+
+void lce_hotloop_cost(const lce_hotloop_ctx *c, double *flops, double *bytes)
+{
+    const int nem = c->nematic != 0, relax = nem && c->relax,
+              frank = relax && c->frank;
+    double f = FL_F + FL_E + (c->volj ? FL_VOLJ : FL_SVK) + FL_FORCE;
+    double b = (double)(HR_ROWS * sizeof(lce_real) + HI_ROWS * sizeof(int32_t));
+    if (nem) {
+        f += FL_NEM;
+        b += 3.0 * sizeof(lce_real);
+    }
+    if (relax) {
+        f += FL_M + FL_RAYLEIGH + FL_GAIN;
+        b += 3.0 * sizeof(lce_real);
+    }
+    if (frank)
+        f += FL_FRANK;
+    if (c->visc)
+        f += FL_VISC;
+    *flops = f;
+    *bytes = b;
+}
+

@@ -144,37 +144,77 @@ static void apply_traction(lce_world *w)
         w->fx[w->trac_node[k]] += (lce_real)(P * w->trac_area[k]);
 }
 
+/* The fast loop's context for a pass with these flags; 0 when the pass
+ * takes the reference kernels instead (scene key reference_kernels = 1;
+ * relax_order = paper, which relaxes after the forces; a pass with neither
+ * the elastic nor the viscous stress). */
+static int hot_ctx(const lce_world *w, int flags, lce_hotloop_ctx *c)
+{
+    const int nem = (flags & PASS_NEMATIC) && w->p.nematic;
+    const int relax = nem && (flags & PASS_RELAX);
+    const int visc = (flags & PASS_VISCOUS) && w->p.eta > 0.0;
+    const int after = w->p.relax_order == LCE_RELAX_PAPER;
+    const int elastic = (flags & PASS_ELASTIC) != 0;
+    /* the viscous stress alone (the stability limit's damping operator)
+     * is the fast loop with the elastic constants and the director terms
+     * off */
+    if (w->p.reference_kernels || !(elastic ? !after : visc))
+        return 0;
+    c->lambda = elastic ? lce_params_lambda(&w->p) : 0.0;
+    c->mu = elastic ? w->p.mu : 0.0;
+    c->alpha = w->p.alpha;
+    c->beta = w->p.beta;
+    c->S = w->p.S;
+    c->eta = w->p.eta;
+    c->nematic = elastic && nem &&
+                 (w->p.alpha != 0.0 || w->p.beta != 0.0 || relax);
+    c->relax = relax;
+    c->frank = w->p.frank_mode != LCE_FRANK_OFF &&
+               (w->p.frank_mode == LCE_FRANK_AREA ? w->p.frank_K > 0.0
+                                                  : w->p.gamma_pair > 0.0);
+    c->visc = visc;
+    c->volj = elastic && w->p.vol_mode == LCE_VOL_J;
+    c->bulk = elastic ? w->p.bulk : 0.0;
+    return 1;
+}
+
+/* Node data a step reads and writes, in lce_reals per node: the half kick
+ * and drift (minv, f, v and x read, v and x written: 16), the pass's
+ * accumulator (zeroed 4, read 4, f written 3: 11) and the second half kick
+ * (minv, f read, v read and written: 10). */
+#define STEP_NODE_REALS 37
+
+int lce_world_cost(const lce_world *w, double *flops, double *bytes)
+{
+    lce_hotloop_ctx c;
+    double f0, b0, f1, b1, every = (double)w->p.relax_every;
+    const int base = PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS;
+    *flops = *bytes = 0.0;
+    if (w->n_tets < 1 || !hot_ctx(w, base, &c))
+        return 0;
+    lce_hotloop_cost(&c, &f0, &b0);
+    hot_ctx(w, base | PASS_RELAX, &c);
+    lce_hotloop_cost(&c, &f1, &b1);
+    /* relaxing on one step in relax_every */
+    *flops = f0 + (f1 - f0) / every;
+    *bytes = b0 + (b1 - b0) / every +
+             (double)STEP_NODE_REALS * sizeof(lce_real) *
+                 (double)w->n_nodes / (double)w->n_tets;
+    return 1;
+}
+
 /* The fused element pass: gather -> F, E -> (relax n) -> stress -> scatter.
  * Zeroes and fills w->fx.. */
 static void element_pass(lce_world *w, int flags, pass_out *o)
 {
     lce_mat m;
     int32_t t, i;
+    lce_hotloop_ctx c;
     const int nem = (flags & PASS_NEMATIC) && w->p.nematic;
     const int relax = nem && (flags & PASS_RELAX);
     const int visc = (flags & PASS_VISCOUS) && w->p.eta > 0.0;
     const int after = w->p.relax_order == LCE_RELAX_PAPER;
-    const int elastic = (flags & PASS_ELASTIC) != 0;
-    if (!w->p.reference_kernels && (elastic ? !after : visc)) {
-        /* the fast loop; the viscous stress alone (the stability limit's
-         * damping operator) is the fast loop with the elastic constants
-         * and the director terms off */
-        lce_hotloop_ctx c;
-        c.lambda = elastic ? lce_params_lambda(&w->p) : 0.0;
-        c.mu = elastic ? w->p.mu : 0.0;
-        c.alpha = w->p.alpha;
-        c.beta = w->p.beta;
-        c.S = w->p.S;
-        c.eta = w->p.eta;
-        c.nematic = elastic && nem &&
-                    (w->p.alpha != 0.0 || w->p.beta != 0.0 || relax);
-        c.relax = relax;
-        c.frank = w->p.frank_mode != LCE_FRANK_OFF &&
-                  (w->p.frank_mode == LCE_FRANK_AREA ? w->p.frank_K > 0.0
-                                                     : w->p.gamma_pair > 0.0);
-        c.visc = visc;
-        c.volj = elastic && w->p.vol_mode == LCE_VOL_J;
-        c.bulk = elastic ? w->p.bulk : 0.0;
+    if (hot_ctx(w, flags, &c)) {
         lce_hotloop_pass(w, &c, o);
         apply_traction(w);
         return;

@@ -20,6 +20,10 @@
 # converter's Hilbert order buys).  A LABEL starting with "omp" (an OpenMP
 # build, make OMP=1) gets the full step with threads=1 on core 0 and
 # threads=2 on cores 0 and 1 instead (per wall second: the scaling).
+# BENCH_PEAK: the FAST=1 build's lce_peak (tools/peak.c), run first on the
+# same core; each row's best rate times the flops and bytes per
+# element-step that `lce bench` prints, as GFLOP/s and GB/s, is set
+# against its peak flops and its DRAM triad (the two roofline ceilings).
 set -u
 out=${1:?usage: bench.sh OUTDIR LABEL=BIN ...}
 shift
@@ -28,12 +32,25 @@ big=${BENCH_BIG:-meshes/film_big.lcem}
 steps=${BENCH_STEPS:-200}
 rep=${BENCH_REPEAT:-3}
 gmsh_msh=${BENCH_GMSH_MSH:-build/msh/film_paper.msh build/msh/film_big.msh}
+peak=${BENCH_PEAK:-}
 mkdir -p "$out"
 pin=""
 pin2=""
 if command -v taskset >/dev/null 2>&1 && taskset -c 0 true 2>/dev/null; then
     pin="taskset -c 0"
     taskset -c 0,1 true 2>/dev/null && pin2="taskset -c 0,1"
+fi
+
+pk_d=0; pk_f=0; pk_bw=0
+if [ -n "$peak" ] && [ -x "$peak" ]; then
+    # shellcheck disable=SC2086
+    $pin "$peak" >"$out/peak.txt" 2>&1 </dev/null || : >"$out/peak.txt"
+    pk_d=$(sed -n 's/^peak_gflops_double: //p' "$out/peak.txt")
+    pk_f=$(sed -n 's/^peak_gflops_float: //p' "$out/peak.txt")
+    pk_bw=$(sed -n 's/^triad_dram_gb_s: //p' "$out/peak.txt")
+    [ -n "$pk_d" ] || pk_d=0
+    [ -n "$pk_f" ] || pk_f=0
+    [ -n "$pk_bw" ] || pk_bw=0
 fi
 
 jobs=$out/jobs.txt
@@ -71,6 +88,10 @@ once() {
     sed -n 's/^memory_reserved_bytes: \([0-9]*\).*/\1/p' "$out/run.txt" \
         >"$out/job$n.res"
     sed -n 's/^tets: //p' "$out/run.txt" >"$out/job$n.tets"
+    sed -n 's/^flops_per_element_step: \([0-9]*\).*/\1/p' "$out/run.txt" \
+        >"$out/job$n.flops"
+    sed -n 's/^bytes_per_element_step: \([0-9]*\).*/\1/p' "$out/run.txt" \
+        >"$out/job$n.bytes"
     [ "$h" -gt "$(cat "$out/job$n.hwm")" ] && echo "$h" >"$out/job$n.hwm"
 }
 
@@ -136,25 +157,48 @@ while [ $r -lt "$rep" ]; do
     done <"$jobs"
 done
 
+if [ -s "$out/peak.txt" ]; then
+    echo "the machine ($peak, one core):"
+    sed 's/^/    /' "$out/peak.txt"
+    echo
+fi
 echo "one core ($pin), steps=$steps on the paper mesh, $rep interleaved rounds;"
 echo "M/s = million element-steps per second of the whole step (lce_world_step):"
-echo "the best round, and the worst (the machine's noise)"
+echo "the best round, and the worst (the machine's noise); flop/B = the"
+echo "counted flops and streamed bytes per element-step; GF/s and GB/s at"
+echo "the best rate, as % of the peak flops (float's for float) and of the"
+echo "DRAM triad measured above"
 echo
-echo "| build | mesh                   |    tets | case                 |    M/s | worst M/s | world MiB | VmHWM MiB |"
-echo "|-------|------------------------|---------|----------------------|--------|-----------|-----------|-----------|"
+echo "| build | mesh                   |    tets | case                 |    M/s | worst M/s |  flop/B | GF/s | % peak | GB/s | % triad | world MiB | VmHWM MiB |"
+echo "|-------|------------------------|---------|----------------------|--------|-----------|---------|------|--------|------|---------|-----------|-----------|"
 n=0
 while IFS='|' read -r label bin mesh name st c pn args; do
     n=$((n + 1))
     if [ -z "$bin" ] || [ ! -s "$out/job$n.rates" ]; then
-        echo "| $label | $name | | $c | (failed or missing) | | | |"
+        echo "| $label | $name | | $c | (failed or missing) | | | | | | | | |"
         continue
     fi
+    pk=$pk_d
+    case $label in float*) pk=$pk_f ;; esac
+    # two threads: two cores' ceilings, not one's (no percentages)
+    case $c in threads=1) bwr=$pk_bw ;; threads=*) pk=0; bwr=0 ;; *) bwr=$pk_bw ;; esac
     awk -v b="$label" -v m="$name" -v t="$(cat "$out/job$n.tets")" -v c="$c" \
-        -v h="$(cat "$out/job$n.hwm")" -v s="$(cat "$out/job$n.res")" '
+        -v h="$(cat "$out/job$n.hwm")" -v s="$(cat "$out/job$n.res")" \
+        -v fl="$(cat "$out/job$n.flops")" -v by="$(cat "$out/job$n.bytes")" \
+        -v pk="$pk" -v bw="$bwr" '
         { if (NR == 1 || $1 > hi) hi = $1; if (NR == 1 || $1 < lo) lo = $1 }
-        END { printf "| %-5s | %-22s | %7s | %-20s | %6.1f | %9.1f | %9.0f | %9.0f |\n",
-                     b, m, t, c, hi / 1e6, lo / 1e6, s / 1048576, h / 1024 }' \
+        END {
+            fb = ""; gf = ""; pf = ""; gb = ""; pb = ""
+            if (fl > 0 && by > 0) {
+                fb = sprintf("%d/%d", fl, by)
+                gf = sprintf("%.1f", hi * fl / 1e9)
+                gb = sprintf("%.1f", hi * by / 1e9)
+                if (pk > 0) pf = sprintf("%.0f%%", 100 * hi * fl / (pk * 1e9))
+                if (bw > 0) pb = sprintf("%.0f%%", 100 * hi * by / (bw * 1e9))
+            }
+            printf "| %-5s | %-22s | %7s | %-20s | %6.1f | %9.1f | %7s | %4s | %6s | %4s | %7s | %9.0f | %9.0f |\n",
+                   b, m, t, c, hi / 1e6, lo / 1e6, fb, gf, pf, gb, pb, s / 1048576, h / 1024 }' \
         "$out/job$n.rates"
 done <"$jobs"
 rm -f "$out/run.txt" "$out"/job*.rates "$out"/job*.hwm "$out"/job*.res \
-    "$out"/job*.tets "$jobs"
+    "$out"/job*.tets "$out"/job*.flops "$out"/job*.bytes "$jobs"

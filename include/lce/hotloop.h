@@ -54,4 +54,15 @@ int32_t lce_hotloop_prepare(lce_world *w);
 void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
                       lce_hotloop_out *o);
 
+/* The work of one pass per tet for these switches, counted by hand from
+ * hotloop.c (the breakdown is in hotloop.c at lce_hotloop_cost and in
+ * tools/BENCH.md "Roofline"): *flops, floating-point operations (an add,
+ * multiply, divide or square root 1, a fused multiply-add 2; compares,
+ * selects and |x| 0; the rare closed-form redo not counted) and *bytes,
+ * bytes of per-tet data streamed (the blocked reference rows, all fetched
+ * by the prefetch, the indices, the tet's own director read and, when
+ * relaxing, written; node data and neighbour directors, gathered from
+ * cache, not counted: sim.h lce_world_cost adds the node passes). */
+void lce_hotloop_cost(const lce_hotloop_ctx *c, double *flops, double *bytes);
+
 #endif

@@ -159,6 +159,15 @@ double lce_world_cfl_element(const lce_world *w, int32_t *tet);
 int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
                    lce_diag *d);
 
+/* The work of one step per tet on the fast loop, for roofline figures
+ * (lce bench, tools/BENCH.md): *flops counted by hand (hotloop.h
+ * lce_hotloop_cost, the relaxation weighted by 1 / relax_every; the
+ * extra sweeps after a large jump not counted) and *bytes, the per-tet
+ * data streamed plus the step's node passes (as if none of it stayed in
+ * cache).  Returns 0 (and zeros) when the step runs the reference kernels
+ * instead, 1 otherwise. */
+int lce_world_cost(const lce_world *w, double *flops, double *bytes);
+
 /* Advances n steps.  Stops early with LCE_ERR_UNSTABLE (d names step and
  * element) on a non-finite value, det F <= 0 or runaway energy; the state is
  * then the last good one. */
