@@ -119,8 +119,11 @@ static const char help_bench[] =
     "\n"
     "Builds a world on the mesh (load = film when the mesh has the groups\n"
     "clamp_left and clamp_right, unless load is given), takes a warm-up of\n"
-    "10 steps, then times N steps (default 200) of processor time.  The\n"
-    "last line is 'element_steps_per_s: X'.\n"
+    "10 steps, then times N steps (default 200) of processor time.  On the\n"
+    "fast element loop it also prints the flops and streamed bytes per\n"
+    "element-step (counted by hand) and the GFLOP/s and GB/s they make\n"
+    "(build/lce_peak measures the machine's side).  The last line is\n"
+    "'element_steps_per_s: X'.\n"
     "exit codes: 0 ok, 1 unstable, 2 bad input, 3 cannot read the mesh\n";
 
 static int is_help(const char *a)

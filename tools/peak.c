@@ -12,7 +12,7 @@
  *                                 24 bytes per i, write-allocate not
  *                                 counted) on 3 x 64 KiB, 3 x 4 MiB and
  *                                 3 x 64 MiB
- *   gather_ns                     one element of sum += x[idx[i]], x in L1
+ *   gather_ns                     one element of y[i] = x[idx[i]], x in L1
  *                                 (what an element loop's node reads cost
  *                                 when they hit cache)
  *
@@ -33,9 +33,7 @@
 #define PRAGMA(x) _Pragma(#x)
 #if defined(LCE_OMP_SIMD)
 #define LANES_PLAIN PRAGMA(omp simd)
-#define LANES_SUM(v) PRAGMA(omp simd reduction(+ : v))
 #else
-#define LANES_SUM(v)
 #define LANES_PLAIN
 #endif
 
@@ -133,26 +131,26 @@ static double triad(long n, long reps)
     return ta[n / 2];
 }
 
-/* Gathers: x (4096 doubles, 32 KiB) in L1, 32-bit indices streamed from a
- * 64 KiB table in L2, a sum reduced in the vector loop (a gather
- * instruction under make FAST=1 on AVX2 or AVX-512). */
+/* Gathers: y[i] = x[idx[i]], x (4096 doubles, 32 KiB) in L1, 32-bit
+ * indices read from and y written to 64 and 128 KiB tables in L2 (a gather
+ * instruction per vector under make FAST=1 on AVX2 or AVX-512; a store,
+ * not a sum, so that no chain of adds through memory sets the pace). */
 #define GX 4096
 #define GN 16384
-static double gx[GX];
+static double gx[GX], gy[GN];
 static int gidx[GN];
 
 static double gather(long reps)
 {
-    double s = 0.0;
     long r;
     int i;
     for (r = 0; r < reps; r++) {
-        LANES_SUM(s)
+        LANES_PLAIN
         for (i = 0; i < GN; i++)
-            s += gx[gidx[i]];
-        gx[r & (GX - 1)] += 1e-300;
+            gy[i] = gx[gidx[i]];
+        gx[r & (GX - 1)] += gy[(r * 7) & (GN - 1)] * 1e-300;
     }
-    return s;
+    return gy[GN / 2];
 }
 
 static double seconds(clock_t c0)
