@@ -111,27 +111,22 @@ for lb in "$@"; do
         done
         continue ;;
     esac
-    if [ -f "$paper" ]; then
-        # "eta=0 frank_mode=off": the director relaxed every step without the
-        # two optional terms, the prototype's workload (shared NOTES)
+    # the full step, then each optional term off; "eta=0 frank_mode=off":
+    # the director relaxed every step without the two optional terms, the
+    # prototype's workload (shared NOTES).  The same rows on both meshes.
+    for m in "$paper" "$big"; do
+        if [ ! -f "$m" ]; then
+            job "$label" "" "" "(no $m: make meshes)" 0 "" "" ""
+            continue
+        fi
+        st=$steps; [ "$m" = "$big" ] && st=$bigsteps
         for c in "full" "nematic=0" "eta=0" "frank_mode=off" \
                  "eta=0 frank_mode=off" "relax_every=10" "nematic=0 eta=0"; do
             if [ "$c" = full ]; then args=""; else args=$c; fi
-            job "$label" "$bin" "$paper" "$(basename "$paper" .lcem)" \
-                "$steps" "$c" "$pin" "$args"
+            job "$label" "$bin" "$m" "$(basename "$m" .lcem)" "$st" "$c" \
+                "$pin" "$args"
         done
-    else
-        job "$label" "" "" "(no $paper)" 0 "" "" ""
-    fi
-    if [ -f "$big" ]; then
-        for c in "full" "nematic=0 eta=0"; do
-            if [ "$c" = full ]; then args=""; else args=$c; fi
-            job "$label" "$bin" "$big" "$(basename "$big" .lcem)" \
-                "$bigsteps" "$c" "$pin" "$args"
-        done
-    else
-        job "$label" "" "" "(no $big: make meshes)" 0 "" "" ""
-    fi
+    done
     conv=$(dirname "$bin")/msh2lce
     for msh in $gmsh_msh; do
         [ -f "$msh" ] && [ -x "$conv" ] || continue
