@@ -15,8 +15,11 @@
  *   gather_ns                     one element of y[i] = x[idx[i]], x in L1
  *                                 (what an element loop's node reads cost
  *                                 when they hit cache)
+ *   scatter_add_ns                one element of x[idx[i]] += y[i], scalar
+ *                                 (its force adds)
  *
- *   lce_peak [SECONDS]     (per measurement, default 0.3; best of 5)
+ *   lce_peak [SECONDS]     (per measurement, in (0, 60], default 0.3;
+ *                          best of 5)
  *
  * C99, libc and libm, static arrays (no malloc), shaped so that gcc with
  * make FAST=1's flags (-O3 -march=native -ffp-contract=fast -fopenmp-simd)
@@ -153,13 +156,26 @@ static double gather(long reps)
     return gy[GN / 2];
 }
 
+/* Scatter-adds: x[idx[i]] += y[i], one scalar read-modify-write per
+ * element (what the element loop's 12 force adds per tet are; a vector
+ * loop cannot do it without conflict detection, and gcc leaves it scalar). */
+static double scatter(long reps)
+{
+    long r;
+    int i;
+    for (r = 0; r < reps; r++)
+        for (i = 0; i < GN; i++)
+            gx[gidx[i]] += gy[i];
+    return gx[GX / 2];
+}
+
 static double seconds(clock_t c0)
 {
     return (double)(clock() - c0) / CLOCKS_PER_SEC;
 }
 
 /* Best rate of 5 runs of KIND with a repeat count sized to ~target s. */
-enum { K_FMA_D, K_FMA_F, K_CHAIN, K_TRIAD, K_GATHER };
+enum { K_FMA_D, K_FMA_F, K_CHAIN, K_TRIAD, K_GATHER, K_SCATTER };
 static double sink;
 
 static double run(int kind, long n, double target)
@@ -175,7 +191,8 @@ static double run(int kind, long n, double target)
         case K_FMA_F: sink += fma_float(reps); break;
         case K_CHAIN: sink += fma_chain(reps); break;
         case K_TRIAD: sink += triad(n, reps); break;
-        default: sink += gather(reps); break;
+        case K_GATHER: sink += gather(reps); break;
+        default: sink += scatter(reps); break;
         }
         t = seconds(c0);
         if (t > target / 10 || reps > (1L << 40))
@@ -192,7 +209,8 @@ static double run(int kind, long n, double target)
         case K_FMA_F: sink += fma_float(reps); work = 2.0 * CHAINS * WF; break;
         case K_CHAIN: sink += fma_chain(reps); work = 1.0; break;
         case K_TRIAD: sink += triad(n, reps); work = 24.0 * (double)n; break;
-        default: sink += gather(reps); work = (double)GN; break;
+        case K_GATHER: sink += gather(reps); work = (double)GN; break;
+        default: sink += scatter(reps); work = (double)GN; break;
         }
         t = seconds(c0);
         if (t > 0 && work * (double)reps / t > best)
@@ -206,8 +224,15 @@ int main(int argc, char **argv)
     double target = 0.3, fd, ff, ch;
     long i;
     unsigned u = 12345u;
-    if (argc > 2 || (argc == 2 && (target = strtod(argv[1], NULL)) <= 0.0)) {
-        fprintf(stderr, "usage: lce_peak [SECONDS per measurement, > 0]\n");
+    if (argc == 2) {
+        char *end;
+        target = strtod(argv[1], &end);
+        if (end == argv[1] || *end != '\0' || !(target > 0.0 && target <= 60.0))
+            argc = 3; /* not a number of seconds in (0, 60] */
+    }
+    if (argc > 2) {
+        fprintf(stderr, "usage: lce_peak [SECONDS per measurement, in (0, 60]; "
+                "default 0.3]\n");
         return 2;
     }
     for (i = 0; i < CHAINS * WD; i++)
@@ -243,6 +268,8 @@ int main(int argc, char **argv)
     printf("triad_dram_gb_s: %.1f\n", run(K_TRIAD, NBIG, target) / 1e9);
     printf("gather_ns: %.3f (per element, table in L1)\n",
            1e9 / run(K_GATHER, 0, target));
+    printf("scatter_add_ns: %.3f (per element, table in L1)\n",
+           1e9 / run(K_SCATTER, 0, target));
     if (sink == 12345.678) /* keeps the results live */
         printf("%g\n", sink);
     return 0;
