@@ -761,4 +761,3 @@ void lce_hotloop_cost(const lce_hotloop_ctx *c, double *flops, double *bytes)
     *flops = f;
     *bytes = b;
 }
-

@@ -176,7 +176,8 @@ while IFS='|' read -r label bin mesh name st c pn args; do
     pk=$pk_d
     case $label in float*) pk=$pk_f ;; esac
     # two threads: two cores' ceilings, not one's (no percentages)
-    case $c in threads=1) bwr=$pk_bw ;; threads=*) pk=0; bwr=0 ;; *) bwr=$pk_bw ;; esac
+    bwr=$pk_bw
+    case $c in threads=1) ;; threads=*) pk=0; bwr=0 ;; esac
     awk -v b="$label" -v m="$name" -v t="$(cat "$out/job$n.tets")" -v c="$c" \
         -v h="$(cat "$out/job$n.hwm")" -v s="$(cat "$out/job$n.res")" \
         -v fl="$(cat "$out/job$n.flops")" -v by="$(cat "$out/job$n.bytes")" \
