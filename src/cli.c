@@ -507,7 +507,22 @@ static const char *help_for(const char *cmd)
     return NULL;
 }
 
+static int cli_dispatch(int argc, char **argv, FILE *out, FILE *err);
+
 int lce_cli_main_io(int argc, char **argv, FILE *out, FILE *err)
+{
+    int rc = cli_dispatch(argc, argv, out, err);
+    /* a table or report that never reached its reader is an I/O error
+     * (e.g. stdout on a full disk or /dev/full) */
+    if (fflush(out) != 0 || ferror(out)) {
+        fprintf(err, "lce: standard output: write failed\n");
+        if (rc == LCE_EXIT_OK)
+            rc = lce_cli_exit_code(LCE_ERR_IO);
+    }
+    return rc;
+}
+
+static int cli_dispatch(int argc, char **argv, FILE *out, FILE *err)
 {
     const char *cmd;
     if (argc < 2)

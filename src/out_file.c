@@ -45,14 +45,18 @@ int lce_outfile_commit(lce_outfile *o, lce_diag *d)
         return lce_diag_set(d, LCE_ERR_IO, "%s: write failed", o->tmp);
     }
     if (rename(o->tmp, o->path) != 0) {
-        /* C99 leaves rename onto an existing file to the implementation:
-         * try once more without the old file. */
+#ifdef _WIN32
+        /* C99 leaves rename onto an existing file to the implementation,
+         * and Windows refuses it: try once more without the old file.
+         * (POSIX replaces the file; there a failure means PATH is
+         * something else, e.g. a directory, which must not be removed.) */
         remove(o->path);
-        if (rename(o->tmp, o->path) != 0) {
-            remove(o->tmp);
-            return lce_diag_set(d, LCE_ERR_IO, "%s: cannot rename to %s",
-                                o->tmp, o->path);
-        }
+        if (rename(o->tmp, o->path) == 0)
+            return LCE_OK;
+#endif
+        remove(o->tmp);
+        return lce_diag_set(d, LCE_ERR_IO, "%s: cannot rename to %s",
+                            o->tmp, o->path);
     }
     return LCE_OK;
 }

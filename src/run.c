@@ -88,9 +88,19 @@ static int probe(const char *dir)
     return remove(path) == 0 ? 0 : -1;
 }
 
-int lce_run_prepare_dir(const char *dir, lce_diag *d)
+/* Whether PATH names something that exists (a file, or on POSIX a
+ * directory, which fopen opens for reading): C99 has no stat(). */
+static int path_exists(const char *path)
 {
-    char cmd[LCE_SCENE_PATH + 32];
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return 0;
+    fclose(f);
+    return 1;
+}
+
+static int dir_usable(const char *dir, lce_diag *d)
+{
     if (!path_safe(dir))
         return lce_diag_set(d, LCE_ERR_USAGE, "output directory '%.200s': "
                             "only the characters A-Z a-z 0-9 . _ / + - are "
@@ -98,10 +108,54 @@ int lce_run_prepare_dir(const char *dir, lce_diag *d)
     if (strlen(dir) + 1 > LCE_SCENE_PATH)
         return lce_diag_set(d, LCE_ERR_CAPACITY, "output directory longer "
                             "than %d bytes", LCE_SCENE_PATH - 1);
+    return LCE_OK;
+}
+
+int lce_run_check_dir(const char *dir, lce_diag *d)
+{
+    char up[LCE_SCENE_PATH];
+    size_t n;
+    int rc = dir_usable(dir, d);
+    if (rc != LCE_OK)
+        return rc;
     if (probe(dir) == 0)
         return LCE_OK;
-    /* C99 has no mkdir(); the path is checked above, so quoting is safe. */
-    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", dir);
+    /* Not there, or there and not writable: the nearest ancestor that
+     * exists decides (mkdir -p will create the rest below it). */
+    memcpy(up, dir, strlen(dir) + 1);
+    for (;;) {
+        if (path_exists(up))
+            break;   /* exists, but DIR's probe (or a parent's) failed */
+        n = strlen(up);
+        while (n > 0 && up[n - 1] == '/')
+            up[--n] = '\0';
+        while (n > 0 && up[n - 1] != '/')
+            up[--n] = '\0';
+        while (n > 1 && up[n - 1] == '/')
+            up[--n] = '\0';
+        if (n == 0)
+            memcpy(up, ".", 2);
+        if (probe(up) == 0)
+            return LCE_OK;   /* DIR can be made below a writable one */
+        if (strcmp(up, ".") == 0 || strcmp(up, "/") == 0)
+            break;
+    }
+    return lce_diag_set(d, LCE_ERR_IO, "%s: output directory cannot be "
+                        "created or is not writable", dir);
+}
+
+int lce_run_prepare_dir(const char *dir, lce_diag *d)
+{
+    char cmd[LCE_SCENE_PATH + 48];
+    int rc = dir_usable(dir, d);
+    if (rc != LCE_OK)
+        return rc;
+    if (probe(dir) == 0)
+        return LCE_OK;
+    /* C99 has no mkdir(); the path is checked above, so quoting is safe,
+     * and mkdir's own complaint is not passed on (the line below says it
+     * once). */
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s' 2>/dev/null", dir);
     if (system(NULL) == 0)
         return lce_diag_set(d, LCE_ERR_IO, "%s: cannot create the output "
                             "directory (no command processor); create it "
@@ -111,15 +165,6 @@ int lce_run_prepare_dir(const char *dir, lce_diag *d)
         return lce_diag_set(d, LCE_ERR_IO, "%s: output directory cannot be "
                             "created or is not writable", dir);
     return LCE_OK;
-}
-
-static int file_exists(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL)
-        return 0;
-    fclose(f);
-    return 1;
 }
 
 /* Whether the progress line is wanted: C99 has no isatty, so "auto" takes
@@ -334,16 +379,17 @@ static int run_check(const lce_scene *s, int force, char *dir,
              LCE_SCENE_PATH)
         return lce_diag_set(d, LCE_ERR_CAPACITY, "output directory name "
                             "too long");
-    if (!path_safe(dir))
-        return lce_run_prepare_dir(dir, d);   /* gives the message */
+    rc = dir_usable(dir, d);
+    if (rc != LCE_OK)
+        return rc;
     rc = join(path, sizeof path, dir, "series.csv", d);
     if (rc != LCE_OK)
         return rc;
-    if (!force && file_exists(path))
+    if (!force && path_exists(path))
         return lce_diag_set(d, LCE_ERR_USAGE, "%s exists: results are not "
                             "overwritten; use --force or another --out",
                             path);
-    return lce_run_prepare_dir(dir, d);
+    return lce_run_check_dir(dir, d);
 }
 
 /* Fills the timing fields of r. */
@@ -539,7 +585,11 @@ int lce_run_checkpointed(const lce_scene *s, int force,
             max_steps = r->steps +
                         strain_steps(s, w, s->p.strain_end, &de_step);
     }
-    rc = join(path, sizeof path, r->out_dir, "series.csv", d);
+    /* the directory is made only now, when the run is sure to start, so a
+     * run refused above leaves no empty directory behind */
+    rc = lce_run_prepare_dir(r->out_dir, d);
+    if (rc == LCE_OK)
+        rc = join(path, sizeof path, r->out_dir, "series.csv", d);
     if (rc == LCE_OK)
         rc = lce_csv_open(&csv, path, d);
     if (rc != LCE_OK)

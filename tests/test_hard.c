@@ -958,6 +958,20 @@ static void output_dir_unwritable_tiny(void)
     ENSURE(strstr(err_text, "uw_plain/out: output directory cannot be "
                   "created or is not writable") != NULL);
     ENSURE(strstr(err_text, "missing.lcem") == NULL);
+    /* --out naming the regular file itself */
+    snprintf(dir, sizeof dir, "%s/uw_plain", lce_test_tmp);
+    snprintf(args, sizeof args, "run %s --quiet --out %s", sc, dir);
+    ENSURE(cli(args) == 3);
+    ENSURE(strstr(err_text, "uw_plain: output directory cannot be "
+                  "created or is not writable") != NULL);
+    /* a directory that can be made is made only when the run starts: a
+     * run refused before (here: the mesh is missing) leaves none of it */
+    snprintf(dir, sizeof dir, "%s/uw_new/deep/er", lce_test_tmp);
+    snprintf(args, sizeof args, "run %s --quiet --out %s", sc, dir);
+    ENSURE(cli(args) == 3);
+    ENSURE(strstr(err_text, "missing.lcem") != NULL);
+    snprintf(dir, sizeof dir, "%s/uw_new", lce_test_tmp);
+    ENSURE(!exists(dir));
 }
 
 /* Writers go through PATH.tmp: while a CSV is open only the .tmp exists,
@@ -985,6 +999,17 @@ static void outputs_atomic_tiny(void)
     ENSURE(lce_csv_row(&c, &o, &hd) == LCE_OK);
     ENSURE(lce_csv_close(&c, &hd) == LCE_OK);
     ENSURE(!exists(tmp) && exists(path));
+    /* PATH is a directory: the commit fails, and the directory stays
+     * (an empty one too: no remove-and-retry on POSIX) */
+    snprintf(path, sizeof path, "%s/atomic_dir", lce_test_tmp);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    ENSURE(lce_run_prepare_dir(path, &hd) == LCE_OK);
+    ENSURE(lce_csv_open(&c, path, &hd) == LCE_OK);
+    ENSURE(lce_csv_row(&c, &o, &hd) == LCE_OK);
+    ENSURE(lce_csv_close(&c, &hd) == LCE_ERR_IO);
+    ENSURE(strstr(hd.msg, "cannot rename to") != NULL);
+    ENSURE(!exists(tmp) && exists(path));
+    ENSURE(lce_run_prepare_dir(path, &hd) == LCE_OK); /* still a directory */
     snprintf(path, sizeof path, "%s/atomic.lcec", lce_test_tmp);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     ENSURE(lce_checkpoint_write(wa, NULL, NULL, path, &hd) == LCE_OK);

@@ -473,6 +473,37 @@ static void prepare_dir_checks(void)
 
 /* --- the command-line program --- */
 
+/* Output that cannot be written (here /dev/full, where every write fails
+ * with ENOSPC; skipped where there is none) is exit 3, not 0. */
+static void cli_stdout_full(void)
+{
+    char a0[] = "lce", a1[] = "info", a2[] = "meshes/box_small.lcem";
+    char h1[] = "homog";
+    char *argv[] = {a0, a1, a2, NULL}, *hv[] = {a0, h1, NULL};
+    char ep[512], msg[256];
+    FILE *full = fopen("/dev/full", "wb"), *err;
+    size_t n;
+    if (full == NULL)
+        return;
+    snprintf(ep, sizeof ep, "%s/full_err.txt", lce_test_tmp);
+    err = fopen(ep, "w+b");
+    ENSURE(err != NULL);
+    if (err == NULL) {
+        fclose(full);
+        return;
+    }
+    ENSURE(lce_cli_main_io(3, argv, full, err) == 3);
+    clearerr(full);
+    ENSURE(lce_cli_main_io(2, hv, full, err) == 3);
+    rewind(err);
+    n = fread(msg, 1, sizeof msg - 1, err);
+    msg[n] = '\0';
+    ENSURE(strcmp(msg, "lce: standard output: write failed\n"
+                       "lce: standard output: write failed\n") == 0);
+    fclose(err);
+    fclose(full);
+}
+
 static void cli_exit_codes(void)
 {
     char args[1400];
@@ -766,6 +797,7 @@ const lce_test_case lce_suite_scene[] = {
     {"rows_needed_count", rows_needed_count},
     {"tiny_samples_capacity", tiny_samples_capacity},
     {"prepare_dir_checks", prepare_dir_checks},
+    {"cli_stdout_full", cli_stdout_full},
     {"cli_exit_codes", cli_exit_codes},
     {"cli_refuses_existing_output", cli_refuses_existing_output},
     {"run_end_to_end_tiny", run_end_to_end_tiny},

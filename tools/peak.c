@@ -31,6 +31,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #define PRAGMA(x) _Pragma(#x)
@@ -224,15 +225,24 @@ int main(int argc, char **argv)
     double target = 0.3, fd, ff, ch;
     long i;
     unsigned u = 12345u;
+    if (argc == 2 && (strcmp(argv[1], "-h") == 0 ||
+                      strcmp(argv[1], "--help") == 0)) {
+        printf("usage: lce_peak [SECONDS per measurement, in (0, 60]; "
+               "default 0.3]\n");
+        return 0;
+    }
     if (argc == 2) {
         char *end;
         target = strtod(argv[1], &end);
-        if (end == argv[1] || *end != '\0' || !(target > 0.0 && target <= 60.0))
-            argc = 3; /* not a number of seconds in (0, 60] */
+        if (end == argv[1] || *end != '\0' || !(target > 0.0 && target <= 60.0)) {
+            fprintf(stderr, "lce_peak: '%.40s' is not a number of seconds in "
+                    "(0, 60] (usage: lce_peak [SECONDS])\n", argv[1]);
+            return 2;
+        }
     }
     if (argc > 2) {
-        fprintf(stderr, "usage: lce_peak [SECONDS per measurement, in (0, 60]; "
-                "default 0.3]\n");
+        fprintf(stderr, "lce_peak: one argument at most (usage: lce_peak "
+                "[SECONDS])\n");
         return 2;
     }
     for (i = 0; i < CHAINS * WD; i++)
@@ -272,5 +282,9 @@ int main(int argc, char **argv)
            1e9 / run(K_SCATTER, 0, target));
     if (sink == 12345.678) /* keeps the results live */
         printf("%g\n", sink);
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "lce_peak: standard output: write failed\n");
+        return 3;
+    }
     return 0;
 }

@@ -146,6 +146,13 @@ long lce_run_rows_needed(const lce_scene *s);
  * characters A-Z a-z 0-9 . _ / + - and must not be empty. */
 int lce_run_prepare_dir(const char *dir, lce_diag *d);
 
+/* The same checks without creating anything: dir is writable, or its
+ * nearest existing ancestor is a writable directory (so that
+ * lce_run_prepare_dir can make it); LCE_ERR_IO if an ancestor is a file or
+ * not writable.  lce_run uses it before reading the mesh and creates the
+ * directory only when the run starts. */
+int lce_run_check_dir(const char *dir, lce_diag *d);
+
 /* --- the command-line program --- */
 
 /* Exit codes of `lce`. */
