@@ -422,6 +422,57 @@ static int read_line(src *r, char *buf, const char *name, int line,
     return 1;
 }
 
+/* Length of the UTF-8 sequence at t (1..4), or 0 if it is not one
+ * (a stray continuation byte, an overlong lead 0xC0/0xC1, a lead above
+ * 0xF4, a missing continuation). */
+static int utf8_len(const unsigned char *t)
+{
+    int n, i;
+    if (t[0] < 0x80)
+        return 1;
+    if (t[0] >= 0xC2 && t[0] <= 0xDF)
+        n = 2;
+    else if (t[0] >= 0xE0 && t[0] <= 0xEF)
+        n = 3;
+    else if (t[0] >= 0xF0 && t[0] <= 0xF4)
+        n = 4;
+    else
+        return 0;
+    for (i = 1; i < n; i++)
+        if (t[i] < 0x80 || t[i] > 0xBF)
+            return 0;
+    return n;
+}
+
+/* The text rules of a scene line or a command-line key=value (everything
+ * a value can hold ends up in summary.txt, the SVG title, the CSV
+ * header): no control characters but tab, valid UTF-8; and, on the
+ * command line, no '#' (in a file it starts a comment, so no value has
+ * one). */
+static int text_check(const char *t, const char *where, int cli,
+                      lce_diag *d)
+{
+    const unsigned char *u = (const unsigned char *)t;
+    size_t i = 0;
+    while (u[i] != '\0') {
+        int n;
+        if ((u[i] < 32 && u[i] != '\t') || u[i] == 0x7F)
+            return lce_diag_set(d, LCE_ERR_PARSE, "%s: control character "
+                                "0x%02x", where, u[i]);
+        if (cli && u[i] == '#')
+            return lce_diag_set(d, LCE_ERR_PARSE, "%s: '#' in a value (it "
+                                "starts a comment in a scene file, so no "
+                                "value has one)", where);
+        n = utf8_len(u + i);
+        if (n == 0)
+            return lce_diag_set(d, LCE_ERR_PARSE, "%s: byte 0x%02x at "
+                                "column %d is not UTF-8 text", where, u[i],
+                                (int)i + 1);
+        i += (size_t)n;
+    }
+    return LCE_OK;
+}
+
 /* Parses one line; where is "NAME:LINE". */
 static int parse_line(lce_scene *s, char *line, const char *where,
                       int line_no, const char *dir, lce_diag *d)
@@ -431,15 +482,18 @@ static int parse_line(lce_scene *s, char *line, const char *where,
     char *eq;
     size_t i, n;
     int rc, ki;
+    /* a UTF-8 byte-order mark some editors write is skipped */
+    if (line_no == 1 && (unsigned char)line[0] == 0xEF &&
+        (unsigned char)line[1] == 0xBB && (unsigned char)line[2] == 0xBF) {
+        line += 3;
+        hash = strchr(line, '#');
+    }
     if (hash != NULL)
         *hash = '\0';
     n = strlen(line);
-    for (i = 0; i < n; i++) {
-        unsigned char c = (unsigned char)line[i];
-        if (c < 32 && c != '\t')
-            return lce_diag_set(d, LCE_ERR_PARSE, "%s: control character "
-                                "0x%02x", where, c);
-    }
+    rc = text_check(line, where, 0, d);
+    if (rc != LCE_OK)
+        return rc;
     for (i = 0; i < n && is_space((unsigned char)line[i]); i++)
         ;
     if (i == n)
@@ -545,6 +599,9 @@ int lce_scene_override(lce_scene *s, const char *arg, lce_diag *d)
 {
     char key[64], value[LCE_SCENE_MAX_LINE + 1];
     const char *eq = strchr(arg, '=');
+    int rc = text_check(arg, "command line", 1, d);
+    if (rc != LCE_OK)
+        return rc;
     if (eq == NULL)
         return lce_diag_set(d, LCE_ERR_USAGE, "command line: expected "
                             "key=value, got '%.60s'", arg);

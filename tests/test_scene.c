@@ -329,6 +329,30 @@ static void error_nul_and_control(void)
     ENSURE(strstr(d.msg, ":2: NUL byte") != NULL);
     ENSURE(parse("mu = 1\x01\n", &d) == LCE_ERR_PARSE);
     ENSURE(strstr(d.msg, "control character") != NULL);
+    ENSURE(parse("mu = 1\x7f\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, ":1: control character 0x7f") != NULL);
+    /* text must be UTF-8 (it goes into the SVG, declared UTF-8) */
+    ENSURE(parse("title = \xff\xfe\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, ":1: byte 0xff at column 9 is not UTF-8 text") !=
+           NULL);
+    ENSURE(parse("title = a\xc3\n", &d) == LCE_ERR_PARSE);
+    ENSURE(parse("title = na\xc3\xafve \xe2\x80\x94 ok\n", &d) == LCE_OK);
+    ENSURE(strcmp(sc.title, "na\xc3\xafve \xe2\x80\x94 ok") == 0);
+    /* a byte-order mark at the start is skipped */
+    ENSURE(parse("\xef\xbb\xbfmu = 7e5\n", &d) == LCE_OK);
+    ENSURE(sc.p.mu == 7e5);
+    /* the command line has the same rules, and no '#' */
+    lce_scene_default(&sc);
+    ENSURE(lce_scene_override(&sc, "mu=1\n2", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "command line: control character 0x0a") == 0);
+    ENSURE(lce_scene_override(&sc, "title=x\nstatus: ok", &d) ==
+           LCE_ERR_PARSE);
+    ENSURE(lce_scene_override(&sc, "title=x\x1b[2J", &d) == LCE_ERR_PARSE);
+    ENSURE(lce_scene_override(&sc, "title=x#y", &d) == LCE_ERR_PARSE);
+    ENSURE(strncmp(d.msg, "command line: '#' in a value", 28) == 0);
+    ENSURE(lce_scene_override(&sc, "title=\xff", &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, "is not UTF-8 text") != NULL);
+    ENSURE(lce_scene_override(&sc, "title=ok", &d) == LCE_OK);
 }
 
 /* --- files and overrides --- */
