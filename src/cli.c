@@ -170,6 +170,9 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
                 return usage_error(err, "run", "--out needs a directory",
                                    NULL);
             out_dir = argv[++i];
+            if (out_dir[0] == '\0')
+                return usage_error(err, "run", "--out needs a directory, "
+                                   "got an empty name", NULL);
         } else if (strcmp(a, "--restart") == 0) {
             if (i + 1 >= argc)
                 return usage_error(err, "run", "--restart needs a "
@@ -228,10 +231,12 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
     rc = lce_run_checkpointed(&s, force, ck_every, restart, &cli_world,
                               &cli_mesh, &cli_result, &d);
     if (rc != LCE_OK) {
-        if (cli_result.steps > 0)
-            fprintf(err, "lce run: stopped at strain %g after %lld steps; "
-                    "results so far in %s\n", cli_result.strain,
+        if (cli_result.n_rows > 0) { /* it ran: the cause, then where */
+            fprintf(err, "lce run: %s; stopped at strain %g after %lld "
+                    "steps, results so far in %s\n", d.msg, cli_result.strain,
                     (long long)cli_result.steps, cli_result.out_dir);
+            return lce_cli_exit_code(rc);
+        }
         return fail(err, "run", rc, &d);
     }
     fprintf(out, "%s: strain %g in %lld steps, %.1f s processor time "
@@ -287,7 +292,7 @@ static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
     static lce_scene s;
     lce_diag d;
     double emax = 0.5, de = 0.005, npts;
-    int i, rc, n = 0;
+    int i, rc, n = 0, seen_emax = 0, seen_de = 0;
     lce_scene_default(&s);
     for (i = 0; i < argc; i++) {
         const char *a = argv[i];
@@ -301,6 +306,9 @@ static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
             return usage_error(err, "homog", "expected key=value, got", a);
         if (strncmp(a, "emax=", 5) == 0 || strncmp(a, "de=", 3) == 0) {
             double *x = a[0] == 'e' ? &emax : &de;
+            int *seen = a[0] == 'e' ? &seen_emax : &seen_de;
+            if ((*seen)++)
+                return usage_error(err, "homog", "duplicate key", a);
             if (parse_pos(eq + 1, x) != 0 || *x > 10)
                 return usage_error(err, "homog", "bad value (must be a "
                                    "number in (0, 10]) in", a);
@@ -322,7 +330,7 @@ static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
         return fail(err, "homog", rc, &d);
     npts = floor(emax / de + 1e-9) + 1;
     if (npts > LCE_HOMOG_MAX_POINTS) {
-        fprintf(err, "lce homog: emax/de gives %.0f points, more than %d "
+        fprintf(err, "lce homog: emax/de gives %.3g points, more than %d "
                 "(LCE_HOMOG_MAX_POINTS): raise de\n", npts,
                 LCE_HOMOG_MAX_POINTS);
         return LCE_EXIT_USAGE;
@@ -352,7 +360,7 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     lce_diag d;
     const char *mesh = NULL;
     long steps = 200, warm;
-    int i, rc;
+    int i, rc, seen_steps = 0;
     clock_t c0;
     double sec, wall = 0.0, rate, flops, bytes;
 #ifdef _OPENMP
@@ -367,6 +375,8 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
         }
         if (strncmp(a, "steps=", 6) == 0) {
             char *end;
+            if (seen_steps++)
+                return usage_error(err, "bench", "duplicate key", a);
             steps = strtol(a + 6, &end, 10);
             if (end == a + 6 || *end != '\0' || steps < 1 ||
                 steps > 1000000000L)

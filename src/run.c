@@ -424,8 +424,11 @@ static int analysis_row(lce_analysis_csv *ac, const lce_world *w,
 /* Ends an unstable or failed run: the CSV so far, the last good state and
  * the summary.  Returns the original code, d keeping its message. */
 /* The strain per step at w's current dt (*de_step), and a bound on the
- * steps to add `strain` more: 1.5x the steady-rate count + 1000 (the ramp
- * is slower).  Before a run, after a restart and after a cutback. */
+ * steps to add `strain` more: 1.5x the steady-rate count + 1000, plus
+ * the ramp's extra (uniform acceleration to ramp_strain takes twice the
+ * steps of the steady rate: ramp_strain / de_step more).  Before a run,
+ * after a restart and after a cutback.  The caller has checked that the
+ * counts fit (lce_run_checkpointed: at most 9e15 steps, 1e8 increments). */
 static int64_t strain_steps(const lce_scene *s, const lce_world *w,
                             double strain, double *de_step)
 {
@@ -434,7 +437,7 @@ static int64_t strain_steps(const lce_scene *s, const lce_world *w,
         return (int64_t)ceil(strain / *de_step) + 2;
     }
     *de_step = s->p.speed * w->dt / w->gauge0;
-    return (int64_t)(1.5 * strain / *de_step) + 1000;
+    return (int64_t)((1.5 * strain + s->p.ramp_strain) / *de_step) + 1000;
 }
 
 static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
@@ -552,9 +555,24 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         return lce_diag_set(d, LCE_ERR_RANGE, "%s: no strain rate (speed %g"
                             " m/s, dt %g s, gauge %g m)", s->mesh,
                             s->p.speed, w->dt, w->gauge0);
-    if (s->p.strain_end / de_step > 9e15)
-        return lce_diag_set(d, LCE_ERR_RANGE, "strain_end %g needs more "
-                            "than 9e15 steps", s->p.strain_end);
+    if ((1.5 * s->p.strain_end + s->p.ramp_strain) / de_step > 9e15)
+        return lce_diag_set(d, LCE_ERR_RANGE, "%s: strain_end %g needs more "
+                            "than 9e15 steps of dt = %g s (speed %g m/s, "
+                            "gauge %g m)", s->mesh, s->p.strain_end, w->dt,
+                            s->p.speed, w->gauge0);
+    if (s->p.solver == LCE_SOLVER_FIRE &&
+        s->p.strain_end / s->p.qs_strain_step > 1e8)
+        return lce_diag_set(d, LCE_ERR_RANGE, "strain_end %g in increments "
+                            "of qs_strain_step %g is more than 1e8 "
+                            "increments", s->p.strain_end,
+                            s->p.qs_strain_step);
+    if (s->p.solver != LCE_SOLVER_FIRE && s->p.strain_end / de_step > 1e9)
+        fprintf(stderr, "lce run: warning: %s: strain_end %g needs ~%.3g "
+                        "steps of dt = %.3g s (%.3g element-steps); the "
+                        "smallest element sets dt (lce info shows the mesh "
+                        "quality)\n",
+                s->mesh, s->p.strain_end, s->p.strain_end / de_step, w->dt,
+                s->p.strain_end / de_step * (double)w->n_tets);
     max_steps = strain_steps(s, w, s->p.strain_end, &de_step);
     if (s->p.solver == LCE_SOLVER_FIRE &&
         lce_qs_force_tol(w) < 2.0 * lce_qs_force_floor(w))

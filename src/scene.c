@@ -61,7 +61,7 @@ static const key_def keys[] = {
     REAL("gamma_pair", gamma_pair, 0, 0, NO_HI),
     INT("nematic", nematic, 0, 1),
     REAL("angle_deg", angle_deg, 0, 180, 0),
-    INT("relax_sweeps", relax_sweeps, 0, 100000),
+    INT("relax_sweeps", relax_sweeps, 1, 100000),
     REAL("relax_tol", relax_tol, 0, 0, LO_OPEN | NO_HI),
     INT("relax_every", relax_every, 1, 1000000),
     REAL("eta", eta, 0, 0, NO_HI),

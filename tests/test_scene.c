@@ -717,7 +717,11 @@ static void run_unstable_tiny(void)
     if (n != 1)
         fprintf(stderr, "  %s", err_text);
     ENSURE(n == 1);
-    ENSURE(strstr(err_text, "lce run: ") != NULL);
+    /* one line: the cause, then where the results so far are */
+    ENSURE(strncmp(err_text, "lce run: run stopped at step ", 29) == 0);
+    ENSURE(strstr(err_text, "; stopped at strain 0 after 0 steps, "
+                  "results so far in ") != NULL);
+    ENSURE(strchr(err_text, '\n') == err_text + strlen(err_text) - 1);
     snprintf(path, sizeof path, "%s/series.csv", dir);
     ENSURE(csv_rows(path, strain, 64) >= 1);
     ENSURE(strain[0] == 0);
@@ -725,11 +729,48 @@ static void run_unstable_tiny(void)
     ENSURE(file_exists(path));
 }
 
+/* Refusals of lce run that come after the scene is read, each before the
+ * output directory is made, and a ramp the step budget allows for. */
+static void run_refusals_tiny(void)
+{
+    char args[1400], dir[600];
+    const char *p = e2e_setup("");
+    ENSURE(p != NULL);
+    snprintf(dir, sizeof dir, "%s/e2e_refused", lce_test_tmp);
+    /* increments so small that they would never end (and overflow the
+     * increment count's conversion) */
+    snprintf(args, sizeof args, "run %s --quiet --out %s solver=fire "
+             "qs_strain_step=1e-300", p, dir);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "is more than 1e8 increments") != NULL);
+    ENSURE(!file_exists(dir));
+    snprintf(args, sizeof args, "run %s --quiet --out %s relax_sweeps=0", p,
+             dir);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "value 0 for key 'relax_sweeps' out of range "
+                  "(must be [1, 100000])") != NULL);
+    /* mu so large that bulk is lost in its round-off */
+    snprintf(args, sizeof args, "run %s --quiet --out %s mu=1e300", p, dir);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "bulk 2.8e+07 Pa against mu 1e+300 Pa") != NULL);
+    ENSURE(!file_exists(dir));
+    /* a ramp as long as the run: the clamps take twice the steady steps
+     * over it, and the budget allows for that (it stopped at 95%) */
+    snprintf(dir, sizeof dir, "%s/e2e_ramp", lce_test_tmp);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "strain_end=0.01 ramp_strain=0.01", p, dir);
+    ENSURE(cli(args) == 0);
+}
+
 static void bench_and_info_tiny(void)
 {
     char args[1400];
     const char *last;
     ENSURE(e2e_setup("") != NULL);
+    snprintf(args, sizeof args, "bench %s/e2e_box.lcem steps=5 steps=6",
+             lce_test_tmp);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "duplicate key 'steps=6'") != NULL);
     snprintf(args, sizeof args, "bench %s/e2e_box.lcem steps=5",
              lce_test_tmp);
     ENSURE(cli(args) == 0);
@@ -801,6 +842,10 @@ static void homog_table(void)
     ENSURE_REL(P, EY * 0.01, 0.03);
     ENSURE(cli("homog emax=1 de=1e-5") == 2);   /* 100001 points */
     ENSURE(strstr(err_text, "LCE_HOMOG_MAX_POINTS") != NULL);
+    ENSURE(cli("homog de=1e-300") == 2);
+    ENSURE(strstr(err_text, "gives 5e+299 points") != NULL);
+    ENSURE(cli("homog emax=0.1 emax=0.2") == 2);
+    ENSURE(strstr(err_text, "duplicate key 'emax=0.2'") != NULL);
 }
 
 const lce_test_case lce_suite_scene[] = {
@@ -826,6 +871,7 @@ const lce_test_case lce_suite_scene[] = {
     {"cli_refuses_existing_output", cli_refuses_existing_output},
     {"run_end_to_end_tiny", run_end_to_end_tiny},
     {"run_unstable_tiny", run_unstable_tiny},
+    {"run_refusals_tiny", run_refusals_tiny},
     {"bench_and_info_tiny", bench_and_info_tiny},
     {"homog_table", homog_table},
     {NULL, NULL}};
