@@ -789,8 +789,9 @@ int lce_checkpoint_read(lce_world *w, lce_run_result *r, lce_ckpt_cursor *c,
     s->size = 0;
     src_reset(s);
     rc = decode(s, w, r, c, 0, path, &v, d);
-    if (rc == LCE_OK && ferror(s->f))
-        rc = lce_diag_set(d, LCE_ERR_IO, "%s: read error", path);
+    if (ferror(s->f)) /* before "truncated": e.g. a directory (EISDIR) */
+        rc = lce_diag_set(d, LCE_ERR_IO, "%s: read error (not a regular "
+                          "file, or the device failed)", path);
     if (rc == LCE_OK) {
         /* The second pass stores; the file was checked, but if it changed
          * in between the world is half-loaded: say so. */

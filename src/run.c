@@ -538,16 +538,35 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     if (!(checkpoint_every >= 0) || !isfinite(checkpoint_every))
         return lce_diag_set(d, LCE_ERR_RANGE, "checkpoint_every %g must be "
                             ">= 0", checkpoint_every);
-    /* a restart continues the results in DIR, so series.csv may exist */
-    rc = run_check(s, force || restart != NULL, r->out_dir, d);
+    /* a restart from a checkpoint in DIR continues the results in DIR, so
+     * series.csv may exist; a checkpoint from elsewhere would replace
+     * results it did not write, and needs --force */
+    {
+        char own[LCE_SCENE_PATH + 32];
+        const char *slash = restart != NULL ? strrchr(restart, '/') : NULL;
+        size_t n = slash != NULL ? (size_t)(slash - restart) : 0;
+        int same = 0;
+        if (s->out[0] != '\0')
+            snprintf(own, sizeof own, "%s", s->out);
+        else
+            snprintf(own, sizeof own, "out/%s", s->name);
+        if (restart != NULL)
+            same = strlen(own) == n && strncmp(own, restart, n) == 0;
+        rc = run_check(s, force || same, r->out_dir, d);
+    }
     if (rc != LCE_OK)
         return rc;
     rc = lce_mesh_read(m, s->mesh, d);
     if (rc != LCE_OK)
         return rc;
     rc = lce_world_init(w, m, &s->p, d);
-    if (rc != LCE_OK)
-        return rc;
+    if (rc != LCE_OK) {   /* the scene's physics on this mesh: name it */
+        char why[sizeof d->msg];
+        if (d == NULL)
+            return rc;
+        memcpy(why, d->msg, sizeof why);
+        return lce_diag_set(d, rc, "%s: %s", s->mesh, why);
+    }
     /* Film: the clamps separate at speed; disk: the rim moves at speed;
      * both strains grow by speed dt / gauge0 per step. */
     de_step = s->p.speed * w->dt / w->gauge0;

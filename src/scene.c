@@ -155,8 +155,8 @@ static int parse_real(const char *v, double *out)
 {
     char *end;
     double x;
-    if (v[0] == '\0')
-        return -1;
+    if (v[0] == '\0' || strpbrk(v, "xX") != NULL)
+        return -1;   /* (strtod reads C99 hex floats: decimal only here) */
     errno = 0;
     x = strtod(v, &end);
     if (end == v || *end != '\0' || errno != 0 || !isfinite(x))
@@ -261,6 +261,18 @@ static int set_list(lce_scene *s, const key_def *k, const char *v,
         p = comma + 1;
     }
     *count = sort_unique(x, n);
+    /* strains name output files with %g (polariser_e0.001.png): two
+     * entries that print the same would write one file twice */
+    for (n = 1; n < *count; n++) {
+        char a[32], b[32];
+        snprintf(a, sizeof a, "%g", x[n - 1]);
+        snprintf(b, sizeof b, "%g", x[n]);
+        if (strcmp(a, b) == 0)
+            return lce_diag_set(d, LCE_ERR_PARSE, "%s: list for key '%s': "
+                                "%.15g and %.15g are the same to 6 digits "
+                                "(%s), which name output files", where,
+                                k->name, x[n - 1], x[n], a);
+    }
     return LCE_OK;
 }
 

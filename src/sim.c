@@ -581,6 +581,10 @@ static int setup_drive(lce_world *w, lce_diag *d)
             if ((m->node_tags[i] & bl) && m->x[i] > xl) xl = m->x[i];
             if ((m->node_tags[i] & br) && m->x[i] < xr) xr = m->x[i];
         }
+        if (xl == -DBL_MAX || xr == DBL_MAX)
+            return lce_diag_set(d, LCE_ERR_RANGE,
+                                "load = film: mesh group '%s' has no nodes",
+                                xl == -DBL_MAX ? "clamp_left" : "clamp_right");
         for (i = 0; i < w->n_nodes; i++) {
             if ((m->node_tags[i] & bl) || m->x[i] <= xl + depth)
                 w->drive[i] = LCE_NODE_CLAMP_LEFT;

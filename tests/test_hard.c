@@ -479,6 +479,14 @@ static void restart_series_bitwise_tiny(void)
              "--checkpoint-every 0.0007", sc, dir_b);
     ENSURE(cli(args) == 0);
     ENSURE(same_series(dir_a, dir_b));
+    /* a checkpoint from another directory does not overwrite results it
+     * did not write, unless --force */
+    snprintf(args, sizeof args, "run %s --quiet --out %s --restart "
+             "%s/checkpoint.lcec", sc, dir_a, dir_b);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "rs_a/series.csv exists: results are not "
+                  "overwritten") != NULL);
+    ENSURE(same_series(dir_a, dir_b));
     /* refusals: other parameters, a corrupt or missing checkpoint */
     snprintf(args, sizeof args, "run %s --quiet --out %s mu=6e5 --restart "
              "%s/checkpoint.lcec", sc, dir_b, dir_b);
@@ -488,6 +496,12 @@ static void restart_series_bitwise_tiny(void)
              "%s/none.lcec", sc, dir_b, dir_b);
     ENSURE(cli(args) == 3);
     ENSURE(strstr(err_text, "none.lcec: cannot open checkpoint") != NULL);
+    /* a directory opens (POSIX fopen) but does not read: an I/O error,
+     * not a "truncated" checkpoint */
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "--restart %s", sc, dir_b, dir_b);
+    ENSURE(cli(args) == 3);
+    ENSURE(strstr(err_text, "rs_b: read error (not a regular file") != NULL);
     snprintf(path, sizeof path, "%s/checkpoint.lcec", dir_b);
     {
         FILE *f = fopen(path, "r+b");

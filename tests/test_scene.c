@@ -309,6 +309,17 @@ static void error_list_too_long(void)
            d.msg);
     ENSURE(parse("images_at = 0.1,,0.2\n", &d) == LCE_ERR_PARSE);
     ENSURE(parse("images_at = none\n", &d) == LCE_OK && sc.n_images == 0);
+    /* two strains that would name the same file (%g) */
+    ENSURE(parse("images_at = 0.001, 0.0010000001\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "t.scene:1: list for key 'images_at': 0.001 and "
+                         "0.0010000001 are the same to 6 digits (0.001), "
+                         "which name output files") == 0);
+    ENSURE(parse("images_at = 0.001, 0.00100001\n", &d) == LCE_OK);
+    ENSURE(sc.n_images == 2);
+    /* decimal numbers only (strtod alone would take C99 hex floats) */
+    ENSURE(parse("mu = 0x10\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strcmp(d.msg, "t.scene:1: bad number '0x10' for key 'mu'") == 0);
+    ENSURE(parse("images_at = 0x1p-3\n", &d) == LCE_ERR_PARSE);
 }
 
 static void error_nul_and_control(void)
@@ -756,6 +767,25 @@ static void run_refusals_tiny(void)
     ENSURE(!file_exists(dir));
     /* a ramp as long as the run: the clamps take twice the steady steps
      * over it, and the budget allows for that (it stopped at 95%) */
+    /* a film whose clamp_left group tags no node (it read as a gauge
+     * length of ~1e308 m and "more than 9e15 steps") */
+    {
+        char mesh[512];
+        lce_diag d;
+        int g = lce_mesh_group_find(&e2e_mesh, "clamp_left");
+        int32_t i;
+        ENSURE(g >= 0);
+        for (i = 0; g >= 0 && i < e2e_mesh.n_nodes; i++)
+            e2e_mesh.node_tags[i] &= ~(1u << g);
+        snprintf(mesh, sizeof mesh, "%s/e2e_noleft.lcem", lce_test_tmp);
+        ENSURE(lce_mesh_write(&e2e_mesh, mesh, &d) == LCE_OK);
+        snprintf(args, sizeof args, "run %s --quiet --out %s mesh=%s", p,
+                 dir, mesh);
+        ENSURE(cli(args) == 2);
+        ENSURE(strstr(err_text, "e2e_noleft.lcem: load = film: mesh group "
+                      "'clamp_left' has no nodes") != NULL);
+        ENSURE(!file_exists(dir));
+    }
     snprintf(dir, sizeof dir, "%s/e2e_ramp", lce_test_tmp);
     snprintf(args, sizeof args, "run %s --quiet --force --out %s "
              "strain_end=0.01 ramp_strain=0.01", p, dir);
