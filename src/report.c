@@ -24,78 +24,136 @@ int lce_report_col(const lce_report_table *t, const char *name)
     return -1;
 }
 
-/* Strips a trailing newline / carriage return. */
-static void chomp(char *s)
+/* What read_line found. */
+enum { LN_OK, LN_EOF, LN_LONG, LN_NUL, LN_NONL, LN_ERR };
+
+/* Reads one line of f into buf (n bytes) without its newline and a final
+ * carriage return.  LN_EOF at the end of the file; LN_NONL for a last
+ * line without a newline (lce writes every line whole, so the file was
+ * cut); LN_LONG, LN_NUL and LN_ERR as read_error() words them. */
+static int read_line(FILE *f, char *buf, size_t n)
 {
-    size_t n = strlen(s);
-    while (n > 0 && (s[n - 1] == '\n' || s[n - 1] == '\r'))
-        s[--n] = '\0';
+    size_t k = 0;
+    int c;
+    while ((c = getc(f)) != EOF && c != '\n') {
+        if (c == '\0' || k + 1 >= n) {
+            buf[k] = '\0';
+            return c == '\0' ? LN_NUL : LN_LONG;
+        }
+        buf[k++] = (char)c;
+    }
+    buf[k] = '\0';
+    if (c == EOF)
+        return ferror(f) ? LN_ERR : k == 0 ? LN_EOF : LN_NONL;
+    if (k > 0 && buf[k - 1] == '\r')
+        buf[k - 1] = '\0';
+    return LN_OK;
+}
+
+/* The message for a read_line status other than LN_OK / LN_EOF at line
+ * ln of path. */
+static int read_error(lce_diag *d, const char *path, long ln, int st,
+                      size_t n)
+{
+    if (st == LN_ERR)
+        return lce_diag_set(d, LCE_ERR_IO, "%s:%ld: read error", path, ln);
+    if (st == LN_LONG)
+        return lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: line longer than "
+                            "%d characters", path, ln, (int)n - 1);
+    if (st == LN_NUL)
+        return lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: NUL byte", path, ln);
+    return lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: last line has no "
+                        "newline (file truncated)", path, ln);
+}
+
+/* The header line: the column names, each non-empty and unique. */
+static int csv_header(const char *path, char *line, lce_report_table *t,
+                      lce_diag *d)
+{
+    char *p = line;
+    for (;;) {
+        char *c = strchr(p, ',');
+        size_t n = c ? (size_t)(c - p) : strlen(p);
+        if (t->n_cols == LCE_REPORT_MAX_COLS)
+            return lce_diag_set(d, LCE_ERR_CAPACITY, "%s:1: more than %d "
+                                "columns (LCE_REPORT_MAX_COLS)", path,
+                                LCE_REPORT_MAX_COLS);
+        if (n == 0 || n >= sizeof t->names[0])
+            return lce_diag_set(d, LCE_ERR_PARSE, "%s:1: column %d has %s "
+                                "name", path, t->n_cols + 1,
+                                n == 0 ? "an empty" : "a too long (> 39 "
+                                                      "characters)");
+        memcpy(t->names[t->n_cols], p, n);
+        t->names[t->n_cols][n] = '\0';
+        if (lce_report_col(t, t->names[t->n_cols]) >= 0)
+            return lce_diag_set(d, LCE_ERR_PARSE, "%s:1: column %d repeats "
+                                "the name '%s'", path, t->n_cols + 1,
+                                t->names[t->n_cols]);
+        t->n_cols++;
+        if (c == NULL)
+            return LCE_OK;
+        p = c + 1;
+    }
+}
+
+/* One data row (line ln): exactly n_cols numbers. */
+static int csv_row(const char *path, long ln, const char *line,
+                   lce_report_table *t, lce_diag *d)
+{
+    const char *p;
+    int k, n = 1;
+    for (p = line; *p != '\0'; p++)
+        n += *p == ',';
+    if (n != t->n_cols)
+        return lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: %d columns, the "
+                            "header has %d", path, ln, n, t->n_cols);
+    if (t->n_rows == LCE_MAX_SAMPLES)
+        return lce_diag_set(d, LCE_ERR_CAPACITY, "%s: more than %d rows "
+                            "(LCE_MAX_SAMPLES)", path, LCE_MAX_SAMPLES);
+    p = line;
+    for (k = 0; k < t->n_cols; k++) {
+        char *end;
+        double v;
+        errno = 0;
+        v = strtod(p, &end);
+        if (end == p || errno == ERANGE || (*end != ',' && *end != '\0')) {
+            size_t w = strcspn(p, ",");
+            return lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: column %d (%s) "
+                                "is not a number: '%.*s'", path, ln, k + 1,
+                                t->names[k], w > 40 ? 40 : (int)w, p);
+        }
+        t->v[t->n_rows][k] = v;
+        p = *end == ',' ? end + 1 : end;
+    }
+    t->n_rows++;
+    return LCE_OK;
 }
 
 int lce_report_read_csv(const char *path, lce_report_table *t, lce_diag *d)
 {
     char line[LCE_REPORT_LINE];
-    FILE *f = fopen(path, "r");
+    FILE *f = fopen(path, "rb");
     long ln = 1;
-    char *p;
+    int st, rc;
     t->n_rows = t->n_cols = 0;
     if (f == NULL)
         return lce_diag_set(d, LCE_ERR_IO, "%s: cannot open", path);
-    if (fgets(line, sizeof line, f) == NULL) {
-        fclose(f);
-        return lce_diag_set(d, LCE_ERR_PARSE, "%s: empty (no header)", path);
-    }
-    chomp(line);
-    p = line;
-    for (;;) {
-        char *c = strchr(p, ',');
-        size_t n = c ? (size_t)(c - p) : strlen(p);
-        if (t->n_cols == LCE_REPORT_MAX_COLS || n >= sizeof t->names[0]) {
-            fclose(f);
-            return lce_diag_set(d, LCE_ERR_CAPACITY, "%s:1: more than %d "
-                                "columns or a name longer than %d", path,
-                                LCE_REPORT_MAX_COLS,
-                                (int)sizeof t->names[0] - 1);
-        }
-        memcpy(t->names[t->n_cols], p, n);
-        t->names[t->n_cols][n] = '\0';
-        t->n_cols++;
-        if (c == NULL)
-            break;
-        p = c + 1;
-    }
-    while (fgets(line, sizeof line, f) != NULL) {
-        int k;
+    st = read_line(f, line, sizeof line);
+    if (st == LN_EOF)
+        rc = lce_diag_set(d, LCE_ERR_PARSE, "%s: empty (no header)", path);
+    else if (st != LN_OK)
+        rc = read_error(d, path, 1, st, sizeof line);
+    else
+        rc = csv_header(path, line, t, d);
+    while (rc == LCE_OK && (st = read_line(f, line, sizeof line)) == LN_OK) {
         ln++;
-        chomp(line);
-        if (line[0] == '\0')
-            continue;
-        if (t->n_rows == LCE_MAX_SAMPLES) {
-            fclose(f);
-            return lce_diag_set(d, LCE_ERR_CAPACITY, "%s: more than %d rows",
-                                path, LCE_MAX_SAMPLES);
-        }
-        p = line;
-        for (k = 0; k < t->n_cols; k++) {
-            char *end;
-            double v;
-            errno = 0;
-            v = strtod(p, &end);
-            if (end == p || errno == ERANGE ||
-                (*end != ',' && *end != '\0') ||
-                (*end == '\0' && k != t->n_cols - 1)) {
-                fclose(f);
-                return lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: column %d "
-                                    "(%s) is not a number", path, ln, k + 1,
-                                    t->names[k]);
-            }
-            t->v[t->n_rows][k] = v;
-            p = *end == ',' ? end + 1 : end;
-        }
-        t->n_rows++;
+        if (line[0] != '\0')
+            rc = csv_row(path, ln, line, t, d);
     }
+    if (rc == LCE_OK && st != LN_EOF)
+        rc = read_error(d, path, ln + 1, st, sizeof line);
     fclose(f);
-    return LCE_OK;
+    return rc;
 }
 
 /* ---- curves ---- */
@@ -208,45 +266,107 @@ typedef struct metrics {
     double sin2_end, stress_end;
 } metrics;
 
-/* Reads "key: value" from DIR/summary.txt into m (what is there). */
-static void read_summary(const char *path, metrics *m)
+/* The number v of key at line ln of path, finite, into *x. */
+static int summary_number(const char *path, long ln, const char *key,
+                          const char *v, double *x, lce_diag *d)
 {
-    char line[512];
-    FILE *f = fopen(path, "r");
+    char *end;
+    errno = 0;
+    *x = strtod(v, &end);
+    if (end == v || *end != '\0' || errno == ERANGE || !isfinite(*x))
+        return lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: bad number '%.40s' "
+                            "for key '%s'", path, ln, v, key);
+    return LCE_OK;
+}
+
+/* The keys of summary.txt the report uses (every one is written by
+ * src/run.c's write_summary, so each must be there); the others are the
+ * run's numbers the report does not show and are passed over. */
+enum { S_STATUS, S_TITLE, S_MESH, S_TETS, S_ROWS, S_STRAIN, S_CPU, S_WALL,
+       S_DT, S_SPEED, S_MASS, S_N };
+static const char *const summary_keys[S_N] = {
+    "status", "title", "mesh", "tets", "rows", "final_strain", "cpu_time_s",
+    "wall_time_s", "dt_s", "speed_m_per_s", "mass_scale"};
+
+/* Reads the "key: value" lines of path (DIR/<run>/summary.txt) into m;
+ * *rows = its row count of series.csv. */
+static int read_summary(const char *path, metrics *m, long *rows,
+                        lce_diag *d)
+{
+    char line[LCE_REPORT_LINE];
+    double *num[S_N] = {NULL};
+    long seen[S_N] = {0}, ln = 0;
+    int k, st, rc = LCE_OK;
+    FILE *f = fopen(path, "rb");
     if (f == NULL)
-        return;
-    while (fgets(line, sizeof line, f) != NULL) {
-        char *c, *v;
-        chomp(line);
-        c = strchr(line, ':');
-        if (c == NULL || line[0] == '#')
+        return lce_diag_set(d, LCE_ERR_IO, "%s: cannot open", path);
+    num[S_STRAIN] = &m->final_strain;
+    num[S_CPU] = &m->cpu_s;
+    num[S_WALL] = &m->wall_s;
+    num[S_DT] = &m->dt;
+    num[S_SPEED] = &m->speed;
+    num[S_MASS] = &m->mass_scale;
+    while (rc == LCE_OK && (st = read_line(f, line, sizeof line)) == LN_OK) {
+        char *c, *v, *end;
+        ln++;
+        if (line[0] == '\0' || line[0] == '#')
             continue;
+        c = strchr(line, ':');
+        if (c == NULL) {
+            rc = lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: expected 'key: "
+                              "value', no ':' in '%.40s'", path, ln, line);
+            break;
+        }
         *c = '\0';
-        v = c + 1;
-        while (*v == ' ')
-            v++;
-        if (strcmp(line, "status") == 0)
+        for (v = c + 1; *v == ' '; v++)
+            ;
+        for (k = 0; k < S_N && strcmp(line, summary_keys[k]) != 0; k++)
+            ;
+        if (k == S_N)
+            continue;
+        if (seen[k]) {
+            rc = lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: duplicate key '%s' "
+                              "(first at line %ld)", path, ln, line,
+                              seen[k]);
+            break;
+        }
+        seen[k] = ln;
+        if (num[k] != NULL) {
+            rc = summary_number(path, ln, line, v, num[k], d);
+        } else if (k == S_STATUS) {
+            if (strcmp(v, "ok") != 0 && strcmp(v, "unstable") != 0 &&
+                strcmp(v, "failed") != 0)
+                rc = lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: bad status "
+                                  "'%.40s' (one of ok|unstable|failed)",
+                                  path, ln, v);
             snprintf(m->status, sizeof m->status, "%s", v);
-        else if (strcmp(line, "mesh") == 0)
-            snprintf(m->mesh, sizeof m->mesh, "%s", v);
-        else if (strcmp(line, "title") == 0)
+        } else if (k == S_TITLE) {
             snprintf(m->title, sizeof m->title, "%s", v);
-        else if (strcmp(line, "tets") == 0)
-            m->tets = strtol(v, NULL, 10);
-        else if (strcmp(line, "speed_m_per_s") == 0)
-            m->speed = strtod(v, NULL);
-        else if (strcmp(line, "mass_scale") == 0)
-            m->mass_scale = strtod(v, NULL);
-        else if (strcmp(line, "cpu_time_s") == 0)
-            m->cpu_s = strtod(v, NULL);
-        else if (strcmp(line, "wall_time_s") == 0)
-            m->wall_s = strtod(v, NULL);
-        else if (strcmp(line, "final_strain") == 0)
-            m->final_strain = strtod(v, NULL);
-        else if (strcmp(line, "dt_s") == 0)
-            m->dt = strtod(v, NULL);
+        } else if (k == S_MESH) {
+            snprintf(m->mesh, sizeof m->mesh, "%s", v);
+        } else {                       /* tets, rows: counts */
+            long x;
+            errno = 0;
+            x = strtol(v, &end, 10);
+            if (end == v || *end != '\0' || errno == ERANGE || x < 0 ||
+                (k == S_TETS && x == 0))
+                rc = lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: bad count "
+                                  "'%.40s' for key '%s'", path, ln, v, line);
+            if (k == S_TETS)
+                m->tets = x;
+            else
+                *rows = x;
+        }
     }
+    if (rc == LCE_OK && st != LN_EOF)
+        rc = read_error(d, path, ln + 1, st, sizeof line);
     fclose(f);
+    for (k = 0; rc == LCE_OK && k < S_N; k++)
+        if (!seen[k])
+            rc = lce_diag_set(d, LCE_ERR_PARSE, "%s: no '%s' line (not a "
+                              "summary written by lce run)", path,
+                              summary_keys[k]);
+    return rc;
 }
 
 /* The value of column c at row i, NAN if the column is missing. */
@@ -270,34 +390,116 @@ static int row_near(const lce_report_table *t, int ce, double e)
     return best;
 }
 
-/* Derives the metrics of run directory DIR/name. */
-static void measure_run(const char *dir, const char *name,
-                        lce_report_work *wk, metrics *m, lce_obs *plot,
-                        int *plot_n)
+/* 1 if path can be opened for reading, 0 if it is not there (nor its
+ * directory), else LCE_ERR_IO (there but unreadable). */
+static int probe(const char *path, lce_diag *d)
 {
-    char path[600];
+    FILE *f;
+    errno = 0;
+    f = fopen(path, "rb");
+    if (f != NULL) {
+        fclose(f);
+        return 1;
+    }
+    if (errno == ENOENT || errno == ENOTDIR)
+        return 0;
+    return lce_diag_set(d, LCE_ERR_IO, "%s: cannot open (%s)", path,
+                        strerror(errno));
+}
+
+/* Reads the CSV file path into t: at least one data row and the n columns
+ * names[] (their indices into idx[]). */
+static int read_table(const char *path, lce_report_table *t,
+                      const char *const *names, int *idx, int n, lce_diag *d)
+{
+    int k, rc = lce_report_read_csv(path, t, d);
+    if (rc != LCE_OK)
+        return rc;
+    if (t->n_rows == 0)
+        return lce_diag_set(d, LCE_ERR_PARSE, "%s: no data rows (header "
+                            "only)", path);
+    for (k = 0; k < n; k++) {
+        idx[k] = lce_report_col(t, names[k]);
+        if (idx[k] < 0)
+            return lce_diag_set(d, LCE_ERR_PARSE, "%s:1: no column '%s'",
+                                path, names[k]);
+    }
+    return LCE_OK;
+}
+
+/* The columns the report reads from series.csv and analysis.csv. */
+static const char *const series_cols[3] = {"strain", "stress_Pa", "sin2phi"};
+#define N_ACOLS 15
+static const char *const analysis_cols[N_ACOLS] = {
+    "strain", "rot_frac", "aligned_frac", "n_stripes", "line_sensed",
+    "stripe_width_m", "stripe_width_centre_m", "stripe_width_edge_m",
+    "dft_stripe_width_m", "rot_y", "rot_x", "sin2_clamp_left",
+    "sin2_clamp_right", "sin2_centre", "radial_order"};
+
+/* Reads and checks the three files of run directory DIR/name into m (its
+ * summary) and wk's tables.  None of them there: the run was not run
+ * (m->present = 0, LCE_OK).  Some there, others not, or any of them
+ * unreadable or malformed: an error naming the file (a run leaves all
+ * three: src/run.c writes each atomically, also when the run fails). */
+static int read_run(const char *dir, const char *name, lce_report_work *wk,
+                    metrics *m, lce_diag *d)
+{
+    static const char *const file[3] = {"series.csv", "analysis.csv",
+                                        "summary.txt"};
+    char path[3][600];
+    int there[3], k, rc, n_there = 0, cols[N_ACOLS];
+    long rows = -1;
+    for (k = 0; k < 3; k++) {
+        snprintf(path[k], sizeof path[k], "%s/%s/%s", dir, name, file[k]);
+        there[k] = probe(path[k], d);
+        if (there[k] < 0)
+            return there[k];
+        n_there += there[k];
+    }
+    if (n_there == 0)
+        return LCE_OK;
+    for (k = 0; k < 3; k++)
+        if (!there[k])
+            return lce_diag_set(d, LCE_ERR_IO, "%s: missing, but the run's "
+                                "%s is there (an incomplete run: remove "
+                                "%s/%s and run make paper again)", path[k],
+                                file[there[0] ? 0 : there[1] ? 1 : 2], dir,
+                                name);
+    rc = read_summary(path[2], m, &rows, d);
+    if (rc == LCE_OK)
+        rc = read_table(path[0], &wk->series, series_cols, cols, 3, d);
+    if (rc == LCE_OK && wk->series.n_rows != rows)
+        rc = lce_diag_set(d, LCE_ERR_PARSE, "%s: %d data rows, %s says %ld "
+                          "(truncated, or from another run)", path[0],
+                          wk->series.n_rows, file[2], rows);
+    if (rc == LCE_OK)
+        rc = read_table(path[1], &wk->analysis, analysis_cols, cols, N_ACOLS,
+                        d);
+    if (rc == LCE_OK)
+        m->present = m->has_analysis = 1;
+    return rc;
+}
+
+/* Derives the metrics of run directory DIR/name (read_run's checks
+ * first). */
+static int measure_run(const char *dir, const char *name,
+                       lce_report_work *wk, metrics *m, lce_obs *plot,
+                       int *plot_n, lce_diag *d)
+{
     lce_report_table *s = &wk->series, *a = &wk->analysis;
     int ce, cs, cp, i, ae, arot, astr, asen, aw, awc, awe, adft, ay, ax;
-    int aal, acl, acr, acc, arad, ipk = -1;
-    lce_diag d;
+    int aal, acl, acr, acc, arad, ipk = -1, rc;
     memset(m, 0, sizeof *m);
     m->onset_sin2 = m->onset_rot = m->first_stripes = m->striped = -1;
     m->mono = m->plat_start = m->plat_end = m->at_strain = -1;
     m->thr_ratio = m->overshoot = NAN;
     snprintf(m->status, sizeof m->status, "not run");
-    snprintf(path, sizeof path, "%s/%s/summary.txt", dir, name);
-    read_summary(path, m);
-    snprintf(path, sizeof path, "%s/%s/series.csv", dir, name);
-    if (lce_report_read_csv(path, s, &d) != LCE_OK || s->n_rows < 2)
-        return;
-    m->present = 1;
+    rc = read_run(dir, name, wk, m, d);
+    if (rc != LCE_OK || !m->present)
+        return rc;
     ce = lce_report_col(s, "strain");
     cs = lce_report_col(s, "stress_Pa");
     cp = lce_report_col(s, "sin2phi");
-    if (ce < 0 || cs < 0 || cp < 0) {
-        m->present = 0;
-        return;
-    }
     if (plot != NULL) {
         *plot_n = 0;
         for (i = 0; i < s->n_rows && i < LCE_MAX_SAMPLES; i++) {
@@ -339,10 +541,6 @@ static void measure_run(const char *dir, const char *name,
     m->sin2_end = val(s, s->n_rows - 1, cp);
     m->stress_end = val(s, s->n_rows - 1, cs);
 
-    snprintf(path, sizeof path, "%s/%s/analysis.csv", dir, name);
-    if (lce_report_read_csv(path, a, &d) != LCE_OK || a->n_rows < 1)
-        return;
-    m->has_analysis = 1;
     ae = lce_report_col(a, "strain");
     arot = lce_report_col(a, "rot_frac");
     aal = lce_report_col(a, "aligned_frac");
@@ -391,6 +589,7 @@ static void measure_run(const char *dir, const char *name,
     m->centre_end = val(a, i, acc);
     m->radial0 = val(a, 0, arad);
     m->radial_end = val(a, i, arad);
+    return LCE_OK;
 }
 
 /* ---- Markdown helpers ---- */
@@ -846,6 +1045,14 @@ int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d)
     char path[600];
     lce_outfile o;
     int i, any = 0, rc;
+    /* `lce report --bogus`: no results directory begins with '-' (lce run
+     * refuses such an --out), so this is an option the CLI does not know */
+    if (dir[0] == '-')
+        return lce_diag_set(d, LCE_ERR_USAGE, "unknown option '%.40s' (see "
+                            "lce report --help)", dir);
+    if (dir[0] == '\0')
+        return lce_diag_set(d, LCE_ERR_USAGE, "empty directory name (see "
+                            "lce report --help)");
     if (strlen(dir) > 400)
         return lce_diag_set(d, LCE_ERR_RANGE, "report directory name longer "
                             "than 400 bytes");
@@ -854,13 +1061,17 @@ int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d)
     for (i = 0; i < R_NMAIN; i++) {
         int k = i == R_90 ? 0 : i == R_FAST ? 1 : i == R_90J ? 2 :
                 i == R_FASTJ ? 3 : -1;
-        measure_run(dir, main_runs[i].name, wk, &mm[i],
-                    k >= 0 ? wk->plot[k] : NULL,
-                    k >= 0 ? &wk->plot_n[k] : NULL);
+        rc = measure_run(dir, main_runs[i].name, wk, &mm[i],
+                         k >= 0 ? wk->plot[k] : NULL,
+                         k >= 0 ? &wk->plot_n[k] : NULL, d);
+        if (rc != LCE_OK)
+            return rc;
         any |= mm[i].present;
     }
     for (i = 0; i < N_SENS; i++) {
-        measure_run(dir, sens_runs[i].name, wk, &ms[i], NULL, NULL);
+        rc = measure_run(dir, sens_runs[i].name, wk, &ms[i], NULL, NULL, d);
+        if (rc != LCE_OK)
+            return rc;
         any |= ms[i].present;
     }
     if (!any)

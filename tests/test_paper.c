@@ -12,6 +12,7 @@
 
 #include "lce/analysis.h"
 #include "lce/report.h"
+#include "lce/scene.h"
 #include "lce/sim.h"
 
 #include <stdlib.h>
@@ -167,6 +168,31 @@ static void radial_order_disk(void)
     ENSURE_NEAR(a.radial_order, 0.0, 1e-9);
 }
 
+/* Writes n bytes of text to path; 1 if lce_report_read_csv then refuses
+ * it with a message containing want. */
+#define csv_refused(path, text, want) \
+    csv_refused_n(path, text, sizeof text - 1, want)
+static int csv_refused_n(const char *path, const char *text, size_t n,
+                         const char *want)
+{
+    lce_diag d;
+    FILE *f = fopen(path, "wb");
+    if (f == NULL || fwrite(text, 1, n, f) != n) {
+        if (f != NULL)
+            fclose(f);
+        return 0;
+    }
+    if (fclose(f) != 0)
+        return 0;
+    if (lce_report_read_csv(path, &table, &d) == LCE_OK)
+        return 0;
+    if (strstr(d.msg, want) == NULL) {
+        fprintf(stderr, "  wanted '%s' in: %s\n", want, d.msg);
+        return 0;
+    }
+    return 1;
+}
+
 /* The report's CSV reader and the plateau finder on a made-up curve:
  * slope 1e6 Pa to 10%, 1e4 Pa to 30%, 1e6 Pa after. */
 static void report_csv_plateau(void)
@@ -206,8 +232,311 @@ static void report_csv_plateau(void)
     fprintf(f, "161,0.4025,abc\n");
     ENSURE(fclose(f) == 0);
     ENSURE(lce_report_read_csv(path, &table, &d) == LCE_ERR_PARSE);
-    ENSURE(strstr(d.msg, ":163:") != NULL);
+    ENSURE(strstr(d.msg, ":163: column 3 (stress_Pa) is not a number: "
+                         "'abc'") != NULL);
+    /* a bad header, a NUL byte, a line longer than the reader's buffer */
+    ENSURE(csv_refused(path, "a,,b\n1,2,3\n", ":1: column 2 has an empty "
+                       "name"));
+    ENSURE(csv_refused(path, "a,b,a\n1,2,3\n", ":1: column 3 repeats the "
+                       "name 'a'"));
+    ENSURE(csv_refused(path, "a,b\n1,2\n3,\0004\n", ":3: NUL byte"));
+    f = fopen(path, "wb");
+    ENSURE(f != NULL);
+    fprintf(f, "a\n1\n");
+    for (i = 0; i < LCE_REPORT_LINE; i++)
+        fputc('1', f);
+    fprintf(f, "\n");
+    ENSURE(fclose(f) == 0);
+    ENSURE(lce_report_read_csv(path, &table, &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, ":3: line longer than 2047 characters") != NULL);
+    ENSURE(csv_refused(path, "a,b\n1,2\r\n3,4", ":3: last line has no "
+                       "newline (file truncated)"));
+    ENSURE(csv_refused(path, "a,b\n1,2\n3,1e999\n", ":3: column 2 (b) is "
+                       "not a number: '1e999'"));
     remove(path);
+}
+
+/* ---- lce report on made-up results ---- */
+
+static char rep_dir[256];
+
+/* Writes text to rep_dir/rel (rel may name a run directory, made first);
+ * returns 0 or -1. */
+static int rep_write(const char *rel, const char *text)
+{
+    char path[512];
+    lce_diag d;
+    const char *slash = strrchr(rel, '/');
+    FILE *f;
+    if (slash != NULL) {
+        snprintf(path, sizeof path, "%s/%.*s", rep_dir, (int)(slash - rel),
+                 rel);
+        if (lce_run_prepare_dir(path, &d) != LCE_OK)
+            return -1;
+    }
+    snprintf(path, sizeof path, "%s/%s", rep_dir, rel);
+    f = fopen(path, "wb");
+    if (f == NULL)
+        return -1;
+    fputs(text, f);
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+static int rep_exists(const char *rel)
+{
+    char path[512];
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s", rep_dir, rel);
+    f = fopen(path, "rb");
+    if (f != NULL)
+        fclose(f);
+    return f != NULL;
+}
+
+static void rep_remove(const char *rel)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", rep_dir, rel);
+    remove(path);
+}
+
+/* rep_dir/report.md into buf (n bytes); 0 or -1. */
+static int rep_read_report(char *buf, size_t n)
+{
+    char path[512];
+    size_t k;
+    FILE *f;
+    snprintf(path, sizeof path, "%s/report.md", rep_dir);
+    f = fopen(path, "rb");
+    if (f == NULL)
+        return -1;
+    k = fread(buf, 1, n - 1, f);
+    buf[k] = '\0';
+    fclose(f);
+    return 0;
+}
+
+/* What lce run leaves in a run directory, made up: 5 rows to 2% strain. */
+static const char rep_series[] =
+    "step,t_s,strain,stress_Pa,sin2phi\n"
+    "0,0,0,0,0\n"
+    "10,0.001,0.005,5000,0\n"
+    "20,0.002,0.01,10000,0.001\n"
+    "30,0.003,0.015,15000,0.002\n"
+    "40,0.004,0.02,20000,0.003\n";
+static const char rep_analysis_head[] =
+    "step,strain,rot_frac,aligned_frac,sense_balance,rot_y,rot_x,"
+    "line_x_m,line_width_m,line_sensed,n_stripes,stripe_width_m,"
+    "stripe_width_centre_m,stripe_width_edge_m,dft_stripe_width_m,"
+    "sin2_clamp_left,sin2_clamp_right,sin2_centre,radial_order\n";
+static const char rep_analysis_rows[] =
+    "0,0,0,0,0,0.5,0.5,0,5e-4,0,0,0,0,0,0,0,0,0,0.5\n"
+    "10,0.005,0,0,0,0.5,0.5,0,5e-4,0,0,0,0,0,0,0,0,0,0.5\n"
+    "20,0.01,0,0,0,0.5,0.5,0,5e-4,0,0,0,0,0,0,0,0,0,0.5\n"
+    "30,0.015,0,0,0,0.5,0.5,0,5e-4,0,0,0,0,0,0,0,0,0,0.5\n"
+    "40,0.02,0,0,0,0.5,0.5,0,5e-4,0,0,0,0,0,0,0,0,0,0.5\n";
+static const char rep_summary_top[] =
+    "# lce run summary (SI units)\nscene: x.scene\ntitle: made up\n"
+    "mesh: meshes/film_coarse.lcem\nstatus: ok\nnodes: 10\ntets: 20\n";
+static const char rep_summary_rest[] =
+    "final_strain: 0.02\nsteps: 40\ncpu_time_s: 1.5\nwall_time_s: 2\n"
+    "dt_s: 4e-08\nspeed_m_per_s: 0.2\nmass_scale: 1\nrows: 5\n";
+
+/* A whole run directory rep_dir/name; the three files as given (NULL: the
+ * good one). */
+static int rep_run(const char *name, const char *series,
+                   const char *analysis, const char *summary)
+{
+    char rel[128], a[2048], s[1024];
+    snprintf(a, sizeof a, "%s%s", rep_analysis_head, rep_analysis_rows);
+    snprintf(s, sizeof s, "%s%s", rep_summary_top, rep_summary_rest);
+    snprintf(rel, sizeof rel, "%s/series.csv", name);
+    if (rep_write(rel, series ? series : rep_series) != 0)
+        return -1;
+    snprintf(rel, sizeof rel, "%s/analysis.csv", name);
+    if (rep_write(rel, analysis ? analysis : a) != 0)
+        return -1;
+    snprintf(rel, sizeof rel, "%s/summary.txt", name);
+    return rep_write(rel, summary ? summary : s);
+}
+
+/* Runs `lce report rep_dir`: the exit code; a failure must leave one line
+ * on the message stream, beginning "lce report: " + want (a leading "D" in
+ * want stands for rep_dir), and neither report.md nor rate.svg. */
+static int rep_fails(const char *want)
+{
+    char args[400], line[600];
+    int code;
+    snprintf(args, sizeof args, "report %s", rep_dir);
+    rep_remove("report.md");
+    rep_remove("rate.svg");
+    code = lce_test_cli(args, "report");
+    if (want[0] == 'D')
+        snprintf(line, sizeof line, "lce report: %s%s", rep_dir, want + 1);
+    else
+        snprintf(line, sizeof line, "lce report: %s", want);
+    if (strncmp(lce_test_err, line, strlen(line)) != 0 ||
+        strchr(lce_test_err, '\n') != lce_test_err + strlen(lce_test_err) - 1
+        || rep_exists("report.md") || rep_exists("rate.svg") ||
+        rep_exists("report.md.tmp")) {
+        fprintf(stderr, "  wanted '%s...', got exit %d: %s", line, code,
+                lce_test_err);
+        return -1;
+    }
+    return code;
+}
+
+/* Removes what report_refuses_bad_results writes (also what a failed
+ * earlier run of it left). */
+static void rep_clean(void)
+{
+    static const char *const runs[] = {"film90", "film60"};
+    static const char *const files[] = {"series.csv/x", "series.csv",
+                                        "analysis.csv", "summary.txt"};
+    char rel[64];
+    size_t i, k;
+    for (k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+        for (i = 0; i < sizeof files / sizeof files[0]; i++) {
+            snprintf(rel, sizeof rel, "%s/%s", runs[k], files[i]);
+            rep_remove(rel);
+        }
+        rep_remove(runs[k]);
+    }
+    rep_remove("report.md");
+    rep_remove("rate.svg");
+    rep_remove("");
+}
+
+/* A corrupt series.csv, analysis.csv or summary.txt stops the report with
+ * exit 2 (3 for a missing or unreadable file) and one line naming the file,
+ * the line and what is wrong, and writes nothing; a run directory that is
+ * not there is "not run". */
+static void report_refuses_bad_results(void)
+{
+    char args[400], buf[16384], *p;
+    size_t k;
+    snprintf(rep_dir, sizeof rep_dir, "%s/rep", lce_test_tmp);
+    rep_clean();
+    /* nothing there */
+    ENSURE(rep_fails("D: no run results found") == 3);
+    /* the good run: a report, film80 not run */
+    ENSURE(rep_run("film90", NULL, NULL, NULL) == 0);
+    snprintf(args, sizeof args, "report %s", rep_dir);
+    ENSURE(lce_test_cli(args, "report") == 0);
+    ENSURE(rep_exists("report.md") && rep_exists("rate.svg"));
+    ENSURE(rep_read_report(buf, sizeof buf) == 0);
+    ENSURE(strstr(buf, "| film90 | 90 deg, paper's SVK model | "
+                       "meshes/film_coarse.lcem (20) |") != NULL);
+    ENSURE(strstr(buf, "ok to 2.0%") != NULL);
+    ENSURE(strstr(buf, "| film80 | 80 deg | - | - | - | - | not run |") !=
+           NULL);
+    /* with and without another good run beside it */
+    for (k = 0; k < 2; k++) {
+        if (k == 1)
+            ENSURE(rep_run("film60", NULL, NULL, NULL) == 0);
+        /* the review's case: a bad number in row 3 */
+        strcpy(buf, rep_series);
+        p = strstr(buf, "20,0.002,");
+        memmove(p + 6, p + 8, strlen(p + 8) + 1);
+        memcpy(p, "12,abc", 6);        /* 12,abc,0.01,10000,0.001 */
+        ENSURE(rep_run("film90", buf, NULL, NULL) == 0);
+        ENSURE(rep_fails("D/film90/series.csv:4: column 2 (t_s) is not a "
+                         "number: 'abc'\n") == 2);
+    }
+    /* wrong column count, too many or too few */
+    ENSURE(rep_run("film90", "step,t_s,strain,stress_Pa,sin2phi\n0,0,0,0,0\n"
+                   "1,0,0,0,0,7\n", NULL, NULL) == 0);
+    ENSURE(rep_fails("D/film90/series.csv:3: 6 columns, the header has 5\n")
+           == 2);
+    ENSURE(rep_run("film90", "step,t_s,strain,stress_Pa,sin2phi\n0,0,0,0\n",
+                   NULL, NULL) == 0);
+    ENSURE(rep_fails("D/film90/series.csv:2: 4 columns, the header has 5\n")
+           == 2);
+    /* cut in a row, or after one (the summary counts the rows) */
+    strcpy(buf, rep_series);
+    buf[strlen(buf) - 4] = '\0';
+    ENSURE(rep_run("film90", buf, NULL, NULL) == 0);
+    ENSURE(rep_fails("D/film90/series.csv:6: last line has no newline (file "
+                     "truncated)\n") == 2);
+    strcpy(buf, rep_series);
+    *strstr(buf, "40,0.004") = '\0';
+    ENSURE(rep_run("film90", buf, NULL, NULL) == 0);
+    ENSURE(rep_fails("D/film90/series.csv: 4 data rows, summary.txt says 5 "
+                     "(truncated, or from another run)\n") == 2);
+    ENSURE(rep_run("film90", "step,t_s,strain,stress_Pa,sin2phi\n", NULL,
+                   NULL) == 0);
+    ENSURE(rep_fails("D/film90/series.csv: no data rows (header only)\n") ==
+           2);
+    ENSURE(rep_run("film90", "", NULL, NULL) == 0);
+    ENSURE(rep_fails("D/film90/series.csv: empty (no header)\n") == 2);
+    ENSURE(rep_run("film90", "step,t_s,strain,stress,sin2phi\n0,0,0,0,0\n",
+                   NULL, NULL) == 0);
+    ENSURE(rep_fails("D/film90/series.csv:1: no column 'stress_Pa'\n") == 2);
+    /* analysis.csv: a bad number, a missing column */
+    snprintf(buf, sizeof buf, "%s%s", rep_analysis_head, rep_analysis_rows);
+    p = strstr(buf, "20,0.01,0,");
+    p[8] = 'x';
+    ENSURE(rep_run("film90", NULL, buf, NULL) == 0);
+    ENSURE(rep_fails("D/film90/analysis.csv:4: column 3 (rot_frac) is not a "
+                     "number: 'x'\n") == 2);
+    ENSURE(rep_run("film90", NULL, "step,strain\n0,0\n", NULL) == 0);
+    ENSURE(rep_fails("D/film90/analysis.csv:1: no column 'rot_frac'\n") ==
+           2);
+    /* summary.txt: a bad number, a bad status, a key missing */
+    snprintf(buf, sizeof buf, "%scpu_time_s: fast\n", rep_summary_top);
+    ENSURE(rep_run("film90", NULL, NULL, buf) == 0);
+    ENSURE(rep_fails("D/film90/summary.txt:8: bad number 'fast' for key "
+                     "'cpu_time_s'\n") == 2);
+    snprintf(buf, sizeof buf, "%s%s", rep_summary_top, rep_summary_rest);
+    memcpy(strstr(buf, "status: ok"), "status: ?k", 10);
+    ENSURE(rep_run("film90", NULL, NULL, buf) == 0);
+    ENSURE(rep_fails("D/film90/summary.txt:5: bad status '?k' (one of "
+                     "ok|unstable|failed)\n") == 2);
+    snprintf(buf, sizeof buf, "%s%s", rep_summary_top, rep_summary_rest);
+    *strstr(buf, "dt_s:") = '#';
+    ENSURE(rep_run("film90", NULL, NULL, buf) == 0);
+    ENSURE(rep_fails("D/film90/summary.txt: no 'dt_s' line (not a summary "
+                     "written by lce run)\n") == 2);
+    snprintf(buf, sizeof buf, "%stets 20\n", rep_summary_top);
+    ENSURE(rep_run("film90", NULL, NULL, buf) == 0);
+    ENSURE(rep_fails("D/film90/summary.txt:8: expected 'key: value', no ':' "
+                     "in 'tets 20'\n") == 2);
+    /* one of the three files missing, or unreadable (a directory): exit 3 */
+    ENSURE(rep_run("film90", NULL, NULL, NULL) == 0);
+    rep_remove("film90/analysis.csv");
+    ENSURE(rep_fails("D/film90/analysis.csv: missing, but the run's "
+                     "series.csv is there") == 3);
+    ENSURE(rep_run("film90", NULL, NULL, NULL) == 0);
+    rep_remove("film90/series.csv");
+    ENSURE(rep_write("film90/series.csv/x", "") == 0);
+    rep_remove("film90/series.csv/x");
+    ENSURE(rep_fails("D/film90/series.csv:1: read error\n") == 3);
+    rep_remove("film90/series.csv");
+    rep_remove("film90/analysis.csv");
+    rep_remove("film90/summary.txt");
+    /* film90 not there at all: not run, film60 reported */
+    rep_remove("film90");
+    ENSURE(lce_test_cli(args, "report") == 0);
+    ENSURE(rep_read_report(buf, sizeof buf) == 0);
+    ENSURE(strstr(buf, "| film90 | 90 deg, paper's SVK model | - | - | - | - "
+                       "| not run |") != NULL);
+    ENSURE(strstr(buf, "| film60 | 60 deg | meshes/film_coarse.lcem (20) |")
+           != NULL);
+    rep_clean();
+}
+
+/* An argument of lce report that begins with '-' is an unknown option, not
+ * a directory (exit 2); help is help. */
+static void report_cli_usage(void)
+{
+    ENSURE(lce_test_cli("report --bogus", "report") == 2);
+    ENSURE(strcmp(lce_test_err, "lce report: unknown option '--bogus' (see "
+                                "lce report --help)\n") == 0);
+    ENSURE(lce_test_cli("report -x", "report") == 2);
+    ENSURE(strstr(lce_test_err, "unknown option '-x'") != NULL);
+    ENSURE(lce_test_cli("report", "report") == 2);
+    ENSURE(lce_test_cli("report --help", "report") == 0);
+    ENSURE(strstr(lce_test_out, "usage: lce report DIR") != NULL);
 }
 
 /* Pulls the coarse film (3 853 tets, 0.2 m/s as meshes/scenes/paper/
@@ -320,6 +649,8 @@ const lce_test_case lce_suite_paper[] = {
     {"stripes_bands", stripes_bands},
     {"radial_order_disk", radial_order_disk},
     {"report_csv_plateau", report_csv_plateau},
+    {"report_refuses_bad_results", report_refuses_bad_results},
+    {"report_cli_usage", report_cli_usage},
     {"signatures_90_60", signatures_90_60},
     {NULL, NULL},
 };

@@ -4,8 +4,11 @@
  * paper's experiments) and writes DIR/report.md, a Markdown table of each
  * number the paper states beside what this code measured, with the
  * definitions used, the fidelity and the date; and DIR/rate.svg, the two
- * pull speeds compared (the paper's Fig. 5).  Runs that are missing are
- * listed as "not run".  Methods: meshes/scenes/paper/README.md.
+ * pull speeds compared (the paper's Fig. 5).  A run whose directory holds
+ * none of the three files is listed as "not run"; a run with some of them
+ * missing, unreadable or malformed stops the report with one line naming
+ * the file (and line), before anything is written.  Methods:
+ * meshes/scenes/paper/README.md.
  */
 #ifndef LCE_REPORT_H
 #define LCE_REPORT_H
@@ -31,8 +34,12 @@ typedef struct lce_report_work {
     int plot_n[4];
 } lce_report_work;
 
-/* Reads a CSV file with a header row into t.  LCE_ERR_IO if it cannot be
- * opened, LCE_ERR_PARSE on a malformed line (with the line number),
+/* Reads a CSV file with a header row into t: unique non-empty names, then
+ * rows of exactly that many numbers (strtod, no overflow; blank lines
+ * skipped), every line ending in a newline.  LCE_ERR_IO if it cannot be
+ * opened or read; LCE_ERR_PARSE with "PATH:LINE: ..." on a bad number, a
+ * wrong column count, a NUL byte, a line of LCE_REPORT_LINE bytes or more,
+ * a last line without its newline (a cut file) or an empty file;
  * LCE_ERR_CAPACITY beyond LCE_MAX_SAMPLES rows or LCE_REPORT_MAX_COLS
  * columns. */
 int lce_report_read_csv(const char *path, lce_report_table *t, lce_diag *d);
@@ -50,7 +57,12 @@ void lce_report_plateau(const double *strain, const double *stress, int n,
                         int stride, double *slope0, double *start,
                         double *end);
 
-/* Writes DIR/report.md and DIR/rate.svg. */
+/* Reads every run of DIR (series.csv, analysis.csv, summary.txt; checks
+ * in meshes/scenes/paper/README.md) and writes DIR/rate.svg and
+ * DIR/report.md (atomically).  LCE_ERR_USAGE for a DIR beginning with '-'
+ * (an unknown option of lce report: lce run refuses such an --out) or
+ * empty; the codes of lce_report_read_csv for a bad file; LCE_ERR_IO when
+ * no run is there or a run lacks one of its files. */
 int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d);
 
 #endif
