@@ -476,19 +476,25 @@ static const char help_report[] =
     "of `make paper` (film90, film80, film70, film60, film90_fast, disk,\n"
     "film90_j, film90_fast_j, film90_half, film90_fine, disk_j, sens_*)\n"
     "and writes DIR/report.md (the paper's numbers beside ours, fidelity,\n"
-    "date, definitions) and DIR/rate.svg (the two pull speeds).  Missing\n"
-    "runs are reported as not run.\n"
-    "exit codes: 0 ok, 2 bad CSV, 3 nothing to read or cannot write\n";
+    "date, definitions) and DIR/rate.svg (the two pull speeds).  A run\n"
+    "with none of its files is reported as not run; a bad or missing file\n"
+    "is an error naming it.\n"
+    "exit codes: 0 ok, 2 bad CSV/summary.txt or unknown option, 3 no runs,\n"
+    "a run's file missing or unreadable, or cannot write\n";
 
 /* --- report --- */
 
 static int cmd_report(int argc, char **argv, FILE *out, FILE *err)
 {
     lce_diag d;
-    int rc;
-    if (argc >= 1 && is_help(argv[0])) {
-        fputs(help_report, out);
-        return LCE_EXIT_OK;
+    int rc, i;
+    for (i = 0; i < argc; i++) {
+        if (is_help(argv[i])) {
+            fputs(help_report, out);
+            return LCE_EXIT_OK;
+        }
+        if (argv[i][0] == '-')
+            return usage_error(err, "report", "unknown option", argv[i]);
     }
     if (argc != 1)
         return usage_error(err, "report", "expects exactly one directory",
