@@ -171,15 +171,33 @@ static int validate_counts(const lce_mesh *m, const char *name, lce_diag *d)
     return LCE_OK;
 }
 
+/* Index of the first byte of s outside printable ASCII (0x20..0x7E), or -1:
+ * group names are printed in messages and `lce info`, and named in scenes. */
+int lce_mesh_name_bad_byte(const char *s)
+{
+    int k;
+    for (k = 0; s[k] != 0; k++)
+        if ((unsigned char)s[k] < 0x20u || (unsigned char)s[k] > 0x7Eu)
+            return k;
+    return -1;
+}
+
 static int validate_groups(const lce_mesh *m, const char *name, lce_diag *d)
 {
-    int g, h;
+    int g, h, k;
     for (g = 0; g < m->n_groups; g++) {
         const lce_group *gr = &m->groups[g];
         if (memchr(gr->name, 0, LCE_GROUP_NAME) == NULL)
             return lce_diag_set(d, LCE_ERR_FORMAT,
                                 "%s: group %d name not NUL-terminated within "
                                 "%d bytes", name, g, LCE_GROUP_NAME);
+        k = lce_mesh_name_bad_byte(gr->name);
+        if (k >= 0)
+            return lce_diag_set(d, LCE_ERR_FORMAT,
+                                "%s: group %d name has byte 0x%02x at %d "
+                                "(names are printable ASCII, 0x20..0x7e)",
+                                name, g, (unsigned)(unsigned char)gr->name[k],
+                                k);
         if (gr->dim < 0 || gr->dim > 3)
             return lce_diag_set(d, LCE_ERR_RANGE,
                                 "%s: group %d (%s) has dimension %ld, not 0..3",
@@ -328,8 +346,16 @@ int lce_mesh_validate(const lce_mesh *m, const char *name, lce_diag *d)
  * three or more tets (non-manifold) and duplicated tets. */
 int lce_mesh_build_adjacency(lce_mesh *m, lce_diag *d)
 {
+    return lce_mesh_build_adjacency_named(m, "mesh", NULL, d);
+}
+
+int lce_mesh_build_adjacency_named(lce_mesh *m, const char *name,
+                                   int32_t bad[3], lce_diag *d)
+{
     int32_t t, i;
-    int rc = validate_counts(m, "mesh", d);
+    int rc = validate_counts(m, name, d);
+    if (bad != NULL)
+        bad[0] = bad[1] = bad[2] = -1;
     if (rc != LCE_OK)
         return rc;
     for (i = 0; i <= m->n_nodes; i++)
@@ -340,9 +366,9 @@ int lce_mesh_build_adjacency(lce_mesh *m, lce_diag *d)
             int32_t v = m->tet[t][j];
             if (v < 0 || v >= m->n_nodes)
                 return lce_diag_set(d, LCE_ERR_RANGE,
-                                    "mesh: tet %ld vertex %d is node %ld, "
-                                    "outside 0..%ld", (long)t, j, (long)v,
-                                    (long)m->n_nodes - 1);
+                                    "%s: tet %ld vertex %d is node %ld, "
+                                    "outside 0..%ld", name, (long)t, j,
+                                    (long)v, (long)m->n_nodes - 1);
             s_start[v + 1]++;
         }
     }
@@ -371,15 +397,27 @@ int lce_mesh_build_adjacency(lce_mesh *m, lce_diag *d)
                 int32_t u = s_inc[p];
                 if (u == t || face_local(m, u, f) < 0)
                     continue;
-                if (tet_has(m, u, m->tet[t][k]))
+                if (tet_has(m, u, m->tet[t][k])) {
+                    if (bad != NULL) {
+                        bad[0] = t;
+                        bad[1] = u;
+                    }
                     return lce_diag_set(d, LCE_ERR_GEOMETRY,
-                                        "mesh: tets %ld and %ld have the same "
-                                        "four nodes", (long)t, (long)u);
-                if (found >= 0)
+                                        "%s: tets %ld and %ld have the same "
+                                        "four nodes", name, (long)t, (long)u);
+                }
+                if (found >= 0) {
+                    if (bad != NULL) {
+                        bad[0] = t;
+                        bad[1] = found;
+                        bad[2] = u;
+                    }
                     return lce_diag_set(d, LCE_ERR_GEOMETRY,
-                                        "mesh: face %d of tet %ld is shared by "
-                                        "tets %ld and %ld (non-manifold)", k,
-                                        (long)t, (long)found, (long)u);
+                                        "%s: face %d of tet %ld is shared by "
+                                        "tets %ld and %ld (non-manifold)",
+                                        name, k, (long)t, (long)found,
+                                        (long)u);
+                }
                 found = u;
             }
             m->adj[t][k] = found;
@@ -564,13 +602,17 @@ int lce_mesh_write(const lce_mesh *m, const char *path, lce_diag *d)
                             tmp);
     }
     if (rename(tmp, path) != 0) {
-        /* Some systems refuse to rename over an existing file. */
+#ifdef _WIN32
+        /* Windows refuses to rename over an existing file; POSIX replaces
+         * it atomically, and there a failure (PATH a directory, say) must
+         * not remove PATH. */
         remove(path);
-        if (rename(tmp, path) != 0) {
-            remove(tmp);
-            return lce_diag_set(d, LCE_ERR_IO, "%s: cannot rename %s to it",
-                                path, tmp);
-        }
+        if (rename(tmp, path) == 0)
+            return LCE_OK;
+#endif
+        remove(tmp);
+        return lce_diag_set(d, LCE_ERR_IO, "%s: cannot rename %s to it (a "
+                            "directory, or not writable?)", path, tmp);
     }
     return LCE_OK;
 }
@@ -661,7 +703,8 @@ static int decode_body(lce_mesh *m, stream *s, const char *name, size_t want,
 {
     unsigned char b[GROUP_BYTES];
     int32_t i;
-    int g;
+    int g, bad_g = -1;
+    size_t bad_at = 0;   /* offset in the record of the first bad byte */
     uint32_t crc;
     for (g = 0; g < m->n_groups; g++) {
         size_t k, len;
@@ -675,16 +718,20 @@ static int decode_body(lce_mesh *m, stream *s, const char *name, size_t want,
                 len = k;
                 break;
             }
-        /* Deferred to after the CRC: remember bad names as all-0xFF. */
+        memset(m->groups[g].name, 0, LCE_GROUP_NAME);
+        /* Reported after the CRC (the first bad record): no NUL in the
+         * first 48 bytes (bad_at 0), or a non-zero pad byte. */
         if (len >= LCE_GROUP_NAME) {
-            memset(m->groups[g].name, 0xFF, LCE_GROUP_NAME);
-        } else {
-            memcpy(m->groups[g].name, b + 8, len);
-            memset(m->groups[g].name + len, 0, LCE_GROUP_NAME - len);
-            for (k = len; k < GROUP_NAME_BYTES; k++)
-                if (b[8 + k] != 0)
-                    memset(m->groups[g].name, 0xFF, LCE_GROUP_NAME);
+            if (bad_g < 0)
+                bad_g = g;
+            continue;
         }
+        memcpy(m->groups[g].name, b + 8, len);
+        for (k = len; k < GROUP_NAME_BYTES; k++)
+            if (b[8 + k] != 0 && bad_g < 0) {
+                bad_g = g;
+                bad_at = 8 + k;
+            }
     }
     for (i = 0; i < m->n_nodes; i++) {
         if (in(s, b, 24) != 0)
@@ -727,12 +774,15 @@ static int decode_body(lce_mesh *m, stream *s, const char *name, size_t want,
         return lce_diag_set(d, LCE_ERR_CORRUPT,
                             "%s: checksum mismatch (file CRC-32 at offset "
                             "%lu)", name, (unsigned long)(want - 4));
-    for (g = 0; g < m->n_groups; g++)
-        if ((unsigned char)m->groups[g].name[0] == 0xFFu)
-            return lce_diag_set(d, LCE_ERR_FORMAT,
-                                "%s: group %d name is not NUL-terminated "
-                                "within %d bytes and NUL-padded", name, g,
-                                LCE_GROUP_NAME);
+    if (bad_g >= 0 && bad_at == 0)
+        return lce_diag_set(d, LCE_ERR_FORMAT,
+                            "%s: group %d name is not NUL-terminated within "
+                            "%d bytes", name, bad_g, LCE_GROUP_NAME);
+    if (bad_g >= 0)
+        return lce_diag_set(d, LCE_ERR_FORMAT,
+                            "%s: group %d name is not NUL-padded (byte %lu "
+                            "of the record is not zero)", name, bad_g,
+                            (unsigned long)bad_at);
     return lce_mesh_validate(m, name, d);
 }
 

@@ -44,6 +44,8 @@ static int32_t s_sidx[LCE_MAX_NODES];  /* ... and their file indices */
 static int32_t s_new[LCE_MAX_NODES];   /* compacted index, or -1 */
 static entity s_ent[LCE_MSH_MAX_ENTITIES];
 static long s_phys_tag[LCE_MAX_GROUPS];
+static long long s_tet_elem[LCE_MAX_TETS];  /* gmsh element of kept tet t */
+static long s_tet_line[LCE_MAX_TETS];       /* ... and its line */
 
 typedef struct reader {
     FILE *f;
@@ -118,6 +120,15 @@ static int end_of_token(char c)
     return c == 0 || c == ' ' || c == '\t';
 }
 
+/* Length of the token at p->cur for a message (at most 30 bytes). */
+static int token_len(const reader *p)
+{
+    int n = 0;
+    while (n < 30 && !end_of_token(p->cur[n]))
+        n++;
+    return n;
+}
+
 /* Next integer token in [lo, hi]. */
 static int get_ll(reader *p, long long lo, long long hi, long long *v,
                   const char *what)
@@ -136,8 +147,8 @@ static int get_ll(reader *p, long long lo, long long hi, long long *v,
                             what);
     if (errno == ERANGE || x < lo || x > hi)
         return lce_diag_set(p->d, LCE_ERR_RANGE,
-                            "%s:%ld: %s %.30s outside %lld..%lld", p->path,
-                            p->line, what, p->cur, lo, hi);
+                            "%s:%ld: %s %.*s outside %lld..%lld", p->path,
+                            p->line, what, token_len(p), p->cur, lo, hi);
     p->cur = end;
     *v = x;
     return LCE_OK;
@@ -171,8 +182,8 @@ static int get_d(reader *p, double *v, const char *what)
     /* ERANGE on underflow leaves a tiny value: harmless; overflow is not */
     if (!isfinite(x) || (errno == ERANGE && fabs(x) > 1.0))
         return lce_diag_set(p->d, LCE_ERR_RANGE,
-                            "%s:%ld: %s %.30s is not a finite number",
-                            p->path, p->line, what, p->cur);
+                            "%s:%ld: %s %.*s is not a finite number",
+                            p->path, p->line, what, token_len(p), p->cur);
     p->cur = end;
     *v = x;
     return LCE_OK;
@@ -246,7 +257,7 @@ static int read_physical_names(reader *p)
     for (i = 0; rc == LCE_OK && i < n; i++) {
         long dim, tag;
         char *q, *e;
-        int g;
+        int g, k;
         rc = need_line(p, "$PhysicalNames");
         if (rc == LCE_OK)
             rc = get_l(p, 0, 3, &dim, "physical dimension");
@@ -274,6 +285,13 @@ static int read_physical_names(reader *p)
             break;
         memset(p->m->groups[g].name, 0, LCE_GROUP_NAME);
         memcpy(p->m->groups[g].name, q + 1, (size_t)(e - (q + 1)));
+        k = lce_mesh_name_bad_byte(p->m->groups[g].name);
+        if (k >= 0)
+            return lce_diag_set(p->d, LCE_ERR_PARSE,
+                                "%s:%ld: physical name has byte 0x%02x at %d "
+                                "(names are printable ASCII, 0x20..0x7e)",
+                                p->path, p->line,
+                                (unsigned)(unsigned char)q[1 + k], k);
         p->cur = e + 1;
         rc = expect_end(p);
     }
@@ -519,13 +537,36 @@ static int read_nodes(reader *p)
 /* ---- elements ---- */
 
 /* Dimension of gmsh element type t (MSH 2.2 needs it to find the physical
- * group), or -1 if unknown. */
+ * group), or -1 if gmsh defines no such type: the MSH_* numbers 1..140 of
+ * gmsh's GmshDefines.h (4.x), which leaves 76..78 unused. */
 static int type_dim(long t)
 {
-    static const signed char dim[32] = {
-        -1, 1, 2, 2, 3, 3, 3, 3, 1, 2, 2, 3, 3, 3, 3, 0,
-        2,  3, 3, 3, 2, 2, 2, 2, 2, 2, 1, 1, 1, 3, 3, 3};
-    return t >= 0 && t < 32 ? dim[t] : -1;
+    static const signed char dim[LCE_MSH_GMSH_TYPES + 1] = {
+        -1, 1, 2, 2, 3, 3, 3, 3, 1, 2, 2, 3, 3, 3, 3, 0,   /* 0..15 */
+        2,  3, 3, 3, 2, 2, 2, 2, 2, 2, 1, 1, 1, 3, 3, 3,   /* 16..31 */
+        3,  3, 2, 3, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2,   /* 32..47 */
+        2,  2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 1, 1,   /* 48..63 */
+        1,  1, 1, 1, 2, 2, 1, 3, 3, 3, 3, 3, -1, -1, -1, 3, /* 64..79 */
+        3,  3, 3, 3, 1, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 3,   /* 80..95 */
+        3,  3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3,   /* 96..111 */
+        3,  3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3,   /* 112..127 */
+        3,  3, 3, 3, 3, 0, 1, 2, 3, 3, 2, 3, 3};           /* 128..140 */
+    return t >= 0 && t <= LCE_MSH_GMSH_TYPES ? dim[t] : -1;
+}
+
+/* Refuses a type number gmsh does not define, in both formats: element
+ * etag (MSH 2.2), or the element block on this line (etag 0, MSH 4.1). */
+static int type_known(reader *p, long type, long long etag)
+{
+    if (type_dim(type) >= 0)
+        return LCE_OK;
+    if (etag > 0)
+        return lce_diag_set(p->d, LCE_ERR_PARSE,
+                            "%s:%ld: element %lld has unknown type %ld",
+                            p->path, p->line, etag, type);
+    return lce_diag_set(p->d, LCE_ERR_PARSE,
+                        "%s:%ld: element block has unknown type %ld",
+                        p->path, p->line, type);
 }
 
 /* Keeps one tet: node tags, orientation, degeneracy, 2.2 duplicates. */
@@ -580,6 +621,8 @@ static int add_tet(reader *p, long long etag, const int32_t v[4], int group,
             p->r->flipped++;
     }
     m->tet_group[m->n_tets] = group;
+    s_tet_elem[m->n_tets] = etag;
+    s_tet_line[m->n_tets] = p->line;
     m->n_tets++;
     if (p->r != NULL)
         p->r->tets++;
@@ -630,7 +673,7 @@ static int element_nodes(reader *p, long long etag, long type, int group,
         return add_tet(p, etag, v, group, mask);
     }
     if (p->r != NULL)
-        p->r->skipped[type < LCE_MSH_MAX_TYPES ? type : 0]++;
+        p->r->skipped[type]++;   /* type_known: 1..LCE_MSH_GMSH_TYPES */
     return LCE_OK;
 }
 
@@ -674,10 +717,8 @@ static int read_elements(reader *p)
                             "element tag");
             if (rc == LCE_OK)
                 rc = get_l(p, 1, 1000, &type, "element type");
-            if (rc == LCE_OK && type_dim(type) < 0)
-                rc = lce_diag_set(p->d, LCE_ERR_PARSE,
-                                  "%s:%ld: element %lld has unknown type %ld",
-                                  p->path, p->line, etag, type);
+            if (rc == LCE_OK)
+                rc = type_known(p, type, etag);
             if (rc == LCE_OK)
                 rc = get_l(p, 0, 64, &ntags, "number of tags");
             for (j = 0; rc == LCE_OK && j < ntags; j++) {
@@ -724,12 +765,21 @@ static int read_elements(reader *p)
             if (rc == LCE_OK)
                 rc = get_l(p, 1, 1000, &type, "element type");
             if (rc == LCE_OK)
+                rc = type_known(p, type, 0);
+            if (rc == LCE_OK)
                 rc = get_l(p, 0, n - done, &cnt, "elements in block");
             if (rc == LCE_OK)
                 rc = expect_end(p);
             if (rc != LCE_OK)
                 break;
+            /* its physical groups come from the entity: without it they
+             * would be lost without a word */
             e = entity_find(p, edim, etag);
+            if (e == NULL)
+                return lce_diag_set(p->d, LCE_ERR_PARSE,
+                                    "%s:%ld: element block entity %lld of "
+                                    "dimension %ld is not in $Entities",
+                                    p->path, p->line, etag, edim);
             for (i = 0; rc == LCE_OK && i < cnt; i++) {
                 long long el;
                 rc = need_line(p, "$Elements");
@@ -737,8 +787,7 @@ static int read_elements(reader *p)
                     rc = get_ll(p, 1, 0x7FFFFFFFFFFFFFFFLL, &el,
                                 "element tag");
                 if (rc == LCE_OK)
-                    rc = element_nodes(p, el, type, e ? e->first : -1,
-                                       e ? e->mask : 0u);
+                    rc = element_nodes(p, el, type, e->first, e->mask);
             }
             done += cnt;
         }
@@ -842,6 +891,35 @@ static int compact(reader *p)
     return LCE_OK;
 }
 
+/* Builds the adjacency; a duplicated or non-manifold tet is named by its
+ * gmsh element and line (the last of the tets involved, in file order). */
+static int adjacency(reader *p)
+{
+    int32_t bad[3], s;
+    int n, i, j;
+    int rc = lce_mesh_build_adjacency_named(p->m, p->path, bad, p->d);
+    if (rc == LCE_OK || bad[0] < 0)
+        return rc;
+    n = bad[2] < 0 ? 2 : 3;
+    for (i = 1; i < n; i++)   /* kept tets are in file order: sort */
+        for (j = i; j > 0 && bad[j - 1] > bad[j]; j--) {
+            s = bad[j];
+            bad[j] = bad[j - 1];
+            bad[j - 1] = s;
+        }
+    if (n == 2)
+        return lce_diag_set(p->d, rc, "%s:%ld: element %lld has the same "
+                            "four nodes as element %lld (line %ld)", p->path,
+                            s_tet_line[bad[1]], s_tet_elem[bad[1]],
+                            s_tet_elem[bad[0]], s_tet_line[bad[0]]);
+    return lce_diag_set(p->d, rc, "%s:%ld: element %lld shares a face with "
+                        "elements %lld (line %ld) and %lld (line %ld): three "
+                        "tets on one face (non-manifold)", p->path,
+                        s_tet_line[bad[2]], s_tet_elem[bad[2]],
+                        s_tet_elem[bad[0]], s_tet_line[bad[0]],
+                        s_tet_elem[bad[1]], s_tet_line[bad[1]]);
+}
+
 static int read_all(reader *p)
 {
     int rc = next_line(p);
@@ -884,7 +962,7 @@ static int read_all(reader *p)
                             "file", p->path);
     rc = compact(p);
     if (rc == LCE_OK)
-        rc = lce_mesh_build_adjacency(p->m, p->d);
+        rc = adjacency(p);
     if (rc == LCE_OK)
         rc = lce_mesh_validate(p->m, p->path, p->d);
     return rc;

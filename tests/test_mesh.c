@@ -8,6 +8,7 @@
 
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "lce/mesh.h"
@@ -164,6 +165,12 @@ static void test_round_trip(void)
     /* a buffer one byte short is refused, nothing half-written matters */
     ENSURE(lce_mesh_write_buffer(&ma, buf, n - 1, &n, &diag) ==
            LCE_ERR_CAPACITY);
+    /* a name with a control byte is not written */
+    ma.groups[1].name[2] = '\n';
+    ENSURE(lce_mesh_write_buffer(&ma, buf, sizeof buf, &n, &diag) ==
+           LCE_ERR_FORMAT);
+    ENSURE(strcmp(diag.msg, "mesh: group 1 name has byte 0x0a at 2 (names "
+                  "are printable ASCII, 0x20..0x7e)") == 0);
 }
 
 /* The committed fixture against hard-coded offsets of meshes/README.md. */
@@ -360,9 +367,20 @@ static void test_evil_files(void)
     ENSURE(evil_read(n, LCE_ERR_RANGE, "tet 1 group 4"));
     /* group name without NUL in 48 bytes; junk after the NUL; dim 7 */
     memcpy(evil, buf, n); memset(evil + 200, 'a', 56); fix_crcs(evil, n);
-    ENSURE(evil_read(n, LCE_ERR_FORMAT, "group 2 name"));
+    ENSURE(evil_read(n, LCE_ERR_FORMAT,
+                     "group 2 name is not NUL-terminated within 48 bytes"));
     memcpy(evil, buf, n); evil[250] = 'z'; fix_crcs(evil, n);
-    ENSURE(evil_read(n, LCE_ERR_FORMAT, "group 2 name"));
+    ENSURE(evil_read(n, LCE_ERR_FORMAT, "group 2 name is not NUL-padded "
+                     "(byte 58 of the record is not zero)"));
+    /* names are printable ASCII: 0xFF first (once taken for the reader's
+     * own bad-name marker), an escape, DEL */
+    memcpy(evil, buf, n); evil[200] = (unsigned char)0xFF; fix_crcs(evil, n);
+    ENSURE(evil_read(n, LCE_ERR_FORMAT, "evil: group 2 name has byte 0xff at "
+                     "0 (names are printable ASCII, 0x20..0x7e)"));
+    memcpy(evil, buf, n); evil[201] = 0x1B; fix_crcs(evil, n);
+    ENSURE(evil_read(n, LCE_ERR_FORMAT, "group 2 name has byte 0x1b at 1"));
+    memcpy(evil, buf, n); evil[203] = 0x7F; fix_crcs(evil, n);
+    ENSURE(evil_read(n, LCE_ERR_FORMAT, "group 2 name has byte 0x7f at 3"));
     memcpy(evil, buf, n); set32(evil + 196, 7); fix_crcs(evil, n);
     ENSURE(evil_read(n, LCE_ERR_RANGE, "dimension 7"));
     /* duplicate group names */
@@ -499,15 +517,18 @@ static void test_msh_odd(void)
     ENSURE_REL(lce_mesh_volume(&ma), 0.5e-9, 1e-12);
 }
 
-/* Writes text to a scratch .msh and converts it; returns the code. */
-static int msh_text(const char *text)
+/* Writes text to a scratch .msh and converts it (report into r, which may
+ * be NULL); returns the code. */
+static int msh_text_r(const char *text, lce_msh_report *r)
 {
     char p[512];
     path_of(p, sizeof p, lce_test_tmp, "t.msh");
     if (!spit(p, text, strlen(text)))
         return 99;
-    return lce_msh_read(&ma, p, NULL, &diag);
+    return lce_msh_read(&ma, p, r, &diag);
 }
+
+static int msh_text(const char *text) { return msh_text_r(text, NULL); }
 
 #define HEAD22 "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"
 #define NODES22 "$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n"
@@ -596,6 +617,225 @@ static void test_msh_errors(void)
         }
         ENSURE(ok == 1);      /* only the complete file ($EndElements ...) */
         ENSURE(bad == 122);   /* 123 lines in the file */
+    }
+}
+
+/* diag.msg ends with "/t.msh" + tail: the whole message after the path. */
+static int msg_is(const char *tail)
+{
+    size_t n = strlen(diag.msg), k = strlen(tail);
+    if (n >= k + 6 && strcmp(diag.msg + n - k, tail) == 0 &&
+        strncmp(diag.msg + n - k - 6, "/t.msh", 6) == 0)
+        return 1;
+    fprintf(stderr, "  got '%s', wanted '.../t.msh%s'\n", diag.msg, tail);
+    return 0;
+}
+
+/* A one-tet MSH 4.1 file; BLOCK is its element block header (line 22). */
+#define MSH41(BLOCK)                                                       \
+    "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"                               \
+    "$Entities\n0 0 0 1\n1 0 0 0 1 1 1 1 3 0\n$EndEntities\n"             \
+    "$Nodes\n1 4 1 4\n3 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"  \
+    "$EndNodes\n$Elements\n1 1 1 1\n" BLOCK "\n1 1 2 3 4\n$EndElements\n"
+#define NODES22_6 "$Nodes\n6\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n"       \
+    "5 1 1 1\n6 2 2 2\n$EndNodes\n"
+
+/* The refusals added after the review of the converter: every message
+ * names the file and line and quotes only the offending token. */
+static void test_msh_refusals(void)
+{
+    lce_msh_report r;
+    /* the 4.1 file itself is good: the group comes from entity 1 */
+    ENSURE(msh_text(MSH41("3 1 4 1")) == LCE_OK);
+    ENSURE(ma.n_tets == 1 && ma.n_groups == 1 && ma.tet_group[0] == 0);
+    ENSURE(strcmp(ma.groups[0].name, "physical_3_3") == 0);
+    /* an unknown type is refused in 4.1 as in 2.2 (76..78: unused) */
+    ENSURE(msh_text(MSH41("3 1 77 1")) == LCE_ERR_PARSE);
+    ENSURE(msg_is(":22: element block has unknown type 77"));
+    ENSURE(ma.n_tets == 0);
+    ENSURE(msh_text(HEAD22 NODES22 "$Elements\n1\n1 76 2 0 1 1 2 3 4\n"
+                    "$EndElements\n") == LCE_ERR_PARSE);
+    ENSURE(msg_is(":13: element 1 has unknown type 76"));
+    ENSURE(msh_text(HEAD22 NODES22 "$Elements\n1\n1 141 2 0 1 1\n"
+                    "$EndElements\n") == LCE_ERR_PARSE);
+    ENSURE(msg_is(":13: element 1 has unknown type 141"));
+    /* a known type above 31 (84, a 1-node line of dimension 1) is skipped
+     * in both, its node tagged with its group of dimension 1 */
+    ENSURE(msh_text_r(HEAD22 NODES22 "$Elements\n2\n1 4 2 0 1 1 2 3 4\n"
+                      "2 84 2 5 1 2\n$EndElements\n", &r) == LCE_OK);
+    ENSURE(r.skipped[84] == 1 && ma.n_groups == 1 && ma.groups[0].dim == 1);
+    ENSURE(strcmp(ma.groups[0].name, "physical_1_5") == 0);
+    ENSURE(ma.node_tags[1] == 1u && ma.node_tags[0] == 0u);
+    /* a block whose entity $Entities does not list would lose its groups */
+    ENSURE(msh_text(MSH41("3 2 4 1")) == LCE_ERR_PARSE);
+    ENSURE(msg_is(":22: element block entity 2 of dimension 3 is not in "
+                  "$Entities"));
+    ENSURE(msh_text(MSH41("2 1 4 1")) == LCE_ERR_PARSE);
+    ENSURE(msg_is(":22: element block entity 1 of dimension 2 is not in "
+                  "$Entities"));
+    /* range errors quote the token, not the rest of the line */
+    ENSURE(msh_text(HEAD22 NODES22 "$Elements\n1\n1 0 2 0 1 1 2 3 4\n"
+                    "$EndElements\n") == LCE_ERR_RANGE);
+    ENSURE(msg_is(":13: element type 0 outside 1..1000"));
+    ENSURE(msh_text(HEAD22 "$Nodes\n1\n1 0 0 1e999 7\n$EndNodes\n") ==
+           LCE_ERR_RANGE);
+    ENSURE(msg_is(":6: z coordinate 1e999 is not a finite number"));
+    /* a tet repeated later, three tets on one face: gmsh element and line */
+    ENSURE(msh_text(HEAD22 NODES22_6 "$Elements\n3\n1 4 2 0 1 1 2 3 4\n"
+                    "2 4 2 0 1 2 3 4 5\n3 4 2 0 1 4 3 2 1\n$EndElements\n")
+           == LCE_ERR_GEOMETRY);
+    ENSURE(msg_is(":17: element 3 has the same four nodes as element 1 "
+                  "(line 15)"));
+    ENSURE(ma.n_tets == 0);
+    ENSURE(msh_text(HEAD22 NODES22_6 "$Elements\n3\n1 4 2 0 1 1 2 3 4\n"
+                    "2 4 2 0 1 2 3 4 5\n3 4 2 0 1 2 3 4 6\n$EndElements\n")
+           == LCE_ERR_GEOMETRY);
+    ENSURE(msg_is(":17: element 3 shares a face with elements 1 (line 15) "
+                  "and 2 (line 16): three tets on one face (non-manifold)"));
+    /* group names: printable ASCII (lce info prints them; 0xFF once
+     * converted and then read as the reader's bad-name marker) */
+    ENSURE(msh_text(HEAD22 "$PhysicalNames\n1\n3 1 \"\xff" "cube\"\n"
+                    "$EndPhysicalNames\n") == LCE_ERR_PARSE);
+    ENSURE(msg_is(":6: physical name has byte 0xff at 0 (names are "
+                  "printable ASCII, 0x20..0x7e)"));
+    ENSURE(msh_text(HEAD22 "$PhysicalNames\n1\n3 1 \"a\tb\"\n"
+                    "$EndPhysicalNames\n") == LCE_ERR_PARSE);
+    ENSURE(msg_is(":6: physical name has byte 0x09 at 1 (names are "
+                  "printable ASCII, 0x20..0x7e)"));
+    ENSURE(msh_text(HEAD22 "$PhysicalNames\n1\n3 1 \"caf\xc3\xa9\"\n"
+                    "$EndPhysicalNames\n") == LCE_ERR_PARSE);
+    ENSURE(msg_is(":6: physical name has byte 0xc3 at 3 (names are "
+                  "printable ASCII, 0x20..0x7e)"));
+}
+
+/* --- the msh2lce program itself (exit codes, stdout) --- */
+
+static char m2l_out[4096], m2l_err[2048];
+
+/* Reads a scratch file of lce_test_tmp into b (a string). */
+static void slurp_tmp(const char *name, char *b, size_t cap)
+{
+    char p[512];
+    size_t n;
+    path_of(p, sizeof p, lce_test_tmp, name);
+    n = slurp(p, (unsigned char *)b, cap - 1);
+    b[n] = 0;
+}
+
+/* Runs the built converter (BUILD/msh2lce, next to lce_test_tmp) through
+ * the shell with ARGS, stdout into m2l_out (or to stdout_to if not NULL),
+ * stderr into m2l_err.  Returns its exit code; -1 where there is no
+ * msh2lce (the asan / valgrind builds make lce_test alone) or no shell. */
+static int msh2lce(const char *args, const char *stdout_to)
+{
+    char exe[512], cmd[2048], rc[32];
+    FILE *f;
+    snprintf(exe, sizeof exe, "%s/../msh2lce", lce_test_tmp);
+    f = fopen(exe, "rb");
+    if (f == NULL || system(NULL) == 0) {
+        if (f != NULL)
+            fclose(f);
+        fprintf(stderr, "  (no %s: msh2lce checks skipped)\n", exe);
+        return -1;
+    }
+    fclose(f);
+    snprintf(cmd, sizeof cmd,
+             "%s %s >%s%s 2>%s/m2l_err.txt; echo $? >%s/m2l_rc.txt", exe,
+             args, stdout_to != NULL ? "" : lce_test_tmp,
+             stdout_to != NULL ? stdout_to : "/m2l_out.txt", lce_test_tmp,
+             lce_test_tmp);
+    (void)system(cmd);
+    slurp_tmp("m2l_out.txt", m2l_out, sizeof m2l_out);
+    slurp_tmp("m2l_err.txt", m2l_err, sizeof m2l_err);
+    slurp_tmp("m2l_rc.txt", rc, sizeof rc);
+    return rc[0] >= '0' && rc[0] <= '9' ? atoi(rc) : -2;
+}
+
+/* m2l_err is exactly "msh2lce: " + tail + newline: one line. */
+static int err_is(const char *tail)
+{
+    size_t k = strlen(tail);
+    if (strncmp(m2l_err, "msh2lce: ", 9) == 0 &&
+        strncmp(m2l_err + 9, tail, k) == 0 && strcmp(m2l_err + 9 + k, "\n")
+        == 0)
+        return 1;
+    fprintf(stderr, "  got '%s', wanted 'msh2lce: %s'\n", m2l_err, tail);
+    return 0;
+}
+
+static int exists(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f != NULL)
+        fclose(f);
+    return f != NULL;
+}
+
+/* Exit codes as lce's (0, 2 bad input or usage, 3 I/O); one-line errors
+ * naming the argument; nothing replaced or half-written on failure. */
+static void test_msh2lce_cli(void)
+{
+    char args[1400], out[512], dir[512], probe[1200];
+    const char *cube = "tests/fixtures/cube_msh41.msh";
+    if (msh2lce("--help", NULL) < 0)
+        return;
+    ENSURE(msh2lce("--help", NULL) == 0);
+    ENSURE(strncmp(m2l_out, "usage: msh2lce [--no-reorder] IN.msh OUT.lcem",
+                   45) == 0 && m2l_err[0] == 0);
+    path_of(out, sizeof out, lce_test_tmp, "cli.lcem");
+    snprintf(args, sizeof args, "%s %s", cube, out);
+    ENSURE(msh2lce(args, NULL) == 0);
+    ENSURE(strstr(m2l_out, "kept 24 linear tets") != NULL && m2l_err[0] == 0);
+    ENSURE(lce_mesh_read(&mb, out, &diag) == LCE_OK && mb.n_tets == 24);
+    /* usage: one line naming the argument */
+    ENSURE(msh2lce("-x a b", NULL) == 2);
+    ENSURE(err_is("unknown option '-x' (see msh2lce --help)"));
+    snprintf(args, sizeof args, "%s -o", cube);
+    ENSURE(msh2lce(args, NULL) == 2);
+    ENSURE(err_is("unknown option '-o' (see msh2lce --help)"));
+    ENSURE(!exists("-o"));
+    ENSURE(msh2lce("a b c", NULL) == 2);
+    ENSURE(err_is("unexpected argument 'c' (see msh2lce --help)"));
+    ENSURE(msh2lce(cube, NULL) == 2);
+    ENSURE(err_is("no OUT.lcem given (see msh2lce --help)"));
+    ENSURE(msh2lce("--bench-order x.msh 0", NULL) == 2);
+    ENSURE(err_is("REPEATS must be an integer in 1..100000, not '0' (see "
+                  "msh2lce --help)"));
+    /* bad input 2, a file that cannot be read or written 3 */
+    snprintf(args, sizeof args, "no/such.msh %s", out);
+    ENSURE(msh2lce(args, NULL) == 3);
+    ENSURE(err_is("no/such.msh: cannot open"));
+    ENSURE(msh_text(HEAD22 NODES22 "$Elements\n1\n1 77 2 0 1 1 2 3 4\n"
+                    "$EndElements\n") == LCE_ERR_PARSE);
+    snprintf(args, sizeof args, "%s/t.msh %s", lce_test_tmp, out);
+    ENSURE(msh2lce(args, NULL) == 2);
+    ENSURE(strstr(m2l_err, "/t.msh:13: element 1 has unknown type 77\n") !=
+           NULL && strchr(m2l_err, '\n') == strrchr(m2l_err, '\n'));
+    snprintf(args, sizeof args, "%s %s/no/such/dir/x.lcem", cube,
+             lce_test_tmp);
+    ENSURE(msh2lce(args, NULL) == 3);
+    ENSURE(strstr(m2l_err, "/no/such/dir/x.lcem.tmp: cannot open for "
+                  "writing\n") != NULL);
+    /* an existing directory as OUT: refused, the directory stays, no .tmp
+     * (the rename fallback used to remove it and put the mesh there) */
+    path_of(dir, sizeof dir, lce_test_tmp, "emptyd");
+    snprintf(args, sizeof args, "mkdir -p %s", dir);
+    (void)system(args);
+    snprintf(args, sizeof args, "%s %s", cube, dir);
+    ENSURE(msh2lce(args, NULL) == 3);
+    snprintf(probe, sizeof probe, "%s: cannot rename %s.tmp to it (a "
+             "directory, or not writable?)", dir, dir);
+    ENSURE(err_is(probe));
+    snprintf(probe, sizeof probe, "%s/probe", dir);
+    ENSURE(spit(probe, "x", 1) && remove(probe) == 0);   /* still a dir */
+    snprintf(probe, sizeof probe, "%s.tmp", dir);
+    ENSURE(!exists(probe));
+    /* a report that cannot be written is an I/O error */
+    if (exists("/dev/full")) {
+        snprintf(args, sizeof args, "%s %s", cube, out);
+        ENSURE(msh2lce(args, "/dev/full") == 3);
+        ENSURE(err_is("cannot write to standard output"));
+        ENSURE(msh2lce("--help", "/dev/full") == 3);
     }
 }
 
@@ -744,6 +984,8 @@ const lce_test_case lce_suite_mesh[] = {
     {"msh_cube_both_versions", test_msh_cube_both_versions},
     {"msh_odd", test_msh_odd},
     {"msh_errors", test_msh_errors},
+    {"msh_refusals", test_msh_refusals},
+    {"msh2lce_cli", test_msh2lce_cli},
     {"reorder", test_reorder},
     {"adjacency_rebuild", test_adjacency_rebuild},
     {"info", test_info},

@@ -6,9 +6,12 @@
  *
  * The work is in src/msh_read.c and src/mesh_order.c; this file is the
  * command line, the report on stdout, and the element-loop benchmark that
- * measures what the reordering buys (tools/README.md).
+ * measures what the reordering buys (tools/README.md).  Exit codes are
+ * lce's (meshes/scenes/README.md): 0 done, 2 usage or bad input, 3 a file
+ * (or stdout) cannot be read or written.
  */
 #include "lce/msh.h"
+#include "lce/scene.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,11 +21,43 @@
 static lce_mesh mesh;
 static double fx[LCE_MAX_NODES], fy[LCE_MAX_NODES], fz[LCE_MAX_NODES];
 
-static void usage(void)
+static const char help_text[] =
+    "usage: msh2lce [--no-reorder] IN.msh OUT.lcem\n"
+    "       msh2lce --bench-order IN.msh [REPEATS]\n"
+    "       msh2lce --help\n"
+    "converts a gmsh MSH 2.2 / 4.1 ASCII mesh to .lcem (tools/README.md);\n"
+    "exit codes: 0 done, 2 usage or bad input, 3 a file cannot be read or "
+    "written\n";
+
+/* A usage error: one line naming what is wrong; exit code 2. */
+static int usage_error(const char *fmt, const char *arg)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 0)))
+#endif
+    ;
+static int usage_error(const char *fmt, const char *arg)
 {
-    fprintf(stderr,
-            "usage: msh2lce [--no-reorder] IN.msh OUT.lcem\n"
-            "       msh2lce --bench-order IN.msh [REPEATS]\n");
+    fputs("msh2lce: ", stderr);
+    fprintf(stderr, fmt, arg);
+    fputs(" (see msh2lce --help)\n", stderr);
+    return LCE_EXIT_USAGE;
+}
+
+/* The exit code, after checking that the report reached stdout. */
+static int finish(int code)
+{
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "msh2lce: cannot write to standard output\n");
+        return code == LCE_EXIT_OK ? LCE_EXIT_IO : code;
+    }
+    return code;
+}
+
+/* Refuses rc with its one-line message; the exit code. */
+static int fail(int rc, const lce_diag *d)
+{
+    fprintf(stderr, "msh2lce: %s\n", d->msg);
+    return lce_cli_exit_code(rc);
 }
 
 static void print_report(const char *in, const lce_msh_report *r)
@@ -41,9 +76,6 @@ static void print_report(const char *in, const lce_msh_report *r)
                    t == 1 ? " (2-node line)"
                    : t == 2 ? " (3-node triangle)"
                    : t == 15 ? " (point)" : "");
-    if (r->skipped[0] > 0)
-        printf("skipped %ld elements of gmsh types >= %d\n", r->skipped[0],
-               LCE_MSH_MAX_TYPES);
 }
 
 /* The element loop of an explicit step, stripped to its memory traffic:
@@ -85,10 +117,8 @@ static int bench(const char *in, int repeats)
     lce_diag d;
     double chk, s;
     int rc = lce_msh_read(&mesh, in, NULL, &d);
-    if (rc != LCE_OK) {
-        fprintf(stderr, "msh2lce: %s\n", d.msg);
-        return 1;
-    }
+    if (rc != LCE_OK)
+        return fail(rc, &d);
     printf("%s: %ld nodes, %ld tets, %d passes per order\n", in,
            (long)mesh.n_nodes, (long)mesh.n_tets, repeats);
     printf("%-8s %12s %12s %14s\n", "order", "ns/tet", "Mtets/s",
@@ -110,56 +140,67 @@ static int bench(const char *in, int repeats)
                1e9 * s / mesh.n_tets, 1e-6 * mesh.n_tets / s,
                lce_mesh_mean_span(&mesh));
     }
-    if (rc != LCE_OK) {
-        fprintf(stderr, "msh2lce: %s\n", d.msg);
-        return 1;
-    }
-    return 0;
+    if (rc != LCE_OK)
+        return fail(rc, &d);
+    return LCE_EXIT_OK;
 }
 
 int main(int argc, char **argv)
 {
     lce_msh_report r;
     lce_diag d;
-    int reorder = 1, a = 1, rc;
-    if (argc >= 3 && strcmp(argv[1], "--bench-order") == 0) {
-        int repeats = 20;
-        if (argc == 4) {
-            char *end;
-            long v = strtol(argv[3], &end, 10);
-            if (*end != 0 || v < 1 || v > 100000) {
-                usage();
-                return 2;
-            }
-            repeats = (int)v;
-        } else if (argc != 3) {
-            usage();
-            return 2;
+    const char *arg[2];
+    int reorder = 1, bench_mode = 0, n = 0, a, rc;
+    for (a = 1; a < argc; a++) {
+        const char *s = argv[a];
+        if (strcmp(s, "--help") == 0 || strcmp(s, "-h") == 0) {
+            fputs(help_text, stdout);
+            return finish(LCE_EXIT_OK);
+        } else if (strcmp(s, "--no-reorder") == 0) {
+            reorder = 0;
+        } else if (strcmp(s, "--bench-order") == 0) {
+            bench_mode = 1;
+        } else if (s[0] == '-') {
+            /* also keeps "msh2lce in.msh -o" from writing a file "-o" */
+            return usage_error("unknown option '%s'", s);
+        } else if (n == 2) {
+            return usage_error("unexpected argument '%s'", s);
+        } else {
+            arg[n++] = s;
         }
-        return bench(argv[2], repeats);
     }
-    if (argc > 1 && strcmp(argv[1], "--no-reorder") == 0) {
-        reorder = 0;
-        a = 2;
+    if (bench_mode) {
+        int repeats = 20;
+        if (!reorder)
+            return usage_error("%s does not go with --bench-order",
+                               "--no-reorder");
+        if (n == 0)
+            return usage_error("no IN.msh given after %s", "--bench-order");
+        if (n == 2) {
+            char *end;
+            long v = strtol(arg[1], &end, 10);
+            if (end == arg[1] || *end != 0 || v < 1 || v > 100000)
+                return usage_error("REPEATS must be an integer in 1..100000, "
+                                   "not '%s'", arg[1]);
+            repeats = (int)v;
+        }
+        return finish(bench(arg[0], repeats));
     }
-    if (argc - a != 2) {
-        usage();
-        return 2;
-    }
-    rc = lce_msh_read(&mesh, argv[a], &r, &d);
+    if (n < 2)
+        return usage_error("%s", n == 0 ? "no IN.msh and OUT.lcem given"
+                                        : "no OUT.lcem given");
+    rc = lce_msh_read(&mesh, arg[0], &r, &d);
     if (rc == LCE_OK && reorder)
         rc = lce_mesh_reorder(&mesh, LCE_ORDER_HILBERT, 0u, &d);
     if (rc == LCE_OK)
-        rc = lce_mesh_write(&mesh, argv[a + 1], &d);
-    if (rc != LCE_OK) {
-        fprintf(stderr, "msh2lce: %s\n", d.msg);
-        return 1;
-    }
-    print_report(argv[a], &r);
+        rc = lce_mesh_write(&mesh, arg[1], &d);
+    if (rc != LCE_OK)
+        return fail(rc, &d);
+    print_report(arg[0], &r);
     printf("wrote %s: %ld nodes, %ld tets, %ld groups, volume %.9g m^3, %lu "
-           "bytes%s\n", argv[a + 1], (long)mesh.n_nodes, (long)mesh.n_tets,
+           "bytes%s\n", arg[1], (long)mesh.n_nodes, (long)mesh.n_tets,
            (long)mesh.n_groups, lce_mesh_volume(&mesh),
            (unsigned long)lce_mesh_file_size(&mesh),
            reorder ? " (Hilbert node order)" : " (gmsh order)");
-    return 0;
+    return finish(LCE_EXIT_OK);
 }

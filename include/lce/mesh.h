@@ -61,8 +61,19 @@ size_t lce_mesh_file_size(const lce_mesh *m);
  * adjacency symmetric.  Used by the reader and the converter. */
 int lce_mesh_validate(const lce_mesh *m, const char *name, lce_diag *d);
 
-/* Recomputes m->adj from the tets (face matching). */
+/* Recomputes m->adj from the tets (face matching); refuses tets with the
+ * same four nodes and faces shared by three tets.  Messages say "mesh: ". */
 int lce_mesh_build_adjacency(lce_mesh *m, lce_diag *d);
+
+/* The same with name in messages; on a duplicate (or non-manifold) tet,
+ * bad (if not NULL) gets the two (three) tets involved, in the order of
+ * the message, the unused entry -1 (for the converter's FILE:LINE). */
+int lce_mesh_build_adjacency_named(lce_mesh *m, const char *name,
+                                   int32_t bad[3], lce_diag *d);
+
+/* Index of the first byte of the NUL-terminated s outside printable ASCII
+ * (0x20..0x7E), or -1: the rule for group names (meshes/README.md). */
+int lce_mesh_name_bad_byte(const char *s);
 
 /* Index of the group called name, or -1. */
 int lce_mesh_group_find(const lce_mesh *m, const char *name);

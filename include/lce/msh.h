@@ -23,9 +23,12 @@
 #define LCE_MSH_MAX_ENTITIES 4096
 #endif
 
-/* gmsh element types counted one by one in lce_msh_report.skipped; larger
- * type numbers are counted in skipped[0]. */
-#define LCE_MSH_MAX_TYPES 128
+/* gmsh element types are 1..LCE_MSH_GMSH_TYPES (gmsh 4.x, GmshDefines.h;
+ * 76..78 are unused); any other type number in a file is refused. */
+#define LCE_MSH_GMSH_TYPES 140
+
+/* Size of lce_msh_report.skipped: one counter per type number. */
+#define LCE_MSH_MAX_TYPES (LCE_MSH_GMSH_TYPES + 1)
 
 /* What the reader found and did (for the converter's report). */
 typedef struct lce_msh_report {
@@ -39,7 +42,8 @@ typedef struct lce_msh_report {
                               writes one copy per physical group), merged */
     long unused_nodes;     /* nodes no tet uses, dropped */
     long skipped[LCE_MSH_MAX_TYPES]; /* non-tet elements by gmsh type number
-                              (their nodes still get their groups' tags) */
+                              (their nodes still get their groups' tags);
+                              skipped[0] is unused */
 } lce_msh_report;
 
 /* Reads a gmsh ASCII file (MSH 2.2 or 4.1) into m: keeps linear tets,
