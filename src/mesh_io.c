@@ -834,8 +834,9 @@ int lce_mesh_read(lce_mesh *m, const char *path, lce_diag *d)
         rc = lce_diag_set(d, LCE_ERR_CORRUPT,
                           "%s: trailing bytes after the %lu the header "
                           "describes", path, (unsigned long)want);
-    if (rc == LCE_OK && ferror(s.f))
-        rc = lce_diag_set(d, LCE_ERR_IO, "%s: read error", path);
+    if (ferror(s.f)) /* before "truncated": e.g. a directory (EISDIR) */
+        rc = lce_diag_set(d, LCE_ERR_IO, "%s: read error (not a regular "
+                          "file, or the device failed)", path);
     fclose(s.f);
     if (rc != LCE_OK)
         mesh_clear(m);

@@ -390,6 +390,11 @@ static void test_evil_files(void)
     ENSURE(lce_mesh_read_buffer(&mb, buf, n, "ok", &diag) == LCE_OK);
     ENSURE(lce_mesh_read(&mb, "no/such/file.lcem", &diag) == LCE_ERR_IO);
     ENSURE(strstr(diag.msg, "no/such/file.lcem: cannot open") != NULL);
+    /* a directory opens (POSIX fopen) but does not read: an I/O error,
+     * not "shorter than its magic" */
+    ENSURE(lce_mesh_read(&mb, "meshes", &diag) == LCE_ERR_IO);
+    ENSURE(strcmp(diag.msg, "meshes: read error (not a regular file, or "
+                            "the device failed)") == 0);
 }
 
 /* Independent O(n^2) face matching. */
