@@ -823,6 +823,10 @@ static int check_params(const lce_params *p, lce_diag *d)
     return LCE_OK;
 }
 
+/* The mesh sizes (bounding-box diagonal, m) lce_world_init accepts. */
+#define LCE_MESH_SIZE_MIN 1e-9
+#define LCE_MESH_SIZE_MAX 1e3
+
 int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
                    lce_diag *d)
 {
@@ -836,6 +840,30 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
         return rc;
     if (m->n_nodes <= 0 || m->n_tets <= 0)
         return lce_diag_set(d, LCE_ERR_RANGE, "mesh is empty");
+    {
+        /* Coordinates are metres.  Far outside nanometres to a kilometre
+         * the volumes and the stability limit leave double's range (a
+         * mesh scaled by 1e-100 has volumes ~1e-312 m^3, by 1e100 no
+         * finite dt), so such a mesh is refused by its size. */
+        double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX};
+        double hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX}, diag = 0.0;
+        int k;
+        for (i = 0; i < m->n_nodes; i++) {
+            const double x[3] = {m->x[i], m->y[i], m->z[i]};
+            for (k = 0; k < 3; k++) {
+                lo[k] = x[k] < lo[k] ? x[k] : lo[k];
+                hi[k] = x[k] > hi[k] ? x[k] : hi[k];
+            }
+        }
+        for (k = 0; k < 3; k++)
+            diag += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+        diag = sqrt(diag);
+        if (!(diag >= LCE_MESH_SIZE_MIN && diag <= LCE_MESH_SIZE_MAX))
+            return lce_diag_set(d, LCE_ERR_RANGE, "mesh size (bounding-box "
+                                "diagonal) %g m is outside %g..%g m "
+                                "(coordinates are metres: rescale the mesh)",
+                                diag, LCE_MESH_SIZE_MIN, LCE_MESH_SIZE_MAX);
+    }
     w->mesh = m;
     w->p = *p;
     w->hot_tets = 0;

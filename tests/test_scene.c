@@ -785,6 +785,20 @@ static void run_refusals_tiny(void)
         ENSURE(strstr(err_text, "e2e_noleft.lcem: load = film: mesh group "
                       "'clamp_left' has no nodes") != NULL);
         ENSURE(!file_exists(dir));
+        /* a mesh in the wrong unit, 1e-20 of the box: refused by size */
+        for (i = 0; i < e2e_mesh.n_nodes; i++) {
+            e2e_mesh.x[i] *= 1e-20;
+            e2e_mesh.y[i] *= 1e-20;
+            e2e_mesh.z[i] *= 1e-20;
+        }
+        snprintf(mesh, sizeof mesh, "%s/e2e_tiny.lcem", lce_test_tmp);
+        ENSURE(lce_mesh_write(&e2e_mesh, mesh, &d) == LCE_OK);
+        snprintf(args, sizeof args, "run %s --quiet --out %s mesh=%s", p,
+                 dir, mesh);
+        ENSURE(cli(args) == 2);
+        ENSURE(strstr(err_text, "e2e_tiny.lcem: mesh size (bounding-box "
+                      "diagonal) 2.29129e-24 m is outside 1e-09..1000 m") !=
+               NULL);
     }
     snprintf(dir, sizeof dir, "%s/e2e_ramp", lce_test_tmp);
     snprintf(args, sizeof args, "run %s --quiet --force --out %s "
