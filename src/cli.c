@@ -231,7 +231,7 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
     rc = lce_run_checkpointed(&s, force, ck_every, restart, &cli_world,
                               &cli_mesh, &cli_result, &d);
     if (rc != LCE_OK) {
-        if (cli_result.n_rows > 0) { /* it ran: the cause, then where */
+        if (cli_result.started) { /* it ran: the cause, then where */
             fprintf(err, "lce run: %s; stopped at strain %g after %lld "
                     "steps, results so far in %s\n", d.msg, cli_result.strain,
                     (long long)cli_result.steps, cli_result.out_dir);

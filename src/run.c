@@ -88,6 +88,30 @@ static int probe(const char *dir)
     return remove(path) == 0 ? 0 : -1;
 }
 
+/* Whether directories a and b are the same one, however they are spelt
+ * (./d, d/, an absolute path, a link): a probe file made in a is looked
+ * for in b.  C99 has no stat() or realpath(). */
+static int same_dir(const char *a, const char *b)
+{
+    char pa[LCE_SCENE_PATH + 48], pb[LCE_SCENE_PATH + 48];
+    FILE *f;
+    int same = 0;
+    snprintf(pa, sizeof pa, "%s/.lce_same_%lx_%lx", a,
+             (unsigned long)time(NULL), (unsigned long)clock());
+    snprintf(pb, sizeof pb, "%s/%s", b, strrchr(pa, '/') + 1);
+    f = fopen(pa, "wb");
+    if (f == NULL)
+        return 0;
+    fclose(f);
+    f = fopen(pb, "rb");
+    if (f != NULL) {
+        same = 1;
+        fclose(f);
+    }
+    remove(pa);
+    return same;
+}
+
 /* Whether PATH names something that exists (a file, or on POSIX a
  * directory, which fopen opens for reading): C99 has no stat(). */
 static int path_exists(const char *path)
@@ -524,6 +548,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     lce_csv csv;
     lce_analysis_csv ac;
     char path[LCE_SCENE_PATH + 16];
+    int keep;
     double de_step, strain, next_sample, tol, steps_per_s = 0;
     double next_ckpt = HUGE_VAL;
     int64_t max_steps, chunk = 10;
@@ -541,19 +566,24 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     /* a restart from a checkpoint in DIR continues the results in DIR, so
      * series.csv may exist; a checkpoint from elsewhere would replace
      * results it did not write, and needs --force */
-    {
-        char own[LCE_SCENE_PATH + 32];
-        const char *slash = restart != NULL ? strrchr(restart, '/') : NULL;
+    keep = force;
+    if (restart != NULL && !force) {
+        char own[LCE_SCENE_PATH + 32], from[LCE_SCENE_PATH + 32];
+        const char *slash = strrchr(restart, '/');
         size_t n = slash != NULL ? (size_t)(slash - restart) : 0;
-        int same = 0;
         if (s->out[0] != '\0')
             snprintf(own, sizeof own, "%s", s->out);
         else
             snprintf(own, sizeof own, "out/%s", s->name);
-        if (restart != NULL)
-            same = strlen(own) == n && strncmp(own, restart, n) == 0;
-        rc = run_check(s, force || same, r->out_dir, d);
+        if (slash == NULL)
+            snprintf(from, sizeof from, ".");
+        else if (n == 0)
+            snprintf(from, sizeof from, "/");
+        else
+            snprintf(from, sizeof from, "%.*s", (int)n, restart);
+        keep = same_dir(own, from);
     }
+    rc = run_check(s, keep, r->out_dir, d);
     if (rc != LCE_OK)
         return rc;
     rc = lce_mesh_read(m, s->mesh, d);
@@ -585,6 +615,13 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                             "of qs_strain_step %g is more than 1e8 "
                             "increments", s->p.strain_end,
                             s->p.qs_strain_step);
+    if (s->p.solver == LCE_SOLVER_FIRE &&
+        s->p.strain_end / s->p.qs_strain_step > 1e5)
+        fprintf(stderr, "lce run: warning: strain_end %g in increments of "
+                        "qs_strain_step %g is %.3g increments, each a force "
+                        "balance of hundreds of element passes\n",
+                s->p.strain_end, s->p.qs_strain_step,
+                s->p.strain_end / s->p.qs_strain_step);
     if (s->p.solver != LCE_SOLVER_FIRE && s->p.strain_end / de_step > 1e9)
         fprintf(stderr, "lce run: warning: %s: strain_end %g needs ~%.3g "
                         "steps of dt = %.3g s (%.3g element-steps); the "
@@ -615,6 +652,12 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         rc = lce_checkpoint_read(w, r, &c, restart, d);
         if (rc != LCE_OK)
             return rc;
+        if (lce_world_strain(w) > s->p.strain_end + tol)
+            return lce_diag_set(d, LCE_ERR_RANGE, "%s: checkpoint at strain "
+                                "%g, beyond strain_end %g (a restart goes on "
+                                "to the same or a larger strain_end)",
+                                restart, lce_world_strain(w),
+                                s->p.strain_end);
         next_sample = c.next_sample;
         next_img = c.next_img;
         next_vtk = c.next_vtk;
@@ -627,6 +670,11 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     rc = lce_run_prepare_dir(r->out_dir, d);
     if (rc == LCE_OK)
         rc = join(path, sizeof path, r->out_dir, "series.csv", d);
+    /* again now that DIR exists: "res/new/.." is res only once res/new
+     * is there */
+    if (rc == LCE_OK && !keep && path_exists(path))
+        rc = lce_diag_set(d, LCE_ERR_USAGE, "%s exists: results are not "
+                          "overwritten; use --force or another --out", path);
     if (rc == LCE_OK)
         rc = lce_csv_open(&csv, path, d);
     if (rc != LCE_OK)
@@ -662,6 +710,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         lce_analysis_csv_abort(&ac);
         return rc;
     }
+    r->started = 1;
     if (checkpoint_every > 0)
         next_ckpt = next_multiple(checkpoint_every, strain, tol);
     show = progress_wanted(s->progress);

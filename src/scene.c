@@ -434,25 +434,43 @@ static int read_line(src *r, char *buf, const char *name, int line,
     return 1;
 }
 
-/* Length of the UTF-8 sequence at t (1..4), or 0 if it is not one
- * (a stray continuation byte, an overlong lead 0xC0/0xC1, a lead above
- * 0xF4, a missing continuation). */
+/* Length of the UTF-8 sequence at t (1..4), or 0 if it is not one that
+ * XML and a text reader accept (RFC 3629): a stray continuation byte, a
+ * missing continuation, an overlong form, a surrogate (U+D800..DFFF), a
+ * code point above U+10FFFF, a C1 control (U+0080..009F) or one of the
+ * noncharacters U+FFFE, U+FFFF. */
 static int utf8_len(const unsigned char *t)
 {
     int n, i;
+    unsigned lo = 0x80, hi = 0xBF;  /* range of the second byte */
     if (t[0] < 0x80)
         return 1;
-    if (t[0] >= 0xC2 && t[0] <= 0xDF)
+    if (t[0] >= 0xC2 && t[0] <= 0xDF) {
         n = 2;
-    else if (t[0] >= 0xE0 && t[0] <= 0xEF)
+        if (t[0] == 0xC2)
+            lo = 0xA0;              /* C1 controls */
+    } else if (t[0] >= 0xE0 && t[0] <= 0xEF) {
         n = 3;
-    else if (t[0] >= 0xF0 && t[0] <= 0xF4)
+        if (t[0] == 0xE0)
+            lo = 0xA0;              /* overlong */
+        if (t[0] == 0xED)
+            hi = 0x9F;              /* surrogates */
+    } else if (t[0] >= 0xF0 && t[0] <= 0xF4) {
         n = 4;
-    else
+        if (t[0] == 0xF0)
+            lo = 0x90;              /* overlong */
+        if (t[0] == 0xF4)
+            hi = 0x8F;              /* above U+10FFFF */
+    } else {
         return 0;
-    for (i = 1; i < n; i++)
+    }
+    if (t[1] < lo || t[1] > hi)
+        return 0;
+    for (i = 2; i < n; i++)
         if (t[i] < 0x80 || t[i] > 0xBF)
             return 0;
+    if (n == 3 && t[0] == 0xEF && t[1] == 0xBF && t[2] >= 0xBE)
+        return 0;                   /* U+FFFE, U+FFFF */
     return n;
 }
 

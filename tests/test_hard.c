@@ -479,6 +479,21 @@ static void restart_series_bitwise_tiny(void)
              "--checkpoint-every 0.0007", sc, dir_b);
     ENSURE(cli(args) == 0);
     ENSURE(same_series(dir_a, dir_b));
+    /* the same directory spelt another way is the same directory */
+    snprintf(args, sizeof args, "run %s --quiet --out ./%s/ --restart "
+             "./%s//checkpoint.lcec", sc, dir_b, dir_b);
+    i = cli(args);
+    if (i != 0)
+        fprintf(stderr, "  %s", err_text);
+    ENSURE(i == 0);
+    ENSURE(same_series(dir_a, dir_b));
+    /* a checkpoint beyond strain_end (0.01 here, the run ends at 0.005) */
+    snprintf(args, sizeof args, "run %s --quiet --out %s strain_end=0.005 "
+             "--restart %s/checkpoint.lcec", sc, dir_b, dir_b);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "beyond strain_end 0.005") != NULL);
+    ENSURE(strchr(err_text, '\n') == err_text + strlen(err_text) - 1);
+    ENSURE(same_series(dir_a, dir_b));
     /* a checkpoint from another directory does not overwrite results it
      * did not write, unless --force */
     snprintf(args, sizeof args, "run %s --quiet --out %s --restart "

@@ -347,6 +347,15 @@ static void error_nul_and_control(void)
     ENSURE(strstr(d.msg, ":1: byte 0xff at column 9 is not UTF-8 text") !=
            NULL);
     ENSURE(parse("title = a\xc3\n", &d) == LCE_ERR_PARSE);
+    /* not text XML accepts: a surrogate, above U+10FFFF, overlong, a C1
+     * control, U+FFFE */
+    ENSURE(parse("title = \xed\xa0\x80\n", &d) == LCE_ERR_PARSE);
+    ENSURE(parse("title = \xf4\x90\x80\x80\n", &d) == LCE_ERR_PARSE);
+    ENSURE(parse("title = \xe0\x80\xaf\n", &d) == LCE_ERR_PARSE);
+    ENSURE(parse("title = \xc2\x85\n", &d) == LCE_ERR_PARSE);
+    ENSURE(parse("title = \xef\xbf\xbe\n", &d) == LCE_ERR_PARSE);
+    ENSURE(parse("title = \xf0\x9f\x98\x80 \xc2\xa0\xed\x9f\xbf\n", &d) ==
+           LCE_OK);
     ENSURE(parse("title = na\xc3\xafve \xe2\x80\x94 ok\n", &d) == LCE_OK);
     ENSURE(strcmp(sc.title, "na\xc3\xafve \xe2\x80\x94 ok") == 0);
     /* a byte-order mark at the start is skipped */
@@ -799,6 +808,28 @@ static void run_refusals_tiny(void)
         ENSURE(strstr(err_text, "e2e_tiny.lcem: mesh size (bounding-box "
                       "diagonal) 2.29129e-24 m is outside 1e-09..1000 m") !=
                NULL);
+    }
+    /* DIR/new/.. is DIR, but only once DIR/new exists: the results check
+     * is made again after the directory is */
+    {
+        char keep[600], line[64] = "";
+        FILE *f;
+        snprintf(keep, sizeof keep, "%s/e2e_keep", lce_test_tmp);
+        ENSURE(lce_run_prepare_dir(keep, NULL) == LCE_OK);
+        ENSURE(scratch("e2e_keep/series.csv", "old results\n") != NULL);
+        snprintf(args, sizeof args, "run %s --quiet --out %s/new/..", p,
+                 keep);
+        ENSURE(cli(args) == 2);
+        ENSURE(strstr(err_text, "e2e_keep/new/../series.csv exists") != NULL);
+        snprintf(keep, sizeof keep, "%s/e2e_keep/series.csv", lce_test_tmp);
+        f = fopen(keep, "rb");
+        ENSURE(f != NULL);
+        if (f != NULL) {
+            if (fgets(line, sizeof line, f) == NULL)
+                line[0] = '\0';
+            fclose(f);
+        }
+        ENSURE(strcmp(line, "old results\n") == 0);
     }
     snprintf(dir, sizeof dir, "%s/e2e_ramp", lce_test_tmp);
     snprintf(args, sizeof args, "run %s --quiet --force --out %s "

@@ -127,6 +127,9 @@ typedef struct lce_run_result {
     double strain_sin2phi;           /* strain at which <sin^2 phi> first
                                         exceeds 0.05, or -1 */
     char out_dir[LCE_SCENE_PATH];    /* the output directory used */
+    int started;                     /* 1 once the output files are open
+                                        (a failure after it leaves results
+                                        in out_dir) */
 } lce_run_result;
 
 /* Runs scene s (finished) into its output directory: checks capacities and
