@@ -629,6 +629,18 @@ static int add_tet(reader *p, long long etag, const int32_t v[4], int group,
     return LCE_OK;
 }
 
+/* Nodes of gmsh element types 1..31 (GmshDefines.h: line, triangle,
+ * quadrangle, tet, hex, prism, pyramid and their higher orders), so that
+ * a skipped element's node list, which still tags nodes for the groups,
+ * is checked too; 0 for the types above, which are not checked. */
+static int type_nodes(long t)
+{
+    static const unsigned char n[32] = {
+        0, 2, 3, 4, 4, 8, 6, 5, 3, 6, 9, 10, 27, 18, 14, 1,  /* 0..15 */
+        8, 20, 15, 13, 9, 10, 12, 15, 15, 21, 4, 5, 6, 20, 35, 56}; /* ..31 */
+    return t >= 1 && t <= 31 ? n[t] : 0;
+}
+
 /* Parses the node list of one element (rest of the line) and applies it. */
 static int element_nodes(reader *p, long long etag, long type, int group,
                          uint32_t mask)
@@ -665,6 +677,19 @@ static int element_nodes(reader *p, long long etag, long type, int group,
         return lce_diag_set(p->d, LCE_ERR_PARSE,
                             "%s:%ld: element %lld has no nodes", p->path,
                             p->line, etag);
+    if (type != 4 && type_nodes(type) > 0 && k != type_nodes(type))
+        return lce_diag_set(p->d, LCE_ERR_PARSE,
+                            "%s:%ld: element %lld (gmsh type %ld, %d nodes) "
+                            "has %d nodes", p->path, p->line, etag, type,
+                            type_nodes(type), k);
+    if (type != 4 && type_dim(type) == 3)
+        /* a volume element the model has no use for: dropping it would
+         * leave a hole in the body */
+        return lce_diag_set(p->d, LCE_ERR_FORMAT,
+                            "%s:%ld: element %lld is a volume element of "
+                            "gmsh type %ld; only 4-node tets (type 4) are "
+                            "read (mesh with Mesh.ElementOrder = 1 and no "
+                            "recombination)", p->path, p->line, etag, type);
     if (type == 4) {
         if (k != 4)
             return lce_diag_set(p->d, LCE_ERR_PARSE,

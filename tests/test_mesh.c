@@ -671,6 +671,18 @@ static void test_msh_refusals(void)
     ENSURE(r.skipped[84] == 1 && ma.n_groups == 1 && ma.groups[0].dim == 1);
     ENSURE(strcmp(ma.groups[0].name, "physical_1_5") == 0);
     ENSURE(ma.node_tags[1] == 1u && ma.node_tags[0] == 0u);
+    /* a skipped element still tags its nodes, so its node count is
+     * checked (a 3-node triangle with 6 nodes tagged 3 nodes too many) */
+    ENSURE(msh_text(HEAD22 NODES22_6 "$Elements\n2\n1 4 2 0 1 1 2 3 4\n"
+                    "2 2 2 5 1 1 2 3 4 5 6\n$EndElements\n") == LCE_ERR_PARSE);
+    ENSURE(msg_is(":16: element 2 (gmsh type 2, 3 nodes) has 6 nodes"));
+    /* volume elements other than the linear tet would leave holes */
+    ENSURE(msh_text(HEAD22 NODES22_6 "$Elements\n2\n1 4 2 0 1 1 2 3 4\n"
+                    "2 6 2 0 1 1 2 3 4 5 6\n$EndElements\n") ==
+           LCE_ERR_FORMAT);
+    ENSURE(msg_is(":16: element 2 is a volume element of gmsh type 6; only "
+                  "4-node tets (type 4) are read (mesh with Mesh.ElementOrder"
+                  " = 1 and no recombination)"));
     /* a block whose entity $Entities does not list would lose its groups */
     ENSURE(msh_text(MSH41("3 2 4 1")) == LCE_ERR_PARSE);
     ENSURE(msg_is(":22: element block entity 2 of dimension 3 is not in "
