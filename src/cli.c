@@ -154,7 +154,7 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
     lce_diag d;
     const char *scene = NULL, *out_dir = NULL, *restart = NULL;
     double ck_every = 0;
-    int force = 0, quiet = 0, i, rc;
+    int force = 0, quiet = 0, ck_given = 0, i, rc;
     /* First pass: options and the scene path. */
     for (i = 0; i < argc; i++) {
         const char *a = argv[i];
@@ -165,6 +165,10 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
             force = 1;
         } else if (strcmp(a, "--quiet") == 0) {
             quiet = 1;
+        } else if ((strcmp(a, "--out") == 0 && out_dir != NULL) ||
+                   (strcmp(a, "--restart") == 0 && restart != NULL) ||
+                   (strcmp(a, "--checkpoint-every") == 0 && ck_given)) {
+            return usage_error(err, "run", "option given twice:", a);
         } else if (strcmp(a, "--out") == 0) {
             if (i + 1 >= argc)
                 return usage_error(err, "run", "--out needs a directory",
@@ -178,12 +182,16 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
                 return usage_error(err, "run", "--restart needs a "
                                    "checkpoint file", NULL);
             restart = argv[++i];
+            if (restart[0] == '\0')
+                return usage_error(err, "run", "--restart needs a checkpoint "
+                                   "file, got an empty name", NULL);
         } else if (strcmp(a, "--checkpoint-every") == 0) {
             char *end;
             if (i + 1 >= argc)
                 return usage_error(err, "run", "--checkpoint-every needs a "
                                    "strain increment", NULL);
             errno = 0;
+            ck_given = 1;
             ck_every = strtod(argv[++i], &end);
             if (end == argv[i] || *end != '\0' || errno != 0 ||
                 !isfinite(ck_every) || ck_every < 0 || ck_every > 10)
@@ -397,6 +405,18 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     }
     if (mesh == NULL)
         return usage_error(err, "bench", "no mesh given", NULL);
+    {
+        /* keys of lce run's outputs and driver, which bench has not */
+        static const char *const unused[] = {
+            "mesh", "out", "title", "strain_end", "sample_every",
+            "images_at", "vtk_at", "png_width", "progress"};
+        size_t k;
+        for (k = 0; k < sizeof unused / sizeof unused[0]; k++)
+            if (lce_scene_is_set(&s, unused[k]))
+                return usage_error(err, "bench", "key not used by lce bench "
+                                   "(the mesh is the first argument; no "
+                                   "files are written):", unused[k]);
+    }
     rc = lce_scene_finish(&s, &d);
     if (rc != LCE_OK)
         return fail(err, "bench", rc, &d);

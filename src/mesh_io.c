@@ -478,8 +478,10 @@ static void out_u32(stream *s, uint32_t v)
 static int in(stream *s, unsigned char *p, size_t n)
 {
     if (s->rbuf != NULL) {
-        if (s->off + n > s->cap)
+        if (s->off + n > s->cap) {
+            s->off = s->cap;   /* where the data ends, for the message */
             return -1;
+        }
         memcpy(p, s->rbuf + s->off, n);
     } else {
         size_t got = 0;
@@ -488,8 +490,10 @@ static int in(stream *s, unsigned char *p, size_t n)
             if (s->pos == s->fill) {
                 s->fill = fread(s_chunk, 1, CHUNK, s->f);
                 s->pos = 0;
-                if (s->fill == 0)
+                if (s->fill == 0) {
+                    s->off += got;   /* the file's size, for the message */
                     return -1;
+                }
             }
             take = s->fill - s->pos;
             if (take > n - got)

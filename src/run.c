@@ -615,6 +615,12 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                             "of qs_strain_step %g is more than 1e8 "
                             "increments", s->p.strain_end,
                             s->p.qs_strain_step);
+    if ((s->n_images > 0 &&
+         s->images_at[s->n_images - 1] > s->p.strain_end) ||
+        (s->n_vtk > 0 && s->vtk_at[s->n_vtk - 1] > s->p.strain_end))
+        fprintf(stderr, "lce run: warning: images_at or vtk_at lists strains "
+                        "beyond strain_end %g; those files are not "
+                        "written\n", s->p.strain_end);
     if (s->p.solver == LCE_SOLVER_FIRE &&
         s->p.strain_end / s->p.qs_strain_step > 1e5)
         fprintf(stderr, "lce run: warning: strain_end %g in increments of "

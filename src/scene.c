@@ -410,7 +410,8 @@ static int read_line(src *r, char *buf, const char *name, int line,
         c = src_getc(r);
         if (c == EOF) {
             if (r->f != NULL && ferror(r->f))
-                return lce_diag_set(d, LCE_ERR_IO, "%s:%d: read error",
+                return lce_diag_set(d, LCE_ERR_IO, "%s:%d: read error (not "
+                                    "a regular file, or the device failed)",
                                     name, line);
             if (n == 0)
                 return 0;

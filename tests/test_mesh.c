@@ -392,6 +392,27 @@ static void test_evil_files(void)
     ENSURE(strstr(diag.msg, "no/such/file.lcem: cannot open") != NULL);
     /* a directory opens (POSIX fopen) but does not read: an I/O error,
      * not "shorter than its magic" */
+    /* a file cut at byte 600 says so (the reader had said 592, the start
+     * of the field it was reading) */
+    {
+        char cut[600];
+        static unsigned char whole[700];
+        FILE *f = fopen("meshes/box_small.lcem", "rb"), *g;
+        size_t got = f != NULL ? fread(whole, 1, sizeof whole, f) : 0;
+        if (f != NULL)
+            fclose(f);
+        ENSURE(got == sizeof whole);
+        snprintf(cut, sizeof cut, "%s/cut600.lcem", lce_test_tmp);
+        g = fopen(cut, "wb");
+        ENSURE(g != NULL);
+        if (g != NULL) {
+            ENSURE(fwrite(whole, 1, 600, g) == 600);
+            fclose(g);
+        }
+        ENSURE(lce_mesh_read(&mb, cut, &diag) == LCE_ERR_CORRUPT);
+        ENSURE(strstr(diag.msg, "cut600.lcem: truncated: file ends at byte "
+                      "600, header says 29080 bytes") != NULL);
+    }
     ENSURE(lce_mesh_read(&mb, "meshes", &diag) == LCE_ERR_IO);
     ENSURE(strcmp(diag.msg, "meshes: read error (not a regular file, or "
                             "the device failed)") == 0);

@@ -556,6 +556,18 @@ static void cli_exit_codes(void)
     ENSURE(strstr(err_text, "no subcommand") != NULL);
     ENSURE(cli("frobnicate") == 2);
     ENSURE(strstr(err_text, "unknown subcommand 'frobnicate'") != NULL);
+    /* an option twice is an error, not last-wins; a directory is not a
+     * scene; bench refuses the keys of lce run's files */
+    ENSURE(cli("run x.scene --out a --out b") == 2);
+    ENSURE(strstr(err_text, "option given twice: '--out'") != NULL);
+    ENSURE(cli("run x.scene --checkpoint-every 0.1 --checkpoint-every 0.2")
+           == 2);
+    ENSURE(cli("run meshes") == 3);
+    ENSURE(strstr(err_text, "meshes:1: read error (not a regular file") !=
+           NULL);
+    ENSURE(cli("bench meshes/box_small.lcem mesh=other.lcem") == 2);
+    ENSURE(strstr(err_text, "key not used by lce bench") != NULL);
+    ENSURE(cli("bench meshes/box_small.lcem out=/proc/x") == 2);
     ENSURE(cli("--help") == 0);
     ENSURE(strstr(out_text, "exit codes") != NULL);
     ENSURE(cli("run --help") == 0);
