@@ -310,8 +310,8 @@ int lce_png_render_top(unsigned char *rgb, const lce_view *v,
     return LCE_OK;
 }
 
-int lce_png_view_fit(const lce_world *w, int width_px, lce_view *v,
-                     lce_diag *d)
+static int view_fit(const lce_world *w, int width_px, int fit, lce_view *v,
+                    lce_diag *d)
 {
     double x0, x1, y0, y1, s, hh;
     int32_t i;
@@ -334,6 +334,15 @@ int lce_png_view_fit(const lce_world *w, int width_px, lce_view *v,
                             "image: degenerate or non-finite extent");
     s = (width_px - 2 * LCE_PNG_MARGIN) / (x1 - x0);
     hh = ceil((y1 - y0) * s) + 2 * LCE_PNG_MARGIN;
+    if (fit && hh * width_px > (double)LCE_MAX_IMAGE_PIXELS) {
+        /* a body that grew taller during a run: a smaller scale, so the
+         * image still fits (lce run checked the width at the start) */
+        double hmax = floor((double)LCE_MAX_IMAGE_PIXELS / width_px);
+        if (hmax > 2 * LCE_PNG_MARGIN + 1 && y1 > y0) {
+            s = (hmax - 2 * LCE_PNG_MARGIN - 1) / (y1 - y0);
+            hh = ceil((y1 - y0) * s) + 2 * LCE_PNG_MARGIN;
+        }
+    }
     if (hh > (double)LCE_MAX_IMAGE_PIXELS)
         hh = (double)LCE_MAX_IMAGE_PIXELS + 1;   /* caught by the check */
     v->w = width_px;
@@ -342,7 +351,13 @@ int lce_png_view_fit(const lce_world *w, int width_px, lce_view *v,
     v->x_min = x0 - LCE_PNG_MARGIN / s;
     /* Centre the body vertically (h was rounded up). */
     v->y_max = y1 + 0.5 * (v->h - (y1 - y0) * s) / s;
-    return png_check_size(v->w, v->h, "image", d);
+    return png_check_size(v->w, v->h, "polariser view", d);
+}
+
+int lce_png_view_fit(const lce_world *w, int width_px, lce_view *v,
+                     lce_diag *d)
+{
+    return view_fit(w, width_px, 0, v, d);
 }
 
 int lce_png_write_polariser(const char *path, const lce_world *w,
@@ -353,7 +368,7 @@ int lce_png_write_polariser(const char *path, const lce_world *w,
     int r;
     if (w->mesh == NULL || w->n_tets <= 0 || w->n_tets > LCE_MAX_TETS)
         return lce_diag_set(d, LCE_ERR_RANGE, "%s: world has no tets", path);
-    r = lce_png_view_fit(w, width_px, &v, d);
+    r = view_fit(w, width_px, 1, &v, d);
     if (r != LCE_OK) {
         char why[sizeof d->msg];
         memcpy(why, d != NULL ? d->msg : "", d != NULL ? sizeof why : 1);

@@ -597,6 +597,25 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         memcpy(why, d->msg, sizeof why);
         return lce_diag_set(d, rc, "%s: %s", s->mesh, why);
     }
+    if (s->n_images > 0) {
+        /* the polariser image of the reference shape must fit the image
+         * buffer; found now, not at the first image after hours */
+        lce_view v;
+        int wmax = s->png_width;
+        while (wmax > 16 && lce_png_view_fit(w, wmax, &v, NULL) != LCE_OK)
+            wmax = wmax * 9 / 10;
+        while (wmax < s->png_width &&
+               lce_png_view_fit(w, wmax + 1, &v, NULL) == LCE_OK)
+            wmax++;
+        if (lce_png_view_fit(w, s->png_width, &v, NULL) != LCE_OK)
+            return lce_diag_set(d, LCE_ERR_CAPACITY, "%s: png_width %d "
+                                "makes an image of this mesh larger than "
+                                "LCE_MAX_IMAGE_PIXELS = %ld: use png_width "
+                                "<= %d (or rebuild with make EXTRA_CFLAGS="
+                                "-DLCE_MAX_IMAGE_PIXELS=N)", s->mesh,
+                                s->png_width, (long)LCE_MAX_IMAGE_PIXELS,
+                                wmax);
+    }
     /* Film: the clamps separate at speed; disk: the rim moves at speed;
      * both strains grow by speed dt / gauge0 per step. */
     de_step = s->p.speed * w->dt / w->gauge0;

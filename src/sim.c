@@ -978,6 +978,12 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
                                 p->dt, w->dt_limit);
         w->dt = p->dt;
     } else {
+        if (p->cfl_fraction > 1.0 && !p->allow_unstable)
+            return lce_diag_set(d, LCE_ERR_UNSTABLE,
+                                "cfl_fraction = %g puts dt above the "
+                                "stability limit %g s (set allow_unstable = "
+                                "1 to run anyway)",
+                                p->cfl_fraction, w->dt_limit);
         w->dt = p->cfl_fraction * w->dt_limit;
     }
     /* the initial state: drive velocities, director relaxed, forces */

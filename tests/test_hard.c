@@ -901,6 +901,14 @@ static void dt_around_limit_tiny(void)
             hd.msg[0] = '\0';
             ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_ERR_UNSTABLE);
             ENSURE(strstr(hd.msg, "above the stability limit") != NULL);
+            /* the same through cfl_fraction (it used to pass unasked) */
+            p.dt = 0.0;
+            p.cfl_fraction = 1.3;
+            ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_ERR_UNSTABLE);
+            ENSURE(strstr(hd.msg, "cfl_fraction = 1.3 puts dt above the "
+                          "stability limit") != NULL);
+            p.cfl_fraction = 0.5;
+            p.dt = 1.3 * lim;
             p.allow_unstable = 1;
         } else {
             ENSURE(lce_world_step(wa, 20000, &hd) == LCE_ERR_UNSTABLE);

@@ -776,6 +776,15 @@ static void run_refusals_tiny(void)
     ENSURE(cli(args) == 2);
     ENSURE(strstr(err_text, "is more than 1e8 increments") != NULL);
     ENSURE(!file_exists(dir));
+    /* a polariser image larger than the buffer: refused at the start,
+     * not at the first image */
+    snprintf(args, sizeof args, "run %s --quiet --out %s png_width=2048", p,
+             dir);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "e2e_box.lcem: png_width 2048 makes an image of "
+                  "this mesh larger than LCE_MAX_IMAGE_PIXELS") != NULL);
+    ENSURE(strstr(err_text, "use png_width <= ") != NULL);
+    ENSURE(!file_exists(dir));
     snprintf(args, sizeof args, "run %s --quiet --out %s relax_sweeps=0", p,
              dir);
     ENSURE(cli(args) == 2);
