@@ -295,17 +295,76 @@ static int validate_tets(const lce_mesh *m, const char *name, lce_diag *d)
     return LCE_OK;
 }
 
+/* The node-to-tet incidence table (CSR in s_start / s_inc). */
+static int build_incidence(const lce_mesh *m, const char *name, lce_diag *d)
+{
+    int32_t t, i;
+    for (i = 0; i <= m->n_nodes; i++)
+        s_start[i] = 0;
+    for (t = 0; t < m->n_tets; t++) {
+        int j;
+        for (j = 0; j < 4; j++) {
+            int32_t v = m->tet[t][j];
+            if (v < 0 || v >= m->n_nodes)
+                return lce_diag_set(d, LCE_ERR_RANGE,
+                                    "%s: tet %ld vertex %d is node %ld, "
+                                    "outside 0..%ld", name, (long)t, j,
+                                    (long)v, (long)m->n_nodes - 1);
+            s_start[v + 1]++;
+        }
+    }
+    for (i = 0; i < m->n_nodes; i++)
+        s_start[i + 1] += s_start[i];
+    for (t = 0; t < m->n_tets; t++) {
+        int j;
+        for (j = 0; j < 4; j++)
+            s_inc[s_start[m->tet[t][j]]++] = t;
+    }
+    /* s_start[v] now points at the end of v's list; shift back. */
+    for (i = m->n_nodes; i > 0; i--)
+        s_start[i] = s_start[i - 1];
+    s_start[0] = 0;
+    return LCE_OK;
+}
+
+/* A tet other than t holding face k of t (from the incidence table), or
+ * -1. */
+static int32_t face_partner(const lce_mesh *m, int32_t t, int k)
+{
+    int32_t f[3], p;
+    face_nodes(m, t, k, f);
+    for (p = s_start[f[0]]; p < s_start[f[0] + 1]; p++) {
+        int32_t u = s_inc[p];
+        if (u != t && face_local(m, u, f) >= 0)
+            return u;
+    }
+    return -1;
+}
+
 static int validate_adjacency(const lce_mesh *m, const char *name,
                               lce_diag *d)
 {
+    /* a face marked boundary (-1) must be on the boundary: the tet across
+     * it would otherwise lose its neighbour term and the boundary area
+     * would be wrong */
+    int rc = build_incidence(m, name, d);
+    if (rc != LCE_OK)
+        return rc;
     int32_t t;
     for (t = 0; t < m->n_tets; t++) {
         int k;
         for (k = 0; k < 4; k++) {
             int32_t u = m->adj[t][k], f[3];
             int j;
-            if (u == -1)
+            if (u == -1) {
+                int32_t q = face_partner(m, t, k);
+                if (q >= 0)
+                    return lce_diag_set(d, LCE_ERR_CORRUPT,
+                                        "%s: tet %ld face %d is marked "
+                                        "boundary (-1), but tet %ld shares "
+                                        "it", name, (long)t, k, (long)q);
                 continue;
+            }
             if (u < 0 || u >= m->n_tets || u == t)
                 return lce_diag_set(d, LCE_ERR_RANGE,
                                     "%s: tet %ld adjacency %d is %ld, outside "
@@ -352,37 +411,15 @@ int lce_mesh_build_adjacency(lce_mesh *m, lce_diag *d)
 int lce_mesh_build_adjacency_named(lce_mesh *m, const char *name,
                                    int32_t bad[3], lce_diag *d)
 {
-    int32_t t, i;
+    int32_t t;
     int rc = validate_counts(m, name, d);
     if (bad != NULL)
         bad[0] = bad[1] = bad[2] = -1;
     if (rc != LCE_OK)
         return rc;
-    for (i = 0; i <= m->n_nodes; i++)
-        s_start[i] = 0;
-    for (t = 0; t < m->n_tets; t++) {
-        int j;
-        for (j = 0; j < 4; j++) {
-            int32_t v = m->tet[t][j];
-            if (v < 0 || v >= m->n_nodes)
-                return lce_diag_set(d, LCE_ERR_RANGE,
-                                    "%s: tet %ld vertex %d is node %ld, "
-                                    "outside 0..%ld", name, (long)t, j,
-                                    (long)v, (long)m->n_nodes - 1);
-            s_start[v + 1]++;
-        }
-    }
-    for (i = 0; i < m->n_nodes; i++)
-        s_start[i + 1] += s_start[i];
-    for (t = 0; t < m->n_tets; t++) {
-        int j;
-        for (j = 0; j < 4; j++)
-            s_inc[s_start[m->tet[t][j]]++] = t;
-    }
-    /* s_start[v] now points at the end of v's list; shift back. */
-    for (i = m->n_nodes; i > 0; i--)
-        s_start[i] = s_start[i - 1];
-    s_start[0] = 0;
+    rc = build_incidence(m, name, d);
+    if (rc != LCE_OK)
+        return rc;
     for (t = 0; t < m->n_tets; t++) {
         int k;
         for (k = 0; k < 4; k++) {

@@ -358,6 +358,13 @@ static void test_evil_files(void)
     ENSURE(evil_read(n, LCE_ERR_CORRUPT, "not symmetric: tet 0 face 0"));
     memcpy(evil, buf, n); set32(evil + 504, 1); fix_crcs(evil, n);
     ENSURE(evil_read(n, LCE_ERR_CORRUPT, "not symmetric"));
+    /* both sides of the shared face marked boundary: symmetric, but the
+     * tets do share it (it read as two free faces, and no neighbour
+     * term) */
+    memcpy(evil, buf, n); set32(evil + 500, 0xFFFFFFFFu);
+    set32(evil + 524, 0xFFFFFFFFu); fix_crcs(evil, n);
+    ENSURE(evil_read(n, LCE_ERR_CORRUPT, "tet 0 face 0 is marked boundary "
+                     "(-1), but tet 1 shares it"));
     memcpy(evil, buf, n); set32(evil + 504, 2); fix_crcs(evil, n);
     ENSURE(evil_read(n, LCE_ERR_RANGE, "tet 0 adjacency 1 is 2"));
     /* tag bit 4 with 4 groups; tet group 4 */
