@@ -109,7 +109,8 @@ static const char help_homog[] =
     "along x (lateral faces free), minimised over F and the director.\n"
     "Keys: angle (degrees, = angle_deg), S, mu (Pa), B (Pa, = bulk),\n"
     "alpha (Pa), beta (Pa), emax (largest strain, 0.5), de (strain step,\n"
-    "0.005), and any model key of meshes/scenes/README.md.\n"
+    "0.005), and any model key of meshes/scenes/README.md (not the keys\n"
+    "of a mesh, a load or output files: those are refused).\n"
     "Prints '# ' header lines and the columns: strain  eng_stress_Pa  "
     "phi_deg\n"
     "exit codes: 0 ok, 1 no convergence, 2 bad key or value\n";
@@ -194,9 +195,11 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
             ck_given = 1;
             ck_every = strtod(argv[++i], &end);
             if (end == argv[i] || *end != '\0' || errno != 0 ||
-                !isfinite(ck_every) || ck_every < 0 || ck_every > 10)
+                strpbrk(argv[i], "xX") != NULL || !isfinite(ck_every) ||
+                !(ck_every == 0 || (ck_every >= 1e-9 && ck_every <= 10)))
                 return usage_error(err, "run", "--checkpoint-every must be "
-                                   "a number in [0, 10], got", argv[i]);
+                                   "0 or a decimal number in [1e-9, 10], "
+                                   "got", argv[i]);
         } else if (a[0] == '-') {
             return usage_error(err, "run", "unknown option", a);
         } else if (strchr(a, '=') == NULL) {
@@ -295,6 +298,32 @@ static int parse_pos(const char *v, double *x)
     return 0;
 }
 
+/* bench and homog write no files and take no mesh key: a key of lce run's
+ * outputs or driver (homog: also of the load) would be ignored, so it is
+ * refused.  LCE_EXIT_OK if none is set. */
+static int refuse_run_keys(const lce_scene *s, const char *cmd, int homog,
+                           FILE *err)
+{
+    static const char *const keys[] = {
+        "mesh", "out", "title", "strain_end", "sample_every", "images_at",
+        "vtk_at", "png_width", "progress",
+        /* homog: one material point, no mesh to load or step */
+        "load", "speed", "clamp_depth", "ramp_strain", "dt_cutbacks",
+        "roller", "dt", "cfl_fraction", "threads", "solver"};
+    const size_t n_run = 9;
+    size_t k;
+    for (k = 0; k < (homog ? sizeof keys / sizeof keys[0] : n_run); k++)
+        if (lce_scene_is_set(s, keys[k]))
+            return usage_error(err, cmd, homog
+                                   ? "key not used by lce homog (one "
+                                     "material point, no mesh, no files):"
+                                   : "key not used by lce bench (the mesh is "
+                                     "the first argument; no files are "
+                                     "written):",
+                               keys[k]);
+    return LCE_EXIT_OK;
+}
+
 static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
 {
     static lce_scene s;
@@ -333,6 +362,9 @@ static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
         if (rc != LCE_OK)
             return fail(err, "homog", rc, &d);
     }
+    rc = refuse_run_keys(&s, "homog", 1, err);
+    if (rc != LCE_EXIT_OK)
+        return rc;
     rc = lce_scene_finish(&s, &d);
     if (rc != LCE_OK)
         return fail(err, "homog", rc, &d);
@@ -405,18 +437,9 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     }
     if (mesh == NULL)
         return usage_error(err, "bench", "no mesh given", NULL);
-    {
-        /* keys of lce run's outputs and driver, which bench has not */
-        static const char *const unused[] = {
-            "mesh", "out", "title", "strain_end", "sample_every",
-            "images_at", "vtk_at", "png_width", "progress"};
-        size_t k;
-        for (k = 0; k < sizeof unused / sizeof unused[0]; k++)
-            if (lce_scene_is_set(&s, unused[k]))
-                return usage_error(err, "bench", "key not used by lce bench "
-                                   "(the mesh is the first argument; no "
-                                   "files are written):", unused[k]);
-    }
+    rc = refuse_run_keys(&s, "bench", 0, err);
+    if (rc != LCE_EXIT_OK)
+        return rc;
     rc = lce_scene_finish(&s, &d);
     if (rc != LCE_OK)
         return fail(err, "bench", rc, &d);
@@ -428,8 +451,10 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
         lce_mesh_group_find(&cli_mesh, "clamp_right") >= 0)
         s.p.load = LCE_LOAD_FILM;
     rc = lce_world_init(&cli_world, &cli_mesh, &s.p, &d);
-    if (rc != LCE_OK)
-        return fail(err, "bench", rc, &d);
+    if (rc != LCE_OK) {   /* the physics on this mesh: name it */
+        fprintf(err, "lce bench: %s: %s\n", mesh, d.msg);
+        return lce_cli_exit_code(rc);
+    }
     warm = steps < 10 ? steps : 10;
     rc = lce_world_step(&cli_world, warm, &d);
     if (rc != LCE_OK)

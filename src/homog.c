@@ -217,15 +217,17 @@ int lce_homog_sweep(const lce_params *p, double emax, double de,
     *n_out = 0;
     if (!(de > 0.0) || !(emax >= 0.0) || emax / de > 1e6)
         return lce_diag_set(d, LCE_ERR_RANGE,
-                            "homog: need de > 0, emax >= 0, emax/de <= 1e6");
+                            "need de > 0, emax >= 0, emax/de <= 1e6");
     if (!(p->mu > 0.0) || !(p->bulk > 0.0) || !(p->S > 0.0))
-        return lce_diag_set(d, LCE_ERR_RANGE, "homog: need mu, B, S > 0");
+        return lce_diag_set(d, LCE_ERR_RANGE, "need mu, B, S > 0");
+    if (lce_params_check_bulk(p, d) != LCE_OK)
+        return LCE_ERR_RANGE;
     homog_mat(p, &m, n0);
     memcpy(n, n0, sizeof n);
     count = (int)floor(emax / de + 1e-9) + 1;
     if (count > cap)
         return lce_diag_set(d, LCE_ERR_CAPACITY,
-                            "homog: %d points exceed the table capacity %d",
+                            "%d points exceed the table capacity %d",
                             count, cap);
     for (k = 0; k < count; k++) {
         double e = k * de, lam = 1.0 + e, F[9], R[9], nl[3], c, Pxx;
@@ -240,7 +242,7 @@ int lce_homog_sweep(const lce_params *p, double emax, double de,
         }
         if (minimise(p, lam, u, n) < 0)
             return lce_diag_set(d, LCE_ERR_NOCONV,
-                                "homog: Newton did not converge at strain %g", e);
+                                "Newton did not converge at strain %g", e);
         out[k].energy = reduced(p, lam, u, n, NULL, &Pxx);
         build_F(lam, u, F);
         lce_mat3_polar_rotation(F, R);

@@ -258,7 +258,8 @@ static int validate_tets(const lce_mesh *m, const char *name, lce_diag *d)
         if (!(vol > 0.0) || !isfinite(vol))
             return lce_diag_set(d, LCE_ERR_GEOMETRY,
                                 "%s: tet %ld has reference volume %.6g m^3 "
-                                "(must be > 0)", name, (long)t, vol);
+                                "(must be finite and > 0)", name, (long)t,
+                                vol);
         {
             /* The converter's degeneracy rule (src/msh_read.c): a volume
              * that is only rounding noise would give a step limit of

@@ -51,6 +51,16 @@ double lce_params_lambda(const lce_params *p)
     return p->bulk - 2.0 * p->mu / 3.0;
 }
 
+int lce_params_check_bulk(const lce_params *p, lce_diag *d)
+{
+    if (p->vol_mode != LCE_VOL_SVK || lce_params_lambda(p) > -2.0 * p->mu / 3.0)
+        return LCE_OK;
+    return lce_diag_set(d, LCE_ERR_RANGE, "bulk %g Pa against mu %g Pa: "
+                        "lambda = bulk - 2 mu / 3 must exceed -2 mu / 3 "
+                        "(bulk > 0 and not lost in mu's round-off)", p->bulk,
+                        p->mu);
+}
+
 double lce_params_wave_speed(const lce_params *p)
 {
     return sqrt((p->bulk + 4.0 * p->mu / 3.0) / (p->rho * p->mass_scale));

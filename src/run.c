@@ -635,8 +635,9 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                             "increments", s->p.strain_end,
                             s->p.qs_strain_step);
     if ((s->n_images > 0 &&
-         s->images_at[s->n_images - 1] > s->p.strain_end) ||
-        (s->n_vtk > 0 && s->vtk_at[s->n_vtk - 1] > s->p.strain_end))
+         s->images_at[s->n_images - 1] > s->p.strain_end * (1 + 1e-6)) ||
+        (s->n_vtk > 0 &&
+         s->vtk_at[s->n_vtk - 1] > s->p.strain_end * (1 + 1e-6)))
         fprintf(stderr, "lce run: warning: images_at or vtk_at lists strains "
                         "beyond strain_end %g; those files are not "
                         "written\n", s->p.strain_end);

@@ -361,7 +361,8 @@ int lce_scene_set(lce_scene *s, const char *key, const char *value,
         if (strlen(value) + 1 > k->cap)
             return lce_diag_set(d, LCE_ERR_CAPACITY,
                                 "%s: value for key '%s' longer than %d "
-                                "characters", where, key, (int)k->cap - 1);
+                                "bytes (UTF-8: a character may take up to "
+                                "4)", where, key, (int)k->cap - 1);
         memcpy(base + k->off, value, strlen(value) + 1);
         break;
     }
@@ -424,7 +425,7 @@ static int read_line(src *r, char *buf, const char *name, int line,
                                 "text file?)", name, line);
         if (n == LCE_SCENE_MAX_LINE)
             return lce_diag_set(d, LCE_ERR_CAPACITY,
-                                "%s:%d: line longer than %d characters "
+                                "%s:%d: line longer than %d bytes "
                                 "(LCE_SCENE_MAX_LINE)", name, line,
                                 LCE_SCENE_MAX_LINE);
         buf[n++] = (char)c;

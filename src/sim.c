@@ -791,11 +791,8 @@ static int check_params(const lce_params *p, lce_diag *d)
         !(p->mass_scale > 0.0))
         return lce_diag_set(d, LCE_ERR_RANGE,
                             "mu, bulk, rho and mass_scale must be > 0");
-    if (p->vol_mode == LCE_VOL_SVK && !(lce_params_lambda(p) > -2.0 * p->mu / 3.0))
-        return lce_diag_set(d, LCE_ERR_RANGE, "bulk %g Pa against mu %g "
-                            "Pa: lambda = bulk - 2 mu / 3 must exceed "
-                            "-2 mu / 3 (bulk > 0 and not lost in mu's "
-                            "round-off)", p->bulk, p->mu);
+    if (lce_params_check_bulk(p, d) != LCE_OK)
+        return LCE_ERR_RANGE;
     if (!(p->S > 0.0 && p->S <= 1.0))
         return lce_diag_set(d, LCE_ERR_RANGE, "S must be in (0, 1]");
     if (!(p->eta >= 0.0) || !(p->alpha >= 0.0 || p->alpha < 0.0) ||

@@ -530,7 +530,10 @@ static void restart_series_bitwise_tiny(void)
     ENSURE(cli(args) == 2);
     ENSURE(strstr(err_text, "checksum mismatch") != NULL);
     ENSURE(cli("run x.scene --checkpoint-every -1") == 2);
-    ENSURE(strstr(err_text, "--checkpoint-every must be a number") != NULL);
+    ENSURE(strstr(err_text, "--checkpoint-every must be 0 or a decimal "
+                  "number in [1e-9, 10]") != NULL);
+    ENSURE(cli("run x.scene --checkpoint-every 0x1") == 2);
+    ENSURE(cli("run x.scene --checkpoint-every 1e-320") == 2);
     ENSURE(cli("run x.scene --restart") == 2);
     ENSURE(strstr(err_text, "--restart needs a checkpoint file") != NULL);
 }

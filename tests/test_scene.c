@@ -940,6 +940,13 @@ static void homog_table(void)
     ENSURE(strstr(err_text, "LCE_HOMOG_MAX_POINTS") != NULL);
     ENSURE(cli("homog de=1e-300") == 2);
     ENSURE(strstr(err_text, "gives 5e+299 points") != NULL);
+    /* the checks of lce run on the material, and no keys it ignores */
+    ENSURE(cli("homog B=1e-300") == 2);
+    ENSURE(strstr(err_text, "lce homog: bulk 1e-300 Pa against mu") ==
+           err_text);
+    ENSURE(cli("homog mesh=x.lcem") == 2);
+    ENSURE(strstr(err_text, "key not used by lce homog") != NULL);
+    ENSURE(cli("homog speed=0.1") == 2);
     ENSURE(cli("homog emax=0.1 emax=0.2") == 2);
     ENSURE(strstr(err_text, "duplicate key 'emax=0.2'") != NULL);
 }

@@ -130,6 +130,11 @@ void lce_params_default(lce_params *p);
 /* Lame's first parameter lambda = B - 2 mu / 3, Pa. */
 double lce_params_lambda(const lce_params *p);
 
+/* The SVK volume term needs lambda > -2 mu / 3, i.e. bulk > 0 after
+ * rounding against mu (mu = 1e300 loses the default bulk):
+ * LCE_ERR_RANGE with the values, else LCE_OK. */
+int lce_params_check_bulk(const lce_params *p, lce_diag *d);
+
 /* Longitudinal wave speed sqrt((B + 4 mu/3)/rho), m/s (with mass scaling). */
 double lce_params_wave_speed(const lce_params *p);
 
