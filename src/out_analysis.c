@@ -6,6 +6,8 @@
 #include "lce/analysis.h"
 
 #include <inttypes.h>
+#include <stdlib.h>
+#include <string.h>
 
 static const char analysis_header[] =
     "step,strain,rot_frac,aligned_frac,sense_balance,rot_y,rot_x,"
@@ -43,6 +45,38 @@ int lce_analysis_csv_row(lce_analysis_csv *c, int64_t step, double strain,
         return lce_diag_set(d, LCE_ERR_IO, "%s: write failed (step %" PRId64
                             ")", c->out.tmp, step);
     return LCE_OK;
+}
+
+int lce_analysis_csv_keep(lce_analysis_csv *c, const char *old_path,
+                          int64_t last_step, lce_diag *d)
+{
+    static char line[4096];
+    FILE *f = fopen(old_path, "rb");
+    int kept = 0;
+    if (f == NULL)
+        return 0;
+    if (fgets(line, sizeof line, f) == NULL ||
+        strcmp(line, analysis_header) != 0) {
+        fclose(f);
+        return 0;   /* not this format: start afresh */
+    }
+    while (fgets(line, sizeof line, f) != NULL) {
+        char *end;
+        long long step = strtoll(line, &end, 10);
+        size_t n = strlen(line);
+        if (end == line || *end != ',' || n == 0 || line[n - 1] != '\n')
+            break;   /* a cut or foreign line ends what is kept */
+        if (step > last_step)
+            break;
+        if (fputs(line, c->out.f) < 0) {
+            fclose(f);
+            return lce_diag_set(d, LCE_ERR_IO, "%s: write failed",
+                                c->out.tmp);
+        }
+        kept++;
+    }
+    fclose(f);
+    return kept;
 }
 
 int lce_analysis_csv_close(lce_analysis_csv *c, lce_diag *d)

@@ -548,7 +548,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     lce_csv csv;
     lce_analysis_csv ac;
     char path[LCE_SCENE_PATH + 16];
-    int keep;
+    int keep, same = 0;
     double de_step, strain, next_sample, tol, steps_per_s = 0;
     double next_ckpt = HUGE_VAL;
     int64_t max_steps, chunk = 10;
@@ -567,7 +567,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
      * series.csv may exist; a checkpoint from elsewhere would replace
      * results it did not write, and needs --force */
     keep = force;
-    if (restart != NULL && !force) {
+    if (restart != NULL) {
         char own[LCE_SCENE_PATH + 32], from[LCE_SCENE_PATH + 32];
         const char *slash = strrchr(restart, '/');
         size_t n = slash != NULL ? (size_t)(slash - restart) : 0;
@@ -581,7 +581,8 @@ int lce_run_checkpointed(const lce_scene *s, int force,
             snprintf(from, sizeof from, "/");
         else
             snprintf(from, sizeof from, "%.*s", (int)n, restart);
-        keep = same_dir(own, from);
+        same = same_dir(own, from);
+        keep = force || same;
     }
     rc = run_check(s, keep, r->out_dir, d);
     if (rc != LCE_OK)
@@ -705,14 +706,25 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         rc = lce_csv_open(&csv, path, d);
     if (rc != LCE_OK)
         return rc;
-    /* (after a restart analysis.csv starts at the restart's state: the
-     * earlier states are not in the checkpoint) */
+    /* (after a restart from elsewhere analysis.csv starts at the restart's
+     * state: the earlier states are not in the checkpoint) */
     rc = join(path, sizeof path, r->out_dir, "analysis.csv", d);
     if (rc == LCE_OK)
         rc = lce_analysis_csv_open(&ac, path, d);
     if (rc != LCE_OK) {
         lce_csv_abort(&csv);
         return rc;
+    }
+    /* a restart in its own directory keeps the analysis rows up to the
+     * checkpoint (the checkpoint holds the series, not the director
+     * fields they were measured from) */
+    if (restart != NULL && same) {
+        int kept = lce_analysis_csv_keep(&ac, path, w->step, d);
+        if (kept < 0) {
+            lce_csv_abort(&csv);
+            lce_analysis_csv_abort(&ac);
+            return kept;
+        }
     }
 
     lce_world_observe(w, &o);

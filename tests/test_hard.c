@@ -428,17 +428,30 @@ static const char *film_scene(const char *tag, const char *extra)
     return scratch(name, text);
 }
 
-/* Reads DIR_A/series.csv and DIR_B/series.csv into txt_a, txt_b; 1 if
- * they are byte-identical (and longer than 200 bytes). */
-static int same_series(const char *dir_a, const char *dir_b)
+/* Reads DIR_A/NAME and DIR_B/NAME into txt_a, txt_b: whether DIR_A/NAME and DIR_B/NAME hold the same text (longer than min
+ * bytes). */
+static int same_text(const char *dir_a, const char *dir_b, const char *name,
+                     int min)
 {
     char path[700];
     int na, nb;
-    snprintf(path, sizeof path, "%s/series.csv", dir_a);
+    snprintf(path, sizeof path, "%s/%s", dir_a, name);
     na = read_text(path, txt_a, sizeof txt_a);
-    snprintf(path, sizeof path, "%s/series.csv", dir_b);
+    snprintf(path, sizeof path, "%s/%s", dir_b, name);
     nb = read_text(path, txt_b, sizeof txt_b);
-    return na > 200 && na == nb && strcmp(txt_a, txt_b) == 0;
+    return na > min && na == nb && strcmp(txt_a, txt_b) == 0;
+}
+
+static int same_series(const char *dir_a, const char *dir_b)
+{
+    return same_text(dir_a, dir_b, "series.csv", 200);
+}
+
+/* analysis.csv, which a restart in its own directory keeps up to the
+ * checkpoint and continues */
+static int same_analysis(const char *dir_a, const char *dir_b)
+{
+    return same_text(dir_a, dir_b, "analysis.csv", 400);
 }
 
 static void restart_series_bitwise_tiny(void)
@@ -465,6 +478,7 @@ static void restart_series_bitwise_tiny(void)
     if (i != 0)
         fprintf(stderr, "  %s", err_text);
     ENSURE(i == 0);
+    ENSURE(same_analysis(dir_a, dir_b)); /* it kept the rows to 0.009 */
     ENSURE(same_series(dir_a, dir_b));
     for (i = 0; txt_a[i] != '\0'; i++)
         rows += txt_a[i] == '\n';

@@ -97,6 +97,12 @@ int lce_analysis_csv_open(lce_analysis_csv *c, const char *path,
                           lce_diag *d);
 int lce_analysis_csv_row(lce_analysis_csv *c, int64_t step, double strain,
                          const lce_analysis *a, lce_diag *d);
+/* After a restart into the same directory: copies the rows of the old
+ * analysis.csv at old_path (if it is one, same header) with step <=
+ * last_step into c, which was just opened; returns the rows kept (0 if
+ * none or no such file), or a negative code on a write error. */
+int lce_analysis_csv_keep(lce_analysis_csv *c, const char *old_path,
+                          int64_t last_step, lce_diag *d);
 int lce_analysis_csv_close(lce_analysis_csv *c, lce_diag *d);
 void lce_analysis_csv_abort(lce_analysis_csv *c);
 
