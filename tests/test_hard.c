@@ -428,8 +428,8 @@ static const char *film_scene(const char *tag, const char *extra)
     return scratch(name, text);
 }
 
-/* Reads DIR_A/NAME and DIR_B/NAME into txt_a, txt_b: whether DIR_A/NAME and DIR_B/NAME hold the same text (longer than min
- * bytes). */
+/* Reads DIR_A/NAME and DIR_B/NAME into txt_a, txt_b: whether they hold
+ * the same text (longer than min bytes). */
 static int same_text(const char *dir_a, const char *dir_b, const char *name,
                      int min)
 {
