@@ -961,6 +961,20 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     h_min = lce_world_cfl_element(w, NULL) * lce_params_wave_speed(p);
     lam_k = top_eigenvalue(w, 0, h_min);
     lam_c = p->eta > 0.0 ? top_eigenvalue(w, 1, h_min) : 0.0;
+    {
+        int32_t nfree = 0;
+        for (i = 0; i < m->n_nodes; i++)
+            nfree += w->drive[i] == LCE_NODE_FREE;
+        if (nfree > 0 && !(lam_k > 0.0))
+            lam_k = HUGE_VAL; /* free nodes, but masses or stiffnesses
+                                 left double's range */
+    }
+    if (!isfinite(lam_k) || !isfinite(lam_c))
+        return lce_diag_set(d, LCE_ERR_RANGE,
+                            "the stability limit is out of double's range "
+                            "(omega^2 = %g, 1/s^2): check rho %g kg/m^3, "
+                            "mass_scale %g and the moduli", lam_k, p->rho,
+                            p->mass_scale);
     if (!(lam_k > 0.0))
         return lce_diag_set(d, LCE_ERR_GEOMETRY,
                             "no free node: cannot find a stability limit");

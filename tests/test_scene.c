@@ -790,6 +790,12 @@ static void run_refusals_tiny(void)
     ENSURE(cli(args) == 2);
     ENSURE(strstr(err_text, "value 0 for key 'relax_sweeps' out of range "
                   "(must be [1, 100000])") != NULL);
+    /* masses that underflow: named as such, not "no free node" */
+    snprintf(args, sizeof args, "run %s --quiet --out %s rho=1e-300", p, dir);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "the stability limit is out of double's range "
+                  "(omega^2 = inf, 1/s^2): check rho 1e-300 kg/m^3") != NULL);
+    ENSURE(!file_exists(dir));
     /* mu so large that bulk is lost in its round-off */
     snprintf(args, sizeof args, "run %s --quiet --out %s mu=1e300", p, dir);
     ENSURE(cli(args) == 2);
