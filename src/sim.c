@@ -793,6 +793,10 @@ static int check_params(const lce_params *p, lce_diag *d)
                             "mu, bulk, rho and mass_scale must be > 0");
     if (lce_params_check_bulk(p, d) != LCE_OK)
         return LCE_ERR_RANGE;
+    if (p->roller && p->load == LCE_LOAD_DISK)
+        return lce_diag_set(d, LCE_ERR_RANGE, "roller = 1 applies to load = "
+                            "film only (the disk's rim is driven in every "
+                            "direction)");
     if (!(p->S > 0.0 && p->S <= 1.0))
         return lce_diag_set(d, LCE_ERR_RANGE, "S must be in (0, 1]");
     if (!(p->eta >= 0.0) || !(p->alpha >= 0.0 || p->alpha < 0.0) ||

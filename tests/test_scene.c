@@ -790,6 +790,12 @@ static void run_refusals_tiny(void)
     ENSURE(cli(args) == 2);
     ENSURE(strstr(err_text, "value 0 for key 'relax_sweeps' out of range "
                   "(must be [1, 100000])") != NULL);
+    /* rollers are a film's clamps; a disk's rim has none */
+    snprintf(args, sizeof args, "run %s --quiet --out %s load=disk roller=1",
+             p, dir);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "roller = 1 applies to load = film only") !=
+           NULL);
     /* masses that underflow: named as such, not "no free node" */
     snprintf(args, sizeof args, "run %s --quiet --out %s rho=1e-300", p, dir);
     ENSURE(cli(args) == 2);
