@@ -304,23 +304,27 @@ static int parse_pos(const char *v, double *x)
 static int refuse_run_keys(const lce_scene *s, const char *cmd, int homog,
                            FILE *err)
 {
-    static const char *const keys[] = {
+    /* lce run's outputs and driver */
+    static const char *const run_keys[] = {
         "mesh", "out", "title", "strain_end", "sample_every", "images_at",
-        "vtk_at", "png_width", "progress",
-        /* homog: one material point, no mesh to load or step */
+        "vtk_at", "png_width", "progress", NULL};
+    /* homog also: one material point, no mesh to load or step */
+    static const char *const load_keys[] = {
         "load", "speed", "clamp_depth", "ramp_strain", "dt_cutbacks",
-        "roller", "dt", "cfl_fraction", "threads", "solver"};
-    const size_t n_run = 9;
-    size_t k;
-    for (k = 0; k < (homog ? sizeof keys / sizeof keys[0] : n_run); k++)
-        if (lce_scene_is_set(s, keys[k]))
-            return usage_error(err, cmd, homog
-                                   ? "key not used by lce homog (one "
-                                     "material point, no mesh, no files):"
-                                   : "key not used by lce bench (the mesh is "
-                                     "the first argument; no files are "
-                                     "written):",
-                               keys[k]);
+        "roller", "dt", "cfl_fraction", "threads", "solver", NULL};
+    const char *const *lists[2] = {run_keys, load_keys};
+    int l, k;
+    for (l = 0; l < (homog ? 2 : 1); l++)
+        for (k = 0; lists[l][k] != NULL; k++)
+            if (lce_scene_is_set(s, lists[l][k]))
+                return usage_error(err, cmd, homog
+                                       ? "key not used by lce homog (one "
+                                         "material point, no mesh, no "
+                                         "files):"
+                                       : "key not used by lce bench (the "
+                                         "mesh is the first argument; no "
+                                         "files are written):",
+                                   lists[l][k]);
     return LCE_EXIT_OK;
 }
 

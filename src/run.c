@@ -376,6 +376,83 @@ static int write_plot(const lce_scene *s, const char *dir,
     return lce_svg_write_curves(path, s->title, series, n, labels, 1, d);
 }
 
+/* The refusal of results already in DIR (without --force). */
+static int refuse_existing(const char *path, lce_diag *d)
+{
+    return lce_diag_set(d, LCE_ERR_USAGE, "%s exists: results are not "
+                        "overwritten; use --force or another --out", path);
+}
+
+/* Whether the checkpoint restart lies in the run's output directory (the
+ * results there are then its own to continue). */
+static int restart_in_own_dir(const lce_scene *s, const char *restart)
+{
+    char own[LCE_SCENE_PATH + 32], from[LCE_SCENE_PATH + 32];
+    const char *slash = strrchr(restart, '/');
+    size_t n = slash != NULL ? (size_t)(slash - restart) : 0;
+    if (s->out[0] != '\0')
+        snprintf(own, sizeof own, "%s", s->out);
+    else
+        snprintf(own, sizeof own, "out/%s", s->name);
+    if (slash == NULL)
+        snprintf(from, sizeof from, ".");
+    else if (n == 0)
+        snprintf(from, sizeof from, "/");
+    else
+        snprintf(from, sizeof from, "%.*s", (int)n, restart);
+    return same_dir(own, from);
+}
+
+/* The polariser image of the reference shape must fit the image buffer:
+ * found before the run, not at its first image after hours.  The message
+ * names the largest png_width that fits. */
+static int check_png_width(const lce_scene *s, const lce_world *w,
+                           lce_diag *d)
+{
+    lce_view v;
+    int wmax = s->png_width;
+    if (s->n_images == 0 || lce_png_view_fit(w, wmax, &v, NULL) == LCE_OK)
+        return LCE_OK;
+    while (wmax > 16 && lce_png_view_fit(w, wmax, &v, NULL) != LCE_OK)
+        wmax = wmax * 9 / 10;
+    while (wmax < s->png_width &&
+           lce_png_view_fit(w, wmax + 1, &v, NULL) == LCE_OK)
+        wmax++;
+    return lce_diag_set(d, LCE_ERR_CAPACITY, "%s: png_width %d makes an "
+                        "image of this mesh larger than LCE_MAX_IMAGE_PIXELS "
+                        "= %ld: use png_width <= %d (or rebuild with make "
+                        "EXTRA_CFLAGS=-DLCE_MAX_IMAGE_PIXELS=N)", s->mesh,
+                        s->png_width, (long)LCE_MAX_IMAGE_PIXELS, wmax);
+}
+
+/* Warnings (stderr) for a run that is legal but probably not meant: files
+ * listed beyond strain_end, very many increments or steps. */
+static void warn_long_run(const lce_scene *s, const lce_world *w,
+                          double de_step)
+{
+    if ((s->n_images > 0 &&
+         s->images_at[s->n_images - 1] > s->p.strain_end * (1 + 1e-6)) ||
+        (s->n_vtk > 0 &&
+         s->vtk_at[s->n_vtk - 1] > s->p.strain_end * (1 + 1e-6)))
+        fprintf(stderr, "lce run: warning: images_at or vtk_at lists strains "
+                        "beyond strain_end %g; those files are not "
+                        "written\n", s->p.strain_end);
+    if (s->p.solver == LCE_SOLVER_FIRE &&
+        s->p.strain_end / s->p.qs_strain_step > 1e5)
+        fprintf(stderr, "lce run: warning: strain_end %g in increments of "
+                        "qs_strain_step %g is %.3g increments, each a force "
+                        "balance of hundreds of element passes\n",
+                s->p.strain_end, s->p.qs_strain_step,
+                s->p.strain_end / s->p.qs_strain_step);
+    if (s->p.solver != LCE_SOLVER_FIRE && s->p.strain_end / de_step > 1e9)
+        fprintf(stderr, "lce run: warning: %s: strain_end %g needs ~%.3g "
+                        "steps of dt = %.3g s (%.3g element-steps); the "
+                        "smallest element sets dt (lce info shows the mesh "
+                        "quality)\n",
+                s->mesh, s->p.strain_end, s->p.strain_end / de_step, w->dt,
+                s->p.strain_end / de_step * (double)w->n_tets);
+}
+
 /* Checks everything that can be checked before the mesh is read. */
 static int run_check(const lce_scene *s, int force, char *dir,
                      lce_diag *d)
@@ -410,9 +487,7 @@ static int run_check(const lce_scene *s, int force, char *dir,
     if (rc != LCE_OK)
         return rc;
     if (!force && path_exists(path))
-        return lce_diag_set(d, LCE_ERR_USAGE, "%s exists: results are not "
-                            "overwritten; use --force or another --out",
-                            path);
+        return refuse_existing(path, d);
     return lce_run_check_dir(dir, d);
 }
 
@@ -566,24 +641,8 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     /* a restart from a checkpoint in DIR continues the results in DIR, so
      * series.csv may exist; a checkpoint from elsewhere would replace
      * results it did not write, and needs --force */
-    keep = force;
-    if (restart != NULL) {
-        char own[LCE_SCENE_PATH + 32], from[LCE_SCENE_PATH + 32];
-        const char *slash = strrchr(restart, '/');
-        size_t n = slash != NULL ? (size_t)(slash - restart) : 0;
-        if (s->out[0] != '\0')
-            snprintf(own, sizeof own, "%s", s->out);
-        else
-            snprintf(own, sizeof own, "out/%s", s->name);
-        if (slash == NULL)
-            snprintf(from, sizeof from, ".");
-        else if (n == 0)
-            snprintf(from, sizeof from, "/");
-        else
-            snprintf(from, sizeof from, "%.*s", (int)n, restart);
-        same = same_dir(own, from);
-        keep = force || same;
-    }
+    same = restart != NULL && restart_in_own_dir(s, restart);
+    keep = force || same;
     rc = run_check(s, keep, r->out_dir, d);
     if (rc != LCE_OK)
         return rc;
@@ -598,25 +657,9 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         memcpy(why, d->msg, sizeof why);
         return lce_diag_set(d, rc, "%s: %s", s->mesh, why);
     }
-    if (s->n_images > 0) {
-        /* the polariser image of the reference shape must fit the image
-         * buffer; found now, not at the first image after hours */
-        lce_view v;
-        int wmax = s->png_width;
-        while (wmax > 16 && lce_png_view_fit(w, wmax, &v, NULL) != LCE_OK)
-            wmax = wmax * 9 / 10;
-        while (wmax < s->png_width &&
-               lce_png_view_fit(w, wmax + 1, &v, NULL) == LCE_OK)
-            wmax++;
-        if (lce_png_view_fit(w, s->png_width, &v, NULL) != LCE_OK)
-            return lce_diag_set(d, LCE_ERR_CAPACITY, "%s: png_width %d "
-                                "makes an image of this mesh larger than "
-                                "LCE_MAX_IMAGE_PIXELS = %ld: use png_width "
-                                "<= %d (or rebuild with make EXTRA_CFLAGS="
-                                "-DLCE_MAX_IMAGE_PIXELS=N)", s->mesh,
-                                s->png_width, (long)LCE_MAX_IMAGE_PIXELS,
-                                wmax);
-    }
+    rc = check_png_width(s, w, d);
+    if (rc != LCE_OK)
+        return rc;
     /* Film: the clamps separate at speed; disk: the rim moves at speed;
      * both strains grow by speed dt / gauge0 per step. */
     de_step = s->p.speed * w->dt / w->gauge0;
@@ -635,27 +678,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                             "of qs_strain_step %g is more than 1e8 "
                             "increments", s->p.strain_end,
                             s->p.qs_strain_step);
-    if ((s->n_images > 0 &&
-         s->images_at[s->n_images - 1] > s->p.strain_end * (1 + 1e-6)) ||
-        (s->n_vtk > 0 &&
-         s->vtk_at[s->n_vtk - 1] > s->p.strain_end * (1 + 1e-6)))
-        fprintf(stderr, "lce run: warning: images_at or vtk_at lists strains "
-                        "beyond strain_end %g; those files are not "
-                        "written\n", s->p.strain_end);
-    if (s->p.solver == LCE_SOLVER_FIRE &&
-        s->p.strain_end / s->p.qs_strain_step > 1e5)
-        fprintf(stderr, "lce run: warning: strain_end %g in increments of "
-                        "qs_strain_step %g is %.3g increments, each a force "
-                        "balance of hundreds of element passes\n",
-                s->p.strain_end, s->p.qs_strain_step,
-                s->p.strain_end / s->p.qs_strain_step);
-    if (s->p.solver != LCE_SOLVER_FIRE && s->p.strain_end / de_step > 1e9)
-        fprintf(stderr, "lce run: warning: %s: strain_end %g needs ~%.3g "
-                        "steps of dt = %.3g s (%.3g element-steps); the "
-                        "smallest element sets dt (lce info shows the mesh "
-                        "quality)\n",
-                s->mesh, s->p.strain_end, s->p.strain_end / de_step, w->dt,
-                s->p.strain_end / de_step * (double)w->n_tets);
+    warn_long_run(s, w, de_step);
     max_steps = strain_steps(s, w, s->p.strain_end, &de_step);
     if (s->p.solver == LCE_SOLVER_FIRE &&
         lce_qs_force_tol(w) < 2.0 * lce_qs_force_floor(w))
@@ -700,8 +723,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     /* again now that DIR exists: "res/new/.." is res only once res/new
      * is there */
     if (rc == LCE_OK && !keep && path_exists(path))
-        rc = lce_diag_set(d, LCE_ERR_USAGE, "%s exists: results are not "
-                          "overwritten; use --force or another --out", path);
+        rc = refuse_existing(path, d);
     if (rc == LCE_OK)
         rc = lce_csv_open(&csv, path, d);
     if (rc != LCE_OK)
