@@ -239,8 +239,10 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
     }
     if (quiet)
         s.progress = LCE_PROGRESS_OFF;
+    lce_run_set_messages(err);
     rc = lce_run_checkpointed(&s, force, ck_every, restart, &cli_world,
                               &cli_mesh, &cli_result, &d);
+    lce_run_set_messages(NULL);
     if (rc != LCE_OK) {
         if (cli_result.started) { /* it ran: the cause, then where */
             fprintf(err, "lce run: %s; stopped at strain %g after %lld "

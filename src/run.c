@@ -28,6 +28,14 @@
 /* Threshold of <sin^2 phi> for the "rotation onset" strain in the summary. */
 #define SIN2PHI_ONSET 0.05
 
+/* Where warnings and the progress line go (lce_run_set_messages); NULL is
+ * stderr. */
+static FILE *run_msgs = NULL;
+
+void lce_run_set_messages(FILE *f) { run_msgs = f; }
+
+static FILE *msgs(void) { return run_msgs != NULL ? run_msgs : stderr; }
+
 long lce_run_rows_needed(const lce_scene *s)
 {
     double k = floor(s->p.strain_end / s->sample_every + 1e-9);
@@ -213,10 +221,10 @@ static void progress_print(double strain, double end, double steps_per_s,
     long l = (long)(left + 0.5);
     if (l < 0)
         l = 0;
-    fprintf(stderr, "\r%5.1f%%  strain %.4f  %.0f steps/s  "
+    fprintf(msgs(), "\r%5.1f%%  strain %.4f  %.0f steps/s  "
             "left %ld:%02ld:%02ld  ", 100.0 * strain / end, strain,
             steps_per_s, l / 3600, (l / 60) % 60, l % 60);
-    fflush(stderr);
+    fflush(msgs());
 }
 
 /* Writes DIR/summary.txt (temporary file, then rename). */
@@ -282,11 +290,11 @@ static int write_summary(const char *dir, const lce_scene *s,
                 budget != 0.0 ? (total - budget) / budget : 0.0);
     }
     if (w->qs_unconverged > 0)
-        fprintf(stderr, "lce run: warning: %ld increments were not balanced "
+        fprintf(msgs(), "lce run: warning: %ld increments were not balanced "
                         "within qs_max_iter = %d FIRE iterations\n",
                 (long)w->qs_unconverged, s->p.qs_max_iter);
     if (w->relax_unconverged > 0)
-        fprintf(stderr, "lce run: warning: director relaxation ran out of "
+        fprintf(msgs(), "lce run: warning: director relaxation ran out of "
                         "its %d sweeps in %lld steps (relax_sweeps)\n",
                 w->p.relax_sweeps, (long long)w->relax_unconverged);
     bad = ferror(f);
@@ -425,7 +433,7 @@ static int check_png_width(const lce_scene *s, const lce_world *w,
                         s->png_width, (long)LCE_MAX_IMAGE_PIXELS, wmax);
 }
 
-/* Warnings (stderr) for a run that is legal but probably not meant: files
+/* Warnings (msgs()) for a run that is legal but probably not meant: files
  * listed beyond strain_end, very many increments or steps. */
 static void warn_long_run(const lce_scene *s, const lce_world *w,
                           double de_step)
@@ -434,18 +442,18 @@ static void warn_long_run(const lce_scene *s, const lce_world *w,
          s->images_at[s->n_images - 1] > s->p.strain_end * (1 + 1e-6)) ||
         (s->n_vtk > 0 &&
          s->vtk_at[s->n_vtk - 1] > s->p.strain_end * (1 + 1e-6)))
-        fprintf(stderr, "lce run: warning: images_at or vtk_at lists strains "
+        fprintf(msgs(), "lce run: warning: images_at or vtk_at lists strains "
                         "beyond strain_end %g; those files are not "
                         "written\n", s->p.strain_end);
     if (s->p.solver == LCE_SOLVER_FIRE &&
         s->p.strain_end / s->p.qs_strain_step > 1e5)
-        fprintf(stderr, "lce run: warning: strain_end %g in increments of "
+        fprintf(msgs(), "lce run: warning: strain_end %g in increments of "
                         "qs_strain_step %g is %.3g increments, each a force "
                         "balance of hundreds of element passes\n",
                 s->p.strain_end, s->p.qs_strain_step,
                 s->p.strain_end / s->p.qs_strain_step);
     if (s->p.solver != LCE_SOLVER_FIRE && s->p.strain_end / de_step > 1e9)
-        fprintf(stderr, "lce run: warning: %s: strain_end %g needs ~%.3g "
+        fprintf(msgs(), "lce run: warning: %s: strain_end %g needs ~%.3g "
                         "steps of dt = %.3g s (%.3g element-steps); the "
                         "smallest element sets dt (lce info shows the mesh "
                         "quality)\n",
@@ -499,11 +507,12 @@ static void stamp(lce_run_result *r, const lce_world *w, clock_t c0,
     r->wall_s = difftime(time(NULL), t0);
     r->strain = strain;
     /* solver = fire: per FIRE iteration (one element pass each) */
+    /* solver = fire: qs_iters counts from this call's start */
     r->elem_steps_per_s =
         r->cpu_s > 0 ? (double)w->n_tets *
                            (double)(w->p.solver == LCE_SOLVER_FIRE
                                         ? w->qs_iters
-                                        : r->steps) /
+                                        : r->steps - r->steps0) /
                            r->cpu_s
                      : 0;
 }
@@ -667,7 +676,15 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         return lce_diag_set(d, LCE_ERR_RANGE, "%s: no strain rate (speed %g"
                             " m/s, dt %g s, gauge %g m)", s->mesh,
                             s->p.speed, w->dt, w->gauge0);
-    if ((1.5 * s->p.strain_end + s->p.ramp_strain) / de_step > 9e15)
+    if (s->p.solver == LCE_SOLVER_FIRE) {
+        /* no time steps: the speed only maps strain to the time column */
+        if (!isfinite((s->p.strain_end + s->p.ramp_strain) * w->gauge0 /
+                      s->p.speed))
+            return lce_diag_set(d, LCE_ERR_RANGE, "%s: speed %g m/s makes "
+                                "the time of strain_end %g overflow (gauge "
+                                "%g m)", s->mesh, s->p.speed,
+                                s->p.strain_end, w->gauge0);
+    } else if ((1.5 * s->p.strain_end + s->p.ramp_strain) / de_step > 9e15)
         return lce_diag_set(d, LCE_ERR_RANGE, "%s: strain_end %g needs more "
                             "than 9e15 steps of dt = %g s (speed %g m/s, "
                             "gauge %g m)", s->mesh, s->p.strain_end, w->dt,
@@ -678,18 +695,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                             "of qs_strain_step %g is more than 1e8 "
                             "increments", s->p.strain_end,
                             s->p.qs_strain_step);
-    warn_long_run(s, w, de_step);
     max_steps = strain_steps(s, w, s->p.strain_end, &de_step);
-    if (s->p.solver == LCE_SOLVER_FIRE &&
-        lce_qs_force_tol(w) < 2.0 * lce_qs_force_floor(w))
-        fprintf(stderr, "lce run: warning: qs_tol = %g is near the round-off "
-                        "floor of this build's %d-byte reals (~%.2g): "
-                        "increments may not balance; use qs_tol >= %.2g or "
-                        "a double build\n",
-                s->p.qs_tol, (int)sizeof(lce_real),
-                s->p.qs_tol * lce_qs_force_floor(w) / lce_qs_force_tol(w),
-                s->p.qs_tol * 4.0 * lce_qs_force_floor(w) /
-                    lce_qs_force_tol(w));
     /* "Reached" a strain: within half a step, but never so loose that a
      * step larger than the whole run (a test of the blow-up guard) is
      * skipped or that two samples merge. */
@@ -715,6 +721,18 @@ int lce_run_checkpointed(const lce_scene *s, int force,
             max_steps = r->steps +
                         strain_steps(s, w, s->p.strain_end, &de_step);
     }
+    /* warnings only for a run that passed every check above */
+    warn_long_run(s, w, de_step);
+    if (s->p.solver == LCE_SOLVER_FIRE &&
+        lce_qs_force_tol(w) < 2.0 * lce_qs_force_floor(w))
+        fprintf(msgs(), "lce run: warning: qs_tol = %g is near the round-off "
+                        "floor of this build's %d-byte reals (~%.2g): "
+                        "increments may not balance; use qs_tol >= %.2g%s\n",
+                s->p.qs_tol, (int)sizeof(lce_real),
+                s->p.qs_tol * lce_qs_force_floor(w) / lce_qs_force_tol(w),
+                s->p.qs_tol * 4.0 * lce_qs_force_floor(w) /
+                    lce_qs_force_tol(w),
+                sizeof(lce_real) < sizeof(double) ? " or a double build" : "");
     /* the directory is made only now, when the run is sure to start, so a
      * run refused above leaves no empty directory behind */
     rc = lce_run_prepare_dir(r->out_dir, d);
@@ -774,6 +792,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     if (checkpoint_every > 0)
         next_ckpt = next_multiple(checkpoint_every, strain, tol);
     show = progress_wanted(s->progress);
+    r->steps0 = r->steps;
     c0 = c_last = clock();
     t0 = time(NULL);
 
@@ -817,15 +836,15 @@ int lce_run_checkpointed(const lce_scene *s, int force,
             max_steps = r->steps +
                         strain_steps(s, w, s->p.strain_end - strain, &de_step);
             if (show)
-                fputc('\n', stderr);
-            fprintf(stderr, "lce run: %s; dt halved to %.6g s (cutback %d of "
+                fputc('\n', msgs());
+            fprintf(msgs(), "lce run: %s; dt halved to %.6g s (cutback %d of "
                     "%d)\n", d->msg, w->dt, (int)w->n_cutbacks,
                     s->p.dt_cutbacks);
             continue;
         }
         if (rc != LCE_OK) {
             if (show)
-                fputc('\n', stderr);
+                fputc('\n', msgs());
             return run_fail(s, w, r, &csv, &ac, c0, t0, rc, d);
         }
         lce_world_observe(w, &o);
@@ -877,7 +896,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         }
     }
     if (show)
-        fprintf(stderr, "\r%5.1f%%  strain %.4f  done%30s\n", 100.0,
+        fprintf(msgs(), "\r%5.1f%%  strain %.4f  done%30s\n", 100.0,
                 strain, "");
     stamp(r, w, c0, t0, strain);
     if (checkpoint_every > 0) {

@@ -501,6 +501,10 @@ static void restart_series_bitwise_tiny(void)
         fprintf(stderr, "  %s", err_text);
     ENSURE(i == 0);
     ENSURE(same_series(dir_a, dir_b));
+    /* that checkpoint was the last (at strain_end): nothing was left to
+     * do, and the rate counts this call's steps only (it gave tets x all
+     * the steps over ~0 s) */
+    ENSURE(strstr(out_text, "(0 element-steps/s)") != NULL);
     /* a checkpoint beyond strain_end (0.01 here, the run ends at 0.005) */
     snprintf(args, sizeof args, "run %s --quiet --out %s strain_end=0.005 "
              "--restart %s/checkpoint.lcec", sc, dir_b, dir_b);

@@ -761,6 +761,74 @@ static void run_unstable_tiny(void)
     ENSURE(file_exists(path));
 }
 
+/* Warnings: legal runs that are probably not meant still run, with one
+ * line each on the message stream (lce_run_set_messages). */
+static void run_warnings_tiny(void)
+{
+    char args[1400], dir[600];
+    const char *p = e2e_setup("");
+    ENSURE(p != NULL);
+    snprintf(dir, sizeof dir, "%s/e2e_warn", lce_test_tmp);
+    /* files listed beyond strain_end */
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "images_at=0.5 vtk_at=0.004", p, dir);
+    ENSURE(cli(args) == 0);
+    ENSURE(strcmp(err_text, "lce run: warning: images_at or vtk_at lists "
+                  "strains beyond strain_end 0.01; those files are not "
+                  "written\n") == 0);
+    /* more than 1e5 quasi-static increments (each balanced at once here:
+     * the secant guess of a linear response) */
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "solver=fire strain_end=2e-4 qs_strain_step=1.9e-9 "
+             "images_at=1e-4 vtk_at=1e-4", p, dir);
+    ENSURE(cli(args) == 0);
+    ENSURE(strstr(err_text, "lce run: warning: strain_end 0.0002 in "
+                  "increments of qs_strain_step 1.9e-09 is 1.05e+05 "
+                  "increments") == err_text);
+    /* increments not balanced, director relaxation out of sweeps: the
+     * run finishes, and says so after the results are written */
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "solver=fire qs_max_iter=1", p, dir);
+    ENSURE(cli(args) == 0);
+    ENSURE(strcmp(err_text, "lce run: warning: 4 increments were not "
+                  "balanced within qs_max_iter = 1 FIRE iterations\n") == 0);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "relax_sweeps=1 relax_tol=1e-12", p, dir);
+    ENSURE(cli(args) == 0);
+    ENSURE(strstr(err_text, "lce run: warning: director relaxation ran out "
+                  "of its 1 sweeps in ") == err_text);
+    /* a balance tolerance below the round-off of the forces */
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "solver=fire qs_tol=1e-14 qs_max_iter=5", p, dir);
+    ENSURE(cli(args) == 0);
+    ENSURE(strstr(err_text, "lce run: warning: qs_tol = 1e-14 is near the "
+                  "round-off floor of this build's ") == err_text);
+    ENSURE(strstr(err_text, "increments may not balance; use qs_tol >= ") !=
+           NULL);
+    ENSURE(strstr(err_text, "\nlce run: warning: 4 increments were not "
+                  "balanced within qs_max_iter = 5") != NULL);
+    /* more than 1e9 steps (a very slow pull); dt 50x the limit makes it
+     * blow up within a few steps, so the test is quick */
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "speed=1e-11 allow_unstable=1 cfl_fraction=50", p, dir);
+    ENSURE(cli(args) == 1);
+    ENSURE(strstr(err_text, "lce run: warning: ") == err_text);
+    ENSURE(strstr(err_text, "e2e_box.lcem: strain_end 0.01 needs ~") != NULL);
+    ENSURE(strstr(err_text, "steps of dt = ") != NULL);
+    ENSURE(strstr(err_text, "\nlce run: run stopped at step ") != NULL);
+}
+
+/* Scales the end-to-end mesh (before it is written again). */
+static void e2e_scale(double k)
+{
+    int32_t i;
+    for (i = 0; i < e2e_mesh.n_nodes; i++) {
+        e2e_mesh.x[i] *= k;
+        e2e_mesh.y[i] *= k;
+        e2e_mesh.z[i] *= k;
+    }
+}
+
 /* Refusals of lce run that come after the scene is read, each before the
  * output directory is made, and a ramp the step budget allows for. */
 static void run_refusals_tiny(void)
@@ -785,6 +853,23 @@ static void run_refusals_tiny(void)
                   "this mesh larger than LCE_MAX_IMAGE_PIXELS") != NULL);
     ENSURE(strstr(err_text, "use png_width <= ") != NULL);
     ENSURE(!file_exists(dir));
+    /* quasi-static: the speed only maps strain to time, so a tiny one
+     * runs (it was refused as "more than 9e15 steps") unless the time
+     * overflows */
+    {
+        char csv[700];
+        double st[64];
+        int nr;
+        snprintf(csv, sizeof csv, "%s/e2e_fire_slow", lce_test_tmp);
+        snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+                 "solver=fire speed=1e-300 strain_end=0.01", p, csv);
+        ENSURE(cli(args) == 0);
+        snprintf(csv, sizeof csv, "%s/e2e_fire_slow/series.csv",
+                 lce_test_tmp);
+        nr = csv_rows(csv, st, 64);
+        ENSURE(nr == 5); /* 0, then increments of qs_strain_step 0.0025 */
+        ENSURE(nr == 5 && fabs(st[4] - 0.01) < 1e-9);
+    }
     snprintf(args, sizeof args, "run %s --quiet --out %s relax_sweeps=0", p,
              dir);
     ENSURE(cli(args) == 2);
@@ -817,6 +902,19 @@ static void run_refusals_tiny(void)
         int g = lce_mesh_group_find(&e2e_mesh, "clamp_left");
         int32_t i;
         ENSURE(g >= 0);
+        /* quasi-static at the smallest speed on a 100 m body: the time of
+         * the end strain overflows */
+        e2e_scale(1e5);
+        snprintf(mesh, sizeof mesh, "%s/e2e_huge.lcem", lce_test_tmp);
+        ENSURE(lce_mesh_write(&e2e_mesh, mesh, &d) == LCE_OK);
+        snprintf(args, sizeof args, "run %s --quiet --out %s mesh=%s "
+                 "solver=fire speed=1e-307 strain_end=10 sample_every=1", p, dir,
+                 mesh);
+        ENSURE(cli(args) == 2);
+        ENSURE(strstr(err_text, "e2e_huge.lcem: speed 1e-307 m/s makes the "
+                      "time of strain_end 10 overflow") != NULL);
+        ENSURE(!file_exists(dir));
+        e2e_scale(1e-5);
         for (i = 0; g >= 0 && i < e2e_mesh.n_nodes; i++)
             e2e_mesh.node_tags[i] &= ~(1u << g);
         snprintf(mesh, sizeof mesh, "%s/e2e_noleft.lcem", lce_test_tmp);
@@ -828,11 +926,7 @@ static void run_refusals_tiny(void)
                       "'clamp_left' has no nodes") != NULL);
         ENSURE(!file_exists(dir));
         /* a mesh in the wrong unit, 1e-20 of the box: refused by size */
-        for (i = 0; i < e2e_mesh.n_nodes; i++) {
-            e2e_mesh.x[i] *= 1e-20;
-            e2e_mesh.y[i] *= 1e-20;
-            e2e_mesh.z[i] *= 1e-20;
-        }
+        e2e_scale(1e-20);
         snprintf(mesh, sizeof mesh, "%s/e2e_tiny.lcem", lce_test_tmp);
         ENSURE(lce_mesh_write(&e2e_mesh, mesh, &d) == LCE_OK);
         snprintf(args, sizeof args, "run %s --quiet --out %s mesh=%s", p,
@@ -987,6 +1081,7 @@ const lce_test_case lce_suite_scene[] = {
     {"run_end_to_end_tiny", run_end_to_end_tiny},
     {"run_unstable_tiny", run_unstable_tiny},
     {"run_refusals_tiny", run_refusals_tiny},
+    {"run_warnings_tiny", run_warnings_tiny},
     {"bench_and_info_tiny", bench_and_info_tiny},
     {"homog_table", homog_table},
     {NULL, NULL}};

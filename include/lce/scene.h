@@ -118,11 +118,16 @@ typedef struct lce_run_result {
     int n_rows;                      /* rows in rows[] */
     lce_obs rows[LCE_MAX_SAMPLES];   /* the observable series */
     int64_t steps;                   /* steps taken */
+    int64_t steps0;                  /* of them, taken before this call's
+                                        stepping (a restart's checkpoint) */
     double strain;                   /* final applied strain */
     double cpu_s;                    /* processor time of the stepping, s */
     double wall_s;                   /* wall time of the stepping, s (1 s
                                         resolution) */
-    double elem_steps_per_s;         /* tets x steps / cpu_s, 1/s */
+    double elem_steps_per_s;         /* tets x (steps - steps0) / cpu_s
+                                        (solver = fire: FIRE iterations
+                                        instead of steps), 1/s; 0 when no
+                                        step was taken */
     double max_stress;               /* largest engineering stress, Pa */
     double strain_sin2phi;           /* strain at which <sin^2 phi> first
                                         exceeds 0.05, or -1 */
@@ -139,6 +144,11 @@ typedef struct lce_run_result {
  * On LCE_ERR_UNSTABLE the CSV so far and DIR/last_good.vtk are written. */
 int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
             lce_run_result *r, lce_diag *d);
+
+/* Sends lce_run's warnings, cutback notices and progress line to f (NULL:
+ * stderr, the default); lce run's command line passes its message stream,
+ * so the tests read them. */
+void lce_run_set_messages(FILE *f);
 
 /* Number of CSV rows a run of s needs (initial row, one per sample_every,
  * final row). */
