@@ -116,11 +116,14 @@ static int csv_row(const char *path, long ln, const char *line,
         double v;
         errno = 0;
         v = strtod(p, &end);
-        if (end == p || errno == ERANGE || (*end != ',' && *end != '\0')) {
+        if (end == p || errno == ERANGE || (*end != ',' && *end != '\0') ||
+            !isfinite(v)) {
+            /* lce run writes finite numbers only (a failed run's last row
+             * is its restored state), so nan or inf is damage */
             size_t w = strcspn(p, ",");
             return lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: column %d (%s) "
-                                "is not a number: '%.*s'", path, ln, k + 1,
-                                t->names[k], w > 40 ? 40 : (int)w, p);
+                                "is not a finite number: '%.*s'", path, ln,
+                                k + 1, t->names[k], w > 40 ? 40 : (int)w, p);
         }
         t->v[t->n_rows][k] = v;
         p = *end == ',' ? end + 1 : end;
@@ -245,6 +248,7 @@ static const run_info sens_runs[N_SENS] = {
 typedef struct metrics {
     int present, has_analysis;
     char status[32], mesh[160], title[160];
+    char why[24];            /* the stop's cause in brief, from stop_reason */
     long tets;
     double speed, mass_scale, cpu_s, wall_s, final_strain, dt;
     double onset_sin2;       /* <sin^2 phi> > 0.05 */
@@ -322,8 +326,16 @@ static int read_summary(const char *path, metrics *m, long *rows,
             ;
         for (k = 0; k < S_N && strcmp(line, summary_keys[k]) != 0; k++)
             ;
-        if (k == S_N)
+        if (k == S_N) {
+            if (strcmp(line, "stop_reason") == 0) /* optional (not ok) */
+                snprintf(m->why, sizeof m->why, "%s",
+                         strstr(v, "det F <= 0") != NULL ? "det F -> 0"
+                         : strstr(v, "blow-up") != NULL  ? "blow-up"
+                         : strstr(v, "non-finite") != NULL
+                             ? "non-finite state"
+                             : "");
             continue;
+        }
         if (seen[k]) {
             rc = lce_diag_set(d, LCE_ERR_PARSE, "%s:%ld: duplicate key '%s' "
                               "(first at line %ld)", path, ln, line,
@@ -640,9 +652,11 @@ static const char *status(char *b, size_t n, const metrics *m)
         snprintf(b, n, "not run");
     else if (strcmp(m->status, "ok") == 0)
         snprintf(b, n, "ok to %.1f%%", 100 * m->final_strain);
+    else if (m->why[0] != '\0')
+        snprintf(b, n, "%s at %.2f%% (%s)", m->status,
+                 100 * m->final_strain, m->why);
     else
-        snprintf(b, n, "%s at %.2f%% (det F -> 0)", m->status,
-                 100 * m->final_strain);
+        snprintf(b, n, "%s at %.2f%%", m->status, 100 * m->final_strain);
     return b;
 }
 

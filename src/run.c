@@ -227,10 +227,11 @@ static void progress_print(double strain, double end, double steps_per_s,
     fflush(msgs());
 }
 
-/* Writes DIR/summary.txt (temporary file, then rename). */
+/* Writes DIR/summary.txt (temporary file, then rename); why: the cause of
+ * a stop (a status other than ok), or NULL. */
 static int write_summary(const char *dir, const lce_scene *s,
                          const lce_world *w, const lce_run_result *r,
-                         const char *status, lce_diag *d)
+                         const char *status, const char *why, lce_diag *d)
 {
     char path[LCE_SCENE_PATH + 16], tmp[LCE_SCENE_PATH + 24];
     FILE *f;
@@ -247,6 +248,13 @@ static int write_summary(const char *dir, const lce_scene *s,
     fprintf(f, "title: %s\n", s->title);
     fprintf(f, "mesh: %s\n", s->mesh);
     fprintf(f, "status: %s\n", status);
+    if (why != NULL) { /* one line: the message's own newlines cannot be */
+        const char *c;
+        fputs("stop_reason: ", f);
+        for (c = why; *c != '\0'; c++)
+            fputc(*c == '\n' || *c == '\r' ? ' ' : *c, f);
+        fputc('\n', f);
+    }
     fprintf(f, "nodes: %ld\n", (long)w->n_nodes);
     fprintf(f, "tets: %ld\n", (long)w->n_tets);
     fprintf(f, "final_strain: %.6g\n", r->strain);
@@ -556,7 +564,6 @@ static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
     char path[LCE_SCENE_PATH + 16];
     const char *dir = r->out_dir;
     lce_obs o;
-    (void)d;   /* keeps the message of the failure */
     lce_world_observe(w, &o);
     stamp(r, w, c0, t0, o.strain);
     if (r->n_rows < LCE_MAX_SAMPLES &&
@@ -573,7 +580,7 @@ static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
     (void)write_plot(s, dir, r, &d2);
     (void)write_summary(dir, s, w, r,
                         code == LCE_ERR_UNSTABLE ? "unstable" : "failed",
-                        &d2);
+                        d != NULL ? d->msg : "(no message)", &d2);
     return code;
 }
 
@@ -916,6 +923,6 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     if (rc == LCE_OK)
         rc = write_plot(s, r->out_dir, r, d);
     if (rc == LCE_OK)
-        rc = write_summary(r->out_dir, s, w, r, "ok", d);
+        rc = write_summary(r->out_dir, s, w, r, "ok", NULL, d);
     return rc;
 }

@@ -232,7 +232,7 @@ static void report_csv_plateau(void)
     fprintf(f, "161,0.4025,abc\n");
     ENSURE(fclose(f) == 0);
     ENSURE(lce_report_read_csv(path, &table, &d) == LCE_ERR_PARSE);
-    ENSURE(strstr(d.msg, ":163: column 3 (stress_Pa) is not a number: "
+    ENSURE(strstr(d.msg, ":163: column 3 (stress_Pa) is not a finite number: "
                          "'abc'") != NULL);
     /* a bad header, a NUL byte, a line longer than the reader's buffer */
     ENSURE(csv_refused(path, "a,,b\n1,2,3\n", ":1: column 2 has an empty "
@@ -252,7 +252,7 @@ static void report_csv_plateau(void)
     ENSURE(csv_refused(path, "a,b\n1,2\r\n3,4", ":3: last line has no "
                        "newline (file truncated)"));
     ENSURE(csv_refused(path, "a,b\n1,2\n3,1e999\n", ":3: column 2 (b) is "
-                       "not a number: '1e999'"));
+                       "not a finite number: '1e999'"));
     remove(path);
 }
 
@@ -430,6 +430,36 @@ static void report_refuses_bad_results(void)
     ENSURE(strstr(buf, "ok to 2.0%") != NULL);
     ENSURE(strstr(buf, "| film80 | 80 deg | - | - | - | - | not run |") !=
            NULL);
+    /* a stopped run: its status with the cause given in stop_reason, and
+     * no cause where that names none (it said "det F -> 0" for all) */
+    {
+        static const char *const why[3][2] = {
+            {"unstable\nstop_reason: run stopped at step 9 (t = 1 s): det F "
+             "<= 0 in tet 3; state restored to step 8\n",
+             "unstable at 2.00% (det F -> 0) |"},
+            {"unstable\nstop_reason: run stopped at step 9 (t = 1 s): energy "
+             "growing without input (blow-up); state restored\n",
+             "unstable at 2.00% (blow-up) |"},
+            {"failed\nstop_reason: step budget used up\n",
+             "failed at 2.00% |"}};
+        char sm[1024];
+        int j;
+        for (j = 0; j < 3; j++) {
+            snprintf(sm, sizeof sm, "%s%s", rep_summary_top,
+                     rep_summary_rest);
+            p = strstr(sm, "status: ok\n");
+            ENSURE(p != NULL);
+            if (p == NULL)
+                break;
+            snprintf(buf, sizeof buf, "%.*sstatus: %s%s", (int)(p - sm), sm,
+                     why[j][0], p + strlen("status: ok\n"));
+            ENSURE(rep_run("film90", NULL, NULL, buf) == 0);
+            ENSURE(lce_test_cli(args, "report") == 0);
+            ENSURE(rep_read_report(buf, sizeof buf) == 0);
+            ENSURE(strstr(buf, why[j][1]) != NULL);
+        }
+        ENSURE(rep_run("film90", NULL, NULL, NULL) == 0);
+    }
     /* with and without another good run beside it */
     for (k = 0; k < 2; k++) {
         if (k == 1)
@@ -441,7 +471,16 @@ static void report_refuses_bad_results(void)
         memcpy(p, "12,abc", 6);        /* 12,abc,0.01,10000,0.001 */
         ENSURE(rep_run("film90", buf, NULL, NULL) == 0);
         ENSURE(rep_fails("D/film90/series.csv:4: column 2 (t_s) is not a "
-                         "number: 'abc'\n") == 2);
+                         "finite number: 'abc'\n") == 2);
+        /* nan and inf: lce run writes neither */
+        memcpy(p, "12,nan", 6);
+        ENSURE(rep_run("film90", buf, NULL, NULL) == 0);
+        ENSURE(rep_fails("D/film90/series.csv:4: column 2 (t_s) is not a "
+                         "finite number: 'nan'\n") == 2);
+        memcpy(p, "12,inf", 6);
+        ENSURE(rep_run("film90", buf, NULL, NULL) == 0);
+        ENSURE(rep_fails("D/film90/series.csv:4: column 2 (t_s) is not a "
+                         "finite number: 'inf'\n") == 2);
     }
     /* wrong column count, too many or too few */
     ENSURE(rep_run("film90", "step,t_s,strain,stress_Pa,sin2phi\n0,0,0,0,0\n"
@@ -478,7 +517,7 @@ static void report_refuses_bad_results(void)
     p[8] = 'x';
     ENSURE(rep_run("film90", NULL, buf, NULL) == 0);
     ENSURE(rep_fails("D/film90/analysis.csv:4: column 3 (rot_frac) is not a "
-                     "number: 'x'\n") == 2);
+                     "finite number: 'x'\n") == 2);
     ENSURE(rep_run("film90", NULL, "step,strain\n0,0\n", NULL) == 0);
     ENSURE(rep_fails("D/film90/analysis.csv:1: no column 'rot_frac'\n") ==
            2);

@@ -759,6 +759,22 @@ static void run_unstable_tiny(void)
     ENSURE(strain[0] == 0);
     snprintf(path, sizeof path, "%s/last_good.vtk", dir);
     ENSURE(file_exists(path));
+    /* summary.txt gives the status and the cause (lce report reads it) */
+    snprintf(path, sizeof path, "%s/summary.txt", dir);
+    {
+        FILE *f = fopen(path, "rb");
+        char text[4096];
+        size_t k = 0;
+        ENSURE(f != NULL);
+        if (f != NULL) {
+            k = fread(text, 1, sizeof text - 1, f);
+            fclose(f);
+        }
+        text[k] = '\0';
+        ENSURE(strstr(text, "\nstatus: unstable\nstop_reason: run stopped "
+                      "at step ") != NULL);
+        ENSURE(strstr(text, "det F <= 0 in tet ") != NULL);
+    }
 }
 
 /* Warnings: legal runs that are probably not meant still run, with one
