@@ -292,6 +292,23 @@ static int set_mesh(lce_scene *s, const key_def *k, const char *v,
     return LCE_OK;
 }
 
+/* key for a message: bytes outside printable ASCII as \xHH (a second
+ * byte-order mark, U+00A0 in place of a space: invisible otherwise); at
+ * most 60 bytes of key. */
+static const char *shown(char *b, size_t n, const char *key)
+{
+    size_t o = 0, i;
+    for (i = 0; key[i] != '\0' && i < 60 && o + 5 < n; i++) {
+        unsigned char c = (unsigned char)key[i];
+        if (c >= 0x20 && c < 0x7F)
+            b[o++] = (char)c;
+        else
+            o += (size_t)snprintf(b + o, n - o, "\\x%02X", c);
+    }
+    b[o] = '\0';
+    return b;
+}
+
 int lce_scene_set(lce_scene *s, const char *key, const char *value,
                   const char *where, int source, const char *dir,
                   lce_diag *d)
@@ -299,9 +316,11 @@ int lce_scene_set(lce_scene *s, const char *key, const char *value,
     int ki = key_find(key);
     const key_def *k;
     char *base = (char *)s;
-    if (ki < 0)
+    if (ki < 0) {
+        char b[256];
         return lce_diag_set(d, LCE_ERR_PARSE, "%s: unknown key '%s'", where,
-                            key);
+                            shown(b, sizeof b, key));
+    }
     k = &keys[ki];
     if (s->set_by[ki] == source) {
         if (source == LCE_SET_FILE)

@@ -361,6 +361,12 @@ static void error_nul_and_control(void)
     /* a byte-order mark at the start is skipped */
     ENSURE(parse("\xef\xbb\xbfmu = 7e5\n", &d) == LCE_OK);
     ENSURE(sc.p.mu == 7e5);
+    /* a second one, or a no-break space, is not: the key in the message
+     * shows the bytes (they were invisible, "unknown key 'mu'") */
+    ENSURE(parse("\xef\xbb\xbf\xef\xbb\xbfmu = 7e5\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, ":1: unknown key '\\xEF\\xBB\\xBFmu'") != NULL);
+    ENSURE(parse("mu\xc2\xa0= 7e5\n", &d) == LCE_ERR_PARSE);
+    ENSURE(strstr(d.msg, ":1: unknown key 'mu\\xC2\\xA0'") != NULL);
     /* the command line has the same rules, and no '#' */
     lce_scene_default(&sc);
     ENSURE(lce_scene_override(&sc, "mu=1\n2", &d) == LCE_ERR_PARSE);
