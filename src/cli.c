@@ -8,6 +8,7 @@
 #include "lce/homog.h"
 #include "lce/checkpoint.h"
 #include "lce/report.h"
+#include "lce/hotloop.h"
 
 #include <errno.h>
 #include <math.h>
@@ -116,15 +117,17 @@ static const char help_homog[] =
     "exit codes: 0 ok, 1 no convergence, 2 bad key or value\n";
 
 static const char help_bench[] =
-    "usage: lce bench MESH [key=value ...] [steps=N]\n"
+    "usage: lce bench MESH [key=value ...] [steps=N] [skeleton=1]\n"
     "\n"
     "Builds a world on the mesh (load = film when the mesh has the groups\n"
     "clamp_left and clamp_right, unless load is given), takes a warm-up of\n"
     "10 steps, then times N steps (default 200) of processor time.  On the\n"
     "fast element loop it also prints the flops and streamed bytes per\n"
     "element-step (counted by hand) and the GFLOP/s and GB/s they make\n"
-    "(build/lce_peak measures the machine's side).  The last line is\n"
-    "'element_steps_per_s: X'.\n"
+    "(build/lce_peak measures the machine's side).  skeleton=1 then times\n"
+    "N passes of the element pass's memory accesses alone (its gathers,\n"
+    "stores and scatter with ~90 flops per tet: a ceiling for its rate).\n"
+    "The last line is 'element_steps_per_s: X'.\n"
     "exit codes: 0 ok, 1 unstable, 2 bad input, 3 cannot read the mesh\n";
 
 static int is_help(const char *a)
@@ -406,7 +409,7 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     lce_diag d;
     const char *mesh = NULL;
     long steps = 200, warm;
-    int i, rc, seen_steps = 0;
+    int i, rc, seen_steps = 0, skeleton = 0, seen_skel = 0;
     clock_t c0;
     double sec, wall = 0.0, rate, flops, bytes;
 #ifdef _OPENMP
@@ -428,6 +431,13 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
                 steps > 1000000000L)
                 return usage_error(err, "bench", "steps must be an integer "
                                    "in [1, 1e9], got", a);
+        } else if (strncmp(a, "skeleton=", 9) == 0) {
+            if (seen_skel++)
+                return usage_error(err, "bench", "duplicate key", a);
+            if (strcmp(a + 9, "0") != 0 && strcmp(a + 9, "1") != 0)
+                return usage_error(err, "bench", "skeleton must be 0 or 1, "
+                                   "got", a);
+            skeleton = a[9] == '1';
         } else if (strchr(a, '=') != NULL) {
             rc = lce_scene_override(&s, a, &d);
             if (rc != LCE_OK)
@@ -513,6 +523,18 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
                 "passes included)\n", bytes);
         fprintf(out, "gflops_per_s: %.2f\n", rate * flops / 1e9);
         fprintf(out, "gbytes_per_s: %.2f\n", rate * bytes / 1e9);
+    }
+    if (skeleton) {
+        /* after the timed steps (it leaves a meaningless state): the
+         * pass's loads and stores alone, a ceiling for its rate */
+        c0 = clock();
+        lce_hotloop_skeleton(&cli_world, steps);
+        sec = (double)(clock() - c0) / CLOCKS_PER_SEC;
+        if (sec <= 0)
+            sec = 1.0 / CLOCKS_PER_SEC;
+        fprintf(out, "skeleton_element_steps_per_s: %.6g (the element "
+                "pass's memory accesses alone, one thread, processor "
+                "time)\n", (double)cli_world.n_tets * (double)steps / sec);
     }
     fprintf(out, "element_steps_per_s: %.6g\n", /* per wall second with
                                                    OpenMP, else processor */

@@ -521,6 +521,36 @@ HOT_INLINE void prefetch_block(const lce_world *w, int32_t b)
 #endif
 }
 
+/* Phase 3a: the block's new directors. */
+HOT_INLINE void store_directors(lce_world *w, int32_t t0, int nl,
+                                const lanes_out *lo)
+{
+    int l;
+    for (l = 0; l < nl; l++) {
+        w->nx[t0 + l] = lo->n[0][l];
+        w->ny[t0 + l] = lo->n[1][l];
+        w->nz[t0 + l] = lo->n[2][l];
+    }
+}
+
+/* Phase 3b: scatter-add of the block's forces, into x y z per node: fx,
+ * fy, fz are 2^k bytes apart, and read-modify-writes of fx[i], fy[i],
+ * fz[i] in a row would alias (same address bits below 4 KiB). */
+HOT_INLINE void scatter_block(lce_real (*restrict fa)[4],
+                              const int32_t (*idx)[B], int nl,
+                              const lanes_out *lo)
+{
+    int l;
+    for (l = 0; l < nl; l++) {
+        R *a0 = fa[idx[HI_NODE + 0][l]], *a1 = fa[idx[HI_NODE + 1][l]],
+          *a2 = fa[idx[HI_NODE + 2][l]], *a3 = fa[idx[HI_NODE + 3][l]];
+        a1[0] += lo->f[0][l]; a1[1] += lo->f[1][l]; a1[2] += lo->f[2][l];
+        a2[0] += lo->f[3][l]; a2[1] += lo->f[4][l]; a2[2] += lo->f[5][l];
+        a3[0] += lo->f[6][l]; a3[1] += lo->f[7][l]; a3[2] += lo->f[8][l];
+        a0[0] += lo->f[9][l]; a0[1] += lo->f[10][l]; a0[2] += lo->f[11][l];
+    }
+}
+
 /* The pass over all blocks for one combination of the (constant) flags. */
 HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
                             int32_t b1, lce_real (*restrict fa)[4],
@@ -564,11 +594,7 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
                         tet_lane(w, k, ref, idx, l, t0 + l, nem, relax, frank,
                                  visc, 1, &lo, acc);
             /* 3a. the block's new directors */
-            for (l = 0; l < nl; l++) {
-                w->nx[t0 + l] = lo.n[0][l];
-                w->ny[t0 + l] = lo.n[1][l];
-                w->nz[t0 + l] = lo.n[2][l];
-            }
+            store_directors(w, t0, nl, &lo);
         }
         /* det F <= 0 (or NaN): the first such tet stops the run */
         if (*bad < 0)
@@ -577,17 +603,8 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
                     *bad = t0 + l;
                     break;
                 }
-        /* 3b. scatter-add, into x y z per node: fx, fy, fz are 2^k bytes
-         * apart, and read-modify-writes of fx[i], fy[i], fz[i] in a row
-         * would alias (same address bits below 4 KiB) */
-        for (l = 0; l < nl; l++) {
-            R *a0 = fa[idx[HI_NODE + 0][l]], *a1 = fa[idx[HI_NODE + 1][l]],
-              *a2 = fa[idx[HI_NODE + 2][l]], *a3 = fa[idx[HI_NODE + 3][l]];
-            a1[0] += lo.f[0][l]; a1[1] += lo.f[1][l]; a1[2] += lo.f[2][l];
-            a2[0] += lo.f[3][l]; a2[1] += lo.f[4][l]; a2[2] += lo.f[5][l];
-            a3[0] += lo.f[6][l]; a3[1] += lo.f[7][l]; a3[2] += lo.f[8][l];
-            a0[0] += lo.f[9][l]; a0[1] += lo.f[10][l]; a0[2] += lo.f[11][l];
-        }
+        /* 3b. scatter-add */
+        scatter_block(fa, idx, nl, &lo);
     }
 }
 
@@ -721,6 +738,112 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     o->relax = rel;
     o->max_dn = sqrt(2.0 * dn1);
     o->min_J = min_J;
+}
+
+/* --- the access skeleton (lce bench skeleton=1; tools/BENCH.md) ---
+ * The pass's memory accesses with almost none of its arithmetic: per tet
+ * the same block rows (14 reference, 8 index), the same gathers (x y z and
+ * vx vy vz of 4 nodes, the tet's and its 4 neighbours' directors), the
+ * same director store and 12-component scatter-add into the same
+ * accumulator, zeroed before and copied to fx fy fz after; between them
+ * ~90 flops that use every value loaded, so nothing is dropped.  What it
+ * measures is a ceiling for the full pass on this mesh and machine: the
+ * pass cannot run faster than its own loads and stores.  The numbers it
+ * leaves in fx.. and nx.. are meaningless: a world it ran on is for
+ * benchmarks only. */
+HOT_INLINE void skel_lane(const lce_world *w, const lce_real (*ref)[B],
+                          const int32_t (*idx)[B], int l, int32_t t,
+                          lanes_out *lo)
+{
+    const lce_real *restrict x = w->x, *restrict y = w->y, *restrict z = w->z;
+    const lce_real *restrict vx = w->vx, *restrict vy = w->vy,
+                             *restrict vz = w->vz;
+    const lce_real *restrict dnx = w->nx, *restrict dny = w->ny,
+                             *restrict dnz = w->nz;
+    const int32_t i0 = idx[HI_NODE + 0][l], i1 = idx[HI_NODE + 1][l],
+                  i2 = idx[HI_NODE + 2][l], i3 = idx[HI_NODE + 3][l];
+    const R V = ref[HR_V][l];
+    const R n0 = dnx[t], n1 = dny[t], n2 = dnz[t];
+    const R px[4] = {x[i0], x[i1], x[i2], x[i3]};
+    const R py[4] = {y[i0], y[i1], y[i2], y[i3]};
+    const R pz[4] = {z[i0], z[i1], z[i2], z[i3]};
+    const R ux[4] = {vx[i0], vx[i1], vx[i2], vx[i3]};
+    const R uy[4] = {vy[i0], vy[i1], vy[i2], vy[i3]};
+    const R uz[4] = {vz[i0], vz[i1], vz[i2], vz[i3]};
+    R sum = 0, s0 = 0, s1 = 0, s2 = 0;
+    int j;
+    for (j = 0; j < 4; j++) {
+        const int32_t q = idx[HI_ADJ + j][l];
+        sum += ref[HR_FW + j][l] * (dnx[q] * n0 + dny[q] * n1 + dnz[q] * n2);
+    }
+    for (j = 1; j < 4; j++) {
+        const R fx = ref[HR_G + 3 * (j - 1) + 0][l] * (px[j] - px[0]) +
+                     V * (ux[j] - ux[0]);
+        const R fy = ref[HR_G + 3 * (j - 1) + 1][l] * (py[j] - py[0]) +
+                     V * (uy[j] - uy[0]);
+        const R fz = ref[HR_G + 3 * (j - 1) + 2][l] * (pz[j] - pz[0]) +
+                     V * (uz[j] - uz[0]);
+        lo->f[3 * (j - 1) + 0][l] = fx;
+        lo->f[3 * (j - 1) + 1][l] = fy;
+        lo->f[3 * (j - 1) + 2][l] = fz;
+        s0 += fx;
+        s1 += fy;
+        s2 += fz;
+    }
+    lo->f[9][l] = -s0;
+    lo->f[10][l] = -s1;
+    lo->f[11][l] = -s2;
+    /* a store that depends on every director read, and stays near n over
+     * many passes (n * sum would shrink into subnormals, ~100x slower) */
+    lo->n[0][l] = n0 + (R)1e-6 * sum;
+    lo->n[1][l] = n1 + (R)1e-6 * sum;
+    lo->n[2][l] = n2 + (R)1e-6 * sum;
+}
+
+HOT_CLONES
+static void skeleton_pass(lce_world *w)
+{
+    const int32_t nt = w->n_tets, nblk = (nt + B - 1) / B;
+    lce_real(*restrict fa)[4] = w->hot_f;
+    lanes_out lo;
+    int32_t b, i;
+    int l;
+    for (i = 0; i < w->n_nodes; i++)
+        fa[i][0] = fa[i][1] = fa[i][2] = fa[i][3] = 0;
+    for (b = 0; b < nblk; b++) {
+        const int32_t t0 = b * B;
+        const int nl = nt - t0 < B ? (int)(nt - t0) : B;
+        const lce_real(*ref)[B] =
+            (const lce_real(*)[B])(w->hot_ref + (size_t)b * B * HR_ROWS);
+        const int32_t(*idx)[B] =
+            (const int32_t(*)[B])(w->hot_idx + (size_t)b * B * HI_ROWS);
+        if (b + PREFETCH_AHEAD < nblk)
+            prefetch_block(w, b + PREFETCH_AHEAD);
+        if (nl == B) {
+            LANES
+            for (l = 0; l < B; l++)
+                skel_lane(w, ref, idx, l, t0 + l, &lo);
+        } else {
+            for (l = 0; l < nl; l++)
+                skel_lane(w, ref, idx, l, t0 + l, &lo);
+        }
+        store_directors(w, t0, nl, &lo);
+        scatter_block(fa, idx, nl, &lo);
+    }
+    for (i = 0; i < w->n_nodes; i++) {
+        w->fx[i] = fa[i][0];
+        w->fy[i] = fa[i][1];
+        w->fz[i] = fa[i][2];
+    }
+}
+
+void lce_hotloop_skeleton(lce_world *w, long passes)
+{
+    long p;
+    if (w->hot_mesh != w->mesh || w->hot_tets != w->n_tets || w->hot_parts != 1)
+        prepare_parts(w, 1);
+    for (p = 0; p < passes; p++)
+        skeleton_pass(w);
 }
 
 /* Flops per tet of each part of tet_lane, counted from the code above

@@ -7,6 +7,7 @@
 
 #include "lce/director.h"
 #include "lce/homog.h"
+#include "lce/hotloop.h"
 #include "lce/quasistatic.h"
 #include "lce/sim.h"
 #include "lce/tet.h"
@@ -588,6 +589,67 @@ static void test_hotloop_matches(void)
         hotloop_matches_mode(LCE_VOL_J);
 }
 
+/* The access skeleton of lce bench (skeleton=1) reads what the pass
+ * reads: its forces, f_j = G_j (x_j - x_0) + V (v_j - v_0) per component
+ * (G_j: row j-1 of Dm^-1) and f_0 = -(f_1 + f_2 + f_3), computed here from
+ * the mesh and the world's reference data directly. */
+static void test_hotloop_skeleton(void)
+{
+    static double want[256][3];
+    lce_params p;
+    lce_diag d;
+    int32_t i, t;
+    int j, c, part;
+    ENSURE(small_box(6, 3, 2) == 0);
+    params_free(&p);
+    p.threads = 2;   /* the skeleton runs one partition */
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    p.reference_kernels = 1;
+    ENSURE_OK(lce_world_init(&world_ref, &mesh, &p, &d));
+    ENSURE(world.n_nodes <= 256);
+    if (world.n_nodes > 256)
+        return;
+    /* part 0: positions alone (velocities 0); part 1: velocities alone
+     * (positions 0): each term is checked at its own scale */
+    for (part = 0; part < 2; part++) {
+        double fs = 0.0;
+        deform_both(3u + (unsigned)part);
+        for (i = 0; i < world.n_nodes; i++) {
+            if (part == 0)
+                world.vx[i] = world.vy[i] = world.vz[i] = 0;
+            else
+                world.x[i] = world.y[i] = world.z[i] = 0;
+        }
+        memset(want, 0, sizeof want[0] * (size_t)world.n_nodes);
+        for (t = 0; t < world.n_tets; t++) {
+            const int32_t *n = mesh.tet[t];
+            const lce_real *pos[3] = {world.x, world.y, world.z};
+            const lce_real *vel[3] = {world.vx, world.vy, world.vz};
+            for (c = 0; c < 3; c++) {
+                double s0 = 0.0;
+                for (j = 1; j < 4; j++) {
+                    double f = world.dminv[t][3 * (j - 1) + c] *
+                                   (pos[c][n[j]] - pos[c][n[0]]) +
+                               world.vol0[t] * (vel[c][n[j]] - vel[c][n[0]]);
+                    want[n[j]][c] += f;
+                    s0 += f;
+                }
+                want[n[0]][c] -= s0;
+            }
+        }
+        for (i = 0; i < world.n_nodes; i++)
+            fs += fabs(want[i][0]) + fabs(want[i][1]) + fabs(want[i][2]);
+        fs /= 3.0 * world.n_nodes;
+        ENSURE(fs > 0);
+        lce_hotloop_skeleton(&world, 1);
+        for (i = 0; i < world.n_nodes; i++) {
+            ENSURE_NEAR(world.fx[i], want[i][0], 1e-10 * fs);
+            ENSURE_NEAR(world.fy[i], want[i][1], 1e-10 * fs);
+            ENSURE_NEAR(world.fz[i], want[i][2], 1e-10 * fs);
+        }
+    }
+}
+
 /* The element pass split into partitions (threads = 3, run one after
  * another in this build, in parallel with make OMP=1): a director read
  * across a partition boundary comes from the copy taken at the start of
@@ -1092,6 +1154,7 @@ const lce_test_case lce_suite_model[] = {
     {"cfl", test_cfl},
     {"hotloop_matches", test_hotloop_matches},
     {"hotloop_threads", test_hotloop_threads},
+    {"hotloop_skeleton", test_hotloop_skeleton},
     {"tiny_ghosts", test_tiny_ghosts},
     {"frank_converges", test_frank_converges},
     {"homog_linear", test_homog_linear},

@@ -24,6 +24,8 @@
 # same core; each row's best rate times the flops and bytes per
 # element-step that `lce bench` prints, as GFLOP/s and GB/s, is set
 # against its peak flops and its DRAM triad (the two roofline ceilings).
+# The "skeleton" row is `lce bench skeleton=1`'s second rate: the element
+# pass's gathers, stores and scatter alone (src/hotloop.c), a ceiling.
 set -u
 out=${1:?usage: bench.sh OUTDIR LABEL=BIN ...}
 shift
@@ -84,7 +86,9 @@ once() {
         cat "$out/run.txt" >&2
         return
     fi
-    sed -n 's/^element_steps_per_s: //p' "$out/run.txt" >>"$out/job$n.rates"
+    key=element_steps_per_s
+    case " $* " in *" skeleton=1 "*) key=skeleton_element_steps_per_s ;; esac
+    sed -n "s/^$key: \([^ ]*\).*/\1/p" "$out/run.txt" >>"$out/job$n.rates"
     sed -n 's/^memory_reserved_bytes: \([0-9]*\).*/\1/p' "$out/run.txt" \
         >"$out/job$n.res"
     sed -n 's/^tets: //p' "$out/run.txt" >"$out/job$n.tets"
@@ -92,6 +96,8 @@ once() {
         >"$out/job$n.flops"
     sed -n 's/^bytes_per_element_step: \([0-9]*\).*/\1/p' "$out/run.txt" \
         >"$out/job$n.bytes"
+    # the skeleton's row: the counts are the full step's, not its own
+    [ "$key" = element_steps_per_s ] || : >"$out/job$n.flops"
     [ "$h" -gt "$(cat "$out/job$n.hwm")" ] && echo "$h" >"$out/job$n.hwm"
 }
 
@@ -120,9 +126,13 @@ for lb in "$@"; do
             continue
         fi
         st=$steps; [ "$m" = "$big" ] && st=$bigsteps
+        # "skeleton": the element pass's memory accesses alone (lce bench
+        # skeleton=1), a ceiling for the full step's rate on this mesh
         for c in "full" "nematic=0" "eta=0" "frank_mode=off" \
-                 "eta=0 frank_mode=off" "relax_every=10" "nematic=0 eta=0"; do
-            if [ "$c" = full ]; then args=""; else args=$c; fi
+                 "eta=0 frank_mode=off" "relax_every=10" "nematic=0 eta=0" \
+                 "skeleton"; do
+            case $c in full) args="" ;; skeleton) args="skeleton=1" ;;
+                *) args=$c ;; esac
             job "$label" "$bin" "$m" "$(basename "$m" .lcem)" "$st" "$c" \
                 "$pin" "$args"
         done

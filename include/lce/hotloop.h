@@ -54,6 +54,13 @@ int32_t lce_hotloop_prepare(lce_world *w);
 void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
                       lce_hotloop_out *o);
 
+/* The pass's memory accesses alone, passes times (src/hotloop.c, "the
+ * access skeleton"): the same block rows, gathers, director stores and
+ * scatter-add as lce_hotloop_pass with ~90 flops per tet, a ceiling for
+ * the pass's rate on this mesh.  It leaves meaningless forces and
+ * directors in w: for lce bench only. */
+void lce_hotloop_skeleton(lce_world *w, long passes);
+
 /* The work of one pass per tet for these switches, counted by hand from
  * hotloop.c (the breakdown is in hotloop.c at lce_hotloop_cost and in
  * tools/BENCH.md "Roofline"): *flops, floating-point operations (an add,
