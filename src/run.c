@@ -318,6 +318,33 @@ static int write_summary(const char *dir, const lce_scene *s,
     return LCE_OK;
 }
 
+/* Removes DIR/NAME.tmp for every NAME this run can write: the temporary
+ * files a run killed by a signal leaves (an ended run leaves none). */
+static void remove_stale_tmps(const lce_scene *s, const char *dir)
+{
+    static const char *const fixed[] = {
+        "series.csv", "analysis.csv", "summary.txt", "stress_strain.svg",
+        "checkpoint.lcec", "last_good.vtk"};
+    char name[80], path[LCE_SCENE_PATH + 96];
+    size_t i;
+    int k;
+    for (i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
+        snprintf(name, sizeof name, "%s.tmp", fixed[i]);
+        if (join(path, sizeof path, dir, name, NULL) == LCE_OK)
+            remove(path);
+    }
+    for (k = 0; k < s->n_images + s->n_vtk; k++) {
+        if (k < s->n_images)
+            snprintf(name, sizeof name, "polariser_e%g.png.tmp",
+                     s->images_at[k]);
+        else
+            snprintf(name, sizeof name, "state_e%g.vtk.tmp",
+                     s->vtk_at[k - s->n_images]);
+        if (join(path, sizeof path, dir, name, NULL) == LCE_OK)
+            remove(path);
+    }
+}
+
 /* Writes the images and VTK files whose strain the run has reached. */
 static int write_snapshots(const lce_scene *s, const lce_world *w,
                            const char *dir, double strain, double tol,
@@ -746,9 +773,11 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     if (rc == LCE_OK)
         rc = join(path, sizeof path, r->out_dir, "series.csv", d);
     /* again now that DIR exists: "res/new/.." is res only once res/new
-     * is there */
+     * is there; then the leftovers of a killed run go */
     if (rc == LCE_OK && !keep && path_exists(path))
         rc = refuse_existing(path, d);
+    if (rc == LCE_OK)
+        remove_stale_tmps(s, r->out_dir);
     if (rc == LCE_OK)
         rc = lce_csv_open(&csv, path, d);
     if (rc != LCE_OK)

@@ -738,6 +738,30 @@ static void run_end_to_end_tiny(void)
     /* a second run into the same directory is refused */
     ENSURE(cli(args) == 2);
     ENSURE(strstr(err_text, "exists") != NULL);
+    /* the temporary files of a killed run go when a run next starts in
+     * DIR; a file the run does not write stays */
+    {
+        static const char *const stale[] = {
+            "series.csv.tmp", "summary.txt.tmp", "polariser_e0.004.png.tmp",
+            "state_e0.006.vtk.tmp", "checkpoint.lcec.tmp", "mine.tmp"};
+        size_t k;
+        for (k = 0; k < sizeof stale / sizeof stale[0]; k++) {
+            FILE *f;
+            snprintf(path, sizeof path, "%s/%s", dir, stale[k]);
+            f = fopen(path, "wb");
+            ENSURE(f != NULL);
+            if (f != NULL)
+                fclose(f);
+        }
+        snprintf(args, sizeof args, "run %s --quiet --force --out %s", p,
+                 dir);
+        ENSURE(cli(args) == 0);
+        for (k = 0; k < sizeof stale / sizeof stale[0]; k++) {
+            snprintf(path, sizeof path, "%s/%s", dir, stale[k]);
+            ENSURE(file_exists(path) == (k == 5));
+            remove(path);
+        }
+    }
 }
 
 static void run_unstable_tiny(void)
@@ -995,6 +1019,20 @@ static void bench_and_info_tiny(void)
              lce_test_tmp);
     ENSURE(cli(args) == 2);
     ENSURE(strstr(err_text, "duplicate key 'steps=6'") != NULL);
+    snprintf(args, sizeof args, "bench %s/e2e_box.lcem skeleton=2",
+             lce_test_tmp);
+    ENSURE(cli(args) == 2);
+    ENSURE(strstr(err_text, "skeleton must be 0 or 1, got 'skeleton=2'") !=
+           NULL);
+    /* the access skeleton: its own rate, before the last line */
+    snprintf(args, sizeof args, "bench %s/e2e_box.lcem steps=5 skeleton=1",
+             lce_test_tmp);
+    ENSURE(cli(args) == 0);
+    last = strstr(out_text, "skeleton_element_steps_per_s: ");
+    ENSURE(last != NULL && strtod(last + 30, NULL) > 0);
+    last = strstr(out_text, "\nelement_steps_per_s: ");
+    ENSURE(last != NULL && strchr(last + 1, '\n') ==
+                               out_text + strlen(out_text) - 1);
     snprintf(args, sizeof args, "bench %s/e2e_box.lcem steps=5",
              lce_test_tmp);
     ENSURE(cli(args) == 0);
