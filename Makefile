@@ -71,6 +71,9 @@ endif
 ifdef MAX_SAMPLES
 DEFS   += -DLCE_MAX_SAMPLES=$(MAX_SAMPLES)
 endif
+ifdef GATHER_PREFETCH_BYTES
+DEFS   += -DLCE_GATHER_PREFETCH_BYTES=$(GATHER_PREFETCH_BYTES)
+endif
 CFLAGS_ALL = $(WARN) $(OPT) $(DEFS) -Iinclude $(CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS  = -lm
 
@@ -119,12 +122,14 @@ $(BUILD)/lce_test: $(TEST_OBJ) $(LIB_OBJ)
 # The test suite: the normal build, then a build with tiny capacities that
 # proves the limits are enforced (tests marked for it check the errors);
 # the tiny build has CLONES=0, so the plain copy of the element loop is
-# tested too (the normal build runs the clone this processor picks).
+# tested too (the normal build runs the clone this processor picks), and
+# GATHER_PREFETCH_BYTES=0, so its loop prefetches the gathers on every mesh
+# (the normal build does so only on meshes far larger than the tests').
 test: all $(BUILD)/lce_test
 	@mkdir -p $(BUILD)/test_tmp
 	$(BUILD)/lce_test
 	$(MAKE) --no-print-directory BUILD=$(BUILD)/tiny CLONES=0 MAX_NODES=64 MAX_TETS=128 MAX_GHOSTS=4 \
-	    MAX_MSH_ENTRIES=512 MAX_SAMPLES=16 $(BUILD)/tiny/lce_test
+	    MAX_MSH_ENTRIES=512 MAX_SAMPLES=16 GATHER_PREFETCH_BYTES=0 $(BUILD)/tiny/lce_test
 	@mkdir -p $(BUILD)/tiny/test_tmp
 	LCE_TEST_TMP=$(BUILD)/tiny/test_tmp $(BUILD)/tiny/lce_test tiny
 

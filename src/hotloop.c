@@ -521,6 +521,48 @@ HOT_INLINE void prefetch_block(const lce_world *w, int32_t b)
 #endif
 }
 
+/* Software prefetch of what block b's lanes will gather: the lines of its
+ * nodes' positions (and velocities, when viscous) and of its neighbours'
+ * directors (with the Frank term), 12 to 36 per tet.  The lane loop of a
+ * block is ~3,000 instructions, far more than the processor looks ahead,
+ * so without it a gather that misses L2 stalls the block while the
+ * previous block's arithmetic is long retired.  Used only when those
+ * arrays are larger than LCE_GATHER_PREFETCH_BYTES (lce_hotloop_pass): on
+ * film_big +25-40%, on the paper mesh (in L2/L3) -5-10% (tools/BENCH.md).
+ * It changes no result. */
+HOT_INLINE void prefetch_gathers(const lce_world *w, int32_t b, int visc,
+                                 int frank)
+{
+#if defined(__GNUC__)
+    const int32_t *ix = w->hot_idx + (size_t)b * B * HI_ROWS;
+    int l, k;
+    for (l = 0; l < B; l++) {
+        for (k = 0; k < 4; k++) {
+            const int32_t i = ix[(HI_NODE + k) * B + l];
+            __builtin_prefetch(&w->x[i]);
+            __builtin_prefetch(&w->y[i]);
+            __builtin_prefetch(&w->z[i]);
+            if (visc) {
+                __builtin_prefetch(&w->vx[i]);
+                __builtin_prefetch(&w->vy[i]);
+                __builtin_prefetch(&w->vz[i]);
+            }
+            if (frank) {
+                const int32_t q = ix[(HI_ADJ + k) * B + l];
+                __builtin_prefetch(&w->nx[q]);
+                __builtin_prefetch(&w->ny[q]);
+                __builtin_prefetch(&w->nz[q]);
+            }
+        }
+    }
+#else
+    (void)w;
+    (void)b;
+    (void)visc;
+    (void)frank;
+#endif
+}
+
 /* Phase 3a: the block's new directors. */
 HOT_INLINE void store_directors(lce_world *w, int32_t t0, int nl,
                                 const lanes_out *lo)
@@ -555,7 +597,7 @@ HOT_INLINE void scatter_block(lce_real (*restrict fa)[4],
 HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
                             int32_t b1, lce_real (*restrict fa)[4],
                             lanes_acc *acc, int32_t *bad, int nem, int relax,
-                            int frank, int visc)
+                            int frank, int visc, int gpf)
 {
     const int32_t nt = w->n_tets;
     lanes_out lo;
@@ -572,6 +614,8 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
             (const int32_t(*)[B])(w->hot_idx + (size_t)b * B * HI_ROWS);
         if (b + PREFETCH_AHEAD < b1)
             prefetch_block(w, b + PREFETCH_AHEAD);
+        if (gpf && b + 1 < b1)
+            prefetch_gathers(w, b + 1, visc & 1, frank);
         /* 1. lanes */
         if (nl == B) {
             LANES
@@ -613,7 +657,7 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
  * viscous, bit 1 J-based volume term). */
 HOT_CLONES
 static void pass_part(lce_world *w, const kconst *k, int32_t r, int nem,
-                      int relax, int frank, int vf, lanes_acc *acc,
+                      int relax, int frank, int vf, int gpf, lanes_acc *acc,
                       int32_t *bad)
 {
     const int32_t b0 = w->hot_part_block[r], b1 = w->hot_part_block[r + 1];
@@ -635,10 +679,10 @@ static void pass_part(lce_world *w, const kconst *k, int32_t r, int nem,
 #define LCE_PASS_VF(nm, rx, fr)                                              \
     do {                                                                     \
         switch (vf) {                                                        \
-        case 0: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 0); break; \
-        case 1: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 1); break; \
-        case 2: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 2); break; \
-        default: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 3); break; \
+        case 0: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 0, gpf); break; \
+        case 1: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 1, gpf); break; \
+        case 2: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 2, gpf); break; \
+        default: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 3, gpf); break; \
         }                                                                    \
     } while (0)
     if (!nem)
@@ -660,6 +704,12 @@ static void pass_part(lce_world *w, const kconst *k, int32_t r, int nem,
 #define NODES_PARALLEL
 #endif
 
+double lce_hotloop_gather_bytes(const lce_world *w)
+{
+    return (double)sizeof(lce_real) *
+           (10.0 * (double)w->n_nodes + 3.0 * (double)w->n_tets);
+}
+
 void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
                       lce_hotloop_out *o)
 {
@@ -670,7 +720,7 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     const double n0[3] = {w->n0[0], w->n0[1], w->n0[2]};
     const double cb = 4.5 * c->S * c->S * c->beta;
     int32_t i, g, np;
-    int l, r;
+    int l, r, gpf;
     const int nem = c->nematic != 0, relax = nem && c->relax,
               frank = relax && c->frank, visc = c->visc != 0,
               vf = visc | (c->volj ? 2 : 0);
@@ -678,6 +728,7 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
         w->hot_want != w->p.threads)
         lce_hotloop_prepare(w);
     np = w->hot_parts;
+    gpf = lce_hotloop_gather_bytes(w) > (double)LCE_GATHER_PREFETCH_BYTES;
     k.lam = (R)c->lambda;
     k.bulk = (R)c->bulk;
     k.mu2 = (R)(2.0 * c->mu);
@@ -704,7 +755,7 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     }
     PARTS_PARALLEL
     for (r = 0; r < np; r++)
-        pass_part(w, &k, r, nem, relax, frank, vf, &acc[r], &bad[r]);
+        pass_part(w, &k, r, nem, relax, frank, vf, gpf, &acc[r], &bad[r]);
     /* forces: the partitions' accumulators, summed in partition order */
     NODES_PARALLEL
     for (i = 0; i < w->n_nodes; i++) {
@@ -742,9 +793,9 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
 
 /* --- the access skeleton (lce bench skeleton=1; tools/BENCH.md) ---
  * The pass's memory accesses with almost none of its arithmetic: per tet
- * the same block rows (14 reference, 8 index), the same gathers (x y z and
- * vx vy vz of 4 nodes, the tet's and its 4 neighbours' directors), the
- * same director store and 12-component scatter-add into the same
+ * the same block rows (14 reference, 8 index) and prefetches, the same
+ * gathers (x y z and vx vy vz of 4 nodes, the tet's and its 4 neighbours'
+ * directors), the same director store and 12-component scatter-add into the same
  * accumulator, zeroed before and copied to fx fy fz after; between them
  * ~90 flops that use every value loaded, so nothing is dropped.  What it
  * measures is a ceiling for the full pass on this mesh and machine: the
@@ -805,6 +856,8 @@ static void skeleton_pass(lce_world *w)
 {
     const int32_t nt = w->n_tets, nblk = (nt + B - 1) / B;
     lce_real(*restrict fa)[4] = w->hot_f;
+    const int gpf =
+        lce_hotloop_gather_bytes(w) > (double)LCE_GATHER_PREFETCH_BYTES;
     lanes_out lo;
     int32_t b, i;
     int l;
@@ -819,6 +872,8 @@ static void skeleton_pass(lce_world *w)
             (const int32_t(*)[B])(w->hot_idx + (size_t)b * B * HI_ROWS);
         if (b + PREFETCH_AHEAD < nblk)
             prefetch_block(w, b + PREFETCH_AHEAD);
+        if (gpf && b + 1 < nblk)
+            prefetch_gathers(w, b + 1, 1, 1);
         if (nl == B) {
             LANES
             for (l = 0; l < B; l++)

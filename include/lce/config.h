@@ -48,6 +48,16 @@
 #define LCE_MAX_GHOSTS (LCE_MAX_TETS / 16 + 64)
 #endif
 
+/* Not a capacity, a tuning threshold of the fast loop (src/hotloop.c,
+ * tools/BENCH.md "Prefetching the gathers"): when the node and director
+ * arrays its gathers and scatter touch (10 reals per node, 3 per tet)
+ * exceed this many bytes, each block prefetches the next block's gathered
+ * lines.  Below it they sit in L2/L3, and the prefetches cost more than
+ * they save.  make GATHER_PREFETCH_BYTES=0: always on. */
+#ifndef LCE_GATHER_PREFETCH_BYTES
+#define LCE_GATHER_PREFETCH_BYTES (8L << 20)
+#endif
+
 #if LCE_MAX_THREADS < 1
 #error "LCE_MAX_THREADS must be >= 1"
 #endif

@@ -54,6 +54,12 @@ int32_t lce_hotloop_prepare(lce_world *w);
 void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
                       lce_hotloop_out *o);
 
+/* Bytes of the arrays the pass gathers from and scatters into: positions,
+ * velocities and the force accumulator (10 reals per node) and directors
+ * (3 per tet).  Above LCE_GATHER_PREFETCH_BYTES (config.h) the pass
+ * prefetches each next block's gathered lines. */
+double lce_hotloop_gather_bytes(const lce_world *w);
+
 /* The pass's memory accesses alone, passes times (src/hotloop.c, "the
  * access skeleton"): the same block rows, gathers, director stores and
  * scatter-add as lce_hotloop_pass with ~90 flops per tet, a ceiling for
