@@ -528,8 +528,8 @@ HOT_INLINE void prefetch_block(const lce_world *w, int32_t b)
  * so without it a gather that misses L2 stalls the block while the
  * previous block's arithmetic is long retired.  Used only when those
  * arrays are larger than LCE_GATHER_PREFETCH_BYTES (lce_hotloop_pass): on
- * film_big +25-40%, on the paper mesh (in L2/L3) -5-10% (tools/BENCH.md).
- * It changes no result. */
+ * film_big +23-41%; on the paper mesh (L2/L3) forced on, -9% to +6% by
+ * the minute, neutral on balance (tools/BENCH.md).  It changes no result. */
 HOT_INLINE void prefetch_gathers(const lce_world *w, int32_t b, int visc,
                                  int frank)
 {
