@@ -1,6 +1,7 @@
 /*
  * hotloop.c -- the fused element pass of the step loop, written for speed
- * (src/README.md section 8; measurements and roofline in tools/BENCH.md).
+ * (src/README.md sections 4 and 7; measurements and roofline in
+ * tools/BENCH.md).
  *
  * Per tet:
  *   gather 4 positions (+ 4 velocities)  ->  F = Ds Dm^-1, E = (F^T F - I)/2
