@@ -896,8 +896,11 @@ static void skeleton_pass(lce_world *w)
 void lce_hotloop_skeleton(lce_world *w, long passes)
 {
     long p;
-    if (w->hot_mesh != w->mesh || w->hot_tets != w->n_tets || w->hot_parts != 1)
+    if (w->hot_mesh != w->mesh || w->hot_tets != w->n_tets ||
+        w->hot_parts != 1) {
         prepare_parts(w, 1);
+        w->hot_want = -1; /* the next lce_hotloop_pass builds its own */
+    }
     for (p = 0; p < passes; p++)
         skeleton_pass(w);
 }

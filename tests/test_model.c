@@ -648,6 +648,22 @@ static void test_hotloop_skeleton(void)
             ENSURE_NEAR(world.fz[i], want[i][2], 1e-10 * fs);
         }
     }
+    /* it ran one partition; the next pass builds the scene's two again
+     * (from the reference state: the skeleton's is meaningless) */
+    ENSURE(world.hot_parts == 1);
+    for (i = 0; i < world.n_nodes; i++) {
+        world.x[i] = mesh.x[i];
+        world.y[i] = mesh.y[i];
+        world.z[i] = mesh.z[i];
+        world.vx[i] = world.vy[i] = world.vz[i] = 0;
+    }
+    for (t = 0; t < world.n_tets; t++) { /* world_ref's are untouched */
+        world.nx[t] = world_ref.nx[t];
+        world.ny[t] = world_ref.ny[t];
+        world.nz[t] = world_ref.nz[t];
+    }
+    ENSURE_OK(lce_world_step(&world, 1, &d));
+    ENSURE(world.hot_parts == 2);
 }
 
 /* The element pass split into partitions (threads = 3, run one after
