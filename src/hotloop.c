@@ -523,16 +523,17 @@ HOT_INLINE void prefetch_block(const lce_world *w, int32_t b)
 }
 
 /* Software prefetch of what block b's lanes will gather: the lines of its
- * nodes' positions (and velocities, when viscous) and of its neighbours'
- * directors (with the Frank term), 12 to 36 per tet.  The lane loop of a
- * block is ~3,000 instructions, far more than the processor looks ahead,
- * so without it a gather that misses L2 stalls the block while the
- * previous block's arithmetic is long retired.  Used only when those
- * arrays are larger than LCE_GATHER_PREFETCH_BYTES (lce_hotloop_pass): on
- * film_big +23-41%; on the paper mesh (L2/L3) forced on, -9% to +6% by
- * the minute, neutral on balance (tools/BENCH.md).  It changes no result. */
-HOT_INLINE void prefetch_gathers(const lce_world *w, int32_t b, int visc,
-                                 int frank)
+ * nodes' positions (and velocities, when viscous) if nodes, and of its
+ * neighbours' directors (with the Frank term), up to 36 per tet.  The lane
+ * loop of a block is ~3,000 instructions, far more than the processor
+ * looks ahead, so without it a gather that misses L2 stalls the block
+ * while the previous block's arithmetic is long retired.  The prefetches
+ * cost instructions, so the pass uses them by the size of what it gathers
+ * (gather_prefetch_mode): all on film_big (+23-41%), the directors only on
+ * the paper mesh (+5-12%), none on meshes that fit in L2 (where they cost
+ * ~5%; tools/BENCH.md "Prefetching the gathers").  It changes no result. */
+HOT_INLINE void prefetch_gathers(const lce_world *w, int32_t b, int nodes,
+                                 int visc, int frank)
 {
 #if defined(__GNUC__)
     const int32_t *ix = w->hot_idx + (size_t)b * B * HI_ROWS;
@@ -540,10 +541,12 @@ HOT_INLINE void prefetch_gathers(const lce_world *w, int32_t b, int visc,
     for (l = 0; l < B; l++) {
         for (k = 0; k < 4; k++) {
             const int32_t i = ix[(HI_NODE + k) * B + l];
-            __builtin_prefetch(&w->x[i]);
-            __builtin_prefetch(&w->y[i]);
-            __builtin_prefetch(&w->z[i]);
-            if (visc) {
+            if (nodes) {
+                __builtin_prefetch(&w->x[i]);
+                __builtin_prefetch(&w->y[i]);
+                __builtin_prefetch(&w->z[i]);
+            }
+            if (nodes && visc) {
                 __builtin_prefetch(&w->vx[i]);
                 __builtin_prefetch(&w->vy[i]);
                 __builtin_prefetch(&w->vz[i]);
@@ -559,9 +562,23 @@ HOT_INLINE void prefetch_gathers(const lce_world *w, int32_t b, int visc,
 #else
     (void)w;
     (void)b;
+    (void)nodes;
     (void)visc;
     (void)frank;
 #endif
+}
+
+/* Which gathers the pass prefetches on w's mesh: 2 all of them (the node
+ * and director arrays above LCE_GATHER_PREFETCH_BYTES: they come from
+ * DRAM), 1 the neighbours' directors only (above
+ * LCE_DIRECTOR_PREFETCH_BYTES: the largest array, and the one that misses
+ * L2 first), 0 none. */
+static int gather_prefetch_mode(const lce_world *w)
+{
+    const double bytes = lce_hotloop_gather_bytes(w);
+    if (bytes > (double)LCE_GATHER_PREFETCH_BYTES)
+        return 2;
+    return bytes > (double)LCE_DIRECTOR_PREFETCH_BYTES ? 1 : 0;
 }
 
 /* Phase 3a: the block's new directors. */
@@ -616,7 +633,7 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
         if (b + PREFETCH_AHEAD < b1)
             prefetch_block(w, b + PREFETCH_AHEAD);
         if (gpf && b + 1 < b1)
-            prefetch_gathers(w, b + 1, visc & 1, frank);
+            prefetch_gathers(w, b + 1, gpf == 2, visc & 1, frank);
         /* 1. lanes */
         if (nl == B) {
             LANES
@@ -729,7 +746,7 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
         w->hot_want != w->p.threads)
         lce_hotloop_prepare(w);
     np = w->hot_parts;
-    gpf = lce_hotloop_gather_bytes(w) > (double)LCE_GATHER_PREFETCH_BYTES;
+    gpf = gather_prefetch_mode(w);
     k.lam = (R)c->lambda;
     k.bulk = (R)c->bulk;
     k.mu2 = (R)(2.0 * c->mu);
@@ -857,8 +874,7 @@ static void skeleton_pass(lce_world *w)
 {
     const int32_t nt = w->n_tets, nblk = (nt + B - 1) / B;
     lce_real(*restrict fa)[4] = w->hot_f;
-    const int gpf =
-        lce_hotloop_gather_bytes(w) > (double)LCE_GATHER_PREFETCH_BYTES;
+    const int gpf = gather_prefetch_mode(w);
     lanes_out lo;
     int32_t b, i;
     int l;
@@ -874,7 +890,7 @@ static void skeleton_pass(lce_world *w)
         if (b + PREFETCH_AHEAD < nblk)
             prefetch_block(w, b + PREFETCH_AHEAD);
         if (gpf && b + 1 < nblk)
-            prefetch_gathers(w, b + 1, 1, 1);
+            prefetch_gathers(w, b + 1, gpf == 2, 1, 1);
         if (nl == B) {
             LANES
             for (l = 0; l < B; l++)

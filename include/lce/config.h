@@ -48,14 +48,19 @@
 #define LCE_MAX_GHOSTS (LCE_MAX_TETS / 16 + 64)
 #endif
 
-/* Not a capacity, a tuning threshold of the fast loop (src/hotloop.c,
- * tools/BENCH.md "Prefetching the gathers"): when the node and director
+/* Not capacities: tuning thresholds of the fast loop (src/hotloop.c,
+ * tools/BENCH.md "Prefetching the gathers").  When the node and director
  * arrays its gathers and scatter touch (10 reals per node, 3 per tet)
- * exceed this many bytes, each block prefetches the next block's gathered
- * lines.  Below it they sit in L2/L3, and the prefetches cost more than
- * they save.  make GATHER_PREFETCH_BYTES=0: always on. */
+ * exceed LCE_GATHER_PREFETCH_BYTES, each block prefetches all of the next
+ * block's gathered lines; above LCE_DIRECTOR_PREFETCH_BYTES, the
+ * neighbours' directors only.  Below them the arrays sit in cache and the
+ * prefetches cost more than they save.  make GATHER_PREFETCH_BYTES=0:
+ * always all. */
 #ifndef LCE_GATHER_PREFETCH_BYTES
 #define LCE_GATHER_PREFETCH_BYTES (8L << 20)
+#endif
+#ifndef LCE_DIRECTOR_PREFETCH_BYTES
+#define LCE_DIRECTOR_PREFETCH_BYTES (1L << 20)
 #endif
 
 #if LCE_MAX_THREADS < 1

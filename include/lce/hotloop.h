@@ -57,7 +57,8 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
 /* Bytes of the arrays the pass gathers from and scatters into: positions,
  * velocities and the force accumulator (10 reals per node) and directors
  * (3 per tet).  Above LCE_GATHER_PREFETCH_BYTES (config.h) the pass
- * prefetches each next block's gathered lines. */
+ * prefetches each next block's gathered lines, above
+ * LCE_DIRECTOR_PREFETCH_BYTES its neighbours' directors only. */
 double lce_hotloop_gather_bytes(const lce_world *w);
 
 /* The pass's memory accesses alone, passes times (src/hotloop.c, "the
