@@ -530,7 +530,7 @@ HOT_INLINE void prefetch_block(const lce_world *w, int32_t b)
  * while the previous block's arithmetic is long retired.  The prefetches
  * cost instructions, so the pass uses them by the size of what it gathers
  * (gather_prefetch_mode): all on film_big (+23-41%), the directors only on
- * the paper mesh (+5-12%), none on meshes that fit in L2 (where they cost
+ * the paper mesh (+7-16%), none on meshes that fit in L2 (where they cost
  * ~5%; tools/BENCH.md "Prefetching the gathers").  It changes no result. */
 HOT_INLINE void prefetch_gathers(const lce_world *w, int32_t b, int nodes,
                                  int visc, int frank)
@@ -813,9 +813,10 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
  * The pass's memory accesses with almost none of its arithmetic: per tet
  * the same block rows (14 reference, 8 index) and prefetches, the same
  * gathers (x y z and vx vy vz of 4 nodes, the tet's and its 4 neighbours'
- * directors), the same director store and 12-component scatter-add into the same
- * accumulator, zeroed before and copied to fx fy fz after; between them
- * ~90 flops that use every value loaded, so nothing is dropped.  What it
+ * directors), the same director store and 12-component scatter-add into
+ * the same accumulator, zeroed before and copied to fx fy fz after;
+ * between them ~90 flops that use every value loaded, so nothing is
+ * dropped.  What it
  * measures is a ceiling for the full pass on this mesh and machine: the
  * pass cannot run faster than its own loads and stores.  The numbers it
  * leaves in fx.. and nx.. are meaningless: a world it ran on is for

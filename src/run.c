@@ -318,6 +318,17 @@ static int write_summary(const char *dir, const lce_scene *s,
     return LCE_OK;
 }
 
+/* The file names of the polariser image and the VTK state at strain e. */
+static void image_name(char *b, size_t n, double e)
+{
+    snprintf(b, n, "polariser_e%g.png", e);
+}
+
+static void vtk_name(char *b, size_t n, double e)
+{
+    snprintf(b, n, "state_e%g.vtk", e);
+}
+
 /* Removes DIR/NAME.tmp for every NAME this run can write: the temporary
  * files a run killed by a signal leaves (an ended run leaves none). */
 static void remove_stale_tmps(const lce_scene *s, const char *dir)
@@ -325,22 +336,17 @@ static void remove_stale_tmps(const lce_scene *s, const char *dir)
     static const char *const fixed[] = {
         "series.csv", "analysis.csv", "summary.txt", "stress_strain.svg",
         "checkpoint.lcec", "last_good.vtk"};
-    char name[80], path[LCE_SCENE_PATH + 96];
-    size_t i;
-    int k;
-    for (i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
-        snprintf(name, sizeof name, "%s.tmp", fixed[i]);
-        if (join(path, sizeof path, dir, name, NULL) == LCE_OK)
-            remove(path);
-    }
-    for (k = 0; k < s->n_images + s->n_vtk; k++) {
-        if (k < s->n_images)
-            snprintf(name, sizeof name, "polariser_e%g.png.tmp",
-                     s->images_at[k]);
+    char name[80], tmp[88], path[LCE_SCENE_PATH + 96];
+    int k, nf = (int)(sizeof fixed / sizeof fixed[0]);
+    for (k = 0; k < nf + s->n_images + s->n_vtk; k++) {
+        if (k < nf)
+            snprintf(name, sizeof name, "%s", fixed[k]);
+        else if (k < nf + s->n_images)
+            image_name(name, sizeof name, s->images_at[k - nf]);
         else
-            snprintf(name, sizeof name, "state_e%g.vtk.tmp",
-                     s->vtk_at[k - s->n_images]);
-        if (join(path, sizeof path, dir, name, NULL) == LCE_OK)
+            vtk_name(name, sizeof name, s->vtk_at[k - nf - s->n_images]);
+        snprintf(tmp, sizeof tmp, "%s.tmp", name);
+        if (join(path, sizeof path, dir, tmp, NULL) == LCE_OK)
             remove(path);
     }
 }
@@ -354,8 +360,7 @@ static int write_snapshots(const lce_scene *s, const lce_world *w,
     int rc;
     while (*next_img < s->n_images &&
            strain >= s->images_at[*next_img] - tol) {
-        snprintf(name, sizeof name, "polariser_e%g.png",
-                 s->images_at[*next_img]);
+        image_name(name, sizeof name, s->images_at[*next_img]);
         rc = join(path, sizeof path, dir, name, d);
         if (rc == LCE_OK)
             rc = lce_png_write_polariser(path, w, s->png_width, d);
@@ -364,7 +369,7 @@ static int write_snapshots(const lce_scene *s, const lce_world *w,
         (*next_img)++;
     }
     while (*next_vtk < s->n_vtk && strain >= s->vtk_at[*next_vtk] - tol) {
-        snprintf(name, sizeof name, "state_e%g.vtk", s->vtk_at[*next_vtk]);
+        vtk_name(name, sizeof name, s->vtk_at[*next_vtk]);
         rc = join(path, sizeof path, dir, name, d);
         if (rc == LCE_OK)
             rc = lce_vtk_write(path, w, d);
@@ -541,8 +546,8 @@ static void stamp(lce_run_result *r, const lce_world *w, clock_t c0,
     r->cpu_s = (double)(clock() - c0) / CLOCKS_PER_SEC;
     r->wall_s = difftime(time(NULL), t0);
     r->strain = strain;
-    /* solver = fire: per FIRE iteration (one element pass each) */
-    /* solver = fire: qs_iters counts from this call's start */
+    /* solver = fire: per FIRE iteration (one element pass each; qs_iters
+     * counts from this call's start, as steps - steps0 does) */
     r->elem_steps_per_s =
         r->cpu_s > 0 ? (double)w->n_tets *
                            (double)(w->p.solver == LCE_SOLVER_FIRE
