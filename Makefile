@@ -212,7 +212,7 @@ FUZZ_CAPS   = -DLCE_MAX_NODES=2048 -DLCE_MAX_TETS=8192 \
               -DLCE_MAX_MSH_ENTRIES=32768 -DLCE_MAX_SAMPLES=64
 FUZZ_FLAGS  = -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined \
               -fno-sanitize-recover=undefined $(FUZZ_CAPS) -Iinclude
-FUZZERS     = fuzz_mesh fuzz_msh fuzz_scene fuzz_checkpoint
+FUZZERS     = fuzz_mesh fuzz_msh fuzz_scene fuzz_checkpoint fuzz_report
 fuzz: $(FUZZERS:%=$(BUILD)/fuzz/%)
 $(BUILD)/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(HDRS)
 	@mkdir -p $(BUILD)/fuzz

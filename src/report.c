@@ -5,6 +5,7 @@
  * DIR/report.md and DIR/rate.svg (atomic: PATH.tmp, then rename).
  */
 #include "lce/report.h"
+#include "lce/analysis.h"
 #include "lce/output.h"
 
 #include <errno.h>
@@ -487,6 +488,17 @@ static int read_run(const char *dir, const char *name, lce_report_work *wk,
     if (rc == LCE_OK)
         rc = read_table(path[1], &wk->analysis, analysis_cols, cols, N_ACOLS,
                         d);
+    /* n_stripes is a count of runs along the line of LCE_ANALYSIS_LINE
+     * points; anything else is damage (and converting a huge number to int
+     * would be undefined) */
+    for (k = 0; rc == LCE_OK && k < wk->analysis.n_rows; k++) {
+        const double v = wk->analysis.v[k][cols[3]];
+        if (!(v >= 0 && v <= LCE_ANALYSIS_LINE && v == floor(v)))
+            rc = lce_diag_set(d, LCE_ERR_PARSE, "%s: data row %d: "
+                              "n_stripes %.6g is not a count (a whole "
+                              "number, 0 to %d)", path[1], k + 1, v,
+                              LCE_ANALYSIS_LINE);
+    }
     if (rc == LCE_OK)
         m->present = m->has_analysis = 1;
     return rc;

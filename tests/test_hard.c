@@ -1113,6 +1113,22 @@ static int feed(const char *kind, const char *path)
         return lce_checkpoint_read_buffer(wa, NULL, NULL, buf, n, "regress",
                                           &hd);
     }
+    if (strcmp(kind, "report") == 0) {
+        /* a run directory in one file (tests/fuzz/fuzz_report.c), through
+         * `lce report`: its exit code as LCE_OK or an error, its message
+         * into hd */
+        char dir[300], args[400];
+        int code;
+        snprintf(dir, sizeof dir, "%s/fuzz_report", lce_test_tmp);
+        if (lce_test_report_run(dir, buf, n) != 0)
+            return 1004;
+        snprintf(args, sizeof args, "report %s", dir);
+        code = lce_test_cli(args, "fuzz_report");
+        if (code < 0)
+            return 1005;
+        snprintf(hd.msg, sizeof hd.msg, "%.500s", lce_test_err);
+        return code == 0 ? LCE_OK : code == 3 ? LCE_ERR_IO : LCE_ERR_PARSE;
+    }
     return 1003;
 }
 
@@ -1126,15 +1142,21 @@ static int feed(const char *kind, const char *path)
 static void fuzz_corpus_replay(void)
 {
     static char text[16384];
-    char *line;
-    int n_ok = 0, n_err = 0;
+    char *line, *next;
+    int n_ok = 0, n_err = 0, n_lines = 0;
     ENSURE(alloc_once());
     ENSURE(read_text("tests/fuzz/LIST", text, sizeof text) > 0);
-    for (line = strtok(text, "\n"); line != NULL; line = strtok(NULL, "\n")) {
+    /* lines split by hand: feed() runs lce_test_cli, whose strtok would
+     * restart a strtok here (it ended the loop after the first report) */
+    for (line = text; line != NULL && *line != '\0'; line = next) {
         char want[8], kind[8], file[256], path[300];
         int rc;
+        next = strchr(line, '\n');
+        if (next != NULL)
+            *next++ = '\0';
         if (line[0] == '#' || line[0] == '\0')
             continue;
+        n_lines++;
         ENSURE(sscanf(line, "%7s %7s %255s", want, kind, file) == 3);
         snprintf(path, sizeof path, "tests/fuzz/%s", file);
         rc = feed(kind, path);
@@ -1165,7 +1187,8 @@ static void fuzz_corpus_replay(void)
         }
     }
     ENSURE(n_ok >= 10);
-    (void)n_err;
+    ENSURE(n_err >= 2);
+    ENSURE(n_lines >= n_ok + n_err + 2);   /* and the two checkpoint seeds */
 }
 
 

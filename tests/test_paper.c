@@ -284,13 +284,7 @@ static int rep_write(const char *rel, const char *text)
 
 static int rep_exists(const char *rel)
 {
-    char path[512];
-    FILE *f;
-    snprintf(path, sizeof path, "%s/%s", rep_dir, rel);
-    f = fopen(path, "rb");
-    if (f != NULL)
-        fclose(f);
-    return f != NULL;
+    return lce_test_exists(rep_dir, rel);
 }
 
 static void rep_remove(const char *rel)
@@ -521,6 +515,25 @@ static void report_refuses_bad_results(void)
     ENSURE(rep_run("film90", NULL, "step,strain\n0,0\n", NULL) == 0);
     ENSURE(rep_fails("D/film90/analysis.csv:1: no column 'rot_frac'\n") ==
            2);
+    /* n_stripes not a count: huge (its conversion to int was undefined),
+     * fractional, negative */
+    {
+        static const char *const bad[3][2] = {
+            {"1e300", "1e+300"}, {"2.5", "2.5"}, {"-1", "-1"}};
+        for (k = 0; k < 3; k++) {
+            char want[160];
+            snprintf(buf, sizeof buf, "%s%s"
+                     "20,0.01,0,0,0,0.5,0.5,0,5e-4,0,%s,0,0,0,0,0,0,0,0.5\n",
+                     rep_analysis_head, "0,0,0,0,0,0.5,0.5,0,5e-4,0,0,0,0,0,0,"
+                     "0,0,0,0.5\n10,0.005,0,0,0,0.5,0.5,0,5e-4,0,0,0,0,0,0,0,"
+                     "0,0,0.5\n", bad[k][0]);
+            ENSURE(rep_run("film90", NULL, buf, NULL) == 0);
+            snprintf(want, sizeof want, "D/film90/analysis.csv: data row 3: "
+                     "n_stripes %s is not a count (a whole number, 0 to "
+                     "%d)\n", bad[k][1], LCE_ANALYSIS_LINE);
+            ENSURE(rep_fails(want) == 2);
+        }
+    }
     /* summary.txt: a bad number, a bad status, a key missing */
     snprintf(buf, sizeof buf, "%scpu_time_s: fast\n", rep_summary_top);
     ENSURE(rep_run("film90", NULL, NULL, buf) == 0);

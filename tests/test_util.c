@@ -117,3 +117,64 @@ int lce_test_box(lce_mesh *m, int nx, int ny, int nz, double Lx, double Ly,
             }
     return lce_mesh_build_adjacency(m, &d);
 }
+
+int lce_test_report_run(const char *dir, const unsigned char *data,
+                        size_t n)
+{
+    static const char *const file[3] = {"summary.txt", "series.csv",
+                                        "analysis.csv"};
+    static const char *const out[4] = {"report.md", "rate.svg",
+                                       "report.md.tmp", "rate.svg.tmp"};
+    const size_t ns = strlen(LCE_TEST_REPORT_SEP);
+    char path[600];
+    size_t start = 0, i = 0;
+    lce_diag d;
+    int k;
+    for (k = 0; k < 4; k++) {
+        snprintf(path, sizeof path, "%s/%s", dir, out[k]);
+        remove(path);
+    }
+    for (k = 0; k < 3; k++) {
+        snprintf(path, sizeof path, "%s/film90/%s", dir, file[k]);
+        remove(path);
+    }
+    snprintf(path, sizeof path, "%s/film90", dir);
+    if (lce_run_prepare_dir(path, &d) != LCE_OK)
+        return -1;
+    for (k = 0; k < 3 && start <= n; k++) {
+        size_t end = n;
+        FILE *f;
+        /* the next separator at the start of a line */
+        for (i = start; i + ns <= n; i++)
+            if ((i == 0 || data[i - 1] == '\n') &&
+                memcmp(data + i, LCE_TEST_REPORT_SEP, ns) == 0) {
+                end = i;
+                break;
+            }
+        snprintf(path, sizeof path, "%s/film90/%s", dir, file[k]);
+        f = fopen(path, "wb");
+        if (f == NULL)
+            return -1;
+        if (fwrite(data + start, 1, end - start, f) != end - start) {
+            fclose(f);
+            return -1;
+        }
+        if (fclose(f) != 0)
+            return -1;
+        if (end == n)
+            break;       /* no separator: the later files are missing */
+        start = end + ns;
+    }
+    return 0;
+}
+
+int lce_test_exists(const char *dir, const char *name)
+{
+    char path[600];
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    f = fopen(path, "rb");
+    if (f != NULL)
+        fclose(f);
+    return f != NULL;
+}

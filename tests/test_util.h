@@ -24,4 +24,19 @@ extern char lce_test_err[4096];
 /* Deterministic pseudo-random number in [-1, 1]. */
 double lce_test_rand(unsigned *state);
 
+/* 1 if the file dir/name can be opened for reading, else 0. */
+int lce_test_exists(const char *dir, const char *name);
+
+/* The separator line of a made-up run directory (lce_test_report_run). */
+#define LCE_TEST_REPORT_SEP "==8<==\n"
+
+/* Lays out a run directory DIR/film90 for lce_report_write from one buffer
+ * (tests/fuzz/fuzz_report.c, the corpus replay): summary.txt, series.csv
+ * and analysis.csv in that order, separated by lines LCE_TEST_REPORT_SEP; a
+ * file past the last separator is left out (a run with files missing).
+ * Removes what an earlier call or report left first.  0, or -1 if a file
+ * cannot be written. */
+int lce_test_report_run(const char *dir, const unsigned char *data,
+                        size_t n);
+
 #endif
