@@ -218,9 +218,11 @@ static void progress_print(double strain, double end, double steps_per_s,
                            double rate_strain_s)
 {
     double left = rate_strain_s > 0 ? (end - strain) / rate_strain_s : 0;
-    long l = (long)(left + 0.5);
-    if (l < 0)
-        l = 0;
+    long l;
+    if (!(left < 1e9))
+        left = 1e9;  /* ~32 years; converting a larger left (or inf, from a
+                        tiny rate) to long would be undefined */
+    l = left > 0 ? (long)(left + 0.5) : 0;
     fprintf(msgs(), "\r%5.1f%%  strain %.4f  %.0f steps/s  "
             "left %ld:%02ld:%02ld  ", 100.0 * strain / end, strain,
             steps_per_s, l / 3600, (l / 60) % 60, l % 60);
