@@ -87,17 +87,7 @@ double lce_qs_force_floor(const lce_world *w)
     const double eps = DBL_EPSILON;
 #endif
     const double a = node_spacing(w);
-    double xmax = 0.0;
-    int32_t i;
-    for (i = 0; i < w->n_nodes; i++) {
-        double r = fabs((double)w->x[i]);
-        if (fabs((double)w->y[i]) > r)
-            r = fabs((double)w->y[i]);
-        if (fabs((double)w->z[i]) > r)
-            r = fabs((double)w->z[i]);
-        if (r > xmax)
-            xmax = r;
-    }
+    const double xmax = lce_world_max_coord(w);
     /* strain noise eps xmax / a, stress noise B times that, on area a^2 */
     return a > 0.0 ? w->p.bulk * eps * xmax * a : 0.0;
 }

@@ -13,10 +13,18 @@
 #include "lce/analysis.h"
 #include "lce/quasistatic.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+/* Relative rounding of this build's reals (lce_real). */
+#ifdef LCE_REAL_FLOAT
+#define REAL_EPS FLT_EPSILON
+#else
+#define REAL_EPS DBL_EPSILON
+#endif
 
 /* Largest strain increment of one chunk (the step loop returns to the
  * driver at least this often in strain). */
@@ -35,6 +43,17 @@ static FILE *run_msgs = NULL;
 void lce_run_set_messages(FILE *f) { run_msgs = f; }
 
 static FILE *msgs(void) { return run_msgs != NULL ? run_msgs : stderr; }
+
+double lce_run_drift_ulps(const lce_world *w, double eps)
+{
+    const double v = w->p.load == LCE_LOAD_FILM   ? 0.5 * w->p.speed
+                     : w->p.load == LCE_LOAD_DISK ? w->p.speed
+                                                  : 0.0;
+    const double scale = eps * lce_world_max_coord(w);
+    if (!(v > 0.0) || !(scale > 0.0))
+        return HUGE_VAL;
+    return w->dt * v / scale;
+}
 
 long lce_run_rows_needed(const lce_scene *s)
 {
@@ -774,6 +793,18 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                 s->p.qs_tol * 4.0 * lce_qs_force_floor(w) /
                     lce_qs_force_tol(w),
                 sizeof(lce_real) < sizeof(double) ? " or a double build" : "");
+    if (s->p.solver != LCE_SOLVER_FIRE &&
+        lce_run_drift_ulps(w, REAL_EPS) < LCE_RUN_MIN_DRIFT_ULPS)
+        fprintf(msgs(), "lce run: warning: a time step moves the clamps by "
+                        "%.2g m, %.1f ulps of this build's %d-byte "
+                        "coordinates (up to %.2g m): rounding will drive the "
+                        "motion, and the run may stop as a blow-up; %s\n",
+                w->dt * (w->p.load == LCE_LOAD_DISK ? 1.0 : 0.5) * w->p.speed,
+                lce_run_drift_ulps(w, REAL_EPS), (int)sizeof(lce_real),
+                lce_world_max_coord(w),
+                sizeof(lce_real) < sizeof(double)
+                    ? "use a double build (tools/BENCH.md)"
+                    : "pull faster or raise cfl_fraction");
     /* the directory is made only now, when the run is sure to start, so a
      * run refused above leaves no empty directory behind */
     rc = lce_run_prepare_dir(r->out_dir, d);

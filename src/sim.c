@@ -1309,6 +1309,22 @@ double lce_world_strain(const lce_world *w)
     return 0.0;
 }
 
+double lce_world_max_coord(const lce_world *w)
+{
+    double xmax = 0.0;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        double r = fabs((double)w->x[i]);
+        if (fabs((double)w->y[i]) > r)
+            r = fabs((double)w->y[i]);
+        if (fabs((double)w->z[i]) > r)
+            r = fabs((double)w->z[i]);
+        if (r > xmax)
+            xmax = r;
+    }
+    return xmax;
+}
+
 void lce_world_tet_fields(const lce_world *w, int32_t t, lce_tet_fields *f)
 {
     lce_mat m;

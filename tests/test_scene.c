@@ -862,6 +862,17 @@ static void run_warnings_tiny(void)
     ENSURE(strstr(err_text, "e2e_box.lcem: strain_end 0.01 needs ~") != NULL);
     ENSURE(strstr(err_text, "steps of dt = ") != NULL);
     ENSURE(strstr(err_text, "\nlce run: run stopped at step ") != NULL);
+    /* a step that moves the clamps by less than 8 ulps of the coordinates
+     * (here 1000x slower still: 0.8 ulps of a double; in float, the
+     * paper's mesh at 0.1 m/s, tools/BENCH.md) */
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "speed=1e-14 allow_unstable=1 cfl_fraction=50", p, dir);
+    ENSURE(cli(args) == 1);
+    ENSURE(strstr(err_text, "\nlce run: warning: a time step moves the "
+                  "clamps by 3.6e-20 m, 0.8 ulps of this build's 8-byte "
+                  "coordinates (up to 0.0002 m): rounding will drive the "
+                  "motion, and the run may stop as a blow-up; pull faster "
+                  "or raise cfl_fraction\n") != NULL);
 }
 
 /* Scales the end-to-end mesh (before it is written again). */

@@ -154,6 +154,16 @@ void lce_run_set_messages(FILE *f);
  * final row). */
 long lce_run_rows_needed(const lce_scene *s);
 
+/* How far the fastest driven node moves in one time step of w (film: half
+ * the pull speed, disk: the speed, times dt), in units of eps times the
+ * largest coordinate, i.e. in ulps of a coordinate for a real type with
+ * epsilon eps; HUGE_VAL with no prescribed motion.  lce run warns below
+ * LCE_RUN_MIN_DRIFT_ULPS for this build's reals: single precision on the
+ * paper's mesh gives ~3, and its dynamic run stops at 0.016% strain as a
+ * blow-up (tools/BENCH.md "Speed against error"). */
+double lce_run_drift_ulps(const lce_world *w, double eps);
+#define LCE_RUN_MIN_DRIFT_ULPS 8.0
+
 /* Creates directory dir (with parents) if needed and checks it is writable
  * by creating and removing a probe file.  dir may contain only the
  * characters A-Z a-z 0-9 . _ / + - and must not be empty. */

@@ -215,4 +215,8 @@ double lce_world_drive_time(const lce_world *w, double t);
 /* Applied strain of the current state. */
 double lce_world_strain(const lce_world *w);
 
+/* Largest |x|, |y| or |z| of the nodes, m: the scale of the coordinates'
+ * round-off (eps times it). */
+double lce_world_max_coord(const lce_world *w);
+
 #endif
