@@ -420,6 +420,17 @@ static double hash_unit(uint32_t i)
     return (double)(h & 0xFFFFFFu) / (double)0x7FFFFFu - 1.0;
 }
 
+/* The strain of top_eigenvalue's finite difference of the forces.  In
+ * double 1e-6: linear to 1e-6, round-off ~1e-10 relative.  Float positions
+ * resolve strains of only ~FLT_EPSILON |x| / h (~2e-5 on the paper's mesh),
+ * so there a 1e-6 strain was rounding noise and the limit came out 2.4x too
+ * small; at 1e-3 the noise is ~2% and the nonlinearity ~0.1%. */
+#ifdef LCE_REAL_FLOAT
+#define LIMIT_STRAIN 1e-3
+#else
+#define LIMIT_STRAIN 1e-6
+#endif
+
 /* Largest eigenvalue of M^-1 K (kind 0, elastic stiffness at the reference
  * state) or M^-1 C (kind 1, viscous damping), by power iteration with the
  * Rayleigh quotient v.Kv / v.Mv; free nodes only.  Uses the velocity
@@ -455,8 +466,8 @@ static double top_eigenvalue(lce_world *w, int kind, double h_min)
             w->vz[i] = (lce_real)((double)w->vz[i] / vmax);
         }
         vmax = 1.0;
-        /* strains ~1e-6: linear to 1e-6, round-off ~1e-10 relative */
-        eps = kind == 0 ? 1e-6 * h_min / vmax : 1.0 / vmax;
+        /* strains ~LIMIT_STRAIN: linear to that, round-off small */
+        eps = kind == 0 ? LIMIT_STRAIN * h_min / vmax : 1.0 / vmax;
         for (i = 0; i < n; i++) {
             if (kind == 0) {
                 w->x[i] = (lce_real)(m->x[i] + eps * (double)w->vx[i]);
