@@ -793,18 +793,20 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                 s->p.qs_tol * 4.0 * lce_qs_force_floor(w) /
                     lce_qs_force_tol(w),
                 sizeof(lce_real) < sizeof(double) ? " or a double build" : "");
-    if (s->p.solver != LCE_SOLVER_FIRE &&
-        lce_run_drift_ulps(w, REAL_EPS) < LCE_RUN_MIN_DRIFT_ULPS)
-        fprintf(msgs(), "lce run: warning: a time step moves the clamps by "
-                        "%.2g m, %.1f ulps of this build's %d-byte "
-                        "coordinates (up to %.2g m): rounding will drive the "
-                        "motion, and the run may stop as a blow-up; %s\n",
-                w->dt * (w->p.load == LCE_LOAD_DISK ? 1.0 : 0.5) * w->p.speed,
-                lce_run_drift_ulps(w, REAL_EPS), (int)sizeof(lce_real),
-                lce_world_max_coord(w),
-                sizeof(lce_real) < sizeof(double)
-                    ? "use a double build (tools/BENCH.md)"
-                    : "pull faster or raise cfl_fraction");
+    if (s->p.solver != LCE_SOLVER_FIRE) {
+        const double ulps = lce_run_drift_ulps(w, REAL_EPS),
+                     xmax = lce_world_max_coord(w);
+        if (ulps < LCE_RUN_MIN_DRIFT_ULPS)
+            fprintf(msgs(), "lce run: warning: a time step moves the clamps "
+                            "by %.2g m, %.1f ulps of this build's %d-byte "
+                            "coordinates (up to %.2g m): rounding will drive "
+                            "the motion, and the run may stop as a blow-up; "
+                            "%s\n", ulps * REAL_EPS * xmax, ulps,
+                    (int)sizeof(lce_real), xmax,
+                    sizeof(lce_real) < sizeof(double)
+                        ? "use a double build (tools/BENCH.md)"
+                        : "pull faster or raise cfl_fraction");
+    }
     /* the directory is made only now, when the run is sure to start, so a
      * run refused above leaves no empty directory behind */
     rc = lce_run_prepare_dir(r->out_dir, d);
