@@ -50,6 +50,9 @@ endif
 ifeq ($(REAL),float)
 DEFS   += -DLCE_REAL_FLOAT
 endif
+ifeq ($(COORD),float)
+DEFS   += -DLCE_COORD_FLOAT
+endif
 # capacities and tuning thresholds (include/lce/config.h): make KNOB=N
 # passes -DLCE_KNOB=N
 KNOBS   = MAX_GHOSTS MAX_THREADS MAX_NODES MAX_TETS MAX_GROUPS \

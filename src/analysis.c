@@ -25,8 +25,8 @@ int lce_analysis_sense(const double n[3], const double n0[3])
     return cz > 0 ? 1 : (cz < 0 ? -1 : 0);
 }
 
-/* Extents of an array. */
-static void extent(const lce_real *v, int32_t n, double *lo, double *hi)
+/* Extents of a coordinate array. */
+static void extent(const lce_coord *v, int32_t n, double *lo, double *hi)
 {
     int32_t i;
     *lo = HUGE_VAL;

@@ -219,6 +219,14 @@ static void sink_reals(sink *k, const lce_real *a, int32_t n)
         sink_f64(k, (double)a[i]);
 }
 
+/* Positions are lce_coord, which may differ from lce_real. */
+static void sink_coords(sink *k, const lce_coord *a, int32_t n)
+{
+    int32_t i;
+    for (i = 0; i < n; i++)
+        sink_f64(k, (double)a[i]);
+}
+
 static void encode_obs(sink *k, const lce_obs *o)
 {
     sink_i64(k, o->step);
@@ -254,6 +262,7 @@ static void encode(sink *k, const lce_world *w, const lce_run_result *r,
     put_u32(h + 28, (uint32_t)N_PARAMS);
     put_u32(h + 32, lce_checkpoint_mesh_crc(w->mesh));
     put_u32(h + 36, run ? (uint32_t)r->n_rows : NO_RUN);
+    put_u32(h + 40, (uint32_t)sizeof(lce_coord));
     put_u32(h + 60, lce_crc32(0, h, 60));
     k->crc = 0;
     sink_put(k, h, sizeof h);
@@ -270,9 +279,9 @@ static void encode(sink *k, const lce_world *w, const lce_run_result *r,
     sink_i64(k, w->step);
     sink_i64(k, w->relax_unconverged);
     sink_i64(k, w->last_sweeps);
-    sink_reals(k, w->x, w->n_nodes);
-    sink_reals(k, w->y, w->n_nodes);
-    sink_reals(k, w->z, w->n_nodes);
+    sink_coords(k, w->x, w->n_nodes);
+    sink_coords(k, w->y, w->n_nodes);
+    sink_coords(k, w->z, w->n_nodes);
     sink_reals(k, w->vx, w->n_nodes);
     sink_reals(k, w->vy, w->n_nodes);
     sink_reals(k, w->vz, w->n_nodes);
@@ -444,6 +453,19 @@ static void src_reals(source *s, lce_real *a, int32_t n, int32_t *bad)
     }
 }
 
+/* src_reals for positions (lce_coord). */
+static void src_coords(source *s, lce_coord *a, int32_t n, int32_t *bad)
+{
+    int32_t i;
+    for (i = 0; i < n; i++) {
+        double x = src_f64(s);
+        if (!isfinite(x) && *bad < 0)
+            *bad = i;
+        if (a != NULL)
+            a[i] = (lce_coord)x;
+    }
+}
+
 static void decode_obs(source *s, lce_obs *o)
 {
     o->step = (int64_t)src_u64(s);
@@ -497,7 +519,7 @@ static int read_header(source *s, const lce_world *w, int want_run,
         return lce_diag_set(d, LCE_ERR_FORMAT, "%s: header_bytes %lu, "
                             "expected %d", name,
                             (unsigned long)get_u32(h + 12), HEADER_BYTES);
-    for (k = 40; k < 60; k++)
+    for (k = 44; k < 60; k++)
         if (h[k] != 0)
             return lce_diag_set(d, LCE_ERR_FORMAT, "%s: reserved header "
                                 "byte %d is not zero", name, k);
@@ -527,6 +549,15 @@ static int read_header(source *s, const lce_world *w, int want_run,
                             name, (unsigned long)get_u32(h + 24),
                             (int)sizeof(lce_real),
                             sizeof(lce_real) == 4 ? "float" : "double");
+    /* coord_bytes: 0 in files from before the field, whose positions were
+     * lce_real */
+    v = get_u32(h + 40) != 0 ? get_u32(h + 40) : get_u32(h + 24);
+    if (v != (uint32_t)sizeof(lce_coord))
+        return lce_diag_set(d, LCE_ERR_FORMAT, "%s: written by a build with "
+                            "%lu-byte coordinates, this build has %d "
+                            "(COORD=%s)", name, (unsigned long)v,
+                            (int)sizeof(lce_coord),
+                            sizeof(lce_coord) == 4 ? "float" : "double");
     if (get_u32(h + 28) != (uint32_t)N_PARAMS)
         return lce_diag_set(d, LCE_ERR_FORMAT, "%s: stores %lu parameters, "
                             "this build %d", name,
@@ -660,15 +691,15 @@ static int decode(source *s, lce_world *w, lce_run_result *r,
     v->step = (int64_t)src_u64(s);
     v->relax_unconverged = (int64_t)src_u64(s);
     v->last_sweeps = (int64_t)src_u64(s);
-    src_reals(s, apply ? w->x : NULL, nn, &bad);
-    src_reals(s, apply ? w->y : NULL, nn, &bad);
-    src_reals(s, apply ? w->z : NULL, nn, &bad);
+    src_coords(s, apply ? w->x : NULL, nn, &bad);
+    src_coords(s, apply ? w->y : NULL, nn, &bad);
+    src_coords(s, apply ? w->z : NULL, nn, &bad);
     src_reals(s, apply ? w->vx : NULL, nn, &bad);
     src_reals(s, apply ? w->vy : NULL, nn, &bad);
     src_reals(s, apply ? w->vz : NULL, nn, &bad);
-    src_reals(s, apply ? w->gx : NULL, nn, &bad);   /* forces, staged */
-    src_reals(s, apply ? w->gy : NULL, nn, &bad);
-    src_reals(s, apply ? w->gz : NULL, nn, &bad);
+    src_coords(s, apply ? w->gx : NULL, nn, &bad);   /* forces, staged */
+    src_coords(s, apply ? w->gy : NULL, nn, &bad);
+    src_coords(s, apply ? w->gz : NULL, nn, &bad);
     src_reals(s, apply ? w->nx : NULL, nt, &bad);
     src_reals(s, apply ? w->ny : NULL, nt, &bad);
     src_reals(s, apply ? w->nz : NULL, nt, &bad);
@@ -711,7 +742,7 @@ static int decode(source *s, lce_world *w, lce_run_result *r,
 static void install(lce_world *w, lce_run_result *r, lce_ckpt_cursor *c,
                     const scalars *v)
 {
-    size_t nn = sizeof(lce_real) * (size_t)w->n_nodes;
+    int32_t i;
     /* a time step halved by cutbacks (checked in check_values) */
     while (f64_bits(w->dt) != f64_bits(v->dt) && w->n_cutbacks < 64) {
         w->dt *= 0.5;
@@ -728,9 +759,11 @@ static void install(lce_world *w, lce_run_result *r, lce_ckpt_cursor *c,
     /* Recompute what the forces pass derives (so nothing stale survives),
      * then put back the forces the running world carried. */
     (void)lce_world_forces(w);
-    memcpy(w->fx, w->gx, nn);
-    memcpy(w->fy, w->gy, nn);
-    memcpy(w->fz, w->gz, nn);
+    for (i = 0; i < w->n_nodes; i++) {  /* staged in lce_coord arrays */
+        w->fx[i] = (lce_real)w->gx[i];
+        w->fy[i] = (lce_real)w->gy[i];
+        w->fz[i] = (lce_real)w->gz[i];
+    }
     w->clamp_power = v->clamp_power;
     w->react = v->react;
     w->e_start = v->e_start;

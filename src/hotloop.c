@@ -227,7 +227,7 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
     /* vf: bit 0 viscous stress, bit 1 the J-based volume term (both
      * constants at every call site) */
     const int visc = vf & 1, volj = vf & 2;
-    const lce_real *restrict x = w->x, *restrict y = w->y, *restrict z = w->z;
+    const lce_coord *restrict x = w->x, *restrict y = w->y, *restrict z = w->z;
     const int32_t i0 = idx[HI_NODE + 0][l], i1 = idx[HI_NODE + 1][l],
                   i2 = idx[HI_NODE + 2][l], i3 = idx[HI_NODE + 3][l];
     const R g0 = ref[HR_G + 0][l], g1 = ref[HR_G + 1][l], g2 = ref[HR_G + 2][l],
@@ -238,7 +238,10 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
     R E00, E11, E22, E01, E02, E12, S00, S11, S22, S01, S02, S12, tr;
     double e;
     int ok = 1;
-    /* F_ij = sum_k (x_k - x_0)_i Dm^-1_kj */
+    /* F_ij = sum_k (x_k - x_0)_i Dm^-1_kj.  The edge vectors are formed in
+     * lce_coord (double unless COORD=float) and only then rounded to R:
+     * the differences are small and well resolved, the positions in a
+     * float would not be (lce.h, lce_coord). */
     {
         R a0 = x[i1] - x[i0], a1 = x[i2] - x[i0], a2 = x[i3] - x[i0];
         R b0 = y[i1] - y[i0], b1 = y[i2] - y[i0], b2 = y[i3] - y[i0];
@@ -724,8 +727,11 @@ static void pass_part(lce_world *w, const kconst *k, int32_t r, int nem,
 
 double lce_hotloop_gather_bytes(const lce_world *w)
 {
-    return (double)sizeof(lce_real) *
-           (10.0 * (double)w->n_nodes + 3.0 * (double)w->n_tets);
+    /* per node: 3 positions (lce_coord), 3 velocities and the 4-wide
+     * accumulator; per tet: the director */
+    return ((double)(3 * sizeof(lce_coord) + 7 * sizeof(lce_real))) *
+               (double)w->n_nodes +
+           3.0 * (double)sizeof(lce_real) * (double)w->n_tets;
 }
 
 void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
@@ -825,7 +831,7 @@ HOT_INLINE void skel_lane(const lce_world *w, const lce_real (*ref)[B],
                           const int32_t (*idx)[B], int l, int32_t t,
                           lanes_out *lo)
 {
-    const lce_real *restrict x = w->x, *restrict y = w->y, *restrict z = w->z;
+    const lce_coord *restrict x = w->x, *restrict y = w->y, *restrict z = w->z;
     const lce_real *restrict vx = w->vx, *restrict vy = w->vy,
                              *restrict vz = w->vz;
     const lce_real *restrict dnx = w->nx, *restrict dny = w->ny,
@@ -834,9 +840,9 @@ HOT_INLINE void skel_lane(const lce_world *w, const lce_real (*ref)[B],
                   i2 = idx[HI_NODE + 2][l], i3 = idx[HI_NODE + 3][l];
     const R V = ref[HR_V][l];
     const R n0 = dnx[t], n1 = dny[t], n2 = dnz[t];
-    const R px[4] = {x[i0], x[i1], x[i2], x[i3]};
-    const R py[4] = {y[i0], y[i1], y[i2], y[i3]};
-    const R pz[4] = {z[i0], z[i1], z[i2], z[i3]};
+    const lce_coord px[4] = {x[i0], x[i1], x[i2], x[i3]};
+    const lce_coord py[4] = {y[i0], y[i1], y[i2], y[i3]};
+    const lce_coord pz[4] = {z[i0], z[i1], z[i2], z[i3]};
     const R ux[4] = {vx[i0], vx[i1], vx[i2], vx[i3]};
     const R uy[4] = {vy[i0], vy[i1], vy[i2], vy[i3]};
     const R uz[4] = {vz[i0], vz[i1], vz[i2], vz[i3]};
@@ -847,11 +853,11 @@ HOT_INLINE void skel_lane(const lce_world *w, const lce_real (*ref)[B],
         sum += ref[HR_FW + j][l] * (dnx[q] * n0 + dny[q] * n1 + dnz[q] * n2);
     }
     for (j = 1; j < 4; j++) {
-        const R fx = ref[HR_G + 3 * (j - 1) + 0][l] * (px[j] - px[0]) +
+        const R fx = ref[HR_G + 3 * (j - 1) + 0][l] * (R)(px[j] - px[0]) +
                      V * (ux[j] - ux[0]);
-        const R fy = ref[HR_G + 3 * (j - 1) + 1][l] * (py[j] - py[0]) +
+        const R fy = ref[HR_G + 3 * (j - 1) + 1][l] * (R)(py[j] - py[0]) +
                      V * (uy[j] - uy[0]);
-        const R fz = ref[HR_G + 3 * (j - 1) + 2][l] * (pz[j] - pz[0]) +
+        const R fz = ref[HR_G + 3 * (j - 1) + 2][l] * (R)(pz[j] - pz[0]) +
                      V * (uz[j] - uz[0]);
         lo->f[3 * (j - 1) + 0][l] = fx;
         lo->f[3 * (j - 1) + 1][l] = fy;

@@ -112,9 +112,9 @@ static void predict(lce_world *w, double e_old, double e_new, double dt)
             if (!(w->minv[i] > 0))
                 continue;
             if (is_free_x(w, i))
-                w->x[i] += (lce_real)dt * w->vx[i];
-            w->y[i] += (lce_real)dt * w->vy[i];
-            w->z[i] += (lce_real)dt * w->vz[i];
+                w->x[i] += (lce_coord)dt * w->vx[i];
+            w->y[i] += (lce_coord)dt * w->vy[i];
+            w->z[i] += (lce_coord)dt * w->vz[i];
         }
         return;
     }
@@ -134,9 +134,9 @@ static void predict(lce_world *w, double e_old, double e_new, double dt)
     for (i = 0; i < w->n_nodes; i++) {
         if (!is_free_x(w, i))
             continue;
-        w->x[i] = (lce_real)(cx + ((double)w->x[i] - cx) * s);
+        w->x[i] = (lce_coord)(cx + ((double)w->x[i] - cx) * s);
         if (w->p.load == LCE_LOAD_DISK)
-            w->y[i] = (lce_real)(cy + ((double)w->y[i] - cy) * s);
+            w->y[i] = (lce_coord)(cy + ((double)w->y[i] - cy) * s);
     }
 }
 
@@ -253,9 +253,9 @@ static int32_t attempt(lce_world *w, double de, lce_qs_info *info)
                 alpha = FIRE_ALPHA0;
             }
             for (i = 0; i < w->n_nodes; i++) { /* back half a step */
-                w->x[i] -= (lce_real)(0.5 * dt) * w->vx[i];
-                w->y[i] -= (lce_real)(0.5 * dt) * w->vy[i];
-                w->z[i] -= (lce_real)(0.5 * dt) * w->vz[i];
+                w->x[i] -= (lce_coord)(0.5 * dt) * w->vx[i];
+                w->y[i] -= (lce_coord)(0.5 * dt) * w->vy[i];
+                w->z[i] -= (lce_coord)(0.5 * dt) * w->vz[i];
             }
             zero_velocities(w);
             info->resets++;
@@ -271,9 +271,9 @@ static int32_t attempt(lce_world *w, double de, lce_qs_info *info)
                 w->vx[i] = (lce_real)((1.0 - alpha) * w->vx[i] + mix * w->fx[i]);
             w->vy[i] = (lce_real)((1.0 - alpha) * w->vy[i] + mix * w->fy[i]);
             w->vz[i] = (lce_real)((1.0 - alpha) * w->vz[i] + mix * w->fz[i]);
-            w->x[i] += (lce_real)dt * w->vx[i];
-            w->y[i] += (lce_real)dt * w->vy[i];
-            w->z[i] += (lce_real)dt * w->vz[i];
+            w->x[i] += (lce_coord)dt * w->vx[i];
+            w->y[i] += (lce_coord)dt * w->vy[i];
+            w->z[i] += (lce_coord)dt * w->vz[i];
         }
         bad = lce_world_static_forces(w, &e_pot, &dn);
     }

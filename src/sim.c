@@ -178,11 +178,13 @@ static int hot_ctx(const lce_world *w, int flags, lce_hotloop_ctx *c)
     return 1;
 }
 
-/* Node data a step reads and writes, in lce_reals per node: the half kick
- * and drift (minv, f, v and x read, v and x written: 16), the pass's
- * accumulator (zeroed 4, read 4, f written 3: 11) and the second half kick
- * (minv, f read, v read and written: 10). */
+/* Node data a step reads and writes, in values per node: the half kick
+ * and drift (minv, f, v and x read, v and x written: 16, of which the 6
+ * position values are lce_coord), the pass's accumulator (zeroed 4, read 4,
+ * f written 3: 11) and the second half kick (minv, f read, v read and
+ * written: 10). */
 #define STEP_NODE_REALS 37
+#define STEP_NODE_COORDS 6
 
 int lce_world_cost(const lce_world *w, double *flops, double *bytes)
 {
@@ -198,7 +200,8 @@ int lce_world_cost(const lce_world *w, double *flops, double *bytes)
     /* relaxing on one step in relax_every */
     *flops = f0 + (f1 - f0) / every;
     *bytes = b0 + (b1 - b0) / every +
-             (double)STEP_NODE_REALS * sizeof(lce_real) *
+             ((double)(STEP_NODE_REALS - STEP_NODE_COORDS) * sizeof(lce_real) +
+              (double)STEP_NODE_COORDS * sizeof(lce_coord)) *
                  (double)w->n_nodes / (double)w->n_tets;
     return 1;
 }
@@ -470,9 +473,9 @@ static double top_eigenvalue(lce_world *w, int kind, double h_min)
         eps = kind == 0 ? LIMIT_STRAIN * h_min / vmax : 1.0 / vmax;
         for (i = 0; i < n; i++) {
             if (kind == 0) {
-                w->x[i] = (lce_real)(m->x[i] + eps * (double)w->vx[i]);
-                w->y[i] = (lce_real)(m->y[i] + eps * (double)w->vy[i]);
-                w->z[i] = (lce_real)(m->z[i] + eps * (double)w->vz[i]);
+                w->x[i] = (lce_coord)(m->x[i] + eps * (double)w->vx[i]);
+                w->y[i] = (lce_coord)(m->y[i] + eps * (double)w->vy[i]);
+                w->z[i] = (lce_coord)(m->z[i] + eps * (double)w->vz[i]);
             }
         }
         if (kind == 0) {
@@ -511,9 +514,9 @@ static double top_eigenvalue(lce_world *w, int kind, double h_min)
             lam = vkv / vmv;
     }
     for (i = 0; i < n; i++) {
-        w->x[i] = (lce_real)m->x[i];
-        w->y[i] = (lce_real)m->y[i];
-        w->z[i] = (lce_real)m->z[i];
+        w->x[i] = (lce_coord)m->x[i];
+        w->y[i] = (lce_coord)m->y[i];
+        w->z[i] = (lce_coord)m->z[i];
         w->vx[i] = w->vy[i] = w->vz[i] = 0;
     }
     return lam;
@@ -754,11 +757,12 @@ static void setup_frank(lce_world *w)
 
 void lce_world_snapshot(lce_world *w)
 {
+    size_t nc = sizeof w->x[0] * (size_t)w->n_nodes;  /* lce_coord */
     size_t nn = sizeof(lce_real) * (size_t)w->n_nodes;
     size_t nt = sizeof(lce_real) * (size_t)w->n_tets;
-    memcpy(w->gx, w->x, nn);
-    memcpy(w->gy, w->y, nn);
-    memcpy(w->gz, w->z, nn);
+    memcpy(w->gx, w->x, nc);
+    memcpy(w->gy, w->y, nc);
+    memcpy(w->gz, w->z, nc);
     memcpy(w->gvx, w->vx, nn);
     memcpy(w->gvy, w->vy, nn);
     memcpy(w->gvz, w->vz, nn);
@@ -775,12 +779,13 @@ void lce_world_snapshot(lce_world *w)
 
 static void restore(lce_world *w)
 {
+    size_t nc = sizeof w->x[0] * (size_t)w->n_nodes;  /* lce_coord */
     size_t nn = sizeof(lce_real) * (size_t)w->n_nodes;
     size_t nt = sizeof(lce_real) * (size_t)w->n_tets;
     pass_out o;
-    memcpy(w->x, w->gx, nn);
-    memcpy(w->y, w->gy, nn);
-    memcpy(w->z, w->gz, nn);
+    memcpy(w->x, w->gx, nc);
+    memcpy(w->y, w->gy, nc);
+    memcpy(w->z, w->gz, nc);
     memcpy(w->vx, w->gvx, nn);
     memcpy(w->vy, w->gvy, nn);
     memcpy(w->vz, w->gvz, nn);
@@ -899,9 +904,9 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     w->n0[1] = sin(a);
     w->n0[2] = 0.0;
     for (i = 0; i < m->n_nodes; i++) {
-        w->x[i] = (lce_real)m->x[i];
-        w->y[i] = (lce_real)m->y[i];
-        w->z[i] = (lce_real)m->z[i];
+        w->x[i] = (lce_coord)m->x[i];
+        w->y[i] = (lce_coord)m->y[i];
+        w->z[i] = (lce_coord)m->z[i];
         w->vx[i] = w->vy[i] = w->vz[i] = 0;
         w->minv[i] = 0;
         if (m->y[i] < ymin) ymin = m->y[i];
@@ -1090,23 +1095,23 @@ int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
                 w->vx[i] += (lce_real)h * mi * w->fx[i];
                 w->vy[i] += (lce_real)h * mi * w->fy[i];
                 w->vz[i] += (lce_real)h * mi * w->fz[i];
-                w->x[i] += (lce_real)dt * w->vx[i];
-                w->y[i] += (lce_real)dt * w->vy[i];
-                w->z[i] += (lce_real)dt * w->vz[i];
+                w->x[i] += (lce_coord)dt * w->vx[i];
+                w->y[i] += (lce_coord)dt * w->vy[i];
+                w->z[i] += (lce_coord)dt * w->vz[i];
             } else {
                 double v[3], u[3];
                 drive_direction(w, i, u);
                 drive_velocity(w, i, tn, v);
-                w->x[i] = (lce_real)(w->mesh->x[i] + u[0] * sd);
+                w->x[i] = (lce_coord)(w->mesh->x[i] + u[0] * sd);
                 w->vx[i] = (lce_real)v[0];
                 if (mi > 0) { /* roller: free across the pull axis */
                     w->vy[i] += (lce_real)h * mi * w->fy[i];
                     w->vz[i] += (lce_real)h * mi * w->fz[i];
-                    w->y[i] += (lce_real)dt * w->vy[i];
-                    w->z[i] += (lce_real)dt * w->vz[i];
+                    w->y[i] += (lce_coord)dt * w->vy[i];
+                    w->z[i] += (lce_coord)dt * w->vz[i];
                 } else {
-                    w->y[i] = (lce_real)(w->mesh->y[i] + u[1] * sd);
-                    w->z[i] = (lce_real)(w->mesh->z[i] + u[2] * sd);
+                    w->y[i] = (lce_coord)(w->mesh->y[i] + u[1] * sd);
+                    w->z[i] = (lce_coord)(w->mesh->z[i] + u[2] * sd);
                     w->vy[i] = (lce_real)v[1];
                     w->vz[i] = (lce_real)v[2];
                 }
@@ -1237,11 +1242,11 @@ void lce_world_drive_to(lce_world *w, double t)
         if (w->drive[i] == LCE_NODE_FREE)
             continue;
         drive_direction(w, i, u);
-        w->x[i] = (lce_real)(w->mesh->x[i] + u[0] * sd);
+        w->x[i] = (lce_coord)(w->mesh->x[i] + u[0] * sd);
         w->vx[i] = 0;
         if (!(w->minv[i] > 0)) { /* fully clamped (not a roller) */
-            w->y[i] = (lce_real)(w->mesh->y[i] + u[1] * sd);
-            w->z[i] = (lce_real)(w->mesh->z[i] + u[2] * sd);
+            w->y[i] = (lce_coord)(w->mesh->y[i] + u[1] * sd);
+            w->z[i] = (lce_coord)(w->mesh->z[i] + u[2] * sd);
             w->vy[i] = w->vz[i] = 0;
         }
     }

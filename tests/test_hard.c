@@ -267,6 +267,20 @@ static void checkpoint_refuses_bad_tiny(void)
     memcpy(ck2, ck, n); put32(ck2 + 24, sizeof(lce_real) == 8 ? 4 : 8);
     fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_FORMAT, "-byte reals", h));
+    memcpy(ck2, ck, n); put32(ck2 + 40, sizeof(lce_coord) == 8 ? 4 : 8);
+    fix_crcs(ck2, n);
+    ENSURE(refused(n, LCE_ERR_FORMAT, "-byte coordinates", h));
+    /* coord_bytes 0: a file from before the field, whose coordinates were
+     * lce_real */
+    memcpy(ck2, ck, n); put32(ck2 + 40, 0); fix_crcs(ck2, n);
+    if (sizeof(lce_coord) == sizeof(lce_real)) {
+        ENSURE(lce_checkpoint_read_buffer(wb, NULL, NULL, ck2, n, "old",
+                                          &hd) == LCE_OK);
+        ENSURE(lce_world_init(wb, hm, &p, &hd) == LCE_OK);
+        ENSURE(lce_world_step(wb, 7, &hd) == LCE_OK);
+    } else {
+        ENSURE(refused(n, LCE_ERR_FORMAT, "-byte coordinates", h));
+    }
     memcpy(ck2, ck, n); ck2[44] = 1; fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_FORMAT, "reserved header byte 44", h));
     /* a NaN position with correct checksums */
@@ -744,7 +758,7 @@ static void inversion_caught_tiny(void)
     ENSURE(hm->x[node] == 50e-6 && hm->y[node] == 50e-6);
     lce_params_default(&p);
     ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
-    wa->x[node] += (lce_real)75e-6;   /* edited without rebase: the last
+    wa->x[node] += (lce_coord)75e-6;   /* edited without rebase: the last
                                           good state stays the initial one */
     hd.msg[0] = '\0';
     ENSURE(lce_world_step(wa, 10, &hd) == LCE_ERR_UNSTABLE);
@@ -832,12 +846,12 @@ static void rotation_invariance_tiny(void)
             X[0] = hm->x[i]; X[1] = hm->y[i]; X[2] = hm->z[i];
             for (a = 0; a < 3; a++)
                 u[a] = U[a] * X[a];
-            wa->x[i] = (lce_real)u[0];
-            wa->y[i] = (lce_real)u[1];
-            wa->z[i] = (lce_real)u[2];
-            wb->x[i] = (lce_real)(R[0] * u[0] + R[1] * u[1] + R[2] * u[2]);
-            wb->y[i] = (lce_real)(R[3] * u[0] + R[4] * u[1] + R[5] * u[2]);
-            wb->z[i] = (lce_real)(R[6] * u[0] + R[7] * u[1] + R[8] * u[2]);
+            wa->x[i] = (lce_coord)u[0];
+            wa->y[i] = (lce_coord)u[1];
+            wa->z[i] = (lce_coord)u[2];
+            wb->x[i] = (lce_coord)(R[0] * u[0] + R[1] * u[1] + R[2] * u[2]);
+            wb->y[i] = (lce_coord)(R[3] * u[0] + R[4] * u[1] + R[5] * u[2]);
+            wb->z[i] = (lce_coord)(R[6] * u[0] + R[7] * u[1] + R[8] * u[2]);
         }
         if (pass == 1) {
             ENSURE(lce_world_relax(wa, 200, 1e-12, &hd) == LCE_OK);
@@ -960,7 +974,7 @@ static void undamped_million_steps(void)
     p.eta = 0;
     ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
     for (i = 0; i < wa->n_nodes; i++)
-        wa->x[i] *= (lce_real)1.01;
+        wa->x[i] *= (lce_coord)1.01;
     lce_world_rebase(wa);
     lce_world_observe(wa, &o);
     e0 = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
@@ -1237,7 +1251,7 @@ static void determinism_hash_tiny(void)
     h2 = world_hash(wa);
     ENSURE(h1 == h2);
     ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
-    wa->x[12] = (lce_real)nextafter((double)wa->x[12], 1.0);
+    wa->x[12] = (lce_coord)nextafter((double)wa->x[12], 1.0);
     lce_world_rebase(wa);
     ENSURE(lce_world_step(wa, 500, &hd) == LCE_OK);
     h3 = world_hash(wa);

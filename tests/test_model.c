@@ -53,9 +53,9 @@ static void apply_affine(lce_world *w, const double A[9], const double c[3])
     int32_t i;
     for (i = 0; i < w->n_nodes; i++) {
         double X = mesh.x[i], Y = mesh.y[i], Z = mesh.z[i];
-        w->x[i] = (lce_real)(A[0] * X + A[1] * Y + A[2] * Z + c[0]);
-        w->y[i] = (lce_real)(A[3] * X + A[4] * Y + A[5] * Z + c[1]);
-        w->z[i] = (lce_real)(A[6] * X + A[7] * Y + A[8] * Z + c[2]);
+        w->x[i] = (lce_coord)(A[0] * X + A[1] * Y + A[2] * Z + c[0]);
+        w->y[i] = (lce_coord)(A[3] * X + A[4] * Y + A[5] * Z + c[1]);
+        w->z[i] = (lce_coord)(A[6] * X + A[7] * Y + A[8] * Z + c[2]);
     }
 }
 
@@ -275,17 +275,17 @@ static void test_forces_gradient(void)
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
     /* a large stretch past the threshold, with noise */
     for (i = 0; i < world.n_nodes; i++) {
-        world.x[i] = (lce_real)(mesh.x[i] * 1.15 + 2e-6 * lce_test_rand(&seed));
-        world.y[i] = (lce_real)(mesh.y[i] * 0.95 + 0.04 * mesh.x[i] +
+        world.x[i] = (lce_coord)(mesh.x[i] * 1.15 + 2e-6 * lce_test_rand(&seed));
+        world.y[i] = (lce_coord)(mesh.y[i] * 0.95 + 0.04 * mesh.x[i] +
                                 2e-6 * lce_test_rand(&seed));
-        world.z[i] = (lce_real)(mesh.z[i] + 1e-6 * lce_test_rand(&seed));
+        world.z[i] = (lce_coord)(mesh.z[i] + 1e-6 * lce_test_rand(&seed));
     }
     ENSURE_OK(lce_world_relax(&world, 20000, 1e-8, &d));
     lce_world_forces(&world);
     for (k = 0; k < 12; k++) {
         int32_t node = (int32_t)((k * 7919) % world.n_nodes);
         int comp = k % 3;
-        lce_real *xs = comp == 0 ? world.x : comp == 1 ? world.y : world.z;
+        lce_coord *xs = comp == 0 ? world.x : comp == 1 ? world.y : world.z;
         double f = comp == 0 ? world.fx[node] : comp == 1 ? world.fy[node]
                                                           : world.fz[node];
         double x0 = xs[node], hs = 1e-11, ep, em;
@@ -510,9 +510,9 @@ static void deform_both(unsigned seed)
     int32_t i;
     for (i = 0; i < world.n_nodes; i++) {
         double X = mesh.x[i], Y = mesh.y[i], Z = mesh.z[i];
-        world.x[i] = world_ref.x[i] = (lce_real)(1.12 * X + 0.05 * Y + 1e-6 * lce_test_rand(&seed));
-        world.y[i] = world_ref.y[i] = (lce_real)(0.93 * Y + 0.02 * X + 1e-6 * lce_test_rand(&seed));
-        world.z[i] = world_ref.z[i] = (lce_real)(0.97 * Z + 1e-6 * lce_test_rand(&seed));
+        world.x[i] = world_ref.x[i] = (lce_coord)(1.12 * X + 0.05 * Y + 1e-6 * lce_test_rand(&seed));
+        world.y[i] = world_ref.y[i] = (lce_coord)(0.93 * Y + 0.02 * X + 1e-6 * lce_test_rand(&seed));
+        world.z[i] = world_ref.z[i] = (lce_coord)(0.97 * Z + 1e-6 * lce_test_rand(&seed));
         world.vx[i] = world_ref.vx[i] = (lce_real)(0.3 * lce_test_rand(&seed));
         world.vy[i] = world_ref.vy[i] = (lce_real)(0.3 * lce_test_rand(&seed));
         world.vz[i] = world_ref.vz[i] = (lce_real)(0.3 * lce_test_rand(&seed));
@@ -623,7 +623,7 @@ static void test_hotloop_skeleton(void)
         memset(want, 0, sizeof want[0] * (size_t)world.n_nodes);
         for (t = 0; t < world.n_tets; t++) {
             const int32_t *n = mesh.tet[t];
-            const lce_real *pos[3] = {world.x, world.y, world.z};
+            const lce_coord *pos[3] = {world.x, world.y, world.z};
             const lce_real *vel[3] = {world.vx, world.vy, world.vz};
             for (c = 0; c < 3; c++) {
                 double s0 = 0.0;
@@ -1122,7 +1122,7 @@ static void test_qs_refuses(void)
     lce_params p;
     lce_diag d;
     lce_qs_info info;
-    static lce_real x0[LCE_MAX_NODES];
+    static lce_coord x0[LCE_MAX_NODES];
     int32_t i, c = -1;
     ENSURE(lce_test_box(&mesh, 3, 2, 2, 200e-6, 100e-6, 50e-6, 0.25) == 0);
     params_free(&p);
@@ -1141,7 +1141,7 @@ static void test_qs_refuses(void)
             mesh.z[i] > 0 && mesh.z[i] < 50e-6)
             c = i; /* an interior node */
     ENSURE(c >= 0);
-    world.x[c] += (lce_real)150e-6; /* through its neighbours */
+    world.x[c] += (lce_coord)150e-6; /* through its neighbours */
     for (i = 0; i < world.n_nodes; i++)
         x0[i] = world.x[i];
     ENSURE(lce_qs_increment(&world, 0.01, &info, &d) == LCE_ERR_UNSTABLE);

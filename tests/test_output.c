@@ -601,7 +601,7 @@ static void test_polariser_colours(void)
 
 /* A box [x0,x0+1] x [y0,y0+dy] x [z0,z0+dz] as 6 tets (Kuhn split of the
  * cube along its main diagonal). */
-static lce_real rx[256], ry[256], rz[256];
+static lce_coord rx[256], ry[256], rz[256];
 static int32_t rtet[4 * 256];
 static unsigned char rcol[3 * 256];
 static int32_t rn_nodes, rn_tets;
@@ -614,9 +614,9 @@ static void add_box(double x0, double y0, double z0, double dx, double dy,
     int32_t base = rn_nodes;
     int c, t;
     for (c = 0; c < 8; c++) {
-        rx[base + c] = (lce_real)(x0 + dx * (c & 1));
-        ry[base + c] = (lce_real)(y0 + dy * ((c >> 1) & 1));
-        rz[base + c] = (lce_real)(z0 + dz * ((c >> 2) & 1));
+        rx[base + c] = (lce_coord)(x0 + dx * (c & 1));
+        ry[base + c] = (lce_coord)(y0 + dy * ((c >> 1) & 1));
+        rz[base + c] = (lce_coord)(z0 + dz * ((c >> 2) & 1));
     }
     rn_nodes += 8;
     for (t = 0; t < 6; t++) {
@@ -749,9 +749,9 @@ static void build_hand_world(void)
     hw.step = 42;
     hw.t = 4.2e-7;
     for (i = 0; i < rn_nodes; i++) {
-        hw.x[i] = (lce_real)(1.1 * hw_mesh.x[i] + 1e-4);
-        hw.y[i] = (lce_real)hw_mesh.y[i];
-        hw.z[i] = (lce_real)hw_mesh.z[i];
+        hw.x[i] = (lce_coord)(1.1 * hw_mesh.x[i] + 1e-4);
+        hw.y[i] = (lce_coord)hw_mesh.y[i];
+        hw.z[i] = (lce_coord)hw_mesh.z[i];
         hw.vx[i] = (lce_real)(1e-3 * i);
         hw.vz[i] = (lce_real)-1e-3;
     }
@@ -940,9 +940,9 @@ static void test_writers_real_world(void)
     }
     for (i = 0; i < hw.n_nodes; i++) {
         double X = 1.1 * hw_mesh.x[i], Y = hw_mesh.y[i];
-        hw.x[i] = (lce_real)(c * X - s * Y);
-        hw.y[i] = (lce_real)(s * X + c * Y);
-        hw.z[i] = (lce_real)hw_mesh.z[i];
+        hw.x[i] = (lce_coord)(c * X - s * Y);
+        hw.y[i] = (lce_coord)(s * X + c * Y);
+        hw.z[i] = (lce_coord)hw_mesh.z[i];
     }
     tmp_path(path, sizeof path, "real.vtk");
     ENSURE(lce_vtk_write(path, &hw, &d) == LCE_OK);

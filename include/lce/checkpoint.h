@@ -16,7 +16,10 @@
  *    32  4  u32 mesh_crc         lce_checkpoint_mesh_crc of the mesh
  *    36  4  u32 n_rows           rows of the run section, or 0xFFFFFFFF when
  *                                the file has no run section
- *    40 20  reserved, zero
+ *    40  4  u32 coord_bytes      sizeof(lce_coord) of the writing build (4 or
+ *                                8); 0 in files written before the field
+ *                                existed, meaning "equal to real_bytes"
+ *    44 16  reserved, zero
  *    60  4  u32 CRC-32 of bytes 0..59
  *   params: n_params x 8 bytes (f64 bit patterns; int fields as i64), in the
  *     order of lce_checkpoint_param_name
@@ -35,7 +38,7 @@
  * A reader refuses, with a one-line message and without touching the world,
  * a file with a bad magic or version, a header or file CRC mismatch, a
  * truncated or overlong file, counts over this build's capacities, a
- * different lce_real, a different mesh (counts or CRC), different
+ * different lce_real or lce_coord, a different mesh (counts or CRC), different
  * parameters (every field except strain_end, which a resumed run may raise),
  * a different time step (other than the run's dt halved k <= dt_cutbacks
  * times by lce run's cutbacks, which it takes over), non-finite state or a run section that does not fit

@@ -21,6 +21,19 @@ typedef float lce_real;
 typedef double lce_real;
 #endif
 
+/* Floating-point type of the node positions, m.  Double in every build,
+ * float builds included, unless `make REAL=float COORD=float`.  A float
+ * coordinate near 1 mm resolves only ~1e-10 m, about what one time step
+ * moves a clamp on the paper's mesh, so an all-float run is driven by
+ * rounding there (tools/BENCH.md, "Speed against error").  With positions in
+ * double, the element loop forms a tet's edge vectors x_j - x_0 in double
+ * and rounds only those (small, well resolved) differences to lce_real. */
+#ifdef LCE_COORD_FLOAT
+typedef float lce_coord;
+#else
+typedef double lce_coord;
+#endif
+
 /* Error codes: every fallible function returns 0 or one of these. */
 enum {
     LCE_OK = 0,

@@ -98,8 +98,8 @@ typedef struct lce_view {
  * tet.  rgb gets 3 * v->w * v->h bytes, top row first.  Uses a static z-buffer
  * of LCE_MAX_IMAGE_PIXELS floats (not reentrant). */
 int lce_png_render_top(unsigned char *rgb, const lce_view *v,
-                       const lce_real *x, const lce_real *y,
-                       const lce_real *z, int32_t n_nodes,
+                       const lce_coord *x, const lce_coord *y,
+                       const lce_coord *z, int32_t n_nodes,
                        const int32_t *tet, int32_t n_tets,
                        const unsigned char *tet_rgb, lce_diag *d);
 

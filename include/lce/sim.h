@@ -61,7 +61,7 @@ typedef struct lce_world {
     int32_t n_nodes, n_tets;
 
     /* --- hot node state (SoA) --- */
-    lce_real x[LCE_MAX_NODES], y[LCE_MAX_NODES], z[LCE_MAX_NODES];    /* m */
+    lce_coord x[LCE_MAX_NODES], y[LCE_MAX_NODES], z[LCE_MAX_NODES];   /* m */
     lce_real vx[LCE_MAX_NODES], vy[LCE_MAX_NODES], vz[LCE_MAX_NODES]; /* m/s */
     lce_real fx[LCE_MAX_NODES], fy[LCE_MAX_NODES], fz[LCE_MAX_NODES]; /* N */
     lce_real minv[LCE_MAX_NODES];   /* 1 / lumped mass, 1/kg (0: driven) */
@@ -111,7 +111,7 @@ typedef struct lce_world {
     double trac_x0[2];      /* reference mean x of the left/right face, m */
 
     /* --- last good state (restored when a run blows up) --- */
-    lce_real gx[LCE_MAX_NODES], gy[LCE_MAX_NODES], gz[LCE_MAX_NODES];
+    lce_coord gx[LCE_MAX_NODES], gy[LCE_MAX_NODES], gz[LCE_MAX_NODES];
     lce_real gvx[LCE_MAX_NODES], gvy[LCE_MAX_NODES], gvz[LCE_MAX_NODES];
     lce_real gnx[LCE_MAX_TETS], gny[LCE_MAX_TETS], gnz[LCE_MAX_TETS];
     double g_t, g_w_clamp, g_w_diss, g_w_relax, g_clamp_power;
