@@ -209,7 +209,7 @@ typedef struct lanes_out {
 /* Running sums of the pass, one per lane (reduced at the end). */
 typedef struct lanes_acc {
     double e[B], diss[B], rel[B];
-    R dn1[B];             /* largest 1 - |cos| of an accepted move */
+    R dn1[B];             /* largest squared chord of an accepted move */
     R minJ[B];
 } lanes_acc;
 
@@ -398,12 +398,19 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
             n1 = move ? n1 : o1;
             n2 = move ? n2 : o2;
             cth = n0 * o0 + n1 * o1 + n2 * o2;
-            cth = RABS(cth);
             {
-                /* 1 - cos ~ dn^2/2: the max is turned into an angle once.
-                 * (Selects, not branches, so the lane loop stays a SIMD
-                 * loop; a lane that is redone adds nothing here.) */
-                R d1 = (ok & move) ? 1 - cth : 0;
+                /* The move's size: the squared chord |n - s o|^2 (s the
+                 * sign of n.o, as n and -n are one director; the chord is
+                 * 2 sin(angle/2)), whose max is turned into a length once.
+                 * Formed from differences, it resolves a move of one ulp;
+                 * 1 - |cos| would floor the angle at sqrt(2 eps), 3.5e-4
+                 * rad in float and 2e-8 in double.  (Selects, not
+                 * branches, so the lane loop stays a SIMD loop; a lane
+                 * that is redone adds nothing here.) */
+                const int neg = cth < 0;
+                const R e0 = n0 - (neg ? -o0 : o0), e1 = n1 - (neg ? -o1 : o1),
+                        e2 = n2 - (neg ? -o2 : o2);
+                R d1 = (ok & move) ? e0 * e0 + e1 * e1 + e2 * e2 : 0;
                 acc->rel[l] += (ok & move) ? (double)gain : 0.0;
                 acc->dn1[l] = d1 > acc->dn1[l] ? d1 : acc->dn1[l];
             }
@@ -811,7 +818,7 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     o->e_pot = e_pot;
     o->diss = diss;
     o->relax = rel;
-    o->max_dn = sqrt(2.0 * dn1);
+    o->max_dn = sqrt(dn1);
     o->min_J = min_J;
 }
 
@@ -940,7 +947,8 @@ enum {
     FL_M = 18,        /* M = V (ca E + cb n0 n0): 6 x 3 */
     FL_FRANK = 64,    /* 4 neighbours x (w 1, w a, w b 2, 6 updates 13) */
     FL_RAYLEIGH = 84, /* Mn, mu, adj(M - mu I) n, |x|^2, tests, 1/sqrt, n */
-    FL_GAIN = 30,     /* n.M.n 15, gain and its test 3, cos and sums 12 */
+    FL_GAIN = 37,     /* n.M.n 15, gain and its test 3, n.o 5, chord 8,
+                         sums 6 */
     FL_VISC = 132,    /* L 54, Edot 51, stress 12, dissipation 15 */
     FL_FORCE = 117    /* P = F S 45, -V grad N 9, f 45, f0 6, 12 adds */
 };

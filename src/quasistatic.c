@@ -81,15 +81,14 @@ double lce_qs_force_tol(const lce_world *w)
 
 double lce_qs_force_floor(const lce_world *w)
 {
-#ifdef LCE_REAL_FLOAT
-    const double eps = FLT_EPSILON;
-#else
-    const double eps = DBL_EPSILON;
-#endif
     const double a = node_spacing(w);
     const double xmax = lce_world_max_coord(w);
-    /* strain noise eps xmax / a, stress noise B times that, on area a^2 */
-    return a > 0.0 ? w->p.bulk * eps * xmax * a : 0.0;
+    /* strain noise: the positions' eps_coord xmax / a, plus the element
+     * arithmetic's eps_real (F near I); stress noise B times that, on area
+     * a^2 */
+    return a > 0.0 ? w->p.bulk * (LCE_COORD_EPS * xmax / a + LCE_REAL_EPS) *
+                         a * a
+                   : 0.0;
 }
 
 /* The first guess of the free nodes at the new strain.  After an increment

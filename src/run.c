@@ -19,13 +19,6 @@
 #include <string.h>
 #include <time.h>
 
-/* Relative rounding of this build's reals (lce_real). */
-#ifdef LCE_REAL_FLOAT
-#define REAL_EPS FLT_EPSILON
-#else
-#define REAL_EPS DBL_EPSILON
-#endif
-
 /* Largest strain increment of one chunk (the step loop returns to the
  * driver at least this often in strain). */
 #define CHUNK_STRAIN 1e-3
@@ -794,17 +787,17 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                     lce_qs_force_tol(w),
                 sizeof(lce_real) < sizeof(double) ? " or a double build" : "");
     if (s->p.solver != LCE_SOLVER_FIRE) {
-        const double ulps = lce_run_drift_ulps(w, REAL_EPS),
+        const double ulps = lce_run_drift_ulps(w, LCE_COORD_EPS),
                      xmax = lce_world_max_coord(w);
         if (ulps < LCE_RUN_MIN_DRIFT_ULPS)
             fprintf(msgs(), "lce run: warning: a time step moves the clamps "
                             "by %.2g m, %.1f ulps of this build's %d-byte "
                             "coordinates (up to %.2g m): rounding will drive "
                             "the motion, and the run may stop as a blow-up; "
-                            "%s\n", ulps * REAL_EPS * xmax, ulps,
-                    (int)sizeof(lce_real), xmax,
-                    sizeof(lce_real) < sizeof(double)
-                        ? "use a double build (tools/BENCH.md)"
+                            "%s\n", ulps * LCE_COORD_EPS * xmax, ulps,
+                    (int)sizeof(lce_coord), xmax,
+                    sizeof(lce_coord) < sizeof(double)
+                        ? "build without COORD=float (tools/BENCH.md)"
                         : "pull faster or raise cfl_fraction");
     }
     /* the directory is made only now, when the run is sure to start, so a

@@ -99,7 +99,7 @@ static double quad(const double M[9], const double n[3])
 
 /* Relaxes tet t's director for strain E (Gauss-Seidel: neighbours as they
  * are now).  Returns the energy released (>= 0 up to round-off), J, and the
- * angle the director moved in *dn. */
+ * chord the director moved (~ the angle, rad) in *dn. */
 static double relax_one(lce_world *w, const lce_mat *m, int32_t t,
                         const double E[9], double *dn)
 {
@@ -118,8 +118,15 @@ static double relax_one(lce_world *w, const lce_mat *m, int32_t t,
         *dn = 0.0;
         return 0.0;
     }
-    c = fabs(n_old[0] * n_new[0] + n_old[1] * n_new[1] + n_old[2] * n_new[2]);
-    *dn = c < 1.0 ? acos(c) : 0.0;
+    /* the chord |n_new - s n_old| (s = sign of their dot product), as the
+     * fast loop measures it (hotloop.c): the angle to O(angle^3), and
+     * resolved to one ulp where acos(|cos|) floors at sqrt(2 eps) */
+    c = n_old[0] * n_new[0] + n_old[1] * n_new[1] + n_old[2] * n_new[2];
+    {
+        const double s = c < 0.0 ? -1.0 : 1.0, e0 = n_new[0] - s * n_old[0],
+                     e1 = n_new[1] - s * n_old[1], e2 = n_new[2] - s * n_old[2];
+        *dn = sqrt(e0 * e0 + e1 * e1 + e2 * e2);
+    }
     w->nx[t] = (lce_real)n_new[0];
     w->ny[t] = (lce_real)n_new[1];
     w->nz[t] = (lce_real)n_new[2];

@@ -40,6 +40,16 @@ extern int lce_test_checks;
 #define ENSURE_REL(a, b, rel)                                              \
     ENSURE_NEAR(a, b, (rel) * fabs((double)(b)))
 
+/* A tolerance for this build's precision: D in a double build, F in a
+ * `make REAL=float` build, whose element arithmetic rounds to FLT_EPSILON
+ * (1.2e-7) instead of DBL_EPSILON (2.2e-16).  Each F is the float build's
+ * measured error at that check with a margin, noted where it is set. */
+#ifdef LCE_REAL_FLOAT
+#define PREC(D, F) (F)
+#else
+#define PREC(D, F) (D)
+#endif
+
 /* A test is a function; a suite is a table of them (see test_main.c). */
 typedef void (*lce_test_fn)(void);
 typedef struct lce_test_case {

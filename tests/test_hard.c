@@ -70,12 +70,13 @@ static void fix_crcs(unsigned char *b, size_t n)
 /* CRC-32 over the bytes of every state array of w (the determinism hash). */
 static uint32_t world_hash(const lce_world *w)
 {
+    size_t nc = sizeof w->x[0] * (size_t)w->n_nodes;   /* lce_coord */
     size_t nn = sizeof(lce_real) * (size_t)w->n_nodes;
     size_t nt = sizeof(lce_real) * (size_t)w->n_tets;
     uint32_t h = 0;
-    h = lce_crc32(h, w->x, nn);
-    h = lce_crc32(h, w->y, nn);
-    h = lce_crc32(h, w->z, nn);
+    h = lce_crc32(h, w->x, nc);
+    h = lce_crc32(h, w->y, nc);
+    h = lce_crc32(h, w->z, nc);
     h = lce_crc32(h, w->vx, nn);
     h = lce_crc32(h, w->vy, nn);
     h = lce_crc32(h, w->vz, nn);
@@ -94,11 +95,12 @@ static uint32_t world_hash(const lce_world *w)
 /* Bitwise equality of the dynamic state of two worlds. */
 static int same_state(const lce_world *a, const lce_world *b)
 {
+    size_t nc = sizeof a->x[0] * (size_t)a->n_nodes;   /* lce_coord */
     size_t nn = sizeof(lce_real) * (size_t)a->n_nodes;
     size_t nt = sizeof(lce_real) * (size_t)a->n_tets;
     return a->n_nodes == b->n_nodes && a->n_tets == b->n_tets &&
-           memcmp(a->x, b->x, nn) == 0 && memcmp(a->y, b->y, nn) == 0 &&
-           memcmp(a->z, b->z, nn) == 0 && memcmp(a->vx, b->vx, nn) == 0 &&
+           memcmp(a->x, b->x, nc) == 0 && memcmp(a->y, b->y, nc) == 0 &&
+           memcmp(a->z, b->z, nc) == 0 && memcmp(a->vx, b->vx, nn) == 0 &&
            memcmp(a->vy, b->vy, nn) == 0 && memcmp(a->vz, b->vz, nn) == 0 &&
            memcmp(a->fx, b->fx, nn) == 0 && memcmp(a->fy, b->fy, nn) == 0 &&
            memcmp(a->fz, b->fz, nn) == 0 && memcmp(a->nx, b->nx, nt) == 0 &&

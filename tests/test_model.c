@@ -222,14 +222,16 @@ static void test_patch(void)
         lce_tet_fields f;
         lce_world_tet_fields(&world, t, &f);
         for (k = 0; k < 9; k++)
-            ENSURE_NEAR(f.Spk[k], Sref[k], 1e-8 * p.bulk);
+            ENSURE_NEAR(f.Spk[k], Sref[k], PREC(1e-8, 1e-6) * p.bulk);
     }
     fscale = p.mu * 0.05 * (200e-6 / 6) * (200e-6 / 6);
+    /* float: stress errors ~1.4 Pa of 1.9e6 (3 ulps), interior forces up
+     * to 2.1e-9 N (1e-6 of the stress times a cell's face area, 2e-3 N) */
     for (i = 0; i < world.n_nodes; i++)
         if (!is_boundary_node(i)) {
-            ENSURE_NEAR(world.fx[i], 0.0, 1e-9 * fscale * 50);
-            ENSURE_NEAR(world.fy[i], 0.0, 1e-9 * fscale * 50);
-            ENSURE_NEAR(world.fz[i], 0.0, 1e-9 * fscale * 50);
+            ENSURE_NEAR(world.fx[i], 0.0, PREC(1e-9, 1e-5) * fscale * 50);
+            ENSURE_NEAR(world.fy[i], 0.0, PREC(1e-9, 1e-5) * fscale * 50);
+            ENSURE_NEAR(world.fz[i], 0.0, PREC(1e-9, 1e-5) * fscale * 50);
         }
 }
 
@@ -251,10 +253,12 @@ static void test_rigid_rotation(void)
         apply_affine(&world, R, c);
         e = lce_world_forces(&world);
         ENSURE_NEAR(e, 0.0, 1e-12 * 5.7e5 * 1e-12);
+        /* float: F = R to ~1e-7, so B E ~ 3 Pa of noise stress and
+         * forces up to ~6e-10 N, 1e-3 of fscale */
         for (i = 0; i < world.n_nodes; i++) {
-            ENSURE_NEAR(world.fx[i], 0.0, 1e-8 * fscale);
-            ENSURE_NEAR(world.fy[i], 0.0, 1e-8 * fscale);
-            ENSURE_NEAR(world.fz[i], 0.0, 1e-8 * fscale);
+            ENSURE_NEAR(world.fx[i], 0.0, PREC(1e-8, 5e-3) * fscale);
+            ENSURE_NEAR(world.fy[i], 0.0, PREC(1e-8, 5e-3) * fscale);
+            ENSURE_NEAR(world.fz[i], 0.0, PREC(1e-8, 5e-3) * fscale);
         }
     }
 }
@@ -294,19 +298,19 @@ static void test_forces_gradient(void)
         memcpy(snx, world.nx, nt);
         memcpy(sny, world.ny, nt);
         memcpy(snz, world.nz, nt);
-        xs[node] = (lce_real)(x0 + hs);
+        xs[node] = (lce_coord)(x0 + hs);
         ENSURE_OK(lce_world_relax(&world, 20000, 1e-8, &d));
         ep = lce_world_energy(&world);
         memcpy(world.nx, snx, nt);
         memcpy(world.ny, sny, nt);
         memcpy(world.nz, snz, nt);
-        xs[node] = (lce_real)(x0 - hs);
+        xs[node] = (lce_coord)(x0 - hs);
         ENSURE_OK(lce_world_relax(&world, 20000, 1e-8, &d));
         em = lce_world_energy(&world);
         memcpy(world.nx, snx, nt);
         memcpy(world.ny, sny, nt);
         memcpy(world.nz, snz, nt);
-        xs[node] = (lce_real)x0;
+        xs[node] = (lce_coord)x0;
         ENSURE_NEAR(-(ep - em) / (2 * hs), f, 1e-5 * fabs(f) + 1e-9);
     }
 }

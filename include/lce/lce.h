@@ -8,6 +8,7 @@
 #ifndef LCE_LCE_H
 #define LCE_LCE_H
 
+#include <float.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "lce/config.h"
@@ -17,8 +18,10 @@
  * always hold doubles. */
 #ifdef LCE_REAL_FLOAT
 typedef float lce_real;
+#define LCE_REAL_EPS FLT_EPSILON    /* relative rounding of an lce_real */
 #else
 typedef double lce_real;
+#define LCE_REAL_EPS DBL_EPSILON
 #endif
 
 /* Floating-point type of the node positions, m.  Double in every build,
@@ -30,8 +33,10 @@ typedef double lce_real;
  * and rounds only those (small, well resolved) differences to lce_real. */
 #ifdef LCE_COORD_FLOAT
 typedef float lce_coord;
+#define LCE_COORD_EPS FLT_EPSILON   /* relative rounding of an lce_coord */
 #else
 typedef double lce_coord;
+#define LCE_COORD_EPS DBL_EPSILON
 #endif
 
 /* Error codes: every fallible function returns 0 or one of these. */

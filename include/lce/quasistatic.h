@@ -50,10 +50,11 @@ double lce_qs_residual(const lce_world *w);
  * reference volume per node, N. */
 double lce_qs_force_tol(const lce_world *w);
 
-/* The round-off floor of the balance: positions rounded to the reals of
- * this build (relative eps, at |x| up to xmax) give strains wrong by
- * ~eps xmax / a and nodal forces by ~B eps xmax a, N.  A balance tolerance
- * below it cannot be met reliably (float: ~2e-4 mu a^2 on film_paper). */
+/* The round-off floor of the balance: positions rounded to this build's
+ * lce_coord (relative eps_c, at |x| up to xmax) give strains wrong by
+ * ~eps_c xmax / a, the element arithmetic in lce_real (eps_r, with F near
+ * I) by ~eps_r more, and nodal forces by B a^2 times their sum, N.  A
+ * balance tolerance below it cannot be met reliably. */
 double lce_qs_force_floor(const lce_world *w);
 
 #endif
