@@ -305,7 +305,7 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
         R dq00, dq11, dq22, dq01, dq02, dq12, ed, nn0;
         if (relax) {
             const R o0 = n0, o1 = n1, o2 = n2;
-            R m0, m1, m2, m3, m4, m5, q_old, q_new, sc, gain, cth;
+            R m0, m1, m2, m3, m4, m5, sc, gain, r0, r1, r2, qo;
             int move;
             m0 = V * (k->ca * E00 + k->cbn[0]);
             m1 = V * (k->ca * E11 + k->cbn[1]);
@@ -367,7 +367,10 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
                 R xn = x0 * o0 + x1 * o1 + x2 * o2;
                 R s = p0 + p1 + p2 - mu;
                 R pm = c00 + c11 + c22;
-                q_old = mu * us;
+                qo = mu * us;             /* o.M.o */
+                r0 = Mn0 * us - qo * o0;  /* M o - (o.M.o) o */
+                r1 = Mn1 * us - qo * o1;
+                r2 = Mn2 * us - qo * o2;
                 sc = RABS(m0) + RABS(m1) + RABS(m2) +
                      2 * (RABS(m3) + RABS(m4) + RABS(m5));
                 if (closed) {
@@ -387,33 +390,46 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
                     n2 = ok ? x2 * inv : o2;
                 }
             }
-            q_new = n0 * (m0 * n0 + m3 * n1 + m4 * n2) +
-                    n1 * (m3 * n0 + m1 * n1 + m5 * n2) +
-                    n2 * (m4 * n0 + m5 * n1 + m2 * n2);
-            gain = q_new - q_old;
-            /* a move is made only if it gains more than round-off (sim.c
-             * relax_one, director.h) */
-            move = gain > k->gain_eps * sc;
-            n0 = move ? n0 : o0;
-            n1 = move ? n1 : o1;
-            n2 = move ? n2 : o2;
-            cth = n0 * o0 + n1 * o1 + n2 * o2;
             {
-                /* The move's size: the squared chord |n - s o|^2 (s the
-                 * sign of n.o, as n and -n are one director; the chord is
-                 * 2 sin(angle/2)), whose max is turned into a length once.
-                 * Formed from differences, it resolves a move of one ulp;
-                 * 1 - |cos| would floor the angle at sqrt(2 eps), 3.5e-4
-                 * rad in float and 2e-8 in double.  (Selects, not
-                 * branches, so the lane loop stays a SIMD loop; a lane
-                 * that is redone adds nothing here.) */
+                /* The move d = n - s o (s the sign of n.o: n and -n are one
+                 * director) and what it gains in the Rayleigh quotient,
+                 * n.M.n/|n|^2 - o.M.o/|o|^2 = 2 s d.r + d.(M - q I) d to
+                 * first order in |o|^2 - 1 (r = M o - q o, q = o.M.o),
+                 * formed from the small d.  n.M.n - o.M.o instead cancels
+                 * to round-off and books q (|n|^2 - |o|^2), which in float
+                 * (norms 1 to ~6e-8) is larger than most real gains: a
+                 * third of the real moves were refused, and the lagging
+                 * director made a free vibration lose 30% of its energy in
+                 * 2,000 steps (model/energy_relaxed_bounded).  A move is
+                 * made only if it gains more than round-off (sim.c
+                 * relax_one, director.h). */
+                const R cth = n0 * o0 + n1 * o1 + n2 * o2;
                 const int neg = cth < 0;
                 const R e0 = n0 - (neg ? -o0 : o0), e1 = n1 - (neg ? -o1 : o1),
                         e2 = n2 - (neg ? -o2 : o2);
-                R d1 = (ok & move) ? e0 * e0 + e1 * e1 + e2 * e2 : 0;
+                const R Md0 = m0 * e0 + m3 * e1 + m4 * e2,
+                        Md1 = m3 * e0 + m1 * e1 + m5 * e2,
+                        Md2 = m4 * e0 + m5 * e1 + m2 * e2;
+                const R dr = e0 * r0 + e1 * r1 + e2 * r2;
+                const R dd = e0 * e0 + e1 * e1 + e2 * e2;
+                R d1;
+                gain = 2 * (neg ? -dr : dr) +
+                       ((e0 * Md0 + e1 * Md1 + e2 * Md2) - qo * dd);
+                move = gain > k->gain_eps * sc;
+                /* The move's size: the squared chord |d|^2 (the chord is
+                 * 2 sin(angle/2)), whose max is turned into a length once.
+                 * From differences, it resolves a move of one ulp; 1 - |cos|
+                 * would floor the angle at sqrt(2 eps), 3.5e-4 rad in float
+                 * and 2e-8 in double.  (Selects, not branches, so the lane
+                 * loop stays a SIMD loop; a lane that is redone adds
+                 * nothing here.) */
+                d1 = (ok & move) ? dd : 0;
                 acc->rel[l] += (ok & move) ? (double)gain : 0.0;
                 acc->dn1[l] = d1 > acc->dn1[l] ? d1 : acc->dn1[l];
             }
+            n0 = move ? n0 : o0;
+            n1 = move ? n1 : o1;
+            n2 = move ? n2 : o2;
             lo->n[0][l] = n0;
             lo->n[1][l] = n1;
             lo->n[2][l] = n2;
@@ -947,8 +963,8 @@ enum {
     FL_M = 18,        /* M = V (ca E + cb n0 n0): 6 x 3 */
     FL_FRANK = 64,    /* 4 neighbours x (w 1, w a, w b 2, 6 updates 13) */
     FL_RAYLEIGH = 84, /* Mn, mu, adj(M - mu I) n, |x|^2, tests, 1/sqrt, n */
-    FL_GAIN = 37,     /* n.M.n 15, gain and its test 3, n.o 5, chord 8,
-                         sums 6 */
+    FL_GAIN = 56,     /* r 6, n.o 5, d 3, M d 15, d.r 5, |d|^2 5, d.M d
+                         5, gain 4, its test 2, sums 6 */
     FL_VISC = 132,    /* L 54, Edot 51, stress 12, dissipation 15 */
     FL_FORCE = 117    /* P = F S 45, -V grad N 9, f 45, f0 6, 12 adds */
 };

@@ -88,6 +88,11 @@ static void director_matrix(const lce_world *w, const lce_mat *m, int32_t t,
     }
 }
 
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
 static double quad(const double M[9], const double n[3])
 {
     int i;
@@ -108,7 +113,13 @@ static double relax_one(lce_world *w, const lce_mat *m, int32_t t,
     director_matrix(w, m, t, E, M);
     tet_n(w, t, n_old);
     lce_director_solve(M, n_old, n_new);
-    gain = quad(M, n_new) - quad(M, n_old);
+    /* Rayleigh quotients: a stored director's norm is 1 only to its
+     * rounding (6e-8 in float), and q(n_old) - q(n_new) with |n_old| != 1
+     * would book lambda (|n_old|^2 - 1) as a gain or a loss: in float that
+     * refused 27% of the moves in a free vibration, and the lagging director
+     * lost 11% of its energy (model/energy_relaxed_bounded) */
+    gain = quad(M, n_new) / dot3(n_new, n_new) -
+           quad(M, n_old) / dot3(n_old, n_old);
     for (i = 0; i < 9; i++)
         scale += fabs(M[i]);
     /* a move that gains nothing beyond round-off is not made: near a

@@ -1055,7 +1055,7 @@ static void bench_and_info_tiny(void)
     ENSURE(strchr(last, '\n') == out_text + strlen(out_text) - 1);
     {
         /* the roofline's inputs: the full step's counted flops (tools/
-         * BENCH.md "Roofline": 640, of which the bare elastic step 256),
+         * BENCH.md "Roofline": 659, of which the bare elastic step 256),
          * and its bytes = the blocked rows (14 reals), indices (8 int32),
          * the director read and written (6 reals) per tet plus 37 reals
          * per node of node passes; GFLOP/s = rate x flops */
@@ -1066,25 +1066,25 @@ static void bench_and_info_tiny(void)
         double rate = strtod(last + 21, NULL), nodes, want;
         ENSURE(fl != NULL && by != NULL && gf != NULL && nn != NULL);
         nodes = strtod(nn + 7, NULL);
-        ENSURE(strtod(fl + 24, NULL) == 640.0);
+        ENSURE(strtod(fl + 24, NULL) == 659.0);
         want = (double)(20 * sizeof(lce_real) + 32) +
                (31.0 * sizeof(lce_real) + 6.0 * sizeof(lce_coord)) * nodes /
                    48.0;
         ENSURE_NEAR(strtod(by + 24, NULL), want, 0.5);
-        ENSURE_NEAR(strtod(gf + 14, NULL), rate * 640.0 / 1e9,
-                    0.006 + 1e-3 * rate * 640.0 / 1e9);
+        ENSURE_NEAR(strtod(gf + 14, NULL), rate * 659.0 / 1e9,
+                    0.006 + 1e-3 * rate * 659.0 / 1e9);
         snprintf(args, sizeof args,
                  "bench %s/e2e_box.lcem steps=5 nematic=0 eta=0",
                  lce_test_tmp);
         ENSURE(cli(args) == 0);
         fl = strstr(out_text, "flops_per_element_step: ");
         ENSURE(fl != NULL && strtod(fl + 24, NULL) == 256.0);
-        /* the relaxation on one step in 2: half its 139 + 64 flops, printed to 3 digits */
+        /* the relaxation on one step in 2: half its 158 + 64 flops, printed to 3 digits */
         snprintf(args, sizeof args, "bench %s/e2e_box.lcem steps=5 "
                  "relax_every=2", lce_test_tmp);
         ENSURE(cli(args) == 0);
         fl = strstr(out_text, "flops_per_element_step: ");
-        ENSURE(fl != NULL && strtod(fl + 24, NULL) == 538.0);
+        ENSURE(fl != NULL && strtod(fl + 24, NULL) == 548.0);
         /* the reference kernels: no counts */
         snprintf(args, sizeof args, "bench %s/e2e_box.lcem steps=5 "
                  "reference_kernels=1", lce_test_tmp);
