@@ -302,7 +302,7 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
         const lce_real *restrict dnx = w->nx, *restrict dny = w->ny,
                                  *restrict dnz = w->nz;
         R n0 = dnx[t], n1 = dny[t], n2 = dnz[t];
-        R dq00, dq11, dq22, dq01, dq02, dq12, ed, nn0;
+        R dq00, dq11, dq22, dq01, dq02, dq12, ed, sin2;
         if (relax) {
             const R o0 = n0, o1 = n1, o2 = n2;
             R m0, m1, m2, m3, m4, m5, sc, gain, r0, r1, r2, qo;
@@ -436,7 +436,26 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
             lo->redo[l] = !ok;
         }
         /* Q - Q0 = (3S/2)(n n - n0 n0) */
-        nn0 = n0 * k->n00 + n1 * k->n01 + n2 * k->n02;
+#ifdef LCE_REAL_FLOAT
+        {
+            /* sin^2 of the angle to n0 from the cross product, over |n|^2.
+             * 1 - (n.n0)^2 cancels, and in float it books the director's
+             * norm rounding, -2 (|n|^2 - 1) ~ 1e-7, as memory energy: when
+             * the relaxation renormalised the directors, a box of 2e-12
+             * m^3 jumped by 1.2e-13 J against a budget of 1.6e-15 J and
+             * the energy guard stopped it (model/fe_matches_homog).  In
+             * double that leak is 1e-16 and the cheaper form stays. */
+            const R x0 = n1 * k->n02 - n2 * k->n01,
+                    x1 = n2 * k->n00 - n0 * k->n02,
+                    x2 = n0 * k->n01 - n1 * k->n00;
+            sin2 = (x0 * x0 + x1 * x1 + x2 * x2) / (n0 * n0 + n1 * n1 + n2 * n2);
+        }
+#else
+        {
+            const R nn0 = n0 * k->n00 + n1 * k->n01 + n2 * k->n02;
+            sin2 = 1 - nn0 * nn0;
+        }
+#endif
         dq00 = n0 * n0 - k->n00 * k->n00;
         dq11 = n1 * n1 - k->n01 * k->n01;
         dq22 = n2 * n2 - k->n02 * k->n02;
@@ -453,7 +472,7 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
              2 * (E01 * dq01 + E02 * dq02 + E12 * dq12);
         /* -alpha (3S/2) E:(n n - n0 n0) + beta |Q - Q0|^2, with
          * |Q - Q0|^2 = (9 S^2 / 2)(1 - (n.n0)^2) */
-        e += (double)(V * (-k->aq * ed + k->ebeta * (1 - nn0 * nn0)));
+        e += (double)(V * (-k->aq * ed + k->ebeta * sin2));
     }
     if (visc) {
         const lce_real *restrict vx = w->vx, *restrict vy = w->vy,
@@ -959,7 +978,12 @@ enum {
     FL_E = 55,        /* det F 14, E 39, tr E 2 */
     FL_SVK = 30,      /* S = lambda tr E I + 2 mu E 10, energy 20 */
     FL_VOLJ = 71,     /* C 9, B (J-1)/J 3, dev E 4, S 36, energy 19 */
+#ifdef LCE_REAL_FLOAT
+    FL_NEM = 62,      /* sin^2 from n x n0 and |n|^2 20, Q - Q0 12, stress
+                         12, E:dQ 12, energy 6 */
+#else
     FL_NEM = 49,      /* n.n0 5, Q - Q0 12, stress 12, E:dQ 12, energy 8 */
+#endif
     FL_M = 18,        /* M = V (ca E + cb n0 n0): 6 x 3 */
     FL_FRANK = 64,    /* 4 neighbours x (w 1, w a, w b 2, 6 updates 13) */
     FL_RAYLEIGH = 84, /* Mn, mu, adj(M - mu I) n, |x|^2, tests, 1/sqrt, n */

@@ -62,9 +62,15 @@ static void tet_dminv(const lce_world *w, int32_t t, double dm[9])
 
 static void tet_n(const lce_world *w, int32_t t, double n[3])
 {
-    n[0] = (double)w->nx[t];
-    n[1] = (double)w->ny[t];
-    n[2] = (double)w->nz[t];
+    /* normalised here: a stored director is a unit vector only to its
+     * rounding (6e-8 in float), and the energies (1 - (n.n0)^2, the Frank
+     * term's 1 - (n.n')^2) would book that as energy */
+    const double x = (double)w->nx[t], y = (double)w->ny[t],
+                 z = (double)w->nz[t], r2 = x * x + y * y + z * z,
+                 s = r2 > 0.0 ? 1.0 / sqrt(r2) : 1.0;
+    n[0] = x * s;
+    n[1] = y * s;
+    n[2] = z * s;
 }
 
 /* The matrix M of director.h for tet t with strain E. */

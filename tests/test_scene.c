@@ -1063,16 +1063,18 @@ static void bench_and_info_tiny(void)
         const char *by = strstr(out_text, "bytes_per_element_step: ");
         const char *gf = strstr(out_text, "gflops_per_s: ");
         const char *nn = strstr(out_text, "nodes: ");
+        /* float: 13 more, the memory energy from n x n0 (hotloop.c) */
+        const double full = PREC(659.0, 672.0);
         double rate = strtod(last + 21, NULL), nodes, want;
         ENSURE(fl != NULL && by != NULL && gf != NULL && nn != NULL);
         nodes = strtod(nn + 7, NULL);
-        ENSURE(strtod(fl + 24, NULL) == 659.0);
+        ENSURE(strtod(fl + 24, NULL) == full);
         want = (double)(20 * sizeof(lce_real) + 32) +
                (31.0 * sizeof(lce_real) + 6.0 * sizeof(lce_coord)) * nodes /
                    48.0;
         ENSURE_NEAR(strtod(by + 24, NULL), want, 0.5);
-        ENSURE_NEAR(strtod(gf + 14, NULL), rate * 659.0 / 1e9,
-                    0.006 + 1e-3 * rate * 659.0 / 1e9);
+        ENSURE_NEAR(strtod(gf + 14, NULL), rate * full / 1e9,
+                    0.006 + 1e-3 * rate * full / 1e9);
         snprintf(args, sizeof args,
                  "bench %s/e2e_box.lcem steps=5 nematic=0 eta=0",
                  lce_test_tmp);
@@ -1084,7 +1086,7 @@ static void bench_and_info_tiny(void)
                  "relax_every=2", lce_test_tmp);
         ENSURE(cli(args) == 0);
         fl = strstr(out_text, "flops_per_element_step: ");
-        ENSURE(fl != NULL && strtod(fl + 24, NULL) == 548.0);
+        ENSURE(fl != NULL && strtod(fl + 24, NULL) == PREC(548.0, 561.0));
         /* the reference kernels: no counts */
         snprintf(args, sizeof args, "bench %s/e2e_box.lcem steps=5 "
                  "reference_kernels=1", lce_test_tmp);
