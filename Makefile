@@ -117,6 +117,9 @@ test: all $(BUILD)/lce_test
 	    MAX_MSH_ENTRIES=512 MAX_SAMPLES=16 GATHER_PREFETCH_BYTES=0 $(BUILD)/tiny/lce_test
 	@mkdir -p $(BUILD)/tiny/test_tmp
 	LCE_TEST_TMP=$(BUILD)/tiny/test_tmp $(BUILD)/tiny/lce_test tiny
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/float REAL=float $(BUILD)/float/lce_test
+	@mkdir -p $(BUILD)/float/test_tmp
+	LCE_TEST_TMP=$(BUILD)/float/test_tmp $(BUILD)/float/lce_test
 
 # The partitioned pass run in parallel (OpenMP, -O2) gives bitwise the
 # result of the same partitions run one after another in the default build:

@@ -861,7 +861,8 @@ static void rotation_invariance_tiny(void)
             for (i = 0; i < wa->n_tets; i++)
                 ENSURE_NEAR(fabs((double)(wa->nx[i] * wb->nx[i] +
                                           wa->ny[i] * wb->ny[i] +
-                                          wa->nz[i] * wb->nz[i])), 1, 1e-9);
+                                          wa->nz[i] * wb->nz[i])), 1,
+                            PREC(1e-9, 1e-6)); /* float: norms to 6e-8 */
         }
         e_u = lce_world_energy(wa);
         e_ru = lce_world_energy(wb);
@@ -1189,9 +1190,13 @@ static void fuzz_corpus_replay(void)
             /* a checkpoint seed: reads, or is refused only for the time
              * step, whose last bits depend on the build (the seeds are
              * written by the clang -O1 fuzz harness); a stale seed (a
-             * parameter added or a default changed) fails here */
+             * parameter added or a default changed) fails here.  The
+             * seeds hold 8-byte reals: a float build refuses them for
+             * that, which is its right answer. */
             const int fine =
-                rc == LCE_OK || strstr(hd.msg, "time step differs") != NULL;
+                rc == LCE_OK || strstr(hd.msg, "time step differs") != NULL ||
+                (sizeof(lce_real) != 8 &&
+                 strstr(hd.msg, "-byte reals, this build has 4") != NULL);
             if (!fine)
                 fprintf(stderr, "  %s: %s (a stale checkpoint seed: "
                         "regenerate with LCE_FUZZ_SEED_DIR, "

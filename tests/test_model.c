@@ -465,8 +465,9 @@ static void test_momentum(void)
         }
     }
     for (k = 0; k < 3; k++) {
-        ENSURE_NEAR(P1[k], P0[k], 1e-10 * scaleP);
-        ENSURE_NEAR(L1[k], L0[k], 1e-8 * scaleL);
+        /* float: forces sum to zero to their rounding, ~1e-7 */
+        ENSURE_NEAR(P1[k], P0[k], PREC(1e-10, 1e-5) * scaleP);
+        ENSURE_NEAR(L1[k], L0[k], PREC(1e-8, 1e-5) * scaleL);
     }
 }
 
@@ -566,20 +567,25 @@ static void hotloop_matches_mode(int vol_mode)
     ENSURE_OK(lce_world_init(&world_ref, &mesh, &p, &d));
     deform_both(seed);
     /* start both from the relaxed director field */
-    share_relaxed(&world_ref, &world, 1e-9);
+    share_relaxed(&world_ref, &world, PREC(1e-9, 1e-5));
     ENSURE_OK(lce_world_step(&world, 3, &d));
     ENSURE_OK(lce_world_step(&world_ref, 3, &d));
     /* directors agree to the resolution of the relaxation's move rule
-     * (moves gaining < 1e-14 |M| are skipped: ~sqrt(1e-14) rad) */
+     * (moves gaining < 1e-14 |M| are skipped: ~sqrt(1e-14) rad); in float
+     * the fast loop's arithmetic against the reference's double: 1.5e-6 */
     for (t = 0; t < world.n_tets; t++) {
-        ENSURE_NEAR(world.nx[t], world_ref.nx[t], 1e-6);
-        ENSURE_NEAR(world.ny[t], world_ref.ny[t], 1e-6);
-        ENSURE_NEAR(world.nz[t], world_ref.nz[t], 1e-6);
+        ENSURE_NEAR(world.nx[t], world_ref.nx[t], PREC(1e-6, 1e-5));
+        ENSURE_NEAR(world.ny[t], world_ref.ny[t], PREC(1e-6, 1e-5));
+        ENSURE_NEAR(world.nz[t], world_ref.nz[t], PREC(1e-6, 1e-5));
     }
+    /* float: velocities differ by up to 5e-4 m/s (6e-5 of the largest, 8
+     * m/s), set by the directors' 1.5e-6 */
     for (i = 0; i < world.n_nodes; i++) {
-        ENSURE_NEAR(world.x[i], world_ref.x[i], 1e-10 * 200e-6);
-        ENSURE_NEAR(world.vx[i], world_ref.vx[i], 1e-6 * (1.0 + fabs(world_ref.vx[i])));
-        ENSURE_NEAR(world.vy[i], world_ref.vy[i], 1e-6 * (1.0 + fabs(world_ref.vy[i])));
+        ENSURE_NEAR(world.x[i], world_ref.x[i], PREC(1e-10, 1e-6) * 200e-6);
+        ENSURE_NEAR(world.vx[i], world_ref.vx[i],
+                    PREC(1e-6, 1e-3) * (1.0 + fabs(world_ref.vx[i])));
+        ENSURE_NEAR(world.vy[i], world_ref.vy[i],
+                    PREC(1e-6, 1e-3) * (1.0 + fabs(world_ref.vy[i])));
     }
     /* the director moved: the relaxation was exercised */
     ENSURE(fabs(world.nx[0] - cos(75.0 * PI / 180.0)) > 1e-3);
@@ -647,9 +653,9 @@ static void test_hotloop_skeleton(void)
         ENSURE(fs > 0);
         lce_hotloop_skeleton(&world, 1);
         for (i = 0; i < world.n_nodes; i++) {
-            ENSURE_NEAR(world.fx[i], want[i][0], 1e-10 * fs);
-            ENSURE_NEAR(world.fy[i], want[i][1], 1e-10 * fs);
-            ENSURE_NEAR(world.fz[i], want[i][2], 1e-10 * fs);
+            ENSURE_NEAR(world.fx[i], want[i][0], PREC(1e-10, 1e-6) * fs);
+            ENSURE_NEAR(world.fy[i], want[i][1], PREC(1e-10, 1e-6) * fs);
+            ENSURE_NEAR(world.fz[i], want[i][2], PREC(1e-10, 1e-6) * fs);
         }
     }
     /* it ran one partition; the next pass builds the scene's two again
@@ -698,7 +704,7 @@ static void test_hotloop_threads(void)
     ENSURE(world_ref.hot_part_block[0] == 0 &&
            world_ref.hot_part_block[3] == (world_ref.n_tets + 15) / 16);
     deform_both(seed);
-    share_relaxed(&world, &world_ref, 1e-12);
+    share_relaxed(&world, &world_ref, PREC(1e-12, 1e-6));
     r0 = world.w_relax;
     r0_ref = world_ref.w_relax;
     ENSURE_OK(lce_world_step(&world, 3, &d));
@@ -710,10 +716,12 @@ static void test_hotloop_threads(void)
         if (e > dn)
             dn = e;
     }
-    ENSURE(dn < 1e-6);
+    ENSURE(dn < PREC(1e-6, 1e-5));
     for (i = 0; i < world.n_nodes; i++) {
-        ENSURE_NEAR(world_ref.x[i], world.x[i], 1e-10 * 200e-6);
-        ENSURE_NEAR(world_ref.vx[i], world.vx[i], 1e-6 * (1.0 + fabs(world.vx[i])));
+        /* float: the partitions sum the forces in another order */
+        ENSURE_NEAR(world_ref.x[i], world.x[i], PREC(1e-10, 1e-6) * 200e-6);
+        ENSURE_NEAR(world_ref.vx[i], world.vx[i],
+                    PREC(1e-6, 1e-3) * (1.0 + fabs(world.vx[i])));
     }
     /* the directors moved (the relaxation, and so the ghosts, mattered) */
     ENSURE(fabs(world.nx[0] - cos(75.0 * PI / 180.0)) > 1e-3);
@@ -1036,7 +1044,8 @@ static void test_qs_matches_homog(void)
         p.angle_deg = ang[c];
         p.nematic = nem[c];
         p.solver = LCE_SOLVER_FIRE;
-        p.qs_tol = 1e-6;
+        /* float: the force floor (lce_qs_force_floor) is ~6e-6 mu a^2 */
+        p.qs_tol = PREC(1e-6, 3e-5);
         p.relax_tol = 1e-6;
         ENSURE(lce_homog_sweep(&p, 0.07, 0.0025, pts, 400, &n, &d) == 0);
         ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));

@@ -868,8 +868,11 @@ static void test_vtk_hand_world(void)
     p = vtk_line(n, p, "VECTORS velocity double", line, sizeof line);
     ENSURE(p > 0);
     for (i = 0; i < 8; i++) {
-        ENSURE_NEAR(be_f64(file_buf + p + 24 * i), 1e-3 * i, 1e-18);
-        ENSURE_NEAR(be_f64(file_buf + p + 24 * i + 16), -1e-3, 1e-18);
+        /* the stored lce_real values, written as doubles */
+        ENSURE_NEAR(be_f64(file_buf + p + 24 * i), (double)(lce_real)(1e-3 * i),
+                    1e-18);
+        ENSURE_NEAR(be_f64(file_buf + p + 24 * i + 16), (double)(lce_real)-1e-3,
+                    1e-18);
     }
     p += 24 * 8 + 1;
     ENSURE(p == n);   /* nothing after the last block's newline */
@@ -968,9 +971,10 @@ static void test_writers_real_world(void)
     for (t = 0; t < 6; t++) {
         /* n is defined up to sign */
         double sg = be_f64(file_buf + pos + 24 * t + 8) < 0 ? -1 : 1;
-        ENSURE_NEAR(sg * be_f64(file_buf + pos + 24 * t), -s, 1e-9);
-        ENSURE_NEAR(sg * be_f64(file_buf + pos + 24 * t + 8), c, 1e-9);
-        ENSURE_NEAR(be_f64(file_buf + pos + 24 * t + 16), 0, 1e-9);
+        /* float: the stored director is rounded to 6e-8 */
+        ENSURE_NEAR(sg * be_f64(file_buf + pos + 24 * t), -s, PREC(1e-9, 1e-6));
+        ENSURE_NEAR(sg * be_f64(file_buf + pos + 24 * t + 8), c, PREC(1e-9, 1e-6));
+        ENSURE_NEAR(be_f64(file_buf + pos + 24 * t + 16), 0, PREC(1e-9, 1e-6));
     }
     pos += 24 * 6 + 1;
     pos = vtk_line(n, pos, "TENSORS Q double", line, sizeof line);
@@ -979,9 +983,9 @@ static void test_writers_real_world(void)
         /* Q = S/2 (3 n n - I): Q_xx = (3 s^2 - 1) / 2, Q_xy = -3 s c / 2,
          * Q_zz = -1/2. */
         const unsigned char *q = file_buf + pos + 72 * t;
-        ENSURE_NEAR(be_f64(q), (3 * s * s - 1) / 2, 1e-9);
-        ENSURE_NEAR(be_f64(q + 8), -1.5 * s * c, 1e-9);
-        ENSURE_NEAR(be_f64(q + 64), -0.5, 1e-9);
+        ENSURE_NEAR(be_f64(q), (3 * s * s - 1) / 2, PREC(1e-9, 1e-6));
+        ENSURE_NEAR(be_f64(q + 8), -1.5 * s * c, PREC(1e-9, 1e-6));
+        ENSURE_NEAR(be_f64(q + 64), -0.5, PREC(1e-9, 1e-6));
     }
     pos += 72 * 6 + 1;
     pos = vtk_line(n, pos, "TENSORS strain_E double", line, sizeof line);
@@ -1075,13 +1079,15 @@ static void test_writers_committed_mesh(void)
     pos = find_bytes(n, 0, "TENSORS stress double\n");
     ENSURE(pos > 0);
     pos += 22;
+    /* Pa; float: Dm^-1 rounded to float leaves F = I to ~6e-8 at rest, B
+     * times that is ~2 Pa (of B = 2.8e7) */
     for (t = 0; t < 9 * T; t++)
-        ENSURE_NEAR(be_f64(file_buf + pos + 8 * t), 0, 1e-6);   /* Pa */
+        ENSURE_NEAR(be_f64(file_buf + pos + 8 * t), 0, PREC(1e-6, 10.0));
     pos = find_bytes(n, pos, "LOOKUP_TABLE default\n");
     ENSURE(pos > 0);
     pos += 21;
-    for (t = 0; t < T; t++)
-        ENSURE_NEAR(be_f64(file_buf + pos + 8 * t), 1, 1e-12);
+    for (t = 0; t < T; t++)   /* det F; float: F = I to ~6e-8 (above) */
+        ENSURE_NEAR(be_f64(file_buf + pos + 8 * t), 1, PREC(1e-12, 1e-6));
     /* Polariser image. */
     ENSURE(lce_png_view_fit(&hw, 400, &v, &d) == LCE_OK);
     ENSURE_NEAR(v.px_per_m, 392 / 200e-6, 1e-3 * 392 / 200e-6);
