@@ -4,7 +4,8 @@
 #   make FAST=1          the same with -O3 -march=native and friends
 #   make CLONES=0        the portable build without the element loop's
 #                        load-time choice of AVX-512/AVX2/SSE2 code
-#   make REAL=float      single-precision hot state
+#   make REAL=float      single-precision hot state (positions stay double;
+#                        add COORD=float for float positions too)
 #   make OMP=1           run the element pass's partitions (scene key
 #                        threads) in parallel with OpenMP (links libgomp;
 #                        the default build has no OpenMP)

@@ -12,7 +12,8 @@
 # at the centre (analysis.csv, column stripe_width_centre_m, at the strain
 # STRIPE_AT) when the run driver writes it.  Prints a table (Markdown) and
 # writes OUTDIR/speed_error.md and OUTDIR/speed_error.svg (wall time against
-# the stress error).  Set JOBS=2 to run two variants side by side.
+# the stress error).  Set JOBS=2 to run two variants side by side,
+# ONLY="ref name ..." to run and tabulate only those variants.
 # The *_qs variants are the quasi-static solver (solver = fire,
 # src/quasistatic.c): no speed, no inertia, the same reference.
 # big_qs_de0.01 (film_big, quasi-static in 1% increments, ~1.7 h on one
@@ -25,6 +26,7 @@ OUT=${1:-build/speed_error}
 LCE=${LCE:-build/fast/lce}
 LCE_FLOAT=${LCE_FLOAT:-build/fast-float/lce}
 JOBS=${JOBS:-1}
+ONLY=${ONLY:-}
 STRAIN_END=${STRAIN_END:-0.3}
 STRIPE_AT=${STRIPE_AT:-0.15}
 SCENE=meshes/scenes/film90_default.scene
@@ -51,6 +53,7 @@ medium_v0.2|D|mesh=meshes/film_medium.lcem speed=0.2
 medium_v0.1|D|mesh=meshes/film_medium.lcem speed=0.1
 medium_v0.05|D|mesh=meshes/film_medium.lcem speed=0.05
 medium_float|F|mesh=meshes/film_medium.lcem speed=0.1
+paper_float_v0.1|F|mesh=meshes/film_paper.lcem speed=0.1
 paper_v0.4|D|mesh=meshes/film_paper.lcem speed=0.4
 paper_v0.2|D|mesh=meshes/film_paper.lcem speed=0.2
 paper_v0.1|D|mesh=meshes/film_paper.lcem speed=0.1
@@ -66,8 +69,14 @@ paper_qs_de0.01|D|mesh=meshes/film_paper.lcem solver=fire qs_strain_step=0.01
 paper_qs_tol3e-4|D|mesh=meshes/film_paper.lcem solver=fire qs_tol=3e-4
 paper_qs_de0.01_tol1e-5|D|mesh=meshes/film_paper.lcem solver=fire qs_strain_step=0.01 qs_tol=1e-5
 coarse_qs_float|F|mesh=meshes/film_coarse.lcem solver=fire
+paper_qs_float|F|mesh=meshes/film_paper.lcem solver=fire
 EOF
 )
+if [ -n "$ONLY" ]; then
+    VARIANTS=$(while IFS='|' read -r name bin over; do
+        case " $ONLY " in *" $name "*) echo "$name|$bin|$over" ;; esac
+    done <<< "$VARIANTS")
+fi
 
 run_one() {
     local name=$1 bin=$2 over=$3 exe=$LCE

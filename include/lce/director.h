@@ -15,7 +15,10 @@
  * than this times sum_ij |M_ij| (round-off of n.M.n is ~1e-16 of that):
  * near a degenerate top eigenvalue the solver's answer is defined only to
  * ~eps/gap, and moving on noise would make the sweeps cycle.  A move
- * skipped by it is smaller than ~sqrt(eps * |M| / gap) rad. */
+ * skipped by it is smaller than ~sqrt(eps * |M| / gap) rad.  The gain is
+ * the change of the Rayleigh quotient n.M.n / |n|^2, formed from the move
+ * itself (hotloop.c): a stored director's norm is 1 only to its rounding,
+ * and n.M.n alone would count that as a gain or a loss. */
 #define LCE_RELAX_GAIN_EPS 1e-15
 
 /* Eigenvalues of symmetric A, descending (closed form, trigonometric). */
