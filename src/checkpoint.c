@@ -439,28 +439,34 @@ static uint64_t src_u64(source *s)
 
 static double src_f64(source *s) { return bits_f64(src_u64(s)); }
 
-/* Reads n doubles into a (when a is not NULL); counts non-finite ones and
- * keeps the first bad index in *bad (if still -1). */
+/* Entry i of an array: a double, whose index is kept in *bad (if still -1)
+ * when it is not finite. */
+static double src_entry(source *s, int32_t i, int32_t *bad)
+{
+    double x = src_f64(s);
+    if (!isfinite(x) && *bad < 0)
+        *bad = i;
+    return x;
+}
+
+/* Reads n doubles into a (when a is not NULL); keeps the first non-finite
+ * one's index in *bad (if still -1). */
 static void src_reals(source *s, lce_real *a, int32_t n, int32_t *bad)
 {
     int32_t i;
     for (i = 0; i < n; i++) {
-        double x = src_f64(s);
-        if (!isfinite(x) && *bad < 0)
-            *bad = i;
+        double x = src_entry(s, i, bad);
         if (a != NULL)
             a[i] = (lce_real)x;
     }
 }
 
-/* src_reals for positions (lce_coord). */
+/* src_reals for positions (lce_coord, which may differ from lce_real). */
 static void src_coords(source *s, lce_coord *a, int32_t n, int32_t *bad)
 {
     int32_t i;
     for (i = 0; i < n; i++) {
-        double x = src_f64(s);
-        if (!isfinite(x) && *bad < 0)
-            *bad = i;
+        double x = src_entry(s, i, bad);
         if (a != NULL)
             a[i] = (lce_coord)x;
     }
