@@ -448,10 +448,11 @@ static double hash_unit(uint32_t i)
 }
 
 /* The strain of top_eigenvalue's finite difference of the forces.  In
- * double 1e-6: linear to 1e-6, round-off ~1e-10 relative.  Float positions
- * resolve strains of only ~FLT_EPSILON |x| / h (~2e-5 on the paper's mesh),
- * so there a 1e-6 strain was rounding noise and the limit came out 2.4x too
- * small; at 1e-3 the noise is ~2% and the nonlinearity ~0.1%. */
+ * double 1e-6: linear to 1e-6, round-off ~1e-10 relative.  Float element
+ * arithmetic resolves F = I + strain only to ~FLT_EPSILON (and float
+ * positions, COORD=float, only to ~FLT_EPSILON |x| / h, ~2e-5 on the paper's
+ * mesh), so there a 1e-6 strain was rounding noise and the limit came out
+ * 2.4x too small; at 1e-3 the noise is below 2% and the nonlinearity ~0.1%. */
 #ifdef LCE_REAL_FLOAT
 #define LIMIT_STRAIN 1e-3
 #else

@@ -158,10 +158,10 @@ long lce_run_rows_needed(const lce_scene *s);
  * the pull speed, disk: the speed, times dt), in units of eps times the
  * largest coordinate, i.e. in ulps of a coordinate for a real type with
  * epsilon eps; HUGE_VAL with no prescribed motion.  lce run warns below
- * LCE_RUN_MIN_DRIFT_ULPS for this build's reals: single precision on the
- * paper's mesh at 0.1 m/s gives 4.7, and its dynamic run stops at 0.007%
- * strain as a blow-up (at 0.2 m/s, 9.4: it runs; tools/BENCH.md "Speed
- * against error"). */
+ * LCE_RUN_MIN_DRIFT_ULPS for this build's coordinates (lce_coord): float
+ * coordinates (COORD=float) on the paper's mesh at 0.1 m/s give 4.7, and
+ * that dynamic run stopped at 0.007% strain as a blow-up in session 9 (at
+ * 0.2 m/s, 9.4: it ran; tools/BENCH.md "Speed against error"). */
 double lce_run_drift_ulps(const lce_world *w, double eps);
 #define LCE_RUN_MIN_DRIFT_ULPS 8.0
 
