@@ -31,6 +31,45 @@ STRAIN_END=${STRAIN_END:-0.3}
 STRIPE_AT=${STRIPE_AT:-0.15}
 SCENE=meshes/scenes/film90_default.scene
 COMMON="vol_mode=j strain_end=$STRAIN_END images_at=none vtk_at=none sample_every=0.0025"
+# SVG: wall time (log x) against the stress error (log y), one labelled dot
+# per setting.  plot_svg TABLE.md OUT.svg
+plot_svg() {
+awk -F'|' '/^$/ { stop = 1 } NR > 2 && !stop { gsub(/ /, "", $5); gsub(/ /, "", $7); split($2, nm, " ");
+                    if ($5 + 0 > 0 && $7 + 0 > 0) { n++; t[n] = $5; e[n] = $7; l[n] = nm[1] } }
+     END { W = 640; H = 420; x0 = 80; y0 = 360; x1 = 600; y1 = 40;
+           lt0 = 0; lt1 = 4; le0 = -4; le1 = 0;
+           print "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" W "\" height=\"" H "\">";
+           print "<rect x=\"0\" y=\"0\" width=\"" W "\" height=\"" H "\" fill=\"#fff\"/>";
+           print "<rect x=\"" x0 "\" y=\"" y1 "\" width=\"" x1 - x0 "\" height=\"" y0 - y1 "\" fill=\"none\" stroke=\"#000\"/>";
+           for (k = lt0; k <= lt1; k++) { x = x0 + (k - lt0) / (lt1 - lt0) * (x1 - x0);
+               print "<text x=\"" x "\" y=\"" y0 + 18 "\" font-size=\"12\" text-anchor=\"middle\">1e" k "</text>" }
+           for (k = le0; k <= le1; k++) { y = y0 - (k - le0) / (le1 - le0) * (y0 - y1);
+               print "<text x=\"" x0 - 6 "\" y=\"" y + 4 "\" font-size=\"12\" text-anchor=\"end\">1e" k "</text>" }
+           print "<text x=\"" (x0 + x1) / 2 "\" y=\"" H - 12 "\" font-size=\"13\" text-anchor=\"middle\">wall time (s)</text>";
+           print "<text x=\"20\" y=\"" (y0 + y1) / 2 "\" font-size=\"13\" text-anchor=\"middle\" transform=\"rotate(-90 20 " (y0 + y1) / 2 ")\">relative L2 error of the stress-strain curve</text>";
+           y2 = y0 - (log(0.02) / log(10) - le0) / (le1 - le0) * (y0 - y1);
+           print "<line x1=\"" x0 "\" y1=\"" y2 "\" x2=\"" x1 "\" y2=\"" y2 "\" stroke=\"#c00\" stroke-dasharray=\"4,3\"/>";
+           print "<text x=\"" x1 - 4 "\" y=\"" y2 - 4 "\" font-size=\"11\" text-anchor=\"end\" fill=\"#c00\">2%</text>";
+           for (i = 1; i <= n; i++) {
+               lx = log(t[i]) / log(10); ly = log(e[i]) / log(10);
+               if (ly < le0) ly = le0;
+               x = x0 + (lx - lt0) / (lt1 - lt0) * (x1 - x0); y = y0 - (ly - le0) / (le1 - le0) * (y0 - y1);
+               print "<circle cx=\"" x "\" cy=\"" y "\" r=\"4\" fill=\"#22a\"/>";
+               print "<text x=\"" x + 6 "\" y=\"" y - 4 "\" font-size=\"10\">" l[i] "</text>" }
+           print "</svg>" }' "$1" > "$2"
+}
+
+# PLOT_FROM=FILE: draw OUTDIR/speed_error.svg from the first study table in
+# FILE (e.g. tools/BENCH.md, whose table merges runs of several sessions)
+# and stop: nothing is built or run.
+if [ -n "${PLOT_FROM:-}" ]; then
+    tab=$(awk '/^[|] setting [|] status [|]/ { on = 1 } on && !/^[|]/ { exit } on' "$PLOT_FROM")
+    [ -n "$tab" ] || { echo "speed_error.sh: $PLOT_FROM: no study table" >&2; exit 1; }
+    mkdir -p "$OUT" && printf '%s\n' "$tab" | plot_svg /dev/stdin "$OUT/speed_error.svg.tmp" &&
+        mv "$OUT/speed_error.svg.tmp" "$OUT/speed_error.svg" || exit 1
+    echo "wrote $OUT/speed_error.svg from $PLOT_FROM"
+    exit 0
+fi
 mkdir -p "$OUT"
 [ -x "$LCE" ] || make -s FAST=1 BUILD=build/fast
 [ -x "$LCE_FLOAT" ] || make -s FAST=1 REAL=float BUILD=build/fast-float
@@ -173,29 +212,5 @@ if [ -f "$BIG/summary.txt" ]; then
 fi
 cat "$MD"
 
-# SVG: wall time (log x) against the stress error (log y), one labelled dot
-# per setting
-awk -F'|' '/^$/ { stop = 1 } NR > 2 && !stop { gsub(/ /, "", $5); gsub(/ /, "", $7); split($2, nm, " ");
-                    if ($5 + 0 > 0 && $7 + 0 > 0) { n++; t[n] = $5; e[n] = $7; l[n] = nm[1] } }
-     END { W = 640; H = 420; x0 = 80; y0 = 360; x1 = 600; y1 = 40;
-           lt0 = 0; lt1 = 4; le0 = -4; le1 = 0;
-           print "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" W "\" height=\"" H "\">";
-           print "<rect x=\"0\" y=\"0\" width=\"" W "\" height=\"" H "\" fill=\"#fff\"/>";
-           print "<rect x=\"" x0 "\" y=\"" y1 "\" width=\"" x1 - x0 "\" height=\"" y0 - y1 "\" fill=\"none\" stroke=\"#000\"/>";
-           for (k = lt0; k <= lt1; k++) { x = x0 + (k - lt0) / (lt1 - lt0) * (x1 - x0);
-               print "<text x=\"" x "\" y=\"" y0 + 18 "\" font-size=\"12\" text-anchor=\"middle\">1e" k "</text>" }
-           for (k = le0; k <= le1; k++) { y = y0 - (k - le0) / (le1 - le0) * (y0 - y1);
-               print "<text x=\"" x0 - 6 "\" y=\"" y + 4 "\" font-size=\"12\" text-anchor=\"end\">1e" k "</text>" }
-           print "<text x=\"" (x0 + x1) / 2 "\" y=\"" H - 12 "\" font-size=\"13\" text-anchor=\"middle\">wall time (s)</text>";
-           print "<text x=\"20\" y=\"" (y0 + y1) / 2 "\" font-size=\"13\" text-anchor=\"middle\" transform=\"rotate(-90 20 " (y0 + y1) / 2 ")\">relative L2 error of the stress-strain curve</text>";
-           y2 = y0 - (log(0.02) / log(10) - le0) / (le1 - le0) * (y0 - y1);
-           print "<line x1=\"" x0 "\" y1=\"" y2 "\" x2=\"" x1 "\" y2=\"" y2 "\" stroke=\"#c00\" stroke-dasharray=\"4,3\"/>";
-           print "<text x=\"" x1 - 4 "\" y=\"" y2 - 4 "\" font-size=\"11\" text-anchor=\"end\" fill=\"#c00\">2%</text>";
-           for (i = 1; i <= n; i++) {
-               lx = log(t[i]) / log(10); ly = log(e[i]) / log(10);
-               if (ly < le0) ly = le0;
-               x = x0 + (lx - lt0) / (lt1 - lt0) * (x1 - x0); y = y0 - (ly - le0) / (le1 - le0) * (y0 - y1);
-               print "<circle cx=\"" x "\" cy=\"" y "\" r=\"4\" fill=\"#22a\"/>";
-               print "<text x=\"" x + 6 "\" y=\"" y - 4 "\" font-size=\"10\">" l[i] "</text>" }
-           print "</svg>" }' "$MD" > "$OUT/speed_error.svg"
+plot_svg "$MD" "$OUT/speed_error.svg"
 echo "wrote $MD and $OUT/speed_error.svg"
