@@ -957,34 +957,45 @@ static void dt_around_limit_tiny(void)
     }
 }
 
-/* An undamped run of 1e6 steps (12 tets, eta = 0, released from a 1%
- * stretch): velocity Verlet's energy error oscillates (its largest
- * excursion, ~20% at cfl 0.5, is already reached in the first 2e4 steps)
- * but does not drift: the mean total energy over the last 2e4 steps is
- * within 1% of the mean over the first 2e4 (measured 0.15%).  ~5 s. */
-static void undamped_million_steps(void)
+/* The energy of an undamped free vibration (12 tets, eta = 0, released
+ * from a 1% stretch) over n steps at cfl_fraction cfl, the neighbour term
+ * on or off: the change of the mean total energy from the first 2e4 steps
+ * to the last 2e4, the largest |e - e0| overall and in the first 2e4
+ * steps, all in units of e0. */
+typedef struct vib_energy {
+    double drift, dev, dev_first;
+} vib_energy;
+
+static int undamped_vibration(int64_t n, double cfl, int frank,
+                              vib_energy *r)
 {
     lce_params p;
     double e0, first = 0, last = 0, dev_first = 0, dev = 0;
-    int64_t k, n = 1000000, every = 20;
+    int64_t k, every = 20;
     int nf = 0, nl = 0;
     int32_t i;
     lce_obs o;
-    ENSURE(alloc_once());
-    ENSURE(lce_test_box(hm, 2, 1, 1, 200e-6, 100e-6, 100e-6, 0.2) == 0);
-    ENSURE(hm->n_tets == 12);
+    if (lce_test_box(hm, 2, 1, 1, 200e-6, 100e-6, 100e-6, 0.2) != 0 ||
+        hm->n_tets != 12)
+        return 0;
     lce_params_default(&p);
     p.eta = 0;
-    ENSURE(lce_world_init(wa, hm, &p, &hd) == LCE_OK);
+    p.cfl_fraction = cfl;
+    if (!frank)
+        p.frank_mode = LCE_FRANK_OFF;
+    if (lce_world_init(wa, hm, &p, &hd) != LCE_OK)
+        return 0;
     for (i = 0; i < wa->n_nodes; i++)
         wa->x[i] *= (lce_coord)1.01;
     lce_world_rebase(wa);
     lce_world_observe(wa, &o);
     e0 = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
-    ENSURE(e0 > 0);
+    if (!(e0 > 0))
+        return 0;
     for (k = 0; k < n; k += every) {
         double e;
-        ENSURE(lce_world_step(wa, every, &hd) == LCE_OK);
+        if (lce_world_step(wa, every, &hd) != LCE_OK)
+            return 0;
         lce_world_observe(wa, &o);
         e = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
         if (fabs(e - e0) > dev)
@@ -999,10 +1010,65 @@ static void undamped_million_steps(void)
             nl++;
         }
     }
-    ENSURE(wa->step == n);
-    ENSURE_NEAR(last / nl, first / nf, 0.01 * e0);
-    ENSURE(dev < 0.3 * e0);
-    ENSURE(dev <= 1.05 * dev_first);   /* bounded: no growth after 2e4 */
+    if (wa->step != n)
+        return 0;
+    r->drift = (last / nl - first / nf) / e0;
+    r->dev = dev / e0;
+    r->dev_first = dev_first / e0;
+    return 1;
+}
+
+/* Velocity Verlet on the relaxed energy, measured.  Without the neighbour
+ * term (each director is then exactly at its own minimum after the step,
+ * so the force is the gradient of W*(x) = min_n W and the system is
+ * conservative; src/README.md section 7) and at cfl 0.1, 1e6 steps: the
+ * mean energy moves by less than 1e-3 of e0 (measured 5e-5 in double, and
+ * at most 5.5e-4 over 7 initial stretches from 0.993 to 1.015; float 1e-4
+ * here, at most 5.2e-3 over the same 7), and the energy error is O(dt^2):
+ * its largest excursion at cfl 0.5 is ~25 = (0.5/0.1)^2 times that at cfl
+ * 0.1 (measured 0.195 against 0.0078, ratio 24-26 over the 7 stretches,
+ * both builds).  With the neighbour term, relaxed by one sweep per step,
+ * the directors lag their joint minimum by the neighbours' motion in one
+ * step and the vibration loses energy: 5.5e-3 of e0 in the same run, and
+ * the same from the other 6 stretches.  Sweeping every step to 1e-9 rad
+ * (relax_tol) cut that to 2.3e-4 from this stretch but not from 4 of the
+ * other 6 (3e-3 to 5.6e-3; not understood), and the float build loses up
+ * to 5.2e-3 from one stretch without the neighbour term: a weak
+ * dissipation this test's bounds allow for.  hard/undamped_million_steps
+ * runs the neighbour term at the default step.  ~2 s. */
+static void verlet_energy_second_order(void)
+{
+    vib_energy a, b;
+    ENSURE(alloc_once());
+    ENSURE(undamped_vibration(1000000, 0.1, 0, &b));
+    ENSURE(fabs(b.drift) < PREC(1e-3, 1e-2));
+    ENSURE(b.dev < 0.02);
+    ENSURE(undamped_vibration(100000, 0.5, 0, &a));
+    ENSURE(a.dev > 15 * b.dev && a.dev < 35 * b.dev);
+}
+
+/* The default scene's step (cfl 0.5) and neighbour term, undamped, 1e6
+ * steps: velocity Verlet's energy error oscillates (its largest excursion,
+ * ~20% at cfl 0.5, is already reached in the first 2e4 steps) and stays
+ * bounded.  Over 1e6 steps the mean moves as the vibration's energy passes
+ * between modes whose O(dt^2) errors differ, and the lagging neighbour term
+ * dissipates (verlet_energy_second_order above): over 14 initial stretches
+ * from 0.993 to 1.015 the mean moved by -13% to +1.9% of e0 and the
+ * excursion grew by up to 1.8x (the large losses from stretches within
+ * 0.2% of 1, whose e0 is small); from 1.01 (here) +4.6e-4 in double and
+ * +5.0e-3 in float, and within 1.9% and 1.17x from every stretch beyond
+ * 0.4%, both builds.  So this run's mean is chaotic at the round-off level
+ * (a change of the last bits moved the float one from 0.5% to 1.8%), and
+ * the bounds below are the measured spread with a margin: what the test
+ * guards is a run that gains energy without bound or blows up.  ~5 s. */
+static void undamped_million_steps(void)
+{
+    vib_energy r;
+    ENSURE(alloc_once());
+    ENSURE(undamped_vibration(1000000, 0.5, 1, &r));
+    ENSURE(fabs(r.drift) < 0.04);
+    ENSURE(r.dev < 0.3);
+    ENSURE(r.dev <= 1.3 * r.dev_first);   /* bounded: no growth after 2e4 */
 }
 
 
@@ -1281,6 +1347,7 @@ const lce_test_case lce_suite_hard[] = {
     {"director_90_degenerate_tiny", director_90_degenerate_tiny},
     {"dt_around_limit_tiny", dt_around_limit_tiny},
     {"undamped_million_steps", undamped_million_steps},
+    {"verlet_energy_second_order", verlet_energy_second_order},
     {"output_dir_unwritable_tiny", output_dir_unwritable_tiny},
     {"outputs_atomic_tiny", outputs_atomic_tiny},
     {"fuzz_corpus_replay", fuzz_corpus_replay},
