@@ -1032,9 +1032,12 @@ static int undamped_vibration(int64_t n, double cfl, int frank,
  * step and the vibration loses energy: 5.5e-3 of e0 in the same run, and
  * the same from the other 6 stretches.  Sweeping every step to 1e-9 rad
  * (relax_tol) cut that to 2.3e-4 from this stretch but not from 4 of the
- * other 6 (3e-3 to 5.6e-3; not understood), and the float build loses up
- * to 5.2e-3 from one stretch without the neighbour term: a weak
- * dissipation this test's bounds allow for.  hard/undamped_million_steps
+ * other 6 (3e-3 to 5.6e-3), and the float build loses up to 5.2e-3 from
+ * one stretch without the neighbour term: moves below the gain threshold
+ * (LCE_RELAX_GAIN_EPS, or float's round-off) are not made, so a slowly
+ * moving director sticks and slips (with the threshold 0 those 4 losses
+ * were 2e-4 to 2.3e-3; src/README.md section 7).  This test's bounds allow
+ * for that weak dissipation.  hard/undamped_million_steps
  * runs the neighbour term at the default step.  ~2 s. */
 static void verlet_energy_second_order(void)
 {

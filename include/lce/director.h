@@ -19,7 +19,11 @@
  * the change of the Rayleigh quotient n.M.n / |n|^2, formed from the move
  * itself (hotloop.c): a stored director's norm is 1 only to its rounding,
  * and n.M.n alone would count that as a gain or a loss. */
+/* (overridable for experiments: src/README.md section 7 measures what the
+ * threshold costs a fast vibration) */
+#ifndef LCE_RELAX_GAIN_EPS
 #define LCE_RELAX_GAIN_EPS 1e-15
+#endif
 
 /* Eigenvalues of symmetric A, descending (closed form, trigonometric). */
 void lce_sym3_eigenvalues(const double A[9], double lam[3]);
