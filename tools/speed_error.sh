@@ -37,7 +37,7 @@ plot_svg() {
 awk -F'|' '/^$/ { stop = 1 } NR > 2 && !stop { gsub(/ /, "", $5); gsub(/ /, "", $7); split($2, nm, " ");
                     if ($5 + 0 > 0 && $7 + 0 > 0) { n++; t[n] = $5; e[n] = $7; l[n] = nm[1] } }
      END { W = 640; H = 420; x0 = 80; y0 = 360; x1 = 600; y1 = 40;
-           lt0 = 0; lt1 = 4; le0 = -4; le1 = 0;
+           lt0 = 0; lt1 = 4; le0 = -3; le1 = 0;
            print "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" W "\" height=\"" H "\">";
            print "<rect x=\"0\" y=\"0\" width=\"" W "\" height=\"" H "\" fill=\"#fff\"/>";
            print "<rect x=\"" x0 "\" y=\"" y1 "\" width=\"" x1 - x0 "\" height=\"" y0 - y1 "\" fill=\"none\" stroke=\"#000\"/>";
@@ -49,13 +49,35 @@ awk -F'|' '/^$/ { stop = 1 } NR > 2 && !stop { gsub(/ /, "", $5); gsub(/ /, "", 
            print "<text x=\"20\" y=\"" (y0 + y1) / 2 "\" font-size=\"13\" text-anchor=\"middle\" transform=\"rotate(-90 20 " (y0 + y1) / 2 ")\">relative L2 error of the stress-strain curve</text>";
            y2 = y0 - (log(0.02) / log(10) - le0) / (le1 - le0) * (y0 - y1);
            print "<line x1=\"" x0 "\" y1=\"" y2 "\" x2=\"" x1 "\" y2=\"" y2 "\" stroke=\"#c00\" stroke-dasharray=\"4,3\"/>";
-           print "<text x=\"" x1 - 4 "\" y=\"" y2 - 4 "\" font-size=\"11\" text-anchor=\"end\" fill=\"#c00\">2%</text>";
+           print "<text x=\"" x0 + 4 "\" y=\"" y2 + 12 "\" font-size=\"11\" fill=\"#c00\">2%</text>";
+           # colour by kind: quasi-static (_qs), float, dynamic double
+           ck["qs"] = "#1a7f37"; ck["float"] = "#c2560c"; ck["dyn"] = "#22a";
+           nm["qs"] = "quasi-static (FIRE)"; nm["float"] = "float (REAL=float)"; nm["dyn"] = "dynamic, double";
+           ky[1] = "dyn"; ky[2] = "float"; ky[3] = "qs";
+           for (j = 1; j <= 3; j++) {
+               print "<circle cx=\"" x0 + 12 "\" cy=\"" y1 + 14 * j "\" r=\"4\" fill=\"" ck[ky[j]] "\"/>";
+               print "<text x=\"" x0 + 20 "\" y=\"" y1 + 14 * j + 4 "\" font-size=\"11\">" nm[ky[j]] "</text>" }
+           nb = 0;
            for (i = 1; i <= n; i++) {
                lx = log(t[i]) / log(10); ly = log(e[i]) / log(10);
                if (ly < le0) ly = le0;
                x = x0 + (lx - lt0) / (lt1 - lt0) * (x1 - x0); y = y0 - (ly - le0) / (le1 - le0) * (y0 - y1);
-               print "<circle cx=\"" x "\" cy=\"" y "\" r=\"4\" fill=\"#22a\"/>";
-               print "<text x=\"" x + 6 "\" y=\"" y - 4 "\" font-size=\"10\">" l[i] "</text>" }
+               kd = l[i] ~ /_qs/ ? "qs" : (l[i] ~ /float/ ? "float" : "dyn");
+               print "<circle cx=\"" x "\" cy=\"" y "\" r=\"4\" fill=\"" ck[kd] "\"/>";
+               # the label: the first of a few offsets where it overlaps no
+               # label placed before (a box of 5.5 px per character, 11 high)
+               wl = 5.5 * length(l[i]); lxp = x + 6;
+               if (lxp + wl > W - 4) lxp = x - 6 - wl;   # left of the dot at the right edge
+               for (tr = 0; tr < 15; tr++) {
+                   dy = (tr % 2 ? 1 : -1) * int((tr + 1) / 2) * 11;
+                   ty = y - 2 + dy; hit = 0;
+                   for (q = 1; q <= nb && !hit; q++)
+                       hit = lxp < bx1[q] && lxp + wl > bx0[q] && ty - 9 < by1[q] && ty + 2 > by0[q];
+                   if (!hit) break }
+               nb++; bx0[nb] = lxp; bx1[nb] = lxp + wl; by0[nb] = ty - 9; by1[nb] = ty + 2;
+               if (dy != 0)
+                   print "<line x1=\"" x "\" y1=\"" y "\" x2=\"" (lxp > x ? lxp : lxp + wl) "\" y2=\"" ty - 3 "\" stroke=\"#999\" stroke-width=\"0.5\"/>";
+               print "<text x=\"" lxp "\" y=\"" ty "\" font-size=\"10\" fill=\"" ck[kd] "\">" l[i] "</text>" }
            print "</svg>" }' "$1" > "$2"
 }
 
