@@ -11,8 +11,12 @@
  *   relax n at the new strain;  f = f(x, n, v);  v += dt/2 f/m.
  * Relaxing before the force evaluation makes the force the gradient of the
  * relaxed energy W*(x) = min_n W(x, n), so Verlet sees a conservative force
- * (energy drift O(dt^2), tested) and the energy the relaxation releases is
- * booked exactly in w_relax.
+ * (energy error O(dt^2), tested: hard/verlet_energy_second_order).  What
+ * the relaxation releases at fixed positions is summed in w_relax as a
+ * diagnostic; it comes back through the forces and is not in the budget
+ * (lce_world_budget).  One sweep per step leaves the neighbour term's
+ * directors lagging their joint minimum, a small dissipation (src/README.md
+ * section 7).
  */
 #include "lce/sim.h"
 #include "lce/director.h"

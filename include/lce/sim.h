@@ -37,7 +37,9 @@ typedef struct lce_obs {
     double e_kinetic;   /* J */
     double w_clamp;     /* work done on the body by the clamps, J */
     double w_diss;      /* energy taken by the viscous damping, J */
-    double w_relax;     /* energy released by director relaxation, J */
+    double w_relax;     /* released by director relaxation at fixed
+                           positions, summed, J (a diagnostic: not an
+                           energy lost; lce_world_budget) */
     double min_detF;    /* smallest det F over the tets */
     double max_speed;   /* largest node speed, m/s */
     int32_t relax_sweeps; /* sweeps the last relaxation used */
@@ -145,8 +147,10 @@ void lce_world_rebase(lce_world *w);
 /* Takes the current state as the last good one (restored on a blow-up). */
 void lce_world_snapshot(lce_world *w);
 
-/* Energy budget: e_start + w_clamp - w_diss - w_relax, J (what the total
- * energy should equal; the difference is the integrator's error). */
+/* Energy budget: e_start + w_clamp - w_diss, J (what the total energy
+ * should equal; the difference is the integrator's error).  w_relax is not
+ * in it: in the default step order the energy the relaxation releases at
+ * fixed positions comes back through the forces (src/README.md section 7). */
 double lce_world_budget(const lce_world *w);
 
 /* Element whose (reference) CFL limit is smallest, and that limit, s. */
