@@ -122,6 +122,16 @@ test: all $(BUILD)/lce_test
 	@mkdir -p $(BUILD)/float/test_tmp
 	LCE_TEST_TMP=$(BUILD)/float/test_tmp $(BUILD)/float/lce_test
 
+# The whole suite in the fast build (FAST=1: -O3 -march=native and FMA
+# contraction everywhere), the build the benchmarks and the speed-against-
+# error study use: what passes only at -O2 is a defect (a test helper's
+# box once differed in the last bit there, and the checkpoint seeds that
+# carry its CRC were refused).  .ci/run runs it.
+test-fast:
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/fast-suite FAST=1 $(BUILD)/fast-suite/lce_test
+	@mkdir -p $(BUILD)/fast-suite/test_tmp
+	LCE_TEST_TMP=$(BUILD)/fast-suite/test_tmp $(BUILD)/fast-suite/lce_test
+
 # The partitioned pass run in parallel (OpenMP, -O2) gives bitwise the
 # result of the same partitions run one after another in the default build:
 # the threads test in the OpenMP build, then a short film run with
@@ -169,7 +179,7 @@ bench:
 	BENCH_PEAK=$(BUILD)/bench-fast/lce_peak \
 	    sh tools/bench.sh $(BUILD)/bench $(foreach b,$(BENCH_BUILDS),$(b)=$(BUILD)/bench-$(b)/lce)
 
-.PHONY: all test install clean bench omp-check FORCE
+.PHONY: all test test-fast install clean bench omp-check FORCE
 
 # ---- meshes (needs gmsh 4.x): meshes/NAME.lcem from meshes/NAME.geo ----
 # gmsh writes build/msh/NAME.msh (ASCII; MSH_FORMAT=msh22 works too), then

@@ -88,9 +88,17 @@ int lce_test_box(lce_mesh *m, int nx, int ny, int nz, double Lx, double Ly,
                 if (i > 0 && i < nx) dx = jitter * hx * lce_test_rand(&seed);
                 if (j > 0 && j < ny) dy = jitter * hy * lce_test_rand(&seed);
                 if (k > 0 && k < nz) dz = jitter * hz * lce_test_rand(&seed);
-                m->x[n] = i * hx + dx;
-                m->y[n] = j * hy + dy;
-                m->z[n] = k * hz + dz;
+                /* the grid point through a volatile, so that no build
+                 * fuses i * hx + dx into one FMA: the box must be the
+                 * same to the bit in every build (-ffp-contract=fast under
+                 * FAST=1 did, and the checkpoint seeds of tests/fuzz,
+                 * which carry this mesh's CRC, were refused there) */
+                {
+                    volatile double gx = i * hx, gy = j * hy, gz = k * hz;
+                    m->x[n] = gx + dx;
+                    m->y[n] = gy + dy;
+                    m->z[n] = gz + dz;
+                }
                 m->node_tags[n] = (i == 0 ? 1u : 0u) | (i == nx ? 2u : 0u);
             }
     c = 0;
