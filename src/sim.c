@@ -1,8 +1,8 @@
 /*
- * sim.c -- the world and its step loop: lumped masses, boundary conditions
- * from mesh tags, the fused element pass (strain -> director relaxation ->
- * stress -> nodal forces), velocity Verlet, the stability limit and the
- * blow-up guard.  Walk-through: src/README.md sections 3-8.
+ * sim.c -- the world and its step loop: lumped masses, the fused element
+ * pass (strain -> director relaxation -> stress -> nodal forces), velocity
+ * Verlet and the blow-up guard.  The boundary conditions are drive.c's, the
+ * stability limit stability.c's.  Walk-through: src/README.md sections 3-8.
  *
  * One step (paper, after eq. 2: "the first part of each step is
  * elastodynamics holding Q constant ... in the second part we relax the
@@ -22,6 +22,7 @@
 #include "lce/director.h"
 #include "lce/drive.h"
 #include "lce/hotloop.h"
+#include "lce/stability.h"
 #include "lce/tet.h"
 
 #include <float.h>
@@ -31,8 +32,6 @@
 /* Steps between blow-up checks of the full energy balance and snapshots of
  * the last good state. */
 #define CHECK_EVERY 64
-/* Power iterations for the stability limit. */
-#define LIMIT_ITERS 120
 #define M_PI_VALUE 3.14159265358979323846
 
 static void world_mat(const lce_world *w, lce_mat *m)
@@ -338,161 +337,6 @@ static double frank_energy(const lce_world *w)
 }
 
 /* ---------------------------------------------------------------------- */
-/* Stability limit                                                         */
-
-/* Deterministic pseudo-random number in [-1, 1] (for the start vector). */
-static double hash_unit(uint32_t i)
-{
-    uint32_t h = i * 2654435761u;
-    h ^= h >> 15;
-    h *= 2246822519u;
-    h ^= h >> 13;
-    return (double)(h & 0xFFFFFFu) / (double)0x7FFFFFu - 1.0;
-}
-
-/* The strain of top_eigenvalue's finite difference of the forces.  In
- * double 1e-6: linear to 1e-6, round-off ~1e-10 relative.  Float element
- * arithmetic resolves F = I + strain only to ~FLT_EPSILON (and float
- * positions, COORD=float, only to ~FLT_EPSILON |x| / h, ~2e-5 on the paper's
- * mesh), so there a 1e-6 strain was rounding noise and the limit came out
- * 2.4x too small; at 1e-3 the noise is below 2% and the nonlinearity ~0.1%. */
-#ifdef LCE_REAL_FLOAT
-#define LIMIT_STRAIN 1e-3
-#else
-#define LIMIT_STRAIN 1e-6
-#endif
-
-/* Largest eigenvalue of M^-1 K (kind 0, elastic stiffness at the reference
- * state) or M^-1 C (kind 1, viscous damping), by power iteration with the
- * Rayleigh quotient v.Kv / v.Mv; free nodes only.  Uses the velocity
- * arrays as the iteration vector and restores the reference state. */
-static double top_eigenvalue(lce_world *w, int kind, double h_min)
-{
-    int32_t i, n = w->n_nodes;
-    double lam = 0.0, eps;
-    int it;
-    const lce_mesh *m = w->mesh;
-    for (i = 0; i < n; i++) {
-        int free_ = w->minv[i] > 0;
-        int freex = free_ && w->drive[i] == LCE_NODE_FREE; /* rollers: no x */
-        w->vx[i] = (lce_real)(freex ? hash_unit(3u * (uint32_t)i) : 0.0);
-        w->vy[i] = (lce_real)(free_ ? hash_unit(3u * (uint32_t)i + 1u) : 0.0);
-        w->vz[i] = (lce_real)(free_ ? hash_unit(3u * (uint32_t)i + 2u) : 0.0);
-    }
-    for (it = 0; it < LIMIT_ITERS; it++) {
-        pass_out o;
-        double vmax = 0.0, vkv = 0.0, vmv = 0.0;
-        for (i = 0; i < n; i++) {
-            double a = fabs((double)w->vx[i]), b = fabs((double)w->vy[i]),
-                   c = fabs((double)w->vz[i]);
-            if (a > vmax) vmax = a;
-            if (b > vmax) vmax = b;
-            if (c > vmax) vmax = c;
-        }
-        if (!(vmax > 0.0))
-            break;
-        for (i = 0; i < n; i++) { /* normalise to max |v| = 1 */
-            w->vx[i] = (lce_real)((double)w->vx[i] / vmax);
-            w->vy[i] = (lce_real)((double)w->vy[i] / vmax);
-            w->vz[i] = (lce_real)((double)w->vz[i] / vmax);
-        }
-        vmax = 1.0;
-        /* strains ~LIMIT_STRAIN: linear to that, round-off small */
-        eps = kind == 0 ? LIMIT_STRAIN * h_min / vmax : 1.0 / vmax;
-        for (i = 0; i < n; i++) {
-            if (kind == 0) {
-                w->x[i] = (lce_coord)(m->x[i] + eps * (double)w->vx[i]);
-                w->y[i] = (lce_coord)(m->y[i] + eps * (double)w->vy[i]);
-                w->z[i] = (lce_coord)(m->z[i] + eps * (double)w->vz[i]);
-            }
-        }
-        if (kind == 0) {
-            element_pass(w, PASS_ELASTIC, &o);
-        } else {
-            for (i = 0; i < n; i++) {
-                w->vx[i] = (lce_real)(eps * (double)w->vx[i]);
-                w->vy[i] = (lce_real)(eps * (double)w->vy[i]);
-                w->vz[i] = (lce_real)(eps * (double)w->vz[i]);
-            }
-            element_pass(w, PASS_VISCOUS, &o);
-        }
-        /* K v = -f / eps; next v = M^-1 K v */
-        for (i = 0; i < n; i++) {
-            double mi = (double)w->minv[i];
-            double kx = -(double)w->fx[i] / eps, ky = -(double)w->fy[i] / eps,
-                   kz = -(double)w->fz[i] / eps;
-            double vx = (double)w->vx[i], vy = (double)w->vy[i],
-                   vz = (double)w->vz[i];
-            if (kind == 1) {
-                vx /= eps;
-                vy /= eps;
-                vz /= eps;
-            }
-            if (mi > 0.0) {
-                if (w->drive[i] != LCE_NODE_FREE)
-                    vx = kx = 0.0;
-                vkv += vx * kx + vy * ky + vz * kz;
-                vmv += (vx * vx + vy * vy + vz * vz) / mi;
-            }
-            w->vx[i] = (lce_real)(w->drive[i] == LCE_NODE_FREE ? mi * kx : 0.0);
-            w->vy[i] = (lce_real)(mi * ky);
-            w->vz[i] = (lce_real)(mi * kz);
-        }
-        if (vmv > 0.0)
-            lam = vkv / vmv;
-    }
-    for (i = 0; i < n; i++) {
-        w->x[i] = (lce_coord)m->x[i];
-        w->y[i] = (lce_coord)m->y[i];
-        w->z[i] = (lce_coord)m->z[i];
-        w->vx[i] = w->vy[i] = w->vz[i] = 0;
-    }
-    return lam;
-}
-
-double lce_world_cfl_element(const lce_world *w, int32_t *tet)
-{
-    /* element estimate: min altitude / wave speed (altitude = 3V / face) */
-    double c = lce_params_wave_speed(&w->p), best = DBL_MAX;
-    int32_t t, bt = -1;
-    for (t = 0; t < w->n_tets; t++) {
-        double X[4][3], amax = 0.0, h;
-        int a, k;
-        static const int face[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
-        for (a = 0; a < 4; a++) {
-            int32_t i = w->mesh->tet[t][a];
-            X[a][0] = w->mesh->x[i];
-            X[a][1] = w->mesh->y[i];
-            X[a][2] = w->mesh->z[i];
-        }
-        for (k = 0; k < 4; k++) {
-            const double *p0 = X[face[k][0]], *p1 = X[face[k][1]],
-                         *p2 = X[face[k][2]];
-            double u[3], v[3], cr[3], ar;
-            int j;
-            for (j = 0; j < 3; j++) {
-                u[j] = p1[j] - p0[j];
-                v[j] = p2[j] - p0[j];
-            }
-            cr[0] = u[1] * v[2] - u[2] * v[1];
-            cr[1] = u[2] * v[0] - u[0] * v[2];
-            cr[2] = u[0] * v[1] - u[1] * v[0];
-            ar = 0.5 * sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-            if (ar > amax)
-                amax = ar;
-        }
-        h = amax > 0.0 ? 3.0 * (double)w->vol0[t] / amax : 0.0;
-        if (h / c < best) {
-            best = h / c;
-            bt = t;
-        }
-    }
-    if (tet != NULL)
-        *tet = bt;
-    return best;
-}
-
-/* ---------------------------------------------------------------------- */
 /* Set-up                                                                  */
 
 /* Neighbour weights w_pq per face (src/README.md section 6). */
@@ -644,7 +488,7 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
 {
     int32_t t, i;
     int rc;
-    double a, h_min, lam_k, lam_c, omega, zeta, vtot = 0.0;
+    double a, vtot = 0.0;
     double ymin = DBL_MAX, ymax = -DBL_MAX, zmin = DBL_MAX, zmax = -DBL_MAX;
     pass_out o;
     rc = check_params(p, d);
@@ -771,31 +615,9 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     w->ramp_time = (p->speed > 0.0 && w->gauge0 > 0.0)
                        ? 2.0 * p->ramp_strain * w->gauge0 / p->speed
                        : 0.0;
-    /* stability limit: omega_max^2 = top eigenvalue of M^-1 K, damped by
-     * zeta = lam_C / (2 omega): dt_c = (2/omega)(sqrt(1+zeta^2) - zeta) */
-    h_min = lce_world_cfl_element(w, NULL) * lce_params_wave_speed(p);
-    lam_k = top_eigenvalue(w, 0, h_min);
-    lam_c = p->eta > 0.0 ? top_eigenvalue(w, 1, h_min) : 0.0;
-    {
-        int32_t nfree = 0;
-        for (i = 0; i < m->n_nodes; i++)
-            nfree += w->drive[i] == LCE_NODE_FREE;
-        if (nfree > 0 && !(lam_k > 0.0))
-            lam_k = HUGE_VAL; /* free nodes, but masses or stiffnesses
-                                 left double's range */
-    }
-    if (!isfinite(lam_k) || !isfinite(lam_c))
-        return lce_diag_set(d, LCE_ERR_RANGE,
-                            "the stability limit is out of double's range "
-                            "(omega^2 = %g, 1/s^2): check rho %g kg/m^3, "
-                            "mass_scale %g and the moduli", lam_k, p->rho,
-                            p->mass_scale);
-    if (!(lam_k > 0.0))
-        return lce_diag_set(d, LCE_ERR_GEOMETRY,
-                            "no free node: cannot find a stability limit");
-    omega = sqrt(lam_k);
-    zeta = lam_c / (2.0 * omega);
-    w->dt_limit = (2.0 / omega) * (sqrt(1.0 + zeta * zeta) - zeta);
+    rc = lce_stability_limit(w, d);   /* w->dt_limit (stability.c) */
+    if (rc)
+        return rc;
     if (p->dt > 0.0) {
         if (p->dt > w->dt_limit && !p->allow_unstable)
             return lce_diag_set(d, LCE_ERR_UNSTABLE,
@@ -1013,6 +835,12 @@ double lce_world_forces(lce_world *w)
     element_pass(w, PASS_ELASTIC | PASS_NEMATIC | PASS_VISCOUS, &o);
     lce_drive_measure(w);
     return o.e_pot + frank_energy(w);
+}
+
+void lce_world_term_forces(lce_world *w, int term)
+{
+    pass_out o;
+    element_pass(w, term == LCE_TERM_ELASTIC ? PASS_ELASTIC : PASS_VISCOUS, &o);
 }
 
 int32_t lce_world_static_forces(lce_world *w, double *e_pot, double *max_dn)

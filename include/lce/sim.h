@@ -153,8 +153,16 @@ void lce_world_snapshot(lce_world *w);
  * fixed positions comes back through the forces (src/README.md section 7). */
 double lce_world_budget(const lce_world *w);
 
-/* Element whose (reference) CFL limit is smallest, and that limit, s. */
+/* Element whose (reference) CFL limit is smallest, and that limit, s
+ * (stability.c). */
 double lce_world_cfl_element(const lce_world *w, int32_t *tet);
+
+/* The nodal forces of one term alone, into w->fx..: LCE_TERM_ELASTIC, the
+ * elastic stress at the current positions (no director terms, no
+ * viscosity); LCE_TERM_VISCOUS, the viscous stress of the current
+ * velocities.  The stability limit's operators K and C (stability.c). */
+enum { LCE_TERM_ELASTIC = 1, LCE_TERM_VISCOUS = 2 };
+void lce_world_term_forces(lce_world *w, int term);
 
 /* Builds the world from a mesh and parameters: reference data, masses,
  * drive flags from the mesh groups, the director field n = n0, the neighbour
