@@ -20,7 +20,7 @@ PREFIX  ?= /usr/local
 BUILD   ?= build
 
 WARN    = -std=c99 -pedantic -Wall -Wextra -Wshadow -Wstrict-prototypes \
-          -Wmissing-prototypes -Wpointer-arith -Wcast-qual
+          -Wmissing-prototypes -Wpointer-arith -Wcast-qual -Wconversion
 ifeq ($(FAST),1)
 OPT     = -O3 -march=native -ffp-contract=fast -fno-math-errno -fno-trapping-math \
           -fopenmp-simd -DLCE_OMP_SIMD

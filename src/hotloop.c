@@ -243,9 +243,9 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
      * the differences are small and well resolved, the positions in a
      * float would not be (lce.h, lce_coord). */
     {
-        R a0 = x[i1] - x[i0], a1 = x[i2] - x[i0], a2 = x[i3] - x[i0];
-        R b0 = y[i1] - y[i0], b1 = y[i2] - y[i0], b2 = y[i3] - y[i0];
-        R c0 = z[i1] - z[i0], c1 = z[i2] - z[i0], c2 = z[i3] - z[i0];
+        R a0 = (R)(x[i1] - x[i0]), a1 = (R)(x[i2] - x[i0]), a2 = (R)(x[i3] - x[i0]);
+        R b0 = (R)(y[i1] - y[i0]), b1 = (R)(y[i2] - y[i0]), b2 = (R)(y[i3] - y[i0]);
+        R c0 = (R)(z[i1] - z[i0]), c1 = (R)(z[i2] - z[i0]), c2 = (R)(z[i3] - z[i0]);
         F0 = a0 * g0 + a1 * g3 + a2 * g6;
         F1 = a0 * g1 + a1 * g4 + a2 * g7;
         F2 = a0 * g2 + a1 * g5 + a2 * g8;

@@ -662,9 +662,9 @@ static void test_hotloop_skeleton(void)
      * (from the reference state: the skeleton's is meaningless) */
     ENSURE(world.hot_parts == 1);
     for (i = 0; i < world.n_nodes; i++) {
-        world.x[i] = mesh.x[i];
-        world.y[i] = mesh.y[i];
-        world.z[i] = mesh.z[i];
+        world.x[i] = (lce_coord)mesh.x[i];
+        world.y[i] = (lce_coord)mesh.y[i];
+        world.z[i] = (lce_coord)mesh.z[i];
         world.vx[i] = world.vy[i] = world.vz[i] = 0;
     }
     for (t = 0; t < world.n_tets; t++) { /* world_ref's are untouched */
