@@ -12,7 +12,7 @@
 # at the centre (analysis.csv, column stripe_width_centre_m, at the strain
 # STRIPE_AT) when the run driver writes it.  Prints a table (Markdown) and
 # writes OUTDIR/speed_error.md and OUTDIR/speed_error.svg (wall time against
-# the stress error).  Set JOBS=2 to run two variants side by side,
+# each of the three errors, a panel each).  Set JOBS=2 to run two variants side by side,
 # ONLY="ref name ..." to run and tabulate only those variants.
 # The *_qs variants are the quasi-static solver (solver = fire,
 # src/quasistatic.c): no speed, no inertia, the same reference.
@@ -31,54 +31,70 @@ STRAIN_END=${STRAIN_END:-0.3}
 STRIPE_AT=${STRIPE_AT:-0.15}
 SCENE=meshes/scenes/film90_default.scene
 COMMON="vol_mode=j strain_end=$STRAIN_END images_at=none vtk_at=none sample_every=0.0025"
-# SVG: wall time (log x) against the stress error (log y), one labelled dot
-# per setting.  plot_svg TABLE.md OUT.svg
+# SVG: three panels, wall time (log x) against the stress, threshold and
+# stripe-width errors (log y), one labelled dot per setting, coloured by kind.
+# plot_svg TABLE.md OUT.svg
 plot_svg() {
-awk -F'|' '/^$/ { stop = 1 } NR > 2 && !stop { gsub(/ /, "", $5); gsub(/ /, "", $7); split($2, nm, " ");
-                    if ($5 + 0 > 0 && $7 + 0 > 0) { n++; t[n] = $5; e[n] = $7; l[n] = nm[1] } }
-     END { W = 640; H = 420; x0 = 80; y0 = 360; x1 = 600; y1 = 40;
-           lt0 = 0; lt1 = 4; le0 = -3; le1 = 0;
-           print "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" W "\" height=\"" H "\">";
-           print "<rect x=\"0\" y=\"0\" width=\"" W "\" height=\"" H "\" fill=\"#fff\"/>";
-           print "<rect x=\"" x0 "\" y=\"" y1 "\" width=\"" x1 - x0 "\" height=\"" y0 - y1 "\" fill=\"none\" stroke=\"#000\"/>";
-           for (k = lt0; k <= lt1; k++) { x = x0 + (k - lt0) / (lt1 - lt0) * (x1 - x0);
-               print "<text x=\"" x "\" y=\"" y0 + 18 "\" font-size=\"12\" text-anchor=\"middle\">1e" k "</text>" }
-           for (k = le0; k <= le1; k++) { y = y0 - (k - le0) / (le1 - le0) * (y0 - y1);
-               print "<text x=\"" x0 - 6 "\" y=\"" y + 4 "\" font-size=\"12\" text-anchor=\"end\">1e" k "</text>" }
-           print "<text x=\"" (x0 + x1) / 2 "\" y=\"" H - 12 "\" font-size=\"13\" text-anchor=\"middle\">wall time (s)</text>";
-           print "<text x=\"20\" y=\"" (y0 + y1) / 2 "\" font-size=\"13\" text-anchor=\"middle\" transform=\"rotate(-90 20 " (y0 + y1) / 2 ")\">relative L2 error of the stress-strain curve</text>";
-           y2 = y0 - (log(0.02) / log(10) - le0) / (le1 - le0) * (y0 - y1);
-           print "<line x1=\"" x0 "\" y1=\"" y2 "\" x2=\"" x1 "\" y2=\"" y2 "\" stroke=\"#c00\" stroke-dasharray=\"4,3\"/>";
-           print "<text x=\"" x0 + 4 "\" y=\"" y2 + 12 "\" font-size=\"11\" fill=\"#c00\">2%</text>";
-           # colour by kind: quasi-static (_qs), float, dynamic double
-           ck["qs"] = "#1a7f37"; ck["float"] = "#c2560c"; ck["dyn"] = "#22a";
-           nm["qs"] = "quasi-static (FIRE)"; nm["float"] = "float (REAL=float)"; nm["dyn"] = "dynamic, double";
-           ky[1] = "dyn"; ky[2] = "float"; ky[3] = "qs";
-           for (j = 1; j <= 3; j++) {
-               print "<circle cx=\"" x0 + 12 "\" cy=\"" y1 + 14 * j "\" r=\"4\" fill=\"" ck[ky[j]] "\"/>";
-               print "<text x=\"" x0 + 20 "\" y=\"" y1 + 14 * j + 4 "\" font-size=\"11\">" nm[ky[j]] "</text>" }
-           nb = 0;
-           for (i = 1; i <= n; i++) {
-               lx = log(t[i]) / log(10); ly = log(e[i]) / log(10);
-               if (ly < le0) ly = le0;
-               x = x0 + (lx - lt0) / (lt1 - lt0) * (x1 - x0); y = y0 - (ly - le0) / (le1 - le0) * (y0 - y1);
-               kd = l[i] ~ /_qs/ ? "qs" : (l[i] ~ /float/ ? "float" : "dyn");
-               print "<circle cx=\"" x "\" cy=\"" y "\" r=\"4\" fill=\"" ck[kd] "\"/>";
-               # the label: the first of a few offsets where it overlaps no
-               # label placed before (a box of 5.5 px per character, 11 high)
-               wl = 5.5 * length(l[i]); lxp = x + 6;
-               if (lxp + wl > W - 4) lxp = x - 6 - wl;   # left of the dot at the right edge
-               for (tr = 0; tr < 15; tr++) {
-                   dy = (tr % 2 ? 1 : -1) * int((tr + 1) / 2) * 11;
-                   ty = y - 2 + dy; hit = 0;
-                   for (q = 1; q <= nb && !hit; q++)
-                       hit = lxp < bx1[q] && lxp + wl > bx0[q] && ty - 9 < by1[q] && ty + 2 > by0[q];
-                   if (!hit) break }
-               nb++; bx0[nb] = lxp; bx1[nb] = lxp + wl; by0[nb] = ty - 9; by1[nb] = ty + 2;
-               if (dy != 0)
-                   print "<line x1=\"" x "\" y1=\"" y "\" x2=\"" (lxp > x ? lxp : lxp + wl) "\" y2=\"" ty - 3 "\" stroke=\"#999\" stroke-width=\"0.5\"/>";
-               print "<text x=\"" lxp "\" y=\"" ty "\" font-size=\"10\" fill=\"" ck[kd] "\">" l[i] "</text>" }
-           print "</svg>" }' "$1" > "$2"
+awk -F'|' '
+# one panel: wall time (log x) against |error| in column c (log y), its top
+# edge at y offset oy (errors below 1e-3, 0 included, on the floor; nan
+# left out).  Labels take the first of 25 offsets where they
+# overlap no label of the panel (a box of 5.5 px per character, 11 high).
+function panel(c, oy, title,    i, k, x, y, lx, ly, y2, kd, wl, lxp, tr, dy, ty, hit, q, nb, v) {
+    y1 = oy + 30; y0 = oy + PH - 40;
+    print "<rect x=\"" x0 "\" y=\"" y1 "\" width=\"" x1 - x0 "\" height=\"" y0 - y1 "\" fill=\"none\" stroke=\"#000\"/>";
+    print "<text x=\"" (x0 + x1) / 2 "\" y=\"" y1 - 10 "\" font-size=\"13\" text-anchor=\"middle\">" title "</text>";
+    for (k = lt0; k <= lt1; k++) { x = x0 + (k - lt0) / (lt1 - lt0) * (x1 - x0);
+        print "<text x=\"" x "\" y=\"" y0 + 16 "\" font-size=\"12\" text-anchor=\"middle\">1e" k "</text>" }
+    for (k = le0; k <= le1; k++) { y = y0 - (k - le0) / (le1 - le0) * (y0 - y1);
+        print "<text x=\"" x0 - 6 "\" y=\"" y + 4 "\" font-size=\"12\" text-anchor=\"end\">1e" k "</text>" }
+    print "<text x=\"" (x0 + x1) / 2 "\" y=\"" y0 + 32 "\" font-size=\"12\" text-anchor=\"middle\">wall time (s)</text>";
+    print "<text x=\"24\" y=\"" (y0 + y1) / 2 "\" font-size=\"12\" text-anchor=\"middle\" transform=\"rotate(-90 24 " (y0 + y1) / 2 ")\">relative error</text>";
+    y2 = y0 - (log(0.02) / log(10) - le0) / (le1 - le0) * (y0 - y1);
+    print "<line x1=\"" x0 "\" y1=\"" y2 "\" x2=\"" x1 "\" y2=\"" y2 "\" stroke=\"#c00\" stroke-dasharray=\"4,3\"/>";
+    print "<text x=\"" x0 + 4 "\" y=\"" y2 + 12 "\" font-size=\"11\" fill=\"#c00\">2%</text>";
+    nb = 0;
+    for (i = 1; i <= n; i++) {
+        v = err[i, c]; if (v == "nan") continue;   # 0 (under the 3 digits): on the floor
+        v = v < 0 ? -v : v;
+        lx = log(t[i]) / log(10);
+        if (v < 1e-3) ly = le0; else ly = log(v) / log(10);
+        if (ly > le1) ly = le1;
+        x = x0 + (lx - lt0) / (lt1 - lt0) * (x1 - x0); y = y0 - (ly - le0) / (le1 - le0) * (y0 - y1);
+        kd = l[i] ~ /_qs/ ? "qs" : (l[i] ~ /float/ ? "float" : "dyn");
+        print "<circle cx=\"" x "\" cy=\"" y "\" r=\"4\" fill=\"" ck[kd] "\"/>";
+        wl = 5.5 * length(l[i]); lxp = x + 6;
+        if (lxp + wl > W - 4) lxp = x - 6 - wl;   # left of the dot at the right edge
+        for (tr = 0; tr < 25; tr++) {
+            dy = (tr % 2 ? 1 : -1) * int((tr + 1) / 2) * 11;
+            ty = y - 2 + dy; hit = ty < y1 + 11 || ty > y0 - 3;   # inside the frame
+            for (q = 1; q <= nb && !hit; q++)
+                hit = lxp < bx1[q] && lxp + wl > bx0[q] && ty - 9 < by1[q] && ty + 2 > by0[q];
+            if (!hit) break }
+        if (hit) { dy = 0; ty = y - 2 }   # no free place: beside the dot
+        nb++; bx0[nb] = lxp; bx1[nb] = lxp + wl; by0[nb] = ty - 9; by1[nb] = ty + 2;
+        if (dy != 0)
+            print "<line x1=\"" x "\" y1=\"" y "\" x2=\"" (lxp > x ? lxp : lxp + wl) "\" y2=\"" ty - 3 "\" stroke=\"#999\" stroke-width=\"0.5\"/>";
+        print "<text x=\"" lxp "\" y=\"" ty "\" font-size=\"10\" fill=\"" ck[kd] "\">" l[i] "</text>" }
+}
+/^$/ { stop = 1 }
+NR > 2 && !stop { for (f = 5; f <= 11; f++) gsub(/ /, "", $f); split($2, nm, " ");
+    gsub(/ /, "", $3);   # the reference itself and runs that did not finish are left out
+    if ($5 + 0 > 0 && $3 == "ok" && nm[1] != "ref") { n++; t[n] = $5; l[n] = nm[1]; err[n, 7] = $7; err[n, 9] = $9; err[n, 11] = $11 } }
+END { W = 640; PH = 400; H = 3 * PH + 40; x0 = 80; x1 = 600;
+      lt0 = 0; lt1 = 4; le0 = -3; le1 = 0;
+      ck["qs"] = "#1a7f37"; ck["float"] = "#c2560c"; ck["dyn"] = "#22a";
+      kn["qs"] = "quasi-static (FIRE)"; kn["float"] = "float (REAL=float)"; kn["dyn"] = "dynamic, double";
+      ky[1] = "dyn"; ky[2] = "float"; ky[3] = "qs";
+      print "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" W "\" height=\"" H "\">";
+      print "<rect x=\"0\" y=\"0\" width=\"" W "\" height=\"" H "\" fill=\"#fff\"/>";
+      for (j = 1; j <= 3; j++) {   # the legend, once, at the top
+          print "<circle cx=\"" x0 + 12 + 170 * (j - 1) "\" cy=\"16\" r=\"4\" fill=\"" ck[ky[j]] "\"/>";
+          print "<text x=\"" x0 + 20 + 170 * (j - 1) "\" y=\"20\" font-size=\"11\">" kn[ky[j]] "</text>" }
+      panel(7, 30, "(a) stress-strain curve, relative L2 over 0-30% strain");
+      panel(9, 30 + PH, "(b) threshold strain (first &lt;sin^2 phi&gt; &gt; 0.05), |relative error|");
+      panel(11, 30 + 2 * PH, "(c) stripe width at the centre at 15% strain, |relative error|");
+      print "</svg>" }' "$1" > "$2"
 }
 
 # PLOT_FROM=FILE: draw OUTDIR/speed_error.svg from the first study table in
