@@ -10,9 +10,9 @@
  *      back to the closed-form solver (director.c) when it is not
  *   -> S = lambda tr(E) I + 2 mu E - alpha (Q - Q0) + 2 eta sym(F^T Fdot)
  *   -> P = F S, f_a = -V0 P grad N_a, scatter-add.
- * It computes what the reference kernels of tet.c compute for the paper's
- * St Venant-Kirchhoff energy (tests/test_model.c hotloop_matches); the
- * J-based variant goes through the reference path in sim.c.
+ * It computes what the reference kernels of tet.c compute, for the paper's
+ * St Venant-Kirchhoff energy and for the J-based volume term (vol_mode = j:
+ * W = B/2 (J - 1)^2 + mu |dev E|^2; tests/test_model.c hotloop_matches).
  *
  * Layout (NOTES "Performance facts"): the per-tet reference data is copied
  * once into blocks of B = 16 tets, structure of arrays within a block
