@@ -16,8 +16,6 @@
 #include <math.h>
 #include <string.h>
 
-#define M_PI_VALUE 3.14159265358979323846
-
 static int group_bit(const lce_mesh *m, const char *name, uint32_t *bit)
 {
     int g = lce_mesh_group_find(m, name);
@@ -146,7 +144,7 @@ int lce_drive_setup(lce_world *w, lce_diag *d)
         w->disk_center[1] = cy;
         w->disk_thick = zmax - zmin;
         w->gauge0 = r0;
-        w->area0 = 2.0 * M_PI_VALUE * r0 * (zmax - zmin);
+        w->area0 = 2.0 * LCE_PI * r0 * (zmax - zmin);
     }
     return LCE_OK;
 }

@@ -29,7 +29,7 @@
 
 static void homog_mat(const lce_params *p, lce_mat *m, double n0[3])
 {
-    double a = p->angle_deg * 3.14159265358979323846 / 180.0;
+    double a = p->angle_deg * LCE_PI / 180.0;
     n0[0] = cos(a);
     n0[1] = sin(a);
     n0[2] = 0.0;
@@ -251,7 +251,7 @@ int lce_homog_sweep(const lce_params *p, double emax, double de,
         c = fabs(nl[0] * n0[0] + nl[1] * n0[1] + nl[2] * n0[2]);
         out[k].strain = e;
         out[k].stress = Pxx;
-        out[k].phi_deg = acos(c > 1.0 ? 1.0 : c) * 180.0 / 3.14159265358979323846;
+        out[k].phi_deg = acos(c > 1.0 ? 1.0 : c) * 180.0 / LCE_PI;
         memcpy(out[k].F, F, sizeof F);
         memcpy(out[k].n, n, sizeof out[k].n);
     }

@@ -32,7 +32,6 @@
 /* Steps between blow-up checks of the full energy balance and snapshots of
  * the last good state. */
 #define CHECK_EVERY 64
-#define M_PI_VALUE 3.14159265358979323846
 
 static void world_mat(const lce_world *w, lce_mat *m)
 {
@@ -538,7 +537,7 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     w->qs_cuts = 0;
     w->area0 = 0.0;
     w->gauge0 = 0.0;
-    a = p->angle_deg * M_PI_VALUE / 180.0;
+    a = p->angle_deg * LCE_PI / 180.0;
     w->n0[0] = cos(a);
     w->n0[1] = sin(a);
     w->n0[2] = 0.0;

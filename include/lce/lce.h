@@ -13,6 +13,9 @@
 #include <stdint.h>
 #include "lce/config.h"
 
+/* pi (C99's math.h has no M_PI). */
+#define LCE_PI 3.14159265358979323846
+
 /* Floating-point type of the hot simulation state (positions, velocities,
  * forces, element kernels).  `make REAL=float` switches it; files on disk
  * always hold doubles. */
