@@ -39,6 +39,7 @@
  * (make OMP=1), and are summed in range order: the same bits either way.
  */
 #include "lce/hotloop.h"
+#include "lce/anp.h"
 #include "lce/director.h"
 
 #include <float.h>
@@ -74,6 +75,12 @@ typedef char hot_idx_rows_match_sim_h[(sizeof(((lce_world *)0)->hot_idx) ==
                                            HI_ROWS)
                                           ? 1
                                           : -1];
+
+/* Block b's reference rows and index rows (read-only views). */
+#define BLOCK_REF(w, b) \
+    ((const lce_real(*)[B])((w)->hot_ref + (size_t)(b) * B * HR_ROWS))
+#define BLOCK_IDX(w, b) \
+    ((const int32_t(*)[B])((w)->hot_idx + (size_t)(b) * B * HI_ROWS))
 
 #if defined(LCE_OMP_SIMD)
 #define LANES _Pragma("omp simd")
@@ -189,6 +196,7 @@ int32_t lce_hotloop_prepare(lce_world *w)
 typedef struct kconst {
     R lam, mu2, eta2;     /* Lame lambda, 2 mu, 2 eta */
     R bulk;               /* bulk modulus (J-based volume term) */
+    R bulk4;              /* B / 4 (element = anp: pbar = B/4 sum theta_a) */
     R ca;                 /* M: coefficient of V E   (3 S alpha / 2) */
     R cbn[6];             /* M: V (9 S^2 beta / 2) n0 n0, packed 00 11 22 01 02 12 */
     R cf;                 /* M: coefficient of w n_q n_q (9 S^2 / 2) */
@@ -224,9 +232,9 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
                          int l, int32_t t, int nem, int relax, int frank,
                          int vf, int closed, lanes_out *lo, lanes_acc *acc)
 {
-    /* vf: bit 0 viscous stress, bit 1 the J-based volume term (both
-     * constants at every call site) */
-    const int visc = vf & 1, volj = vf & 2;
+    /* vf: bit 0 viscous stress, bit 1 the J-based volume term, bit 2 the
+     * averaged nodal pressure (all constants at every call site) */
+    const int visc = vf & 1, volj = vf & 2, anp = vf & 4;
     const lce_coord *restrict x = w->x, *restrict y = w->y, *restrict z = w->z;
     const int32_t i0 = idx[HI_NODE + 0][l], i1 = idx[HI_NODE + 1][l],
                   i2 = idx[HI_NODE + 2][l], i3 = idx[HI_NODE + 3][l];
@@ -265,35 +273,58 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
     E02 = (R)0.5 * (F0 * F2 + F3 * F5 + F6 * F8);
     E12 = (R)0.5 * (F1 * F2 + F4 * F5 + F7 * F8);
     tr = E00 + E11 + E22;
-    if (volj) {
-        /* W = B/2 (J-1)^2 + mu |dev E|^2, S = B (J-1) J C^-1 + 2 mu dev E,
-         * with J C^-1 = adj(C) / J (C = 2E + I, det C = J^2) */
-        const R C00 = 2 * E00 + 1, C11 = 2 * E11 + 1, C22 = 2 * E22 + 1;
-        const R C01 = 2 * E01, C02 = 2 * E02, C12 = 2 * E12;
-        const R fJ = J != 0 ? k->bulk * (J - 1) / J : 0;
+    {
+        /* The elastic stress.  j: W = B/2 (J-1)^2 + mu |dev E|^2, S = B (J-1)
+         * J C^-1 + 2 mu dev E, with J C^-1 = adj(C) / J (C = 2E + I, det C =
+         * J^2).  svk: S = lambda tr E I + 2 mu E.  element = anp (anp.h):
+         * the deviatoric part per tet and the patch pressure pbar = B/4
+         * (theta_0 + .. + theta_3) that the first pass left in
+         * w->anp_theta: S = pbar dtheta/dE + 2 mu dev E, dtheta/dE = J C^-1
+         * (j) or I (svk), and the volumetric energy is the nodes'. */
         const R t3 = tr / 3;
         const R d00 = E00 - t3, d11 = E11 - t3, d22 = E22 - t3;
-        S00 = fJ * (C11 * C22 - C12 * C12) + k->mu2 * d00;
-        S11 = fJ * (C00 * C22 - C02 * C02) + k->mu2 * d11;
-        S22 = fJ * (C00 * C11 - C01 * C01) + k->mu2 * d22;
-        S01 = fJ * (C02 * C12 - C01 * C22) + k->mu2 * E01;
-        S02 = fJ * (C01 * C12 - C02 * C11) + k->mu2 * E02;
-        S12 = fJ * (C01 * C02 - C00 * C12) + k->mu2 * E12;
-        e = (double)(V * ((R)0.5 * k->bulk * (J - 1) * (J - 1) +
-                          (R)0.5 * k->mu2 *
-                              (d00 * d00 + d11 * d11 + d22 * d22 +
-                               2 * (E01 * E01 + E02 * E02 + E12 * E12))));
-    } else {
-        S00 = k->lam * tr + k->mu2 * E00;
-        S11 = k->lam * tr + k->mu2 * E11;
-        S22 = k->lam * tr + k->mu2 * E22;
-        S01 = k->mu2 * E01;
-        S02 = k->mu2 * E02;
-        S12 = k->mu2 * E12;
-        e = (double)(V * ((R)0.5 * k->lam * tr * tr +
-                          (R)0.5 * k->mu2 *
-                              (E00 * E00 + E11 * E11 + E22 * E22 +
-                               2 * (E01 * E01 + E02 * E02 + E12 * E12))));
+        const R dev2 = d00 * d00 + d11 * d11 + d22 * d22 +
+                       2 * (E01 * E01 + E02 * E02 + E12 * E12);
+        R pb = 0;
+        if (anp) {
+            const lce_real *restrict th = w->anp_theta;
+            pb = k->bulk4 * (th[i0] + th[i1] + th[i2] + th[i3]);
+        }
+        if (volj) {
+            const R C00 = 2 * E00 + 1, C11 = 2 * E11 + 1, C22 = 2 * E22 + 1;
+            const R C01 = 2 * E01, C02 = 2 * E02, C12 = 2 * E12;
+            const R fJ = J != 0 ? (anp ? pb : k->bulk * (J - 1)) / J : 0;
+            S00 = fJ * (C11 * C22 - C12 * C12) + k->mu2 * d00;
+            S11 = fJ * (C00 * C22 - C02 * C02) + k->mu2 * d11;
+            S22 = fJ * (C00 * C11 - C01 * C01) + k->mu2 * d22;
+            S01 = fJ * (C02 * C12 - C01 * C22) + k->mu2 * E01;
+            S02 = fJ * (C01 * C12 - C02 * C11) + k->mu2 * E02;
+            S12 = fJ * (C01 * C02 - C00 * C12) + k->mu2 * E12;
+        } else if (anp) {
+            S00 = pb + k->mu2 * d00;
+            S11 = pb + k->mu2 * d11;
+            S22 = pb + k->mu2 * d22;
+            S01 = k->mu2 * E01;
+            S02 = k->mu2 * E02;
+            S12 = k->mu2 * E12;
+        } else {
+            S00 = k->lam * tr + k->mu2 * E00;
+            S11 = k->lam * tr + k->mu2 * E11;
+            S22 = k->lam * tr + k->mu2 * E22;
+            S01 = k->mu2 * E01;
+            S02 = k->mu2 * E02;
+            S12 = k->mu2 * E12;
+        }
+        if (anp)
+            e = (double)(V * ((R)0.5 * k->mu2 * dev2));
+        else if (volj)
+            e = (double)(V * ((R)0.5 * k->bulk * (J - 1) * (J - 1) +
+                              (R)0.5 * k->mu2 * dev2));
+        else
+            e = (double)(V * ((R)0.5 * k->lam * tr * tr +
+                              (R)0.5 * k->mu2 *
+                                  (E00 * E00 + E11 * E11 + E22 * E22 +
+                                   2 * (E01 * E01 + E02 * E02 + E12 * E12))));
     }
     if (nem) {
         /* through restrict pointers: gcc's AVX2 copy cannot gather from
@@ -671,10 +702,8 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
     for (b = b0; b < b1; b++) {
         const int32_t t0 = b * B;
         const int nl = nt - t0 < B ? (int)(nt - t0) : B;
-        const lce_real(*ref)[B] =
-            (const lce_real(*)[B])(w->hot_ref + (size_t)b * B * HR_ROWS);
-        const int32_t(*idx)[B] =
-            (const int32_t(*)[B])(w->hot_idx + (size_t)b * B * HI_ROWS);
+        const lce_real(*ref)[B] = BLOCK_REF(w, b);
+        const int32_t(*idx)[B] = BLOCK_IDX(w, b);
         if (b + PREFETCH_AHEAD < b1)
             prefetch_block(w, b + PREFETCH_AHEAD);
         if (gpf && b + 1 < b1)
@@ -715,10 +744,44 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
     }
 }
 
-/* Partition r of the pass: its blocks into its own accumulator and sums.
- * One copy of the block loop per combination of the switches (vf: bit 0
- * viscous, bit 1 J-based volume term). */
-HOT_CLONES
+/* The block loop for one combination of the switches (vf: bit 0 viscous,
+ * bit 1 J-based volume term, bit 2 averaged nodal pressure; nem, relax,
+ * frank): one function per vf, each with its four director variants.  (In
+ * one function the 32 inlined copies were past what gcc vectorises: the
+ * lane loop went scalar, 2.6x slower.) */
+#define LCE_PASS_FN(v)                                                       \
+    HOT_CLONES static void pass_vf##v(lce_world *w, const kconst *k,         \
+                                      int32_t b0, int32_t b1,                \
+                                      lce_real (*restrict fa)[4],            \
+                                      lanes_acc *acc, int32_t *bad, int nem, \
+                                      int relax, int frank, int gpf)         \
+    {                                                                        \
+        if (!nem)                                                            \
+            pass_blocks(w, k, b0, b1, fa, acc, bad, 0, 0, 0, v, gpf);        \
+        else if (!relax)                                                     \
+            pass_blocks(w, k, b0, b1, fa, acc, bad, 1, 0, 0, v, gpf);        \
+        else if (!frank)                                                     \
+            pass_blocks(w, k, b0, b1, fa, acc, bad, 1, 1, 0, v, gpf);        \
+        else                                                                 \
+            pass_blocks(w, k, b0, b1, fa, acc, bad, 1, 1, 1, v, gpf);        \
+    }
+LCE_PASS_FN(0)
+LCE_PASS_FN(1)
+LCE_PASS_FN(2)
+LCE_PASS_FN(3)
+LCE_PASS_FN(4)
+LCE_PASS_FN(5)
+LCE_PASS_FN(6)
+LCE_PASS_FN(7)
+#undef LCE_PASS_FN
+
+typedef void (*pass_fn)(lce_world *, const kconst *, int32_t, int32_t,
+                        lce_real (*restrict)[4], lanes_acc *, int32_t *, int,
+                        int, int, int);
+static const pass_fn pass_by_vf[8] = {pass_vf0, pass_vf1, pass_vf2, pass_vf3,
+                                      pass_vf4, pass_vf5, pass_vf6, pass_vf7};
+
+/* Partition r of the pass: its blocks into its own accumulator and sums. */
 static void pass_part(lce_world *w, const kconst *k, int32_t r, int nem,
                       int relax, int frank, int vf, int gpf, lanes_acc *acc,
                       int32_t *bad)
@@ -739,24 +802,88 @@ static void pass_part(lce_world *w, const kconst *k, int32_t r, int nem,
     *bad = -1;
     for (i = 0; i < w->n_nodes; i++)
         fa[i][0] = fa[i][1] = fa[i][2] = fa[i][3] = 0;
-#define LCE_PASS_VF(nm, rx, fr)                                              \
-    do {                                                                     \
-        switch (vf) {                                                        \
-        case 0: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 0, gpf); break; \
-        case 1: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 1, gpf); break; \
-        case 2: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 2, gpf); break; \
-        default: pass_blocks(w, k, b0, b1, fa, acc, bad, nm, rx, fr, 3, gpf); break; \
-        }                                                                    \
-    } while (0)
-    if (!nem)
-        LCE_PASS_VF(0, 0, 0);
-    else if (!relax)
-        LCE_PASS_VF(1, 0, 0);
-    else if (!frank)
-        LCE_PASS_VF(1, 1, 0);
+    pass_by_vf[vf & 7](w, k, b0, b1, fa, acc, bad, nem, relax, frank, gpf);
+}
+
+/* element = anp, the first pass (anp.h): each tet's V/4 theta, theta = J - 1
+ * (j) or tr E (svk), scatter-added into the 4th column of partition r's
+ * accumulator (which pass_part zeroes again afterwards).  For j,
+ * V (J - 1) / 4 = det(Ds) / 24 - V / 4 needs no Dm^-1: only the node
+ * positions and V are read. */
+HOT_INLINE void anp_lane(const lce_world *w, const lce_real (*ref)[B],
+                         const int32_t (*idx)[B], int l, int volj, R q[B])
+{
+    const lce_coord *restrict x = w->x, *restrict y = w->y, *restrict z = w->z;
+    const int32_t i0 = idx[HI_NODE + 0][l], i1 = idx[HI_NODE + 1][l],
+                  i2 = idx[HI_NODE + 2][l], i3 = idx[HI_NODE + 3][l];
+    const R V = ref[HR_V][l];
+    const R a0 = (R)(x[i1] - x[i0]), a1 = (R)(x[i2] - x[i0]), a2 = (R)(x[i3] - x[i0]);
+    const R b0 = (R)(y[i1] - y[i0]), b1 = (R)(y[i2] - y[i0]), b2 = (R)(y[i3] - y[i0]);
+    const R c0 = (R)(z[i1] - z[i0]), c1 = (R)(z[i2] - z[i0]), c2 = (R)(z[i3] - z[i0]);
+    if (volj) {
+        /* det Ds, Ds = [a b c] rows x y z, columns the three edges */
+        const R dS = a0 * (b1 * c2 - b2 * c1) - a1 * (b0 * c2 - b2 * c0) +
+                     a2 * (b0 * c1 - b1 * c0);
+        q[l] = dS * (R)(1.0 / 24.0) - (R)0.25 * V;
+    } else {
+        const R g0 = ref[HR_G + 0][l], g1 = ref[HR_G + 1][l],
+                g2 = ref[HR_G + 2][l], g3 = ref[HR_G + 3][l],
+                g4 = ref[HR_G + 4][l], g5 = ref[HR_G + 5][l],
+                g6 = ref[HR_G + 6][l], g7 = ref[HR_G + 7][l],
+                g8 = ref[HR_G + 8][l];
+        const R F0 = a0 * g0 + a1 * g3 + a2 * g6, F1 = a0 * g1 + a1 * g4 + a2 * g7,
+                F2 = a0 * g2 + a1 * g5 + a2 * g8, F3 = b0 * g0 + b1 * g3 + b2 * g6,
+                F4 = b0 * g1 + b1 * g4 + b2 * g7, F5 = b0 * g2 + b1 * g5 + b2 * g8,
+                F6 = c0 * g0 + c1 * g3 + c2 * g6, F7 = c0 * g1 + c1 * g4 + c2 * g7,
+                F8 = c0 * g2 + c1 * g5 + c2 * g8;
+        /* tr E = (|F|^2 - 3) / 2 */
+        q[l] = (R)0.125 * V *
+               ((F0 * F0 + F1 * F1 + F2 * F2 - 1) + (F3 * F3 + F4 * F4 + F5 * F5 - 1) +
+                (F6 * F6 + F7 * F7 + F8 * F8 - 1));
+    }
+}
+
+HOT_INLINE void anp_blocks(lce_world *w, int32_t b0, int32_t b1,
+                           lce_real (*restrict fa)[4], int volj)
+{
+    const int32_t nt = w->n_tets;
+    R q[B];
+    int32_t b;
+    int l;
+    for (b = b0; b < b1; b++) {
+        const int32_t t0 = b * B;
+        const int nl = nt - t0 < B ? (int)(nt - t0) : B;
+        const lce_real(*ref)[B] = BLOCK_REF(w, b);
+        const int32_t(*idx)[B] = BLOCK_IDX(w, b);
+        if (nl == B) {
+            LANES
+            for (l = 0; l < B; l++)
+                anp_lane(w, ref, idx, l, volj, q);
+        } else {
+            for (l = 0; l < nl; l++)
+                anp_lane(w, ref, idx, l, volj, q);
+        }
+        for (l = 0; l < nl; l++) {
+            fa[idx[HI_NODE + 0][l]][3] += q[l];
+            fa[idx[HI_NODE + 1][l]][3] += q[l];
+            fa[idx[HI_NODE + 2][l]][3] += q[l];
+            fa[idx[HI_NODE + 3][l]][3] += q[l];
+        }
+    }
+}
+
+HOT_CLONES
+static void anp_part(lce_world *w, int32_t r, int volj)
+{
+    const int32_t b0 = w->hot_part_block[r], b1 = w->hot_part_block[r + 1];
+    lce_real(*fa)[4] = r == 0 ? w->hot_f : w->hot_fp[r - 1];
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++)
+        fa[i][3] = 0;
+    if (volj)
+        anp_blocks(w, b0, b1, fa, 1);
     else
-        LCE_PASS_VF(1, 1, 1);
-#undef LCE_PASS_VF
+        anp_blocks(w, b0, b1, fa, 0);
 }
 
 #if defined(_OPENMP)
@@ -789,7 +916,7 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     int l, r, gpf;
     const int nem = c->nematic != 0, relax = nem && c->relax,
               frank = relax && c->frank, visc = c->visc != 0,
-              vf = visc | (c->volj ? 2 : 0);
+              vf = visc | (c->volj ? 2 : 0) | (c->anp ? 4 : 0);
     if (w->hot_mesh != w->mesh || w->hot_tets != w->n_tets ||
         w->hot_want != w->p.threads)
         lce_hotloop_prepare(w);
@@ -797,6 +924,7 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
     gpf = gather_prefetch_mode(w);
     k.lam = (R)c->lambda;
     k.bulk = (R)c->bulk;
+    k.bulk4 = (R)(0.25 * c->bulk);
     k.mu2 = (R)(2.0 * c->mu);
     k.eta2 = (R)(2.0 * c->eta);
     k.ca = (R)(1.5 * c->S * c->alpha);
@@ -818,6 +946,23 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
         w->nx[LCE_MAX_TETS + g] = w->nx[w->ghost_src[g]];
         w->ny[LCE_MAX_TETS + g] = w->ny[w->ghost_src[g]];
         w->nz[LCE_MAX_TETS + g] = w->nz[w->ghost_src[g]];
+    }
+    if (c->anp) {
+        /* the first pass: each partition's sums of V/4 theta, then the
+         * nodal theta_a, summed in partition order (anp.h) */
+        const int volj = c->volj != 0;
+        PARTS_PARALLEL
+        for (r = 0; r < np; r++)
+            anp_part(w, r, volj);
+        NODES_PARALLEL
+        for (i = 0; i < w->n_nodes; i++) {
+            lce_real s = w->hot_f[i][3];
+            int q;
+            for (q = 1; q < np; q++)
+                s += w->hot_fp[q - 1][i][3];
+            w->anp_theta[i] = (lce_real)((double)s / w->anp_vol[i]);
+        }
+        e_pot = lce_anp_energy(w);
     }
     PARTS_PARALLEL
     for (r = 0; r < np; r++)
@@ -932,10 +1077,8 @@ static void skeleton_pass(lce_world *w)
     for (b = 0; b < nblk; b++) {
         const int32_t t0 = b * B;
         const int nl = nt - t0 < B ? (int)(nt - t0) : B;
-        const lce_real(*ref)[B] =
-            (const lce_real(*)[B])(w->hot_ref + (size_t)b * B * HR_ROWS);
-        const int32_t(*idx)[B] =
-            (const int32_t(*)[B])(w->hot_idx + (size_t)b * B * HI_ROWS);
+        const lce_real(*ref)[B] = BLOCK_REF(w, b);
+        const int32_t(*idx)[B] = BLOCK_IDX(w, b);
         if (b + PREFETCH_AHEAD < nblk)
             prefetch_block(w, b + PREFETCH_AHEAD);
         if (gpf && b + 1 < nblk)
@@ -990,15 +1133,27 @@ enum {
     FL_GAIN = 56,     /* r 6, n.o 5, d 3, M d 15, d.r 5, |d|^2 5, d.M d
                          5, gain 4, its test 2, sums 6 */
     FL_VISC = 132,    /* L 54, Edot 51, stress 12, dissipation 15 */
-    FL_FORCE = 117    /* P = F S 45, -V grad N 9, f 45, f0 6, 12 adds */
+    FL_FORCE = 117,   /* P = F S 45, -V grad N 9, f 45, f0 6, 12 adds */
+    /* element = anp, replacing FL_SVK / FL_VOLJ: the first pass (9
+     * differences, then det Ds 14 and q 3 for j, F 45 and q 21 for svk)
+     * and the element pass's pbar 5, dev E 4, S 9 (svk) or 36 + fJ 1 (j),
+     * energy 13 */
+    FL_ANP_J = 9 + 17 + 5 + 4 + 9 + 37 + 13,
+    FL_ANP_SVK = 9 + 66 + 5 + 4 + 9 + 13
 };
 
 void lce_hotloop_cost(const lce_hotloop_ctx *c, double *flops, double *bytes)
 {
     const int nem = c->nematic != 0, relax = nem && c->relax,
               frank = relax && c->frank;
-    double f = FL_F + FL_E + (c->volj ? FL_VOLJ : FL_SVK) + FL_FORCE;
+    double f = FL_F + FL_E + FL_FORCE +
+               (c->anp ? (c->volj ? FL_ANP_J : FL_ANP_SVK)
+                       : (c->volj ? FL_VOLJ : FL_SVK));
     double b = (double)(HR_ROWS * sizeof(lce_real) + HI_ROWS * sizeof(int32_t));
+    if (c->anp) /* the first pass streams V and the indices again (and
+                   Dm^-1 for svk) */
+        b += (double)((c->volj ? 1 : 10) * sizeof(lce_real) +
+                      4 * sizeof(int32_t));
     if (nem) {
         f += FL_NEM;
         b += 3.0 * sizeof(lce_real);

@@ -11,6 +11,7 @@ void lce_params_default(lce_params *p)
     p->mu = 5.7e5;            /* paper */
     p->bulk = 2.8e7;          /* paper */
     p->vol_mode = LCE_VOL_SVK;
+    p->element = LCE_ELEMENT_PLAIN; /* paper; src/README.md section 2b */
     p->rho = 1000.0;          /* not in the paper: a typical elastomer */
     p->mass_scale = 1.0;
     p->S = 1.0;               /* not in the paper; thresholds grow with S */

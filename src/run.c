@@ -271,6 +271,8 @@ static int write_summary(const char *dir, const lce_scene *s,
     }
     fprintf(f, "nodes: %ld\n", (long)w->n_nodes);
     fprintf(f, "tets: %ld\n", (long)w->n_tets);
+    fprintf(f, "element: %s\n",
+            s->p.element == LCE_ELEMENT_ANP ? "anp" : "plain");
     fprintf(f, "final_strain: %.6g\n", r->strain);
     fprintf(f, "steps: %lld\n", (long long)r->steps);
     fprintf(f, "cpu_time_s: %.3f\n", r->cpu_s);

@@ -19,6 +19,7 @@
  * section 7).
  */
 #include "lce/sim.h"
+#include "lce/anp.h"
 #include "lce/director.h"
 #include "lce/drive.h"
 #include "lce/hotloop.h"
@@ -36,6 +37,18 @@
 static void world_mat(const lce_world *w, lce_mat *m)
 {
     lce_mat_init(m, &w->p, w->n0);
+}
+
+/* Elastic energy density (J/m^3) and stress (Pa) of tet t: the plain
+ * element's eq. 1, or with element = anp its deviatoric part and the
+ * stress of the patch pressure (the volumetric energy is then the nodes':
+ * lce_anp_energy, from w->anp_theta as the last lce_anp_update left it). */
+static double tet_elastic(const lce_world *w, const lce_mat *m, int32_t t,
+                          const double F[9], const double E[9], double Spk[9])
+{
+    if (w->p.element == LCE_ELEMENT_ANP)
+        return lce_tet_elastic_dev(m, F, E, lce_anp_tet_pressure(w, t), Spk);
+    return lce_tet_elastic(m, F, E, Spk);
 }
 
 /* Gathers the current positions (and velocities) of tet t's vertices. */
@@ -190,6 +203,7 @@ static int hot_ctx(const lce_world *w, int flags, lce_hotloop_ctx *c)
     c->visc = visc;
     c->volj = elastic && w->p.vol_mode == LCE_VOL_J;
     c->bulk = elastic ? w->p.bulk : 0.0;
+    c->anp = elastic && w->p.element == LCE_ELEMENT_ANP;
     return 1;
 }
 
@@ -243,6 +257,8 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
     o->bad = -1;
     for (i = 0; i < w->n_nodes; i++)
         w->fx[i] = w->fy[i] = w->fz[i] = 0;
+    if ((flags & PASS_ELASTIC) && w->p.element == LCE_ELEMENT_ANP)
+        o->e_pot += lce_anp_update(w);
     for (t = 0; t < w->n_tets; t++) {
         double xa[4][3], va[4][3], dm[9], F[9], E[9], Spk[9], f[4][3], J;
         double V = (double)w->vol0[t];
@@ -257,7 +273,7 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
             o->bad = t;
         lce_tet_green(F, E);
         if (flags & PASS_ELASTIC)
-            o->e_pot += V * lce_tet_elastic(&m, F, E, Spk);
+            o->e_pot += V * tet_elastic(w, &m, t, F, E, Spk);
         else
             memset(Spk, 0, sizeof Spk);
         if (nem) {
@@ -581,6 +597,7 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
             w->ny[t] = (lce_real)w->n0[1];
             w->nz[t] = (lce_real)w->n0[2];
         }
+        lce_anp_setup(w);
         rc = lce_drive_setup(w, d);
         if (rc)
             return rc;
@@ -856,19 +873,21 @@ int32_t lce_world_static_forces(lce_world *w, double *e_pot, double *max_dn)
 
 void lce_world_restore(lce_world *w) { restore(w); }
 
-double lce_world_energy(const lce_world *w)
+double lce_world_energy(lce_world *w)
 {
     lce_mat m;
     double e = 0.0;
     int32_t t;
     world_mat(w, &m);
+    if (w->p.element == LCE_ELEMENT_ANP)
+        e = lce_anp_update(w);
     for (t = 0; t < w->n_tets; t++) {
         double xa[4][3], dm[9], F[9], E[9], Spk[9], n[3];
         gather(w, t, xa, NULL);
         tet_dminv(w, t, dm);
         lce_tet_deformation(xa, dm, F);
         lce_tet_green(F, E);
-        e += (double)w->vol0[t] * lce_tet_elastic(&m, F, E, Spk);
+        e += (double)w->vol0[t] * tet_elastic(w, &m, t, F, E, Spk);
         if (w->p.nematic) {
             tet_n(w, t, n);
             e += (double)w->vol0[t] * lce_tet_nematic(&m, E, n, Spk);
@@ -945,7 +964,7 @@ void lce_world_tet_fields(const lce_world *w, int32_t t, lce_tet_fields *f)
     lce_tet_green(f->F, f->E);
     f->J = lce_mat3_det(f->F);
     tet_n(w, t, f->n_body);
-    lce_tet_elastic(&m, f->F, f->E, f->Spk);
+    tet_elastic(w, &m, t, f->F, f->E, f->Spk);
     if (w->p.nematic)
         lce_tet_nematic(&m, f->E, f->n_body, f->Spk);
     /* sigma = F S F^T / J */
@@ -992,7 +1011,7 @@ void lce_world_observe(const lce_world *w, lce_obs *o)
         J = lce_mat3_det(F);
         if (J < o->min_detF)
             o->min_detF = J;
-        o->e_elastic += V * lce_tet_elastic(&m, F, E, Spk);
+        o->e_elastic += V * tet_elastic(w, &m, t, F, E, Spk);
         if (w->p.nematic) {
             tet_n(w, t, n);
             o->e_nematic += V * lce_tet_nematic(&m, E, n, Spk);
@@ -1022,6 +1041,8 @@ void lce_world_observe(const lce_world *w, lce_obs *o)
         if (v2 > vmax)
             vmax = v2;
     }
+    if (w->p.element == LCE_ELEMENT_ANP)
+        o->e_elastic += lce_anp_energy(w);
     o->step = w->step;
     o->t = w->t;
     o->strain = lce_world_strain(w);

@@ -149,6 +149,42 @@ double lce_tet_elastic(const lce_mat *m, const double F[9], const double E[9],
     return 0.5 * m->lambda * tr * tr + m->mu * ee;
 }
 
+double lce_tet_theta(const lce_mat *m, const double F[9], const double E[9])
+{
+    return m->vol_mode == LCE_VOL_J ? lce_mat3_det(F) - 1.0
+                                    : E[0] + E[4] + E[8];
+}
+
+/* The split of eq. 1 into deviatoric and volumetric parts that the
+ * averaged-nodal-pressure element needs (Bonet & Burton 1998, eq. 10 with
+ * the volumetric variable theta): the deviatoric energy stays per tet, the
+ * volumetric energy's pressure comes from the caller. */
+double lce_tet_elastic_dev(const lce_mat *m, const double F[9],
+                           const double E[9], double p, double Se[9])
+{
+    double tr = E[0] + E[4] + E[8], dd = 0.0;
+    int i;
+    if (m->vol_mode == LCE_VOL_J) {
+        /* dJ/dE = J C^-1 = adj(C) / J */
+        double J = lce_mat3_det(F), C[9], Ci[9];
+        for (i = 0; i < 9; i++)
+            C[i] = 2.0 * E[i] + ((i % 4) == 0 ? 1.0 : 0.0);
+        mat3_inverse(C, J * J, Ci);
+        for (i = 0; i < 9; i++) {
+            double dev = E[i] - ((i % 4) == 0 ? tr / 3.0 : 0.0);
+            dd += dev * dev;
+            Se[i] = p * J * Ci[i] + 2.0 * m->mu * dev;
+        }
+    } else {
+        for (i = 0; i < 9; i++) {
+            double dev = E[i] - ((i % 4) == 0 ? tr / 3.0 : 0.0);
+            dd += dev * dev;
+            Se[i] = ((i % 4) == 0 ? p : 0.0) + 2.0 * m->mu * dev;
+        }
+    }
+    return m->mu * dd;
+}
+
 /* Eq. 2, local terms, per unit reference volume:
  *   -alpha E:(Q - Q0) + beta |Q - Q0|^2;  dW/dE = -alpha (Q - Q0). */
 double lce_tet_nematic(const lce_mat *m, const double E[9], const double n[3],

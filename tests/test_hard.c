@@ -58,7 +58,7 @@ static void put64(unsigned char *p, uint64_t v)
 /* Offset of the int64 step count in a checkpoint: the 64-byte header, the
  * 36 parameters and the world's first 8 scalars (t, dt, 6 energies and
  * powers; src/checkpoint.c); relax_unconverged follows it. */
-#define CK_STEP (64 + 8 * 36 + 8 * 8)
+#define CK_STEP (64 + 8 * (size_t)lce_checkpoint_param_count() + 8 * 8)
 
 /* Recomputes both CRCs of an n-byte checkpoint image. */
 static void fix_crcs(unsigned char *b, size_t n)
@@ -237,7 +237,8 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(lce_world_step(wa, 40, &hd) == LCE_OK);
     ENSURE(lce_checkpoint_write_buffer(wa, NULL, NULL, ck, sizeof ck, &n,
                                        &hd) == LCE_OK);
-    ENSURE(n == 64 + 8 * 36 + 8 * 11 + 72 * 30 + 24 * 48 + 4);
+    ENSURE(n == 64 + 8 * (size_t)lce_checkpoint_param_count() + 8 * 11 +
+                    72 * 30 + 24 * 48 + 4);
     ENSURE(lce_world_init(wb, hm, &p, &hd) == LCE_OK);
     ENSURE(lce_world_step(wb, 7, &hd) == LCE_OK);
     h = world_hash(wb);
@@ -287,7 +288,7 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(refused(n, LCE_ERR_FORMAT, "reserved header byte 44", h));
     /* a NaN position with correct checksums */
     memcpy(ck2, ck, n);
-    memset(ck2 + 64 + 8 * 36 + 8 * 11 + 8 * 3, 0xFF, 8);
+    memset(ck2 + 64 + 8 * (size_t)lce_checkpoint_param_count() + 8 * 11 + 8 * 3, 0xFF, 8);
     fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_CORRUPT, "non-finite state value (entry 3",
                    h));

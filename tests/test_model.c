@@ -178,11 +178,26 @@ static void test_stress_is_energy_derivative(void)
 
 /* ---- world-level tests ------------------------------------------------ */
 
+/* The element formulation the tests below run with: the paper's plain
+ * tet, or, in the *_anp variants registered at the end, the averaged nodal
+ * pressure (element = anp, src/anp.c), which must pass the same checks. */
+static int test_element = LCE_ELEMENT_PLAIN;
+
 static void params_free(lce_params *p)
 {
     lce_params_default(p);
     p->load = LCE_LOAD_NONE;
+    p->element = test_element;
 }
+
+/* test_NAME_anp: test_NAME with element = anp. */
+#define ANP_VARIANT(name)                                                  \
+    static void test_##name##_anp(void)                                    \
+    {                                                                      \
+        test_element = LCE_ELEMENT_ANP;                                    \
+        test_##name();                                                     \
+        test_element = LCE_ELEMENT_PLAIN;                                  \
+    }
 
 /* Patch test: any homogeneous deformation of an unstructured mesh gives the
  * exact uniform stress (every element) and zero force on interior nodes. */
@@ -1169,6 +1184,18 @@ static void test_qs_refuses(void)
         ENSURE(world.x[i] == x0[i]);
 }
 
+ANP_VARIANT(patch)
+ANP_VARIANT(rigid_rotation)
+ANP_VARIANT(forces_gradient)
+ANP_VARIANT(energy_conservation)
+ANP_VARIANT(energy_relaxed_bounded)
+ANP_VARIANT(momentum)
+ANP_VARIANT(cfl)
+ANP_VARIANT(hotloop_matches)
+ANP_VARIANT(hotloop_threads)
+ANP_VARIANT(fe_matches_homog)
+ANP_VARIANT(qs_matches_homog)
+
 const lce_test_case lce_suite_model[] = {
     {"director_bruteforce", test_director_bruteforce},
     {"director_degenerate", test_director_degenerate},
@@ -1193,4 +1220,15 @@ const lce_test_case lce_suite_model[] = {
     {"qs_matches_homog", test_qs_matches_homog},
     {"qs_matches_dynamic", test_qs_matches_dynamic},
     {"qs_refuses", test_qs_refuses},
+    {"patch_anp", test_patch_anp},
+    {"rigid_rotation_anp", test_rigid_rotation_anp},
+    {"forces_gradient_anp", test_forces_gradient_anp},
+    {"energy_conservation_anp", test_energy_conservation_anp},
+    {"energy_relaxed_bounded_anp", test_energy_relaxed_bounded_anp},
+    {"momentum_anp", test_momentum_anp},
+    {"cfl_anp", test_cfl_anp},
+    {"hotloop_matches_anp", test_hotloop_matches_anp},
+    {"hotloop_threads_anp", test_hotloop_threads_anp},
+    {"fe_matches_homog_anp", test_fe_matches_homog_anp},
+    {"qs_matches_homog_anp", test_qs_matches_homog_anp},
     {NULL, NULL}};

@@ -62,6 +62,7 @@ static const char good_scene[] =
     "mu = 6e5\n"
     "bulk = 3.0e7   # trailing comment\n"
     "vol_mode = j\n"
+    "element = anp\n"
     "rho = 1100\n"
     "mass_scale = 4\n"
     "S = 0.8\n"
@@ -144,6 +145,7 @@ static void parse_every_key(void)
     ENSURE(sc.p.roller == 1);
     ENSURE(sc.p.relax_order == LCE_RELAX_PAPER);
     ENSURE(sc.p.reference_kernels == 1);
+    ENSURE(sc.p.element == LCE_ELEMENT_ANP);
     /* relative to the scene's directory; '\r' of a CRLF line dropped */
     ENSURE(strcmp(sc.mesh, "dir/../film.lcem") == 0);
     ENSURE(strcmp(sc.title, "Film at 80 degrees") == 0);

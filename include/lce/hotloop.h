@@ -18,7 +18,10 @@ typedef struct lce_hotloop_ctx {
     int frank;             /* neighbour term in the relaxation */
     int visc;              /* viscous stress on */
     int volj;              /* J-based volume term (LCE_VOL_J) instead of SVK */
-    double bulk;           /* bulk modulus, Pa (for volj) */
+    double bulk;           /* bulk modulus, Pa (for volj and anp) */
+    int anp;               /* element = anp: the volumetric energy on the
+                              nodes (src/anp.c); a first pass computes
+                              w->anp_theta, the element pass reads it */
 } lce_hotloop_ctx;
 
 /* What it measured. */

@@ -22,6 +22,17 @@ enum {
     LCE_VOL_J = 1         /* variant: B/2 (J-1)^2 + mu |dev E|^2 */
 };
 
+/* How the volumetric part of the elastic energy is integrated (scene key
+ * element; src/anp.c, src/README.md section 2b). */
+enum {
+    LCE_ELEMENT_PLAIN = 0, /* paper: every tet carries its own volumetric
+                              energy (locks when B >> mu) */
+    LCE_ELEMENT_ANP = 1    /* averaged nodal pressure (Bonet & Burton 1998):
+                              the volumetric strain is averaged over each
+                              node's patch of tets, the deviatoric energy
+                              stays per tet */
+};
+
 /* Where in the step the director is relaxed. */
 enum {
     LCE_RELAX_CONSISTENT = 0, /* relax at the new positions, then forces with
@@ -54,6 +65,7 @@ typedef struct lce_params {
     double mu;          /* shear modulus, Pa (5.7e5) */
     double bulk;        /* bulk modulus B, Pa (2.8e7) */
     int vol_mode;       /* LCE_VOL_SVK or LCE_VOL_J */
+    int element;        /* LCE_ELEMENT_PLAIN or LCE_ELEMENT_ANP */
     double rho;         /* mass density, kg/m^3 (1000; not in the paper) */
     double mass_scale;  /* factor on every nodal mass (1 = physical) */
 

@@ -68,6 +68,12 @@ typedef struct lce_world {
     lce_real fx[LCE_MAX_NODES], fy[LCE_MAX_NODES], fz[LCE_MAX_NODES]; /* N */
     lce_real minv[LCE_MAX_NODES];   /* 1 / lumped mass, 1/kg (0: driven) */
     uint8_t drive[LCE_MAX_NODES];   /* LCE_NODE_* */
+    /* element = anp (src/anp.c): the patch-averaged volumetric strain of
+     * each node at the last force evaluation (J - 1 for vol_mode j, tr E
+     * for svk; dimensionless), and each node's reference patch volume
+     * sum V0/4 over its tets, m^3 */
+    lce_real anp_theta[LCE_MAX_NODES];
+    double anp_vol[LCE_MAX_NODES];
 
     /* --- hot per-tet reference data --- */
     lce_real dminv[LCE_MAX_TETS][9];/* inverse reference edge matrix Dm^-1,
@@ -189,7 +195,9 @@ int lce_world_step(lce_world *w, int64_t n, lce_diag *d);
  * (bounded neighbour sweeps); returns LCE_ERR_NOCONV if the bound ran out. */
 int lce_world_relax(lce_world *w, int max_sweeps, double tol, lce_diag *d);
 
-/* Measures the observables of the current state. */
+/* Measures the observables of the current state (with element = anp the
+ * volumetric energy is that of w->anp_theta, i.e. of the last force
+ * evaluation: every step and solver iteration ends with one). */
 void lce_world_observe(const lce_world *w, lce_obs *o);
 
 /* Forces of the current state into w->fx.. (elastic + nematic + damping);
@@ -214,8 +222,10 @@ double lce_world_drive_time_inverse(const lce_world *w, double s);
 /* Restores the last good state (lce_world_snapshot) and its forces. */
 void lce_world_restore(lce_world *w);
 
-/* Potential energy (elastic + nematic + Frank) of the current state, J. */
-double lce_world_energy(const lce_world *w);
+/* Potential energy (elastic + nematic + Frank) of the current state, J.
+ * With element = anp it recomputes w->anp_theta for the current positions
+ * (hence not const). */
+double lce_world_energy(lce_world *w);
 
 /* Derived fields of tet t (for writers and tests). */
 void lce_world_tet_fields(const lce_world *w, int32_t t, lce_tet_fields *f);

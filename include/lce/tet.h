@@ -43,6 +43,21 @@ void lce_tet_green(const double F[9], double E[9]);
 /* Order tensor Q = S/2 (3 n n - I). */
 void lce_q_tensor(double S, const double n[3], double Q[9]);
 
+/* The volumetric strain of the element = anp formulation (src/anp.c):
+ * theta = J - 1 (vol_mode j) or tr E (svk), so that the volumetric energy
+ * density is B/2 theta^2 in both (SVK: lambda/2 (tr E)^2 + mu E:E =
+ * B/2 (tr E)^2 + mu |dev E|^2 with B = lambda + 2 mu / 3). */
+double lce_tet_theta(const lce_mat *m, const double F[9], const double E[9]);
+
+/* The deviatoric part mu |dev E|^2 of the elastic energy density, J/m^3,
+ * returned, and the stress Se = 2 mu dev E + p dtheta/dE, Pa, with p the
+ * pressure B theta the volumetric term supplies (Pa; the element = anp
+ * formulation passes the mean of its nodes' patch pressures);
+ * dtheta/dE = I (svk) or J C^-1 (j).  With p = B theta(F) it is
+ * lce_tet_elastic less B/2 theta^2. */
+double lce_tet_elastic_dev(const lce_mat *m, const double F[9],
+                           const double E[9], double p, double Se[9]);
+
 /* Elastic energy density (eq. 1, or the J-based variant) and its second
  * Piola-Kirchhoff stress Se = dW/dE, Pa.  Returns W, J/m^3. */
 double lce_tet_elastic(const lce_mat *m, const double F[9], const double E[9],

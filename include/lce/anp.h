@@ -1,0 +1,43 @@
+/*
+ * anp.h -- the averaged-nodal-pressure tetrahedron (scene key element = anp;
+ * Bonet & Burton 1998, "A simple average nodal pressure tetrahedral element
+ * for incompressible and nearly incompressible dynamic explicit
+ * applications", Commun. Numer. Meth. Engng 14, 437-449).  Walk-through:
+ * src/README.md section 2b.
+ *
+ * The elastic energy of eq. 1 is split as  mu |dev E|^2 + B/2 theta^2
+ * (theta = tr E for the paper's SVK energy, J - 1 for vol_mode = j; tet.h
+ * lce_tet_theta).  The deviatoric part stays per tet.  The volumetric part
+ * is carried by the nodes:
+ *     theta_a = over the tets t of a (V_t/4) theta_t  /  V_a,   V_a = over the tets t of a V_t/4,
+ *     W_vol   = sum_a V_a B/2 theta_a^2,
+ * so a patch of ~20 tets shares one volumetric constraint per node instead
+ * of one per tet: linear tets no longer lock (about 5 tets per node in a
+ * tet mesh against the ~1 constraint per node an incompressible field can
+ * satisfy).  Its gradient is exact: dW_vol/dx = sum_t V_t pbar_t
+ * dtheta_t/dx with pbar_t = B (theta_a + theta_b + theta_c + theta_d)/4,
+ * so the element's stress is 2 mu dev E + pbar_t dtheta/dE (tet.h
+ * lce_tet_elastic_dev) and the forces are the gradient of one energy:
+ * Verlet conserves it, the quasi-static solvers minimise it.
+ */
+#ifndef LCE_ANP_H
+#define LCE_ANP_H
+
+#include "lce/sim.h"
+
+/* The patch volumes w->anp_vol from w->vol0 (lce_world_init). */
+void lce_anp_setup(lce_world *w);
+
+/* The nodal theta_a of the current positions into w->anp_theta (the
+ * reference kernels' path; the fast loop computes the same in its first
+ * pass).  Returns the volumetric energy W_vol, J. */
+double lce_anp_update(lce_world *w);
+
+/* W_vol of the stored w->anp_theta, J. */
+double lce_anp_energy(const lce_world *w);
+
+/* The pressure pbar_t = B mean of tet t's nodal theta, Pa (from the stored
+ * w->anp_theta). */
+double lce_anp_tet_pressure(const lce_world *w, int32_t t);
+
+#endif

@@ -1,0 +1,69 @@
+/*
+ * anp.c -- the averaged-nodal-pressure tetrahedron (anp.h; src/README.md
+ * section 2b): nodal patch volumes, the nodal volumetric strain and its
+ * energy, and the pressure a tet sees.  The reference kernels' path; the
+ * fast loop (hotloop.c) computes the same sums in its first pass.
+ */
+#include "lce/anp.h"
+#include "lce/tet.h"
+
+void lce_anp_setup(lce_world *w)
+{
+    int32_t t, i;
+    int a;
+    for (i = 0; i < w->n_nodes; i++) {
+        w->anp_vol[i] = 0.0;
+        w->anp_theta[i] = 0;
+    }
+    for (t = 0; t < w->n_tets; t++)
+        for (a = 0; a < 4; a++)
+            w->anp_vol[w->mesh->tet[t][a]] += 0.25 * (double)w->vol0[t];
+}
+
+double lce_anp_update(lce_world *w)
+{
+    lce_mat m;
+    int32_t t, i;
+    lce_mat_init(&m, &w->p, w->n0);
+    for (i = 0; i < w->n_nodes; i++)
+        w->anp_theta[i] = 0;
+    for (t = 0; t < w->n_tets; t++) {
+        double xa[4][3], dm[9], F[9], E[9], q;
+        int a, k;
+        for (a = 0; a < 4; a++) {
+            int32_t n = w->mesh->tet[t][a];
+            xa[a][0] = (double)w->x[n];
+            xa[a][1] = (double)w->y[n];
+            xa[a][2] = (double)w->z[n];
+        }
+        for (k = 0; k < 9; k++)
+            dm[k] = (double)w->dminv[t][k];
+        lce_tet_deformation(xa, dm, F);
+        lce_tet_green(F, E);
+        q = 0.25 * (double)w->vol0[t] * lce_tet_theta(&m, F, E);
+        for (a = 0; a < 4; a++)
+            w->anp_theta[w->mesh->tet[t][a]] += (lce_real)q;
+    }
+    for (i = 0; i < w->n_nodes; i++)
+        w->anp_theta[i] = (lce_real)((double)w->anp_theta[i] / w->anp_vol[i]);
+    return lce_anp_energy(w);
+}
+
+double lce_anp_energy(const lce_world *w)
+{
+    double e = 0.0;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        double th = (double)w->anp_theta[i];
+        e += w->anp_vol[i] * th * th;
+    }
+    return 0.5 * w->p.bulk * e;
+}
+
+double lce_anp_tet_pressure(const lce_world *w, int32_t t)
+{
+    const int32_t *n = w->mesh->tet[t];
+    return 0.25 * w->p.bulk *
+           ((double)w->anp_theta[n[0]] + (double)w->anp_theta[n[1]] +
+            (double)w->anp_theta[n[2]] + (double)w->anp_theta[n[3]]);
+}

@@ -1,0 +1,257 @@
+/*
+ * test_anp.c -- the averaged-nodal-pressure tetrahedron (element = anp,
+ * src/anp.c, src/README.md section 2b) against analysis and against the
+ * plain element.  The checks every element must pass (patch test, rigid
+ * rotation, forces = -grad energy, energy conservation, momentum, the
+ * stability limit, fast loop = reference kernels, partitions, the
+ * homogeneous oracle) run for it in tests/test_model.c as the *_anp
+ * variants; here: the energy split, the absence of spurious zero-energy
+ * modes, and less locking.
+ */
+#include "test.h"
+#include "test_util.h"
+
+#include "lce/anp.h"
+#include "lce/quasistatic.h"
+#include "lce/sim.h"
+#include "lce/tet.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static lce_mesh mesh;
+/* the world, allocated once (as in test_hard.c: one more static world
+ * would push the test binary's .bss past the 2 GiB the small code model
+ * addresses) */
+static lce_world *world;
+
+static int world_once(void)
+{
+    if (world == NULL)
+        world = (lce_world *)calloc(1, sizeof *world);
+    return world != NULL;
+}
+
+/* The split mu |dev E|^2 + B/2 theta^2 with p = B theta is the plain
+ * element's energy and stress, for both volume terms, at random F. */
+static void test_kernel_split(void)
+{
+    lce_params p;
+    lce_mat m;
+    unsigned seed = 7u;
+    const double n0[3] = {0.0, 1.0, 0.0};
+    int mode, trial, i;
+    for (mode = 0; mode < 2; mode++) {
+        lce_params_default(&p);
+        p.vol_mode = mode ? LCE_VOL_J : LCE_VOL_SVK;
+        p.nematic = 0;
+        lce_mat_init(&m, &p, n0);
+        for (trial = 0; trial < 20; trial++) {
+            double F[9], E[9], S1[9], S2[9], w1, w2, th;
+            for (i = 0; i < 9; i++)
+                F[i] = ((i % 4) == 0 ? 1.0 : 0.0) + 0.2 * lce_test_rand(&seed);
+            if (lce_mat3_det(F) <= 0.1)
+                continue;
+            lce_tet_green(F, E);
+            w1 = lce_tet_elastic(&m, F, E, S1);
+            th = lce_tet_theta(&m, F, E);
+            w2 = lce_tet_elastic_dev(&m, F, E, p.bulk * th, S2) +
+                 0.5 * p.bulk * th * th;
+            ENSURE_REL(w2, w1, 1e-12);
+            for (i = 0; i < 9; i++)
+                ENSURE_NEAR(S2[i], S1[i], 1e-11 * p.bulk);
+        }
+    }
+}
+
+/* Symmetric eigenvalues of the n x n matrix A (row-major, destroyed) by
+ * cyclic Jacobi rotations, ascending into ev. */
+static void jacobi_eigen(double *A, int n, double *ev)
+{
+    int sweep, p, q, i, j;
+    for (sweep = 0; sweep < 60; sweep++) {
+        double off = 0.0, diag = 0.0;
+        for (p = 0; p < n; p++)
+            for (q = 0; q < n; q++)
+                if (p != q)
+                    off += A[p * n + q] * A[p * n + q];
+                else
+                    diag += A[p * n + q] * A[p * n + q];
+        if (off <= 1e-30 * diag)
+            break;
+        for (p = 0; p < n - 1; p++)
+            for (q = p + 1; q < n; q++) {
+                double apq = A[p * n + q], th, t, c, s;
+                if (fabs(apq) < 1e-300)
+                    continue;
+                th = 0.5 * (A[q * n + q] - A[p * n + p]) / apq;
+                t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
+                c = 1.0 / sqrt(t * t + 1.0);
+                s = t * c;
+                for (i = 0; i < n; i++) { /* columns p, q */
+                    double aip = A[i * n + p], aiq = A[i * n + q];
+                    A[i * n + p] = c * aip - s * aiq;
+                    A[i * n + q] = s * aip + c * aiq;
+                }
+                for (j = 0; j < n; j++) { /* rows p, q */
+                    double apj = A[p * n + j], aqj = A[q * n + j];
+                    A[p * n + j] = c * apj - s * aqj;
+                    A[q * n + j] = s * apj + c * aqj;
+                }
+            }
+    }
+    for (i = 0; i < n; i++)
+        ev[i] = A[i * n + i];
+    for (i = 1; i < n; i++) { /* insertion sort */
+        double v = ev[i];
+        j = i - 1;
+        while (j >= 0 && ev[j] > v) {
+            ev[j + 1] = ev[j];
+            j--;
+        }
+        ev[j + 1] = v;
+    }
+}
+
+#define NDOF_MAX 240
+static double Kmat[NDOF_MAX * NDOF_MAX];
+
+/* The rest-state elastic stiffness of the free box with element el,
+ * by central differences of the forces, into ev (ascending, *n of them). */
+static int stiffness_spectrum(int el, int vol_mode, double *ev, int *n)
+{
+    lce_params p;
+    lce_diag d;
+    int32_t i, j;
+    const double h = 1e-10; /* m: linear regime */
+    lce_params_default(&p);
+    p.nematic = 0;
+    p.eta = 0.0;
+    p.element = el;
+    p.vol_mode = vol_mode;
+    if (lce_world_init(world, &mesh, &p, &d) != 0)
+        return -1;
+    *n = 3 * world->n_nodes;
+    if (*n > NDOF_MAX)
+        return -1;
+    for (j = 0; j < *n; j++) {
+        lce_coord *xs = j % 3 == 0 ? world->x : j % 3 == 1 ? world->y : world->z;
+        static double fp[NDOF_MAX];
+        double x0 = (double)xs[j / 3];
+        xs[j / 3] = (lce_coord)(x0 + h);
+        lce_world_term_forces(world, LCE_TERM_ELASTIC);
+        for (i = 0; i < world->n_nodes; i++) {
+            fp[3 * i] = world->fx[i];
+            fp[3 * i + 1] = world->fy[i];
+            fp[3 * i + 2] = world->fz[i];
+        }
+        xs[j / 3] = (lce_coord)(x0 - h);
+        lce_world_term_forces(world, LCE_TERM_ELASTIC);
+        for (i = 0; i < world->n_nodes; i++) {
+            Kmat[(3 * i) * *n + j] = -(fp[3 * i] - world->fx[i]) / (2 * h);
+            Kmat[(3 * i + 1) * *n + j] = -(fp[3 * i + 1] - world->fy[i]) / (2 * h);
+            Kmat[(3 * i + 2) * *n + j] = -(fp[3 * i + 2] - world->fz[i]) / (2 * h);
+        }
+        xs[j / 3] = (lce_coord)x0;
+    }
+    /* symmetrise the differencing noise away */
+    for (i = 0; i < *n; i++)
+        for (j = i + 1; j < *n; j++) {
+            double s = 0.5 * (Kmat[i * *n + j] + Kmat[j * *n + i]);
+            Kmat[i * *n + j] = Kmat[j * *n + i] = s;
+        }
+    jacobi_eigen(Kmat, *n, ev);
+    return 0;
+}
+
+/* No spurious zero-energy (hourglass) modes: the free body's stiffness
+ * has exactly the six rigid-body zeros with either element, and the anp
+ * element's lowest deformation modes are softer than the plain element's
+ * (less locking) but of the same order, not near zero.  Measured on this
+ * 4 x 2 x 2 box (B/mu = 49), both volume terms: lowest deformation mode
+ * anp/plain 0.48 (the plain element locks in bending), largest 0.33 (the
+ * volumetric stiffness is shared by a patch: a 1.7x longer stable step). */
+static void test_no_spurious_modes(void)
+{
+    static double ev_plain[NDOF_MAX], ev_anp[NDOF_MAX];
+    int n, n2, i, mode;
+    ENSURE(world_once());
+    ENSURE(lce_test_box(&mesh, 4, 2, 2, 200e-6, 100e-6, 50e-6, 0.25) == 0);
+    for (mode = 0; mode < 2; mode++) {
+        int zp = 0, za = 0;
+        ENSURE(stiffness_spectrum(LCE_ELEMENT_PLAIN, mode, ev_plain, &n) == 0);
+        ENSURE(stiffness_spectrum(LCE_ELEMENT_ANP, mode, ev_anp, &n2) == 0);
+        ENSURE(n == n2);
+        for (i = 0; i < n; i++) {
+            zp += fabs(ev_plain[i]) < PREC(1e-8, 1e-4) * ev_plain[n - 1];
+            za += fabs(ev_anp[i]) < PREC(1e-8, 1e-4) * ev_anp[n - 1];
+        }
+        fprintf(stderr, "  vol_mode %d: 7th eigenvalue anp/plain %.3f, "
+                "largest %.3f\n", mode, ev_anp[6] / ev_plain[6],
+                ev_anp[n - 1] / ev_plain[n - 1]);
+        ENSURE(zp == 6);
+        ENSURE(za == 6);
+        ENSURE(ev_anp[6] / ev_plain[6] > 0.3 && ev_anp[6] / ev_plain[6] < 1.0);
+        ENSURE(ev_anp[n - 1] < ev_plain[n - 1]);
+    }
+}
+
+/* Engineering stress of the fully clamped elastic box (nematic off,
+ * vol_mode j) at 2% strain on an nx x ny x nz mesh, quasi-statically. */
+static double clamped_stress(int el, int nx, int ny, int nz)
+{
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    lce_qs_info info;
+    int k;
+    if (lce_test_box(&mesh, nx, ny, nz, 400e-6, 100e-6, 50e-6, 0.25) != 0)
+        return -1.0;
+    lce_params_default(&p);
+    p.load = LCE_LOAD_FILM;
+    p.nematic = 0;
+    p.vol_mode = LCE_VOL_J;
+    p.element = el;
+    p.solver = LCE_SOLVER_FIRE;
+    p.qs_tol = PREC(1e-6, 3e-5);
+    if (lce_world_init(world, &mesh, &p, &d) != 0)
+        return -1.0;
+    for (k = 0; k < 2; k++)
+        if (lce_qs_increment(world, 0.01, &info, &d) != 0 || !info.converged)
+            return -1.0;
+    lce_world_observe(world, &o);
+    return o.stress;
+}
+
+/* Less locking: on the clamped box (B/mu = 49) the anp element's stress
+ * lies below the plain element's on every mesh (the plain one is too
+ * stiff) and moves less under refinement.  Measured (double, 2% strain,
+ * meshes 16x4x2, 24x6x3, 32x8x4; the stress converges slowly for both,
+ * the clamps' corners being singular): plain 39385, 38230, 37341 Pa, anp
+ * 36603, 36020, 35734 Pa; the changes' ratios anp/plain 0.50 and 0.32. */
+static void test_less_locking(void)
+{
+    static const int nx[3] = {16, 24, 32};
+    double sp[3], sa[3];
+    int k;
+    ENSURE(world_once());
+    for (k = 0; k < 3; k++) {
+        sp[k] = clamped_stress(LCE_ELEMENT_PLAIN, nx[k], nx[k] / 4, nx[k] / 8);
+        sa[k] = clamped_stress(LCE_ELEMENT_ANP, nx[k], nx[k] / 4, nx[k] / 8);
+        ENSURE(sp[k] > 0 && sa[k] > 0);
+        ENSURE(sa[k] < sp[k]);
+    }
+    fprintf(stderr, "  plain %.6g %.6g %.6g  anp %.6g %.6g %.6g Pa\n", sp[0],
+            sp[1], sp[2], sa[0], sa[1], sa[2]);
+    /* both come down with refinement; anp by less */
+    ENSURE(sp[0] > sp[1] && sp[1] > sp[2]);
+    ENSURE(sa[0] > sa[1] && sa[1] > sa[2]);
+    ENSURE((sa[0] - sa[1]) < 0.7 * (sp[0] - sp[1]));
+    ENSURE((sa[1] - sa[2]) < 0.5 * (sp[1] - sp[2]));
+}
+
+const lce_test_case lce_suite_anp[] = {
+    {"kernel_split", test_kernel_split},
+    {"no_spurious_modes", test_no_spurious_modes},
+    {"less_locking", test_less_locking},
+    {NULL, NULL}};
