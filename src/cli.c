@@ -9,6 +9,7 @@
 #include "lce/checkpoint.h"
 #include "lce/report.h"
 #include "lce/hotloop.h"
+#include "lce/drive.h"
 
 #include <errno.h>
 #include <math.h>
@@ -260,6 +261,11 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
             cli_result.strain, (long long)cli_result.steps, cli_result.cpu_s,
             cli_result.elem_steps_per_s, cli_result.n_rows,
             cli_result.out_dir);
+    {   /* what the mesh groups drove (a grip on part of a face: its own) */
+        char driven[96];
+        lce_drive_describe(&cli_world, driven, sizeof driven);
+        fprintf(out, "%s: driven nodes: %s\n", s.name, driven);
+    }
     return LCE_EXIT_OK;
 }
 

@@ -9,11 +9,21 @@
  * acceleration over the ramp; roller = 1 prescribes their x motion only.
  * load = disk: the rim moves radially outward at speed.  load = traction:
  * uniform traction stress_rate * t on both end faces, no node driven.
+ *
+ * With clamp_depth = 0 exactly the tagged nodes are driven: a grip that
+ * covers only part of an end face (or of the rim) drives only its own
+ * nodes.  With clamp_depth > 0 the clamp is a slab across the whole end
+ * (film: x <= the largest x of clamp_left + clamp_depth, and mirrored for
+ * clamp_right; disk: an annulus, r >= the largest rim radius -
+ * clamp_depth), tagged or not, as a clamp's jaws reaching into the body.
+ * (Before, the slab test ran at depth 0 too, so an untagged node at the
+ * extreme x or rim radius was driven: 0 <= 0.)
  */
 #include "lce/drive.h"
 
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 static int group_bit(const lce_mesh *m, const char *name, uint32_t *bit)
@@ -49,9 +59,11 @@ int lce_drive_setup(lce_world *w, lce_diag *d)
                                 "load = film: mesh group '%s' has no nodes",
                                 xl == -DBL_MAX ? "clamp_left" : "clamp_right");
         for (i = 0; i < w->n_nodes; i++) {
-            if ((m->node_tags[i] & bl) || m->x[i] <= xl + depth)
+            if ((m->node_tags[i] & bl) ||
+                (depth > 0 && m->x[i] <= xl + depth))
                 w->drive[i] = LCE_NODE_CLAMP_LEFT;
-            else if ((m->node_tags[i] & br) || m->x[i] >= xr - depth)
+            else if ((m->node_tags[i] & br) ||
+                     (depth > 0 && m->x[i] >= xr - depth))
                 w->drive[i] = LCE_NODE_CLAMP_RIGHT;
         }
         w->has_left = w->has_right = 1;
@@ -136,7 +148,7 @@ int lce_drive_setup(lce_world *w, lce_diag *d)
         for (i = 0; i < w->n_nodes; i++) {
             double r = sqrt((m->x[i] - cx) * (m->x[i] - cx) +
                             (m->y[i] - cy) * (m->y[i] - cy));
-            if ((m->node_tags[i] & brim) || r >= r0 - depth)
+            if ((m->node_tags[i] & brim) || (depth > 0 && r >= r0 - depth))
                 w->drive[i] = LCE_NODE_RIM;
         }
         w->has_rim = 1;
@@ -147,6 +159,31 @@ int lce_drive_setup(lce_world *w, lce_diag *d)
         w->area0 = 2.0 * LCE_PI * r0 * (zmax - zmin);
     }
     return LCE_OK;
+}
+
+void lce_drive_count(const lce_world *w, int32_t count[4])
+{
+    int32_t i;
+    count[0] = count[1] = count[2] = count[3] = 0;
+    for (i = 0; i < w->n_nodes; i++)
+        if (w->drive[i] <= LCE_NODE_RIM)
+            count[w->drive[i]]++;
+}
+
+void lce_drive_describe(const lce_world *w, char *buf, size_t n)
+{
+    int32_t c[4];
+    lce_drive_count(w, c);
+    if (w->p.load == LCE_LOAD_FILM)
+        snprintf(buf, n, "clamp_left %ld, clamp_right %ld",
+                 (long)c[LCE_NODE_CLAMP_LEFT], (long)c[LCE_NODE_CLAMP_RIGHT]);
+    else if (w->p.load == LCE_LOAD_DISK)
+        snprintf(buf, n, "rim %ld", (long)c[LCE_NODE_RIM]);
+    else if (w->p.load == LCE_LOAD_TRACTION)
+        snprintf(buf, n, "none (traction on %ld end-face nodes)",
+                 (long)w->n_trac);
+    else
+        snprintf(buf, n, "none");
 }
 
 /* load = traction: adds the applied end-face forces (traction rate * t

@@ -12,6 +12,7 @@
 #include "lce/checkpoint.h"
 #include "lce/analysis.h"
 #include "lce/quasistatic.h"
+#include "lce/drive.h"
 
 #include <float.h>
 #include <math.h>
@@ -271,6 +272,11 @@ static int write_summary(const char *dir, const lce_scene *s,
     }
     fprintf(f, "nodes: %ld\n", (long)w->n_nodes);
     fprintf(f, "tets: %ld\n", (long)w->n_tets);
+    {
+        char driven[96];
+        lce_drive_describe(w, driven, sizeof driven);
+        fprintf(f, "driven_nodes: %s\n", driven);
+    }
     fprintf(f, "final_strain: %.6g\n", r->strain);
     fprintf(f, "steps: %lld\n", (long long)r->steps);
     fprintf(f, "cpu_time_s: %.3f\n", r->cpu_s);

@@ -764,6 +764,102 @@ static void run_end_to_end_tiny(void)
     }
 }
 
+/* A grip on part of an end face (issue 23): with clamp_depth = 0 exactly
+ * the tagged nodes are driven, with clamp_depth > 0 the slab across the
+ * end.  The 4 x 2 x 1 box has 6 nodes on each end face; clamp_left keeps
+ * the 4 with y < Ly (j = 0, 1), clamp_right the 4 with y > 0 (j = 1, 2).
+ * Before the fix the untagged nodes at the extreme x were driven too
+ * (6 and 6).  Then load = disk on a square 2 x 2 x 1 box whose rim is two
+ * opposite corner edges (4 nodes): the other two corners lie at the same
+ * radius from the rim's centre and were driven too (8). */
+static int driven_line(const char *scene, const char *extra,
+                       const char *want)
+{
+    char args[1400], path[700], line[128], text[4096];
+    FILE *f;
+    size_t k;
+    int rc;
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s/grip_out "
+             "%s", scene, lce_test_tmp, extra);
+    rc = cli(args);
+    if (rc != 0) {
+        fprintf(stderr, "  exit %d: %s", rc, err_text);
+        return 0;
+    }
+    snprintf(line, sizeof line, "driven nodes: %s\n", want);
+    if (strstr(out_text, line) == NULL) {
+        fprintf(stderr, "  stdout '%s', wanted '%s'\n", out_text, line);
+        return 0;
+    }
+    snprintf(path, sizeof path, "%s/grip_out/summary.txt", lce_test_tmp);
+    f = fopen(path, "rb");
+    if (f == NULL)
+        return 0;
+    k = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[k] = '\0';
+    snprintf(line, sizeof line, "\ndriven_nodes: %s\n", want);
+    return strstr(text, line) != NULL;
+}
+
+/* Writes e2e_mesh as TAG.lcem and a scene TAG.scene pulling it with LOAD
+ * to 0.2%; returns the scene's path, NULL on failure. */
+static const char *grip_scene(const char *tag, const char *load)
+{
+    char path[600], text[512], name[64];
+    lce_diag d;
+    snprintf(path, sizeof path, "%s/%s.lcem", lce_test_tmp, tag);
+    if (lce_mesh_write(&e2e_mesh, path, &d) != LCE_OK) {
+        fprintf(stderr, "  %s\n", d.msg);
+        return NULL;
+    }
+    snprintf(text, sizeof text, "mesh = %s.lcem\nload = %s\nspeed = 1\n"
+             "strain_end = 0.002\nsample_every = 0.002\nimages_at = none\n"
+             "vtk_at = none\n", tag, load);
+    snprintf(name, sizeof name, "%s.scene", tag);
+    return scratch(name, text);
+}
+
+static void run_partial_grip_tiny(void)
+{
+    const char *scn;
+    int32_t i;
+    ENSURE(lce_test_box(&e2e_mesh, 4, 2, 1, 200e-6, 100e-6, 50e-6, 0.2) ==
+           0);
+    for (i = 0; i < e2e_mesh.n_nodes; i++) {
+        if (e2e_mesh.y[i] > 99e-6)
+            e2e_mesh.node_tags[i] &= ~1u; /* clamp_left: j < 2 */
+        if (e2e_mesh.y[i] < 1e-6)
+            e2e_mesh.node_tags[i] &= ~2u; /* clamp_right: j > 0 */
+    }
+    scn = grip_scene("grip_box", "film");
+    ENSURE(scn != NULL);
+    ENSURE(driven_line(scn, "", "clamp_left 4, clamp_right 4"));
+    /* clamp_depth 25 um (half a cell): the whole end faces, 6 + 6 */
+    ENSURE(driven_line(scn, "clamp_depth=25e-6",
+                       "clamp_left 6, clamp_right 6"));
+    /* 75 um: the first interior layer (x within 20% of a cell of 50 um,
+     * so at 40..60 um from the end) as well, 12 + 12 */
+    ENSURE(driven_line(scn, "clamp_depth=75e-6",
+                       "clamp_left 12, clamp_right 12"));
+
+    /* the disk: group 0 renamed rim, on the corner edges (0,0) and (L,L) */
+    ENSURE(lce_test_box(&e2e_mesh, 2, 2, 1, 100e-6, 100e-6, 50e-6, 0.0) ==
+           0);
+    strcpy(e2e_mesh.groups[0].name, "rim");
+    for (i = 0; i < e2e_mesh.n_nodes; i++) {
+        int lo = e2e_mesh.x[i] < 1e-6 && e2e_mesh.y[i] < 1e-6;
+        int hi = e2e_mesh.x[i] > 99e-6 && e2e_mesh.y[i] > 99e-6;
+        e2e_mesh.node_tags[i] = (lo || hi) ? 1u : 0u;
+    }
+    scn = grip_scene("grip_sq", "disk");
+    ENSURE(scn != NULL);
+    ENSURE(driven_line(scn, "", "rim 4"));
+    /* clamp_depth 1 um: the annulus r >= r0 - 1 um holds all four corner
+     * edges (r0 = 70.7 um; the edge midpoints are at 50 um) */
+    ENSURE(driven_line(scn, "clamp_depth=1e-6", "rim 8"));
+}
+
 static void run_unstable_tiny(void)
 {
     char args[1400], path[1200], dir[600];
@@ -1154,6 +1250,7 @@ const lce_test_case lce_suite_scene[] = {
     {"cli_refuses_existing_output", cli_refuses_existing_output},
     {"run_end_to_end_tiny", run_end_to_end_tiny},
     {"run_unstable_tiny", run_unstable_tiny},
+    {"run_partial_grip_tiny", run_partial_grip_tiny},
     {"run_refusals_tiny", run_refusals_tiny},
     {"run_warnings_tiny", run_warnings_tiny},
     {"bench_and_info_tiny", bench_and_info_tiny},

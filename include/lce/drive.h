@@ -18,6 +18,15 @@
  * a group is missing or empty, or the clamps overlap. */
 int lce_drive_setup(lce_world *w, lce_diag *d);
 
+/* The number of nodes of each kind LCE_NODE_* (index) in w->drive. */
+void lce_drive_count(const lce_world *w, int32_t count[4]);
+
+/* The driven node count per group of w's load as one line of text into
+ * buf (n bytes): film "clamp_left L, clamp_right R", disk "rim N",
+ * traction "none (traction on N end-face nodes)".  What lce run prints
+ * and writes to summary.txt (driven_nodes). */
+void lce_drive_describe(const lce_world *w, char *buf, size_t n);
+
 /* Direction times speed of driven node i's path, m/s (0 for a free node). */
 void lce_drive_direction(const lce_world *w, int32_t i, double v[3]);
 
