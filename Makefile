@@ -296,15 +296,28 @@ PAPER_OVR_sens_speed01  = speed=0.1
 paper_scene = $(if $(PAPER_SCN_$(1)),$(PAPER_SCN_$(1)),$(if \
               $(filter sens_%,$(1)),$(PAPER_SENS_SCN),$(PAPER_DIR)/$(1).scene))
 
+# Each run's exit status goes to $(PAPER_OUT)/<run>/exit_code (the report
+# marks a run without results "failed (exit N)"); after the report, make
+# paper fails if a run ended with anything but 0 (ok) or 1 (unstable): a
+# usage or I/O error (2, 3) is not a result.  A run with a summary.txt and
+# no exit_code (made before the file existed) counts as 0.
 paper: paper-runs
 	$(BUILD)/lce report $(PAPER_OUT)
+	@bad=0; for r in $(PAPER_MAIN) $(PAPER_SENS); do \
+	    c=$$(cat $(PAPER_OUT)/$$r/exit_code 2>/dev/null); \
+	    [ -n "$$c" ] || { [ -f $(PAPER_OUT)/$$r/summary.txt ] && c=0; }; \
+	    case "$$c" in 0|1) ;; *) bad=1; echo "make paper: run $$r" \
+	        "failed (exit $${c:-unknown}); see $(PAPER_OUT)/report.md" >&2;; \
+	    esac; done; exit $$bad
 paper-runs: $(PAPER_MAIN:%=$(PAPER_OUT)/%/summary.txt) \
             $(PAPER_SENS:%=$(PAPER_OUT)/%/summary.txt)
 .SECONDEXPANSION:
 $(PAPER_OUT)/%/summary.txt: $$(call paper_scene,$$*) | all
 	-nice $(BUILD)/lce run $< $(PAPER_OVR_$*) \
 	    $(if $(filter disk disk_j sens_% film90_fine,$*),,$(PAPER_MESH)) \
-	    --out $(PAPER_OUT)/$* --force --quiet
+	    --out $(PAPER_OUT)/$* --force --quiet; rc=$$?; \
+	    mkdir -p $(PAPER_OUT)/$* && echo $$rc > $(PAPER_OUT)/$*/exit_code; \
+	    exit $$rc
 paper-clean:
 	rm -rf $(PAPER_OUT)
 .PHONY: paper paper-runs paper-clean

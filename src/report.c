@@ -248,6 +248,8 @@ static const run_info sens_runs[N_SENS] = {
 /* What the report derives from one run. */
 typedef struct metrics {
     int present, has_analysis;
+    char absent[32];         /* a run without results: "not run", or
+                                "failed (exit N)" from DIR/<run>/exit_code */
     char status[32], mesh[160], title[160];
     char why[24];            /* the stop's cause in brief, from stop_reason */
     long tets;
@@ -504,6 +506,40 @@ static int read_run(const char *dir, const char *name, lce_report_work *wk,
     return rc;
 }
 
+/* A run without results: its exit code, if make paper recorded one in
+ * DIR/name/exit_code (the recipe writes `lce run`'s exit status there, so
+ * a run refused with a usage or I/O error reads "failed (exit 3)", not
+ * "not run"); no such file: "not run". */
+static int read_exit_code(const char *dir, const char *name, metrics *m,
+                          lce_diag *d)
+{
+    char path[600], line[32], *end;
+    long code;
+    int st;
+    FILE *f;
+    snprintf(m->absent, sizeof m->absent, "not run");
+    snprintf(path, sizeof path, "%s/%s/exit_code", dir, name);
+    st = probe(path, d);
+    if (st <= 0)
+        return st;
+    f = fopen(path, "rb");
+    if (f == NULL)
+        return lce_diag_set(d, LCE_ERR_IO, "%s: cannot open", path);
+    st = read_line(f, line, sizeof line);
+    fclose(f);
+    if (st != LN_OK)
+        return read_error(d, path, 1, st, sizeof line);
+    errno = 0;
+    code = strtol(line, &end, 10);
+    if (end == line || *end != '\0' || line[0] == '-' || line[0] == '+' ||
+        errno == ERANGE || code > 255)
+        return lce_diag_set(d, LCE_ERR_PARSE, "%s:1: bad exit code "
+                            "'%.20s' (a number 0 to 255)", path, line);
+    if (code != 0)
+        snprintf(m->absent, sizeof m->absent, "failed (exit %d)", (int)code);
+    return LCE_OK;
+}
+
 /* Derives the metrics of run directory DIR/name (read_run's checks
  * first). */
 static int measure_run(const char *dir, const char *name,
@@ -518,7 +554,10 @@ static int measure_run(const char *dir, const char *name,
     m->mono = m->plat_start = m->plat_end = m->at_strain = -1;
     m->thr_ratio = m->overshoot = NAN;
     snprintf(m->status, sizeof m->status, "not run");
+    snprintf(m->absent, sizeof m->absent, "not run");
     rc = read_run(dir, name, wk, m, d);
+    if (rc == LCE_OK && !m->present)
+        rc = read_exit_code(dir, name, m, d);
     if (rc != LCE_OK || !m->present)
         return rc;
     ce = lce_report_col(s, "strain");
@@ -661,7 +700,7 @@ static int file_exists(const char *p)
 static const char *status(char *b, size_t n, const metrics *m)
 {
     if (!m->present)
-        snprintf(b, n, "not run");
+        snprintf(b, n, "%s", m->absent);
     else if (strcmp(m->status, "ok") == 0)
         snprintf(b, n, "ok to %.1f%%", 100 * m->final_strain);
     else if (m->why[0] != '\0')
@@ -677,7 +716,7 @@ static const char *onset(char *b, size_t n, const metrics *m)
 {
     char t[32];
     if (!m->present)
-        snprintf(b, n, "not run");
+        snprintf(b, n, "%s", m->absent);
     else if (m->onset_rot < 0)
         snprintf(b, n, "none");
     else
@@ -691,7 +730,7 @@ static const char *onset(char *b, size_t n, const metrics *m)
 static const char *clamps(char *b, size_t n, const metrics *m)
 {
     if (!m->has_analysis)
-        snprintf(b, n, "not run");
+        snprintf(b, n, "%s", m->absent);
     else
         snprintf(b, n, "%s (clamps %.2f / %.2f, centre %.2f)",
                  m->clamp_l < 0.5 * m->centre_end &&
@@ -725,8 +764,8 @@ static void fidelity_table(FILE *f, const metrics *mm, double *cpu_total)
         char st[96];
         double paper = i == R_FAST || i == R_FASTJ ? 5e-3 : 1e-3;
         if (!m->present) {
-            fprintf(f, "| %s | %s | - | - | - | - | not run | - | - |\n",
-                    main_runs[i].name, main_runs[i].label);
+            fprintf(f, "| %s | %s | - | - | - | - | %s | - | - |\n",
+                    main_runs[i].name, main_runs[i].label, m->absent);
             continue;
         }
         *cpu_total += m->cpu_s;
@@ -750,7 +789,7 @@ static void key_cols(FILE *f, const metrics *m)
 {
     char a[32], b[32], c[32], e[32], g[32], h[96];
     if (!m->present) {
-        fprintf(f, " not run | | | | | | | |\n");
+        fprintf(f, " %s | | | | | | | |\n", m->absent);
         return;
     }
     fprintf(f, " %s | %s | %s | %d | %s | %s | %.1f | %s |\n",
@@ -918,7 +957,8 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
     for (i = R_90; i <= R_60; i++) {
         const metrics *m = &mm[i];
         if (!m->present) {
-            fprintf(f, "| %s | not run | | | | |\n", main_runs[i].label);
+            fprintf(f, "| %s | %s | | | | |\n", main_runs[i].label,
+                    m->absent);
             continue;
         }
         fprintf(f, "| %s | %s (%s) | %s (ratio %.3g at %s) | %s (%d) | %.3f "
@@ -943,8 +983,8 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
             const metrics *m = &mm[rr[k]];
             char c1[32], c2[32], c3[32];
             if (!m->present) {
-                fprintf(f, "| %s | not run | | | | | |\n",
-                        main_runs[rr[k]].name);
+                fprintf(f, "| %s | %s | | | | | |\n",
+                        main_runs[rr[k]].name, m->absent);
                 continue;
             }
             fprintf(f, "| %s | %s | %s | %.1f (%s) | %.1f | %.1f | %s |\n",
@@ -969,7 +1009,8 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
                 fprintf(f, "| %s | %.3f | %.3f | %s |\n", main_runs[dk[k]].name,
                         m->radial0, m->radial_end, status(b1, sizeof b1, m));
             else
-                fprintf(f, "| %s | | | not run |\n", main_runs[dk[k]].name);
+                fprintf(f, "| %s | | | %s |\n", main_runs[dk[k]].name,
+                        m->absent);
         }
     }
 
@@ -1092,13 +1133,13 @@ int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d)
                          k >= 0 ? &wk->plot_n[k] : NULL, d);
         if (rc != LCE_OK)
             return rc;
-        any |= mm[i].present;
+        any |= mm[i].present || strcmp(mm[i].absent, "not run") != 0;
     }
     for (i = 0; i < N_SENS; i++) {
         rc = measure_run(dir, sens_runs[i].name, wk, &ms[i], NULL, NULL, d);
         if (rc != LCE_OK)
             return rc;
-        any |= ms[i].present;
+        any |= ms[i].present || strcmp(ms[i].absent, "not run") != 0;
     }
     if (!any)
         return lce_diag_set(d, LCE_ERR_IO, "%s: no run results found (expected "

@@ -156,6 +156,14 @@ static int dir_usable(const char *dir, lce_diag *d)
     return LCE_OK;
 }
 
+/* Called after each failed probe of lce_run_check_dir (tests). */
+static void (*check_dir_hook)(const char *path) = NULL;
+
+void lce_run_set_check_dir_hook(void (*hook)(const char *path))
+{
+    check_dir_hook = hook;
+}
+
 int lce_run_check_dir(const char *dir, lce_diag *d)
 {
     char up[LCE_SCENE_PATH];
@@ -163,14 +171,25 @@ int lce_run_check_dir(const char *dir, lce_diag *d)
     int rc = dir_usable(dir, d);
     if (rc != LCE_OK)
         return rc;
-    if (probe(dir) == 0)
-        return LCE_OK;
-    /* Not there, or there and not writable: the nearest ancestor that
-     * exists decides (mkdir -p will create the rest below it). */
+    /* DIR, or else the nearest ancestor that exists, decides (mkdir -p
+     * will create the rest below it).  Race-free against a sibling run
+     * making a shared parent (make -j2 paper): a path seen to exist is
+     * "not writable" only if a probe made after that fails too, so a
+     * directory that appears between a failed probe and the look at it is
+     * taken as the writable directory it is. */
     memcpy(up, dir, strlen(dir) + 1);
     for (;;) {
-        if (path_exists(up))
-            break;   /* exists, but DIR's probe (or a parent's) failed */
+        if (probe(up) == 0)
+            return LCE_OK;   /* DIR, or a writable one DIR can be made in */
+        if (check_dir_hook != NULL)
+            check_dir_hook(up);
+        if (path_exists(up)) {
+            if (probe(up) == 0)
+                return LCE_OK;   /* it was made in between */
+            break;   /* exists, but not a writable directory */
+        }
+        if (strcmp(up, ".") == 0 || strcmp(up, "/") == 0)
+            break;
         n = strlen(up);
         while (n > 0 && up[n - 1] == '/')
             up[--n] = '\0';
@@ -180,10 +199,6 @@ int lce_run_check_dir(const char *dir, lce_diag *d)
             up[--n] = '\0';
         if (n == 0)
             memcpy(up, ".", 2);
-        if (probe(up) == 0)
-            return LCE_OK;   /* DIR can be made below a writable one */
-        if (strcmp(up, ".") == 0 || strcmp(up, "/") == 0)
-            break;
     }
     return lce_diag_set(d, LCE_ERR_IO, "%s: output directory cannot be "
                         "created or is not writable", dir);

@@ -384,9 +384,10 @@ static int rep_fails(const char *want)
  * earlier run of it left). */
 static void rep_clean(void)
 {
-    static const char *const runs[] = {"film90", "film60"};
+    static const char *const runs[] = {"film90", "film60", "film80"};
     static const char *const files[] = {"series.csv/x", "series.csv",
-                                        "analysis.csv", "summary.txt"};
+                                        "analysis.csv", "summary.txt",
+                                        "exit_code"};
     char rel[64];
     size_t i, k;
     for (k = 0; k < sizeof runs / sizeof runs[0]; k++) {
@@ -577,6 +578,63 @@ static void report_refuses_bad_results(void)
     rep_clean();
 }
 
+/* make paper records each run's exit code in DIR/<run>/exit_code: a run
+ * without results whose code is not 0 is "failed (exit N)" in every table,
+ * not "not run" (a run refused with exit 2 or 3 leaves no results); with
+ * results the summary's status counts; a bad code is refused. */
+/* Runs `lce report rep_dir`, which must succeed, and reads report.md into
+ * buf (n bytes): 1 if both worked. */
+static int rep_ok(char *buf, size_t n)
+{
+    char args[400];
+    snprintf(args, sizeof args, "report %s", rep_dir);
+    if (lce_test_cli(args, "report") != 0) {
+        fprintf(stderr, "  %s", lce_test_err);
+        return 0;
+    }
+    return rep_read_report(buf, n) == 0;
+}
+
+static void report_marks_failed(void)
+{
+    char buf[16384];
+    snprintf(rep_dir, sizeof rep_dir, "%s/rep", lce_test_tmp);
+    rep_clean();
+    /* only a failed run: still a report (it is a result of make paper) */
+    ENSURE(rep_write("film80/exit_code", "3\n") == 0);
+    ENSURE(rep_ok(buf, sizeof buf));
+    ENSURE(strstr(buf, "| film80 | 80 deg | - | - | - | - | failed (exit 3) "
+                       "| - | - |") != NULL);
+    ENSURE(strstr(buf, "| 80 deg | failed (exit 3) | | | | |") != NULL);
+    ENSURE(strstr(buf, "| film60 | 60 deg | - | - | - | - | not run |") !=
+           NULL);
+    /* exit 0 without results (removed by hand): not run; exit 1 with
+     * results: the summary's status */
+    ENSURE(rep_write("film60/exit_code", "0\n") == 0);
+    ENSURE(rep_run("film90", NULL, NULL, NULL) == 0);
+    ENSURE(rep_write("film90/exit_code", "1\n") == 0);
+    ENSURE(rep_write("film80/exit_code", "2\n") == 0);
+    ENSURE(rep_ok(buf, sizeof buf));
+    ENSURE(strstr(buf, "| film60 | 60 deg | - | - | - | - | not run |") !=
+           NULL);
+    ENSURE(strstr(buf, "| film80 | 80 deg | - | - | - | - | failed (exit 2) "
+                       "|") != NULL);
+    ENSURE(strstr(buf, "| film90 | 90 deg, paper's SVK model | "
+                       "meshes/film_coarse.lcem (20) |") != NULL);
+    ENSURE(strstr(buf, "ok to 2.0%") != NULL);
+    /* a code that is not one */
+    ENSURE(rep_write("film80/exit_code", "x3\n") == 0);
+    ENSURE(rep_fails("D/film80/exit_code:1: bad exit code 'x3' (a number 0 "
+                     "to 255)") == 2);
+    ENSURE(rep_write("film80/exit_code", "256\n") == 0);
+    ENSURE(rep_fails("D/film80/exit_code:1: bad exit code '256'") == 2);
+    ENSURE(rep_write("film80/exit_code", "-1\n") == 0);
+    ENSURE(rep_fails("D/film80/exit_code:1: bad exit code '-1'") == 2);
+    ENSURE(rep_write("film80/exit_code", "3") == 0);
+    ENSURE(rep_fails("D/film80/exit_code:1: last line has no newline") == 2);
+    rep_clean();
+}
+
 /* An argument of lce report that begins with '-' is an unknown option, not
  * a directory (exit 2); help is help. */
 static void report_cli_usage(void)
@@ -702,6 +760,7 @@ const lce_test_case lce_suite_paper[] = {
     {"radial_order_disk", radial_order_disk},
     {"report_csv_plateau", report_csv_plateau},
     {"report_refuses_bad_results", report_refuses_bad_results},
+    {"report_marks_failed", report_marks_failed},
     {"report_cli_usage", report_cli_usage},
     {"signatures_90_60", signatures_90_60},
     {NULL, NULL},

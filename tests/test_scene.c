@@ -500,6 +500,56 @@ static void tiny_samples_capacity(void)
                   "MAX_SAMPLES=") != NULL);
 }
 
+/* lce_run_check_dir's hook: makes the directory race_parent when the
+ * check has just failed to probe it, as a sibling run does in make -j2
+ * paper (two runs into PAPER_OUT/a and PAPER_OUT/b, PAPER_OUT new). */
+static char race_parent[512];
+static int race_calls;
+
+static void race_make_parent(const char *path)
+{
+    lce_diag d;
+    race_calls++;
+    if (strcmp(path, race_parent) == 0)
+        (void)lce_run_prepare_dir(path, &d);
+}
+
+/* The parent of DIR appears after DIR's probe failed and before the check
+ * looks at it: DIR can be made (it was taken as "exists but not writable",
+ * exit 3, and make -j2 paper dropped the run). */
+static void check_dir_parent_appears(void)
+{
+    char dir[600];
+    lce_diag d;
+    int rc;
+    snprintf(race_parent, sizeof race_parent, "%s/race/p", lce_test_tmp);
+    snprintf(dir, sizeof dir, "%s/run", race_parent);
+    remove(dir);   /* left by an earlier run of the suite (empty dirs) */
+    remove(race_parent);
+    ENSURE(!file_exists(race_parent));
+    race_calls = 0;
+    lce_run_set_check_dir_hook(race_make_parent);
+    rc = lce_run_check_dir(dir, &d);
+    lce_run_set_check_dir_hook(NULL);
+    if (rc != LCE_OK)
+        fprintf(stderr, "  %s\n", d.msg);
+    ENSURE(rc == LCE_OK);
+    /* the hook ran for DIR and for the parent, which it made; the check
+     * itself made nothing */
+    ENSURE(race_calls == 2);
+    ENSURE(file_exists(race_parent));
+    ENSURE(!file_exists(dir));
+    /* a path that does exist and is not a writable directory is still
+     * refused (a regular file) */
+    ENSURE(scratch("race/p/file", "x") != NULL);
+    snprintf(dir, sizeof dir, "%s/file/run", race_parent);
+    ENSURE(lce_run_check_dir(dir, &d) == LCE_ERR_IO);
+    ENSURE(strstr(d.msg, "output directory cannot be created or is not "
+                  "writable") != NULL);
+    snprintf(dir, sizeof dir, "%s/file", race_parent);
+    ENSURE(remove(dir) == 0);
+}
+
 static void prepare_dir_checks(void)
 {
     char dir[512], probe[600];
@@ -1245,6 +1295,7 @@ const lce_test_case lce_suite_scene[] = {
     {"rows_needed_count", rows_needed_count},
     {"tiny_samples_capacity", tiny_samples_capacity},
     {"prepare_dir_checks", prepare_dir_checks},
+    {"check_dir_parent_appears", check_dir_parent_appears},
     {"cli_stdout_full", cli_stdout_full},
     {"cli_exit_codes", cli_exit_codes},
     {"cli_refuses_existing_output", cli_refuses_existing_output},

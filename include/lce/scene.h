@@ -174,8 +174,14 @@ int lce_run_prepare_dir(const char *dir, lce_diag *d);
  * nearest existing ancestor is a writable directory (so that
  * lce_run_prepare_dir can make it); LCE_ERR_IO if an ancestor is a file or
  * not writable.  lce_run uses it before reading the mesh and creates the
- * directory only when the run starts. */
+ * directory only when the run starts.  A directory made by another process
+ * while the check runs counts as there (a second probe decides). */
 int lce_run_check_dir(const char *dir, lce_diag *d);
+
+/* Tests: hook(path) is called by lce_run_check_dir after each failed
+ * probe of path, before it looks whether path exists (a test makes the
+ * directory there, as a sibling run of make -j2 paper may); NULL: none. */
+void lce_run_set_check_dir_hook(void (*hook)(const char *path));
 
 /* --- the command-line program --- */
 
