@@ -18,8 +18,10 @@
 
 #define HEADER_BYTES 64
 #define NO_RUN 0xFFFFFFFFu
-#define N_SCALARS 11     /* 8 f64 + 3 i64 world scalars */
+#define N_SCALARS 14     /* 8 f64 + 6 i64 world scalars */
 #define OBS_FIELDS 15    /* step, 13 f64, relax_sweeps */
+/* A row of the run section: the series row and its analysis.csv values. */
+#define ROW_FIELDS (OBS_FIELDS + LCE_ANALYSIS_VALUES)
 #define RUN_SCALARS 6    /* 4 f64 + 2 i64 */
 /* Largest step count (and count of unconverged relaxations) a checkpoint
  * may hold: far above any run (2^62 steps of 1e-9 s is ~150 years), far
@@ -151,7 +153,7 @@ size_t lce_checkpoint_size(const lce_world *w, int n_rows)
     size_t s = HEADER_BYTES + 8u * (size_t)N_PARAMS + 8u * N_SCALARS +
                72u * (size_t)w->n_nodes + 24u * (size_t)w->n_tets + 4u;
     if (n_rows >= 0)
-        s += 8u * RUN_SCALARS + 8u * OBS_FIELDS * (size_t)n_rows;
+        s += 8u * RUN_SCALARS + 8u * ROW_FIELDS * (size_t)n_rows;
     return s;
 }
 
@@ -279,6 +281,9 @@ static void encode(sink *k, const lce_world *w, const lce_run_result *r,
     sink_i64(k, w->step);
     sink_i64(k, w->relax_unconverged);
     sink_i64(k, w->last_sweeps);
+    sink_i64(k, w->qs_iters);
+    sink_i64(k, (int64_t)w->qs_unconverged);
+    sink_i64(k, (int64_t)w->qs_cuts);
     sink_coords(k, w->x, w->n_nodes);
     sink_coords(k, w->y, w->n_nodes);
     sink_coords(k, w->z, w->n_nodes);
@@ -298,8 +303,12 @@ static void encode(sink *k, const lce_world *w, const lce_run_result *r,
         sink_f64(k, r->strain_sin2phi);
         sink_i64(k, c->next_img);
         sink_i64(k, c->next_vtk);
-        for (i = 0; i < r->n_rows; i++)
+        for (i = 0; i < r->n_rows; i++) {
+            int j;
             encode_obs(k, &r->rows[i]);
+            for (j = 0; j < LCE_ANALYSIS_VALUES; j++)
+                sink_f64(k, r->ana[i][j]);
+        }
     }
     put_u32(b, k->crc);
     sink_put(k, b, 4);
@@ -587,7 +596,7 @@ static int read_header(source *s, const lce_world *w, int want_run,
     hd->size = HEADER_BYTES + 8u * (size_t)N_PARAMS + 8u * N_SCALARS +
                72u * (size_t)hd->n_nodes + 24u * (size_t)hd->n_tets + 4u;
     if (hd->n_rows != NO_RUN)
-        hd->size += 8u * RUN_SCALARS + 8u * OBS_FIELDS * (size_t)hd->n_rows;
+        hd->size += 8u * RUN_SCALARS + 8u * ROW_FIELDS * (size_t)hd->n_rows;
     return LCE_OK;
 }
 
@@ -595,6 +604,7 @@ static int read_header(source *s, const lce_world *w, int want_run,
 typedef struct scalars {
     double t, dt, w_clamp, w_diss, w_relax, clamp_power, react, e_start;
     int64_t step, relax_unconverged, last_sweeps;
+    int64_t qs_iters, qs_unconverged, qs_cuts;
     double sample_every, next_sample, max_stress, strain_sin2phi;
     int64_t next_img, next_vtk;
 } scalars;
@@ -638,7 +648,10 @@ static int check_values(const lce_world *w, const uint64_t *code,
     if (!isfinite(v->t) || !(v->t >= 0) || v->step < 0 ||
         v->step > MAX_STEP || v->relax_unconverged < 0 ||
         v->relax_unconverged > MAX_STEP || v->last_sweeps < 0 ||
-        v->last_sweeps > 1000000000 || !isfinite(v->w_clamp) ||
+        v->last_sweeps > 1000000000 || v->qs_iters < 0 ||
+        v->qs_iters > MAX_STEP || v->qs_unconverged < 0 ||
+        v->qs_unconverged > INT32_MAX || v->qs_cuts < 0 ||
+        v->qs_cuts > INT32_MAX || !isfinite(v->w_clamp) ||
         !isfinite(v->w_diss) || !isfinite(v->w_relax) ||
         !isfinite(v->clamp_power) || !isfinite(v->react) ||
         !isfinite(v->e_start))
@@ -697,6 +710,9 @@ static int decode(source *s, lce_world *w, lce_run_result *r,
     v->step = (int64_t)src_u64(s);
     v->relax_unconverged = (int64_t)src_u64(s);
     v->last_sweeps = (int64_t)src_u64(s);
+    v->qs_iters = (int64_t)src_u64(s);
+    v->qs_unconverged = (int64_t)src_u64(s);
+    v->qs_cuts = (int64_t)src_u64(s);
     src_coords(s, apply ? w->x : NULL, nn, &bad);
     src_coords(s, apply ? w->y : NULL, nn, &bad);
     src_coords(s, apply ? w->z : NULL, nn, &bad);
@@ -722,7 +738,13 @@ static int decode(source *s, lce_world *w, lce_run_result *r,
         v->next_vtk = (int64_t)src_u64(s);
         for (i = 0; i < (int32_t)hd.n_rows; i++) {
             lce_obs o;
+            double a[LCE_ANALYSIS_VALUES];
+            int j;
             decode_obs(s, keep ? &r->rows[i] : &o);
+            for (j = 0; j < LCE_ANALYSIS_VALUES; j++)
+                a[j] = src_f64(s);
+            if (keep)
+                memcpy(r->ana[i], a, sizeof a);
         }
         if (keep)
             r->n_rows = (int)hd.n_rows;
@@ -761,6 +783,9 @@ static void install(lce_world *w, lce_run_result *r, lce_ckpt_cursor *c,
     w->w_relax = v->w_relax;
     w->relax_unconverged = v->relax_unconverged;
     w->last_sweeps = (int32_t)v->last_sweeps;
+    w->qs_iters = v->qs_iters;
+    w->qs_unconverged = (int32_t)v->qs_unconverged;
+    w->qs_cuts = (int32_t)v->qs_cuts;
     w->bad_tet = -1;
     /* Recompute what the forces pass derives (so nothing stale survives),
      * then put back the forces the running world carried. */

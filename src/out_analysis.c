@@ -6,7 +6,6 @@
 #include "lce/analysis.h"
 
 #include <inttypes.h>
-#include <stdlib.h>
 #include <string.h>
 
 static const char analysis_header[] =
@@ -29,54 +28,43 @@ int lce_analysis_csv_open(lce_analysis_csv *c, const char *path,
     return LCE_OK;
 }
 
+void lce_analysis_pack(const lce_analysis *a, double v[LCE_ANALYSIS_VALUES])
+{
+    v[0] = a->rot_frac;
+    v[1] = a->aligned_frac;
+    v[2] = a->sense_balance;
+    v[3] = a->rot_y;
+    v[4] = a->rot_x;
+    v[5] = a->line_x;
+    v[6] = a->line_width;
+    v[7] = a->line_sensed;
+    v[8] = (double)a->n_stripes;
+    v[9] = a->stripe_width;
+    v[10] = a->stripe_width_centre;
+    v[11] = a->stripe_width_edge;
+    v[12] = a->dft_stripe_width;
+    v[13] = a->sin2_clamp_left;
+    v[14] = a->sin2_clamp_right;
+    v[15] = a->sin2_centre;
+    v[16] = a->radial_order;
+}
+
 int lce_analysis_csv_row(lce_analysis_csv *c, int64_t step, double strain,
-                         const lce_analysis *a, lce_diag *d)
+                         const double v[LCE_ANALYSIS_VALUES], lce_diag *d)
 {
     if (c->out.f == NULL)
         return lce_diag_set(d, LCE_ERR_IO, "%s: not open", c->out.path);
+    /* n_stripes (v[8]) is a count of runs along the line: %.0f prints it
+     * as the integer it is */
     if (fprintf(c->out.f,
                 "%" PRId64 ",%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
-                "%ld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
-                step, strain, a->rot_frac, a->aligned_frac, a->sense_balance,
-                a->rot_y, a->rot_x, a->line_x, a->line_width, a->line_sensed,
-                (long)a->n_stripes, a->stripe_width, a->stripe_width_centre,
-                a->stripe_width_edge, a->dft_stripe_width, a->sin2_clamp_left,
-                a->sin2_clamp_right, a->sin2_centre, a->radial_order) < 0)
+                "%.0f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                step, strain, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7],
+                v[8], v[9], v[10], v[11], v[12], v[13], v[14], v[15],
+                v[16]) < 0)
         return lce_diag_set(d, LCE_ERR_IO, "%s: write failed (step %" PRId64
                             ")", c->out.tmp, step);
     return LCE_OK;
-}
-
-int lce_analysis_csv_keep(lce_analysis_csv *c, const char *old_path,
-                          int64_t last_step, lce_diag *d)
-{
-    static char line[4096];
-    FILE *f = fopen(old_path, "rb");
-    int kept = 0;
-    if (f == NULL)
-        return 0;
-    if (fgets(line, sizeof line, f) == NULL ||
-        strcmp(line, analysis_header) != 0) {
-        fclose(f);
-        return 0;   /* not this format: start afresh */
-    }
-    while (fgets(line, sizeof line, f) != NULL) {
-        char *end;
-        long long step = strtoll(line, &end, 10);
-        size_t n = strlen(line);
-        if (end == line || *end != ',' || n == 0 || line[n - 1] != '\n')
-            break;   /* a cut or foreign line ends what is kept */
-        if (step > last_step)
-            break;
-        if (fputs(line, c->out.f) < 0) {
-            fclose(f);
-            return lce_diag_set(d, LCE_ERR_IO, "%s: write failed",
-                                c->out.tmp);
-        }
-        kept++;
-    }
-    fclose(f);
-    return kept;
 }
 
 int lce_analysis_csv_close(lce_analysis_csv *c, lce_diag *d)

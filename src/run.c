@@ -581,27 +581,31 @@ static void stamp(lce_run_result *r, const lce_world *w, clock_t c0,
     r->cpu_s = (double)(clock() - c0) / CLOCKS_PER_SEC;
     r->wall_s = difftime(time(NULL), t0);
     r->strain = strain;
-    /* solver = fire: per FIRE iteration (one element pass each; qs_iters
-     * counts from this call's start, as steps - steps0 does) */
+    /* solver = fire: per FIRE iteration (one element pass each), of this
+     * call's iterations, as steps - steps0 counts this call's steps (a
+     * restart's checkpoint carries the iterations before it) */
     r->elem_steps_per_s =
         r->cpu_s > 0 ? (double)w->n_tets *
                            (double)(w->p.solver == LCE_SOLVER_FIRE
-                                        ? w->qs_iters
+                                        ? w->qs_iters - r->qs_iters0
                                         : r->steps - r->steps0) /
                            r->cpu_s
                      : 0;
 }
 
-/* Measures the director field (lce_analysis_measure) and writes the row of
- * DIR/analysis.csv that goes with series.csv's row o. */
+/* Measures the director field (lce_analysis_measure) into r->ana[k] and
+ * writes the row of DIR/analysis.csv that goes with series.csv's row k
+ * (r->rows[k]). */
 static int analysis_row(lce_analysis_csv *ac, const lce_world *w,
-                        const lce_obs *o, lce_diag *d)
+                        lce_run_result *r, int k, lce_diag *d)
 {
     lce_analysis a;
     int rc = lce_analysis_measure(w, &a, d);
     if (rc != LCE_OK)
         return rc;
-    return lce_analysis_csv_row(ac, o->step, o->strain, &a, d);
+    lce_analysis_pack(&a, r->ana[k]);
+    return lce_analysis_csv_row(ac, r->rows[k].step, r->rows[k].strain,
+                                r->ana[k], d);
 }
 
 /* Ends an unstable or failed run: the CSV so far, the last good state and
@@ -637,7 +641,7 @@ static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
         (r->n_rows == 0 || o.step > r->rows[r->n_rows - 1].step)) {
         r->rows[r->n_rows++] = o;
         (void)lce_csv_row(csv, &o, &d2);
-        (void)analysis_row(ac, w, &o, &d2);
+        (void)analysis_row(ac, w, r, r->n_rows - 1, &d2);
     }
     (void)lce_csv_close(csv, &d2);
     (void)lce_analysis_csv_close(ac, &d2);
@@ -836,25 +840,12 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         rc = lce_csv_open(&csv, path, d);
     if (rc != LCE_OK)
         return rc;
-    /* (after a restart from elsewhere analysis.csv starts at the restart's
-     * state: the earlier states are not in the checkpoint) */
     rc = join(path, sizeof path, r->out_dir, "analysis.csv", d);
     if (rc == LCE_OK)
         rc = lce_analysis_csv_open(&ac, path, d);
     if (rc != LCE_OK) {
         lce_csv_abort(&csv);
         return rc;
-    }
-    /* a restart in its own directory keeps the analysis rows up to the
-     * checkpoint (the checkpoint holds the series, not the director
-     * fields they were measured from) */
-    if (restart != NULL && same) {
-        int kept = lce_analysis_csv_keep(&ac, path, w->step, d);
-        if (kept < 0) {
-            lce_csv_abort(&csv);
-            lce_analysis_csv_abort(&ac);
-            return kept;
-        }
     }
 
     lce_world_observe(w, &o);
@@ -864,14 +855,22 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         track(r, &o);
         rc = lce_csv_row(&csv, &o, d);
         if (rc == LCE_OK)
-            rc = analysis_row(&ac, w, &o, d);
+            rc = analysis_row(&ac, w, r, 0, d);
         if (rc == LCE_OK)
             rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
                                  &next_vtk, d);
     } else {
-        /* the series so far, exactly as it was written */
-        for (i = 0; i < r->n_rows && rc == LCE_OK; i++)
+        /* the series and the analysis so far, exactly as they were
+         * written (the checkpoint holds both; the files of a killed run
+         * were only PATH.tmp, removed above), so a restart, also from a
+         * checkpoint copied elsewhere, writes every row the run it
+         * continues wrote */
+        for (i = 0; i < r->n_rows && rc == LCE_OK; i++) {
             rc = lce_csv_row(&csv, &r->rows[i], d);
+            if (rc == LCE_OK)
+                rc = lce_analysis_csv_row(&ac, r->rows[i].step,
+                                          r->rows[i].strain, r->ana[i], d);
+        }
     }
     if (rc != LCE_OK) {
         lce_csv_abort(&csv);
@@ -883,6 +882,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         next_ckpt = next_multiple(checkpoint_every, strain, tol);
     show = progress_wanted(s->progress);
     r->steps0 = r->steps;
+    r->qs_iters0 = w->qs_iters;
     c0 = c_last = clock();
     t0 = time(NULL);
 
@@ -945,7 +945,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
             r->rows[r->n_rows++] = o;
             rc = lce_csv_row(&csv, &o, d);
             if (rc == LCE_OK)
-                rc = analysis_row(&ac, w, &o, d);
+                rc = analysis_row(&ac, w, r, r->n_rows - 1, d);
             if (rc != LCE_OK)
                 return run_fail(s, w, r, &csv, &ac, c0, t0, rc, d);
             while (next_sample <= strain + tol)

@@ -237,16 +237,16 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(lce_world_step(wa, 40, &hd) == LCE_OK);
     ENSURE(lce_checkpoint_write_buffer(wa, NULL, NULL, ck, sizeof ck, &n,
                                        &hd) == LCE_OK);
-    ENSURE(n == 64 + 8 * 36 + 8 * 11 + 72 * 30 + 24 * 48 + 4);
+    ENSURE(n == 64 + 8 * 36 + 8 * 14 + 72 * 30 + 24 * 48 + 4);
     ENSURE(lce_world_init(wb, hm, &p, &hd) == LCE_OK);
     ENSURE(lce_world_step(wb, 7, &hd) == LCE_OK);
     h = world_hash(wb);
 
     memcpy(ck2, ck, n); ck2[0] = 'X';
     ENSURE(refused(n, LCE_ERR_FORMAT, "bad magic", h));
-    memcpy(ck2, ck, n); put32(ck2 + 8, 2); fix_crcs(ck2, n);
-    ENSURE(refused(n, LCE_ERR_FORMAT, "checkpoint version 2; this build "
-                   "reads version 1", h));
+    memcpy(ck2, ck, n); put32(ck2 + 8, 1); fix_crcs(ck2, n);
+    ENSURE(refused(n, LCE_ERR_FORMAT, "checkpoint version 1; this build "
+                   "reads version 2", h));
     memcpy(ck2, ck, n); ck2[17] ^= 1;
     ENSURE(refused(n, LCE_ERR_CORRUPT, "header checksum mismatch", h));
     memcpy(ck2, ck, n); ck2[n / 2] ^= 0x10;   /* inside the node arrays */
@@ -287,7 +287,7 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(refused(n, LCE_ERR_FORMAT, "reserved header byte 44", h));
     /* a NaN position with correct checksums */
     memcpy(ck2, ck, n);
-    memset(ck2 + 64 + 8 * 36 + 8 * 11 + 8 * 3, 0xFF, 8);
+    memset(ck2 + 64 + 8 * 36 + 8 * 14 + 8 * 3, 0xFF, 8);
     fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_CORRUPT, "non-finite state value (entry 3",
                    h));
@@ -352,12 +352,18 @@ static void checkpoint_refuses_bad_tiny(void)
     lce_world_observe(wa, &rr.rows[0]);
     rr.rows[1] = rr.rows[0];
     rr.rows[1].stress = 123.5;
+    rr.ana[1][8] = 3;        /* n_stripes */
+    rr.ana[1][16] = 0.375;   /* radial_order */
     cur.next_sample = 0.005;
     cur.next_img = 1;
     cur.next_vtk = 0;
+    wa->qs_iters = 1234;     /* the quasi-static counters (summary.txt) */
+    wa->qs_unconverged = 2;
+    wa->qs_cuts = 1;
     ENSURE(lce_checkpoint_write_buffer(wa, &rr, &cur, ck2, sizeof ck2,
                                        &n_run, &hd) == LCE_OK);
-    ENSURE(n_run == n + 48 + 2 * 120);
+    wa->qs_iters = wa->qs_unconverged = wa->qs_cuts = 0;
+    ENSURE(n_run == n + 48 + 2 * (120 + 8 * LCE_ANALYSIS_VALUES));
     cur.sample_every = 0.005;
     ENSURE(lce_checkpoint_read_buffer(wb, &rr, &cur, ck2, n_run,
                                       "bad.lcec", &hd) == LCE_ERR_RANGE);
@@ -367,6 +373,9 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(lce_checkpoint_read_buffer(wb, &rr, &cur, ck2, n_run, "run",
                                       &hd) == LCE_OK);
     ENSURE(rr.n_rows == 2 && rr.rows[1].stress == 123.5);
+    ENSURE(rr.ana[1][8] == 3 && rr.ana[1][16] == 0.375 && rr.ana[0][8] == 0);
+    ENSURE(wb->qs_iters == 1234 && wb->qs_unconverged == 2 &&
+           wb->qs_cuts == 1);
     ENSURE(rr.steps == 40 && cur.next_img == 1 && cur.next_sample == 0.005);
     /* files: missing, and a write into a missing directory */
     ENSURE(lce_checkpoint_read(wb, NULL, NULL, "no/such/ck.lcec", &hd) ==
@@ -463,22 +472,113 @@ static int same_series(const char *dir_a, const char *dir_b)
     return same_text(dir_a, dir_b, "series.csv", 200);
 }
 
-/* analysis.csv, which a restart in its own directory keeps up to the
- * checkpoint and continues */
-static int same_analysis(const char *dir_a, const char *dir_b)
+/* Drops the lines of text that start with a wall- or processor-time key
+ * of summary.txt (cpu_time_s, wall_time_s, element_steps_per_s: the only
+ * lines a restart may change), in place. */
+static void drop_timing(char *text)
 {
-    return same_text(dir_a, dir_b, "analysis.csv", 400);
+    static const char *const keys[] = {"cpu_time_s:", "wall_time_s:",
+                                        "element_steps_per_s:"};
+    char *p = text, *q = text;
+    while (*p != '\0') {
+        char *e = strchr(p, '\n');
+        size_t n = e != NULL ? (size_t)(e - p) + 1 : strlen(p), k;
+        int drop = 0;
+        for (k = 0; k < sizeof keys / sizeof keys[0]; k++)
+            drop |= strncmp(p, keys[k], strlen(keys[k])) == 0;
+        if (!drop) {
+            memmove(q, p, n);
+            q += n;
+        }
+        p += n;
+    }
+    *q = '\0';
+}
+
+/* Every output of a run in dir_b is dir_a's, byte for byte: series.csv,
+ * analysis.csv, stress_strain.svg, summary.txt (the timing lines aside),
+ * and the n files names[] (images, VTK frames); says which differs. */
+static int same_outputs(const char *dir_a, const char *dir_b,
+                        const char *const *names, int n)
+{
+    char path[700];
+    int k, na, nb;
+    if (!same_text(dir_a, dir_b, "series.csv", 200) ||
+        !same_text(dir_a, dir_b, "analysis.csv", 400) ||
+        !same_text(dir_a, dir_b, "stress_strain.svg", 400)) {
+        fprintf(stderr, "  a CSV or the SVG differs (%d vs %d bytes)\n",
+                (int)strlen(txt_a), (int)strlen(txt_b));
+        return 0;
+    }
+    snprintf(path, sizeof path, "%s/summary.txt", dir_a);
+    if (read_text(path, txt_a, sizeof txt_a) < 200)
+        return 0;
+    snprintf(path, sizeof path, "%s/summary.txt", dir_b);
+    if (read_text(path, txt_b, sizeof txt_b) < 200)
+        return 0;
+    drop_timing(txt_a);
+    drop_timing(txt_b);
+    if (strcmp(txt_a, txt_b) != 0) {
+        fprintf(stderr, "  summary.txt differs:\n%s---\n%s", txt_a, txt_b);
+        return 0;
+    }
+    for (k = 0; k < n; k++) {
+        snprintf(path, sizeof path, "%s/%s", dir_a, names[k]);
+        na = read_text(path, txt_a, sizeof txt_a);
+        snprintf(path, sizeof path, "%s/%s", dir_b, names[k]);
+        nb = read_text(path, txt_b, sizeof txt_b);
+        if (na < 50 || na != nb || memcmp(txt_a, txt_b, (size_t)na) != 0 ||
+            na >= (int)sizeof txt_a - 1) {
+            fprintf(stderr, "  %s differs (%d vs %d bytes)\n", names[k], na,
+                    nb);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* What SIGKILL leaves in DIR: no series.csv, analysis.csv, summary.txt or
+ * plot (written at the end, atomically), only the partial PATH.tmp files
+ * of the CSVs, and the files the run had finished (checkpoint, images,
+ * VTK frames).  Made from a finished run by removing what the killed one
+ * would not have written. */
+static int as_if_killed(const char *dir)
+{
+    static const char *const gone[] = {"series.csv", "analysis.csv",
+                                       "summary.txt", "stress_strain.svg"};
+    static const char *const cut[] = {"series.csv.tmp", "analysis.csv.tmp"};
+    char path[700];
+    size_t k;
+    for (k = 0; k < sizeof gone / sizeof gone[0]; k++) {
+        snprintf(path, sizeof path, "%s/%s", dir, gone[k]);
+        if (remove(path) != 0)
+            return 0;
+    }
+    for (k = 0; k < sizeof cut / sizeof cut[0]; k++) {
+        FILE *f;
+        snprintf(path, sizeof path, "%s/%s", dir, cut[k]);
+        f = fopen(path, "wb");
+        if (f == NULL)
+            return 0;
+        fputs("step,strain\n0,0\n12,0.00", f);   /* cut mid-row */
+        fclose(f);
+    }
+    return 1;
 }
 
 static void restart_series_bitwise_tiny(void)
 {
     char args[2048], dir_a[600], dir_b[600], path[700];
+    static const char *const files[] = {
+        "polariser_e0.004.png", "polariser_e0.014.png", "state_e0.004.vtk",
+        "state_e0.014.vtk"};
     const char *sc;
     lce_params p;
-    int na, nb, rows = 0, i;
+    int rows = 0, i;
     ENSURE(alloc_once());
     ENSURE(film_setup(hm, &p, 0.2));
-    sc = film_scene("rs", "images_at = 0.004, 0.014\npng_width = 32\n");
+    sc = film_scene("rs", "images_at = 0.004, 0.014\npng_width = 32\n"
+                    "vtk_at = 0.004, 0.014\n");
     ENSURE(sc != NULL);
     snprintf(dir_a, sizeof dir_a, "%s/rs_a", lce_test_tmp);
     snprintf(dir_b, sizeof dir_b, "%s/rs_b", lce_test_tmp);
@@ -487,23 +587,42 @@ static void restart_series_bitwise_tiny(void)
     snprintf(args, sizeof args, "run %s --quiet --force --out %s "
              "strain_end=0.01 --checkpoint-every 0.003", sc, dir_b);
     ENSURE(cli(args) == 0);
-    /* resume into the same directory (its series.csv is expected) */
+    /* killed (what SIGKILL leaves: no series.csv or analysis.csv, only
+     * their cut .tmp files; issue 23: analysis.csv then held only the rows
+     * after the restart), resumed into the same directory: every output
+     * of the uninterrupted run, byte for byte (summary.txt's timing lines
+     * aside) */
+    ENSURE(as_if_killed(dir_b));
     snprintf(args, sizeof args, "run %s --quiet --out %s --restart "
              "%s/checkpoint.lcec", sc, dir_b, dir_b);
     i = cli(args);
     if (i != 0)
         fprintf(stderr, "  %s", err_text);
     ENSURE(i == 0);
-    ENSURE(same_analysis(dir_a, dir_b)); /* it kept the rows to 0.009 */
+    ENSURE(same_outputs(dir_a, dir_b, files, 4));
     ENSURE(same_series(dir_a, dir_b));
     for (i = 0; txt_a[i] != '\0'; i++)
         rows += txt_a[i] == '\n';
     ENSURE(rows == 12);   /* header + strains 0, 0.002, ..., 0.02 */
-    snprintf(path, sizeof path, "%s/polariser_e0.014.png", dir_a);
-    na = read_text(path, txt_a, sizeof txt_a);
-    snprintf(path, sizeof path, "%s/polariser_e0.014.png", dir_b);
-    nb = read_text(path, txt_b, sizeof txt_b);
-    ENSURE(na > 50 && na == nb && memcmp(txt_a, txt_b, (size_t)na) == 0);
+    ENSURE(same_text(dir_a, dir_b, "analysis.csv", 400));
+    for (i = 0, rows = 0; txt_b[i] != '\0'; i++)
+        rows += txt_b[i] == '\n';
+    ENSURE(rows == 12);
+    /* the checkpoint copied into a new directory (--force), the run
+     * resumed there: the same series, analysis and summary (the images
+     * and frames before the checkpoint stay where they were written) */
+    snprintf(path, sizeof path, "%s/rs_c", lce_test_tmp);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s "
+             "strain_end=0.01 --checkpoint-every 0.003", sc, path);
+    ENSURE(cli(args) == 0);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s/copy "
+             "--restart %s/checkpoint.lcec", sc, path, path);
+    ENSURE(cli(args) == 0);
+    {
+        char copy[720];
+        snprintf(copy, sizeof copy, "%s/copy", path);
+        ENSURE(same_outputs(dir_a, copy, files + 1, 1));   /* e0.014 */
+    }
     /* checkpoints do not change a run: with them all the way, same CSV */
     snprintf(args, sizeof args, "run %s --quiet --force --out %s "
              "--checkpoint-every 0.0007", sc, dir_b);
@@ -516,7 +635,7 @@ static void restart_series_bitwise_tiny(void)
     if (i != 0)
         fprintf(stderr, "  %s", err_text);
     ENSURE(i == 0);
-    ENSURE(same_series(dir_a, dir_b));
+    ENSURE(same_outputs(dir_a, dir_b, files, 4));
     /* that checkpoint was the last (at strain_end): nothing was left to
      * do, and the rate counts this call's steps only (it gave tets x all
      * the steps over ~0 s) */
@@ -583,7 +702,9 @@ static int cli_ok(const char *args)
 
 /* Scene sc with EXTRA run to strain_end = 0.01 with checkpoints every
  * 0.004 into dir_b, then restarted from the last one to the scene's 0.02:
- * 1 if that worked and gave dir_a's series.csv byte for byte. */
+ * 1 if that worked and gave dir_a's series.csv, analysis.csv, plot and
+ * summary (timing aside: the quasi-static counters, the cutbacks) byte for
+ * byte. */
 static int split_matches(const char *sc, const char *extra,
                          const char *dir_a, const char *dir_b)
 {
@@ -594,7 +715,7 @@ static int split_matches(const char *sc, const char *extra,
         return 0;
     snprintf(args, sizeof args, "run %s --quiet --out %s %s --restart "
              "%s/checkpoint.lcec", sc, dir_b, extra, dir_b);
-    return cli_ok(args) && same_series(dir_a, dir_b);
+    return cli_ok(args) && same_outputs(dir_a, dir_b, NULL, 0);
 }
 
 /* dt_cutbacks: a step 1.6x the stability limit (forced) blows up within a
@@ -653,6 +774,7 @@ static void qs_restart_tiny(void)
     ENSURE(strstr(txt_a, "steps: 10\n") != NULL);
     ENSURE(strstr(txt_a, "qs_increments_unconverged: 0\n") != NULL);
     ENSURE(split_matches(sc, "", dir_a, dir_b));
+    ENSURE(same_series(dir_a, dir_b));
     /* header + 11 rows: strain 0, 0.002, ..., 0.02 */
     for (q = txt_a; *q; q++)
         rows += *q == '\n';

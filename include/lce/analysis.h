@@ -87,22 +87,24 @@ int lce_analysis_sense(const double n[3], const double n0[3]);
  * tet near the line).  LCE_ERR_RANGE if the world has no tets. */
 int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d);
 
+/* The values of a row of analysis.csv after step and strain: the fields
+ * of lce_analysis above in order, line_s omitted, n_stripes as a double
+ * (exact).  The run driver keeps them per row (lce_run_result.ana) and a
+ * checkpoint stores them, so a restarted run writes the rows before its
+ * checkpoint byte for byte as the run it continues did. */
+#define LCE_ANALYSIS_VALUES 17
+void lce_analysis_pack(const lce_analysis *a, double v[LCE_ANALYSIS_VALUES]);
+
 /* --- DIR/analysis.csv: a header row with units, one row per call ---
- * Columns (the report reads them by name): step, strain, then the fields
- * of lce_analysis above in order (line_s omitted). */
+ * Columns (the report reads them by name): step, strain, then the values
+ * of lce_analysis_pack. */
 typedef struct lce_analysis_csv {
     lce_outfile out;
 } lce_analysis_csv;
 int lce_analysis_csv_open(lce_analysis_csv *c, const char *path,
                           lce_diag *d);
 int lce_analysis_csv_row(lce_analysis_csv *c, int64_t step, double strain,
-                         const lce_analysis *a, lce_diag *d);
-/* After a restart into the same directory: copies the rows of the old
- * analysis.csv at old_path (if it is one, same header) with step <=
- * last_step into c, which was just opened; returns the rows kept (0 if
- * none or no such file), or a negative code on a write error. */
-int lce_analysis_csv_keep(lce_analysis_csv *c, const char *old_path,
-                          int64_t last_step, lce_diag *d);
+                         const double v[LCE_ANALYSIS_VALUES], lce_diag *d);
 int lce_analysis_csv_close(lce_analysis_csv *c, lce_diag *d);
 void lce_analysis_csv_abort(lce_analysis_csv *c);
 

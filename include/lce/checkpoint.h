@@ -3,12 +3,13 @@
  * optionally of the run driver) in a binary file, so a run killed part-way
  * can be resumed and finishes bitwise identical to an uninterrupted run.
  *
- * File format (.lcec), version 1; every field little-endian, written and
+ * File format (.lcec), version 2; every field little-endian, written and
  * read byte by byte (never a struct dump):
  *
  *   header, 64 bytes
  *     0  8  magic "LCECKPT" and a NUL
- *     8  4  u32 version (1)
+ *     8  4  u32 version (2; version 1 lacked the qs counters and the
+ *                                analysis values, and is refused)
  *    12  4  u32 header_bytes (64)
  *    16  4  u32 n_nodes          20  4  u32 n_tets
  *    24  4  u32 real_bytes       sizeof(lce_real) of the writing build (4 or 8)
@@ -24,15 +25,18 @@
  *   params: n_params x 8 bytes (f64 bit patterns; int fields as i64), in the
  *     order of lce_checkpoint_param_name
  *   world scalars: t, dt, w_clamp, w_diss, w_relax, clamp_power, react,
- *     e_start (f64); step, relax_unconverged, last_sweeps (i64)
+ *     e_start (f64); step, relax_unconverged, last_sweeps, qs_iters,
+ *     qs_unconverged, qs_cuts (i64)
  *   node arrays x, y, z, vx, vy, vz, fx, fy, fz: 9 x n_nodes f64 (the forces
  *     are stored because the running world carries forces computed inside
  *     the step, e.g. before the paper-order relaxation moved the director)
  *   tet arrays nx, ny, nz: 3 x n_tets f64
  *   run section (only when n_rows != 0xFFFFFFFF): sample_every, next_sample,
  *     max_stress, strain_sin2phi (f64); next_img, next_vtk (i64); n_rows
- *     rows of lce_obs (step i64, then 13 f64 in the order of lce_obs, then
- *     relax_sweeps as i64)
+ *     rows, each a row of lce_obs (step i64, then 13 f64 in the order of
+ *     lce_obs, then relax_sweeps as i64) followed by its analysis.csv
+ *     values (LCE_ANALYSIS_VALUES = 17 f64, lce_analysis_pack's order):
+ *     what series.csv and analysis.csv held up to the checkpoint
  *   u32 CRC-32 of every byte before it
  *
  * A reader refuses, with a one-line message and without touching the world,
@@ -49,7 +53,7 @@
 
 #include "lce/scene.h"
 
-#define LCE_CKPT_VERSION 1
+#define LCE_CKPT_VERSION 2
 
 /* Where the run driver is between chunks (saved with the run section). */
 typedef struct lce_ckpt_cursor {
@@ -71,7 +75,8 @@ const char *lce_checkpoint_param_name(int i);
 size_t lce_checkpoint_size(const lce_world *w, int n_rows);
 
 /* Writes the state of w, and when r and c are not NULL the run section
- * (r->rows[0..n_rows), max_stress, strain_sin2phi and the cursor), to path
+ * (r->rows[0..n_rows), r->ana[0..n_rows), max_stress, strain_sin2phi and
+ * the cursor), to path
  * atomically (PATH.tmp, then rename). */
 int lce_checkpoint_write(const lce_world *w, const lce_run_result *r,
                          const lce_ckpt_cursor *c, const char *path,
@@ -87,7 +92,7 @@ int lce_checkpoint_write_buffer(const lce_world *w, const lce_run_result *r,
  * before w is touched; then the state is restored, the forces recomputed
  * (lce_world_rebase) and overwritten with the stored ones, and e_start, the
  * clamp power and reaction restored.  If r and c are not NULL the file must
- * hold a run section, which fills r (rows, n_rows, steps, max_stress,
+ * hold a run section, which fills r (rows, ana, n_rows, steps, max_stress,
  * strain_sin2phi) and c; if they are NULL a run section is ignored. */
 int lce_checkpoint_read(lce_world *w, lce_run_result *r, lce_ckpt_cursor *c,
                         const char *path, lce_diag *d);
@@ -100,9 +105,9 @@ int lce_checkpoint_read_buffer(lce_world *w, lce_run_result *r,
 /* The run driver with checkpoints (src/run.c): as lce_run, and every
  * checkpoint_every of applied strain (0 = never) it writes
  * DIR/checkpoint.lcec; when restart is not NULL the run resumes from that
- * checkpoint (its run section), rewriting DIR/series.csv with the rows so
- * far and continuing to the scene's strain_end (an existing series.csv is
- * then expected and replaced).  A final checkpoint is written at the end
+ * checkpoint (its run section), rewriting DIR/series.csv and
+ * DIR/analysis.csv with the rows so far and continuing to the scene's
+ * strain_end (an existing series.csv is then expected and replaced).  A final checkpoint is written at the end
  * when checkpoint_every > 0. */
 int lce_run_checkpointed(const lce_scene *s, int force,
                          double checkpoint_every, const char *restart,

@@ -15,6 +15,7 @@
 
 #include <stdio.h>
 #include "lce/sim.h"
+#include "lce/analysis.h"
 
 /* Longest scene-file line, characters, excluding the newline. */
 #ifndef LCE_SCENE_MAX_LINE
@@ -113,13 +114,18 @@ int lce_scene_is_set(const lce_scene *s, const char *key);
 
 /* --- the run driver --- */
 
-/* Result of one run (the caller owns it; it is ~0.5 MB). */
+/* Result of one run (the caller owns it; it is ~1 MB). */
 typedef struct lce_run_result {
     int n_rows;                      /* rows in rows[] */
     lce_obs rows[LCE_MAX_SAMPLES];   /* the observable series */
+    double ana[LCE_MAX_SAMPLES][LCE_ANALYSIS_VALUES]; /* analysis.csv's
+                                        values of each row (units of its
+                                        header; lce_analysis_pack) */
     int64_t steps;                   /* steps taken */
     int64_t steps0;                  /* of them, taken before this call's
                                         stepping (a restart's checkpoint) */
+    int64_t qs_iters0;               /* solver = fire: FIRE iterations
+                                        before this call's stepping */
     double strain;                   /* final applied strain */
     double cpu_s;                    /* processor time of the stepping, s */
     double wall_s;                   /* wall time of the stepping, s (1 s
