@@ -15,8 +15,13 @@
  *   png_zbuf    the z-buffer of the rasteriser, LCE_MAX_IMAGE_PIXELS floats;
  *   png_rgb     the polariser image, 3 * LCE_MAX_IMAGE_PIXELS bytes;
  *   png_tetrgb  per-tet colours, 3 * LCE_MAX_TETS bytes.
+ *
+ * Two views of the director field share the rasteriser: the polariser view
+ * (intensity sin^2 2phi, even in phi) and the signed-rotation view (hue by
+ * the sense of the rotation from n0, so stripes of +phi and -phi show).
  */
 #include "lce/output.h"
+#include "lce/font.h"
 
 #include <float.h>
 #include <math.h>
@@ -310,8 +315,10 @@ int lce_png_render_top(unsigned char *rgb, const lce_view *v,
     return LCE_OK;
 }
 
-static int view_fit(const lce_world *w, int width_px, int fit, lce_view *v,
-                    lce_diag *d)
+/* The view of w's deformed top at width_px columns; fit: shrink the scale
+ * so that the image and extra_rows more (a legend) fit the buffer. */
+static int view_fit(const lce_world *w, int width_px, int fit, int extra_rows,
+                    lce_view *v, lce_diag *d)
 {
     double x0, x1, y0, y1, s, hh;
     int32_t i;
@@ -334,10 +341,11 @@ static int view_fit(const lce_world *w, int width_px, int fit, lce_view *v,
                             "image: degenerate or non-finite extent");
     s = (width_px - 2 * LCE_PNG_MARGIN) / (x1 - x0);
     hh = ceil((y1 - y0) * s) + 2 * LCE_PNG_MARGIN;
-    if (fit && hh * width_px > (double)LCE_MAX_IMAGE_PIXELS) {
+    if (fit && (hh + extra_rows) * width_px > (double)LCE_MAX_IMAGE_PIXELS) {
         /* a body that grew taller during a run: a smaller scale, so the
          * image still fits (lce run checked the width at the start) */
-        double hmax = floor((double)LCE_MAX_IMAGE_PIXELS / width_px);
+        double hmax = floor((double)LCE_MAX_IMAGE_PIXELS / width_px) -
+                      extra_rows;
         if (hmax > 2 * LCE_PNG_MARGIN + 1 && y1 > y0) {
             s = (hmax - 2 * LCE_PNG_MARGIN - 1) / (y1 - y0);
             hh = ceil((y1 - y0) * s) + 2 * LCE_PNG_MARGIN;
@@ -351,24 +359,67 @@ static int view_fit(const lce_world *w, int width_px, int fit, lce_view *v,
     v->x_min = x0 - LCE_PNG_MARGIN / s;
     /* Centre the body vertically (h was rounded up). */
     v->y_max = y1 + 0.5 * (v->h - (y1 - y0) * s) / s;
-    return png_check_size(v->w, v->h, "polariser view", d);
+    return png_check_size(v->w, v->h + extra_rows, "polariser view", d);
 }
 
 int lce_png_view_fit(const lce_world *w, int width_px, lce_view *v,
                      lce_diag *d)
 {
-    return view_fit(w, width_px, 0, v, d);
+    return view_fit(w, width_px, 0, 0, v, d);
 }
 
-int lce_png_write_polariser(const char *path, const lce_world *w,
-                            int width_px, lce_diag *d)
+/* The in-plane angle of n from the in-plane direction of n0, wrapped to
+ * (-pi/2, pi/2] (n and -n are the same director), and the in-plane part
+ * of n, (n_x^2 + n_y^2) / |n|^2, in *weight (0 for n along z or n = 0;
+ * then the angle is 0).  n0 along z has no in-plane direction: angles are
+ * then taken from x. */
+double lce_rotation_angle(const double n[3], const double n0[3],
+                          double *weight)
 {
-    lce_view v;
+    const double pi = LCE_PI;
+    double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    double pp = n[0] * n[0] + n[1] * n[1];
+    double a0 = n0[0] * n0[0] + n0[1] * n0[1] > 0 ? atan2(n0[1], n0[0]) : 0;
+    double a;
+    *weight = nn > 0 ? pp / nn : 0;
+    if (!(pp > 0) || !(*weight > 0)) {
+        *weight = 0;
+        return 0;
+    }
+    a = atan2(n[1], n[0]) - a0;   /* in (-2 pi, 2 pi) */
+    a = a - pi * floor(a / pi);   /* [0, pi) */
+    return a > 0.5 * pi ? a - pi : a;
+}
+
+void lce_rotation_colour(double dphi, double weight, unsigned char rgb[3])
+{
+    static const double pos[3] = {LCE_ROT_POS_R, LCE_ROT_POS_G,
+                                  LCE_ROT_POS_B};
+    static const double neg[3] = {LCE_ROT_NEG_R, LCE_ROT_NEG_G,
+                                  LCE_ROT_NEG_B};
+    const double *hue = dphi >= 0 ? pos : neg;
+    double b = fabs(sin(dphi)) * weight;
+    int k;
+    if (!(b > 0))
+        b = 0;   /* also NaN */
+    if (b > 1)
+        b = 1;
+    for (k = 0; k < 3; k++)
+        rgb[k] = (unsigned char)floor(LCE_ROT_ZERO + b * (hue[k] -
+                                                          LCE_ROT_ZERO) + 0.5);
+}
+
+/* Colours every tet of w (mode 0: crossed polarisers, 1: signed rotation)
+ * and renders the deformed top into png_rgb at width_px columns, leaving
+ * extra_rows rows below it (white) for a legend.  *v gets the view. */
+static int top_render(const char *path, const lce_world *w, int width_px,
+                      int mode, int extra_rows, lce_view *v, lce_diag *d)
+{
     int32_t t;
     int r;
     if (w->mesh == NULL || w->n_tets <= 0 || w->n_tets > LCE_MAX_TETS)
         return lce_diag_set(d, LCE_ERR_RANGE, "%s: world has no tets", path);
-    r = view_fit(w, width_px, 1, &v, d);
+    r = view_fit(w, width_px, 1, extra_rows, v, d);
     if (r != LCE_OK) {
         char why[sizeof d->msg];
         memcpy(why, d != NULL ? d->msg : "", d != NULL ? sizeof why : 1);
@@ -377,13 +428,74 @@ int lce_png_write_polariser(const char *path, const lce_world *w,
     }
     for (t = 0; t < w->n_tets; t++) {
         lce_tet_fields tf;
+        unsigned char *c = png_tetrgb + 3 * (size_t)t;
         lce_world_tet_fields(w, t, &tf);
-        lce_polariser_colour_i(lce_polariser_intensity(tf.n_lab),
-                               png_tetrgb + 3 * (size_t)t);
+        if (mode == 0) {
+            lce_polariser_colour_i(lce_polariser_intensity(tf.n_lab), c);
+        } else {
+            double wt, a = lce_rotation_angle(tf.n_lab, w->n0, &wt);
+            lce_rotation_colour(a, wt, c);
+        }
     }
-    r = lce_png_render_top(png_rgb, &v, w->x, w->y, w->z, w->n_nodes,
+    r = lce_png_render_top(png_rgb, v, w->x, w->y, w->z, w->n_nodes,
                            &w->mesh->tet[0][0], w->n_tets, png_tetrgb, d);
+    if (r == LCE_OK)
+        memset(png_rgb + 3 * (size_t)v->w * (size_t)v->h, 255,
+               3 * (size_t)v->w * (size_t)extra_rows);
+    return r;
+}
+
+int lce_png_write_polariser(const char *path, const lce_world *w,
+                            int width_px, lce_diag *d)
+{
+    lce_view v;
+    int r = top_render(path, w, width_px, 0, 0, &v, d);
     if (r != LCE_OK)
         return r;
     return lce_png_write_rgb(path, png_rgb, v.w, v.h, d);
+}
+
+int lce_rotation_legend_rows(int width_px)
+{
+    return 34 * (width_px >= 480 ? 2 : 1);
+}
+
+/* The legend of the rotation image in rows y0.. of png_rgb (w columns):
+ * a caption, a colour bar from -90 to +90 degrees at full in-plane
+ * weight and its tick labels. */
+static void rotation_legend(int w, int y0)
+{
+    static const unsigned char ink[3] = {0, 0, 0};
+    static const char *const ticks[5] = {"-90", "-45", "0", "+45", "+90"};
+    const char *cap = "director rotation from n0, deg";
+    int sc = w >= 480 ? 2 : 1, pad = 3 * sc, x0 = w / 6, x1 = w - w / 6;
+    int yb = y0 + pad + LCE_FONT_ROWS * sc + pad, i, j, k;
+    lce_font_draw(png_rgb, w, y0 + lce_rotation_legend_rows(w), 3,
+                  (w - lce_font_width(cap, sc)) / 2, y0 + pad, sc, cap, ink);
+    for (i = x0; i < x1; i++) {
+        unsigned char c[3];
+        /* pixel centre i + 0.5 mapped to [-90, 90] degrees */
+        double a = LCE_PI * ((i + 0.5 - x0) / (x1 - x0) - 0.5);
+        lce_rotation_colour(a, 1.0, c);
+        for (j = yb; j < yb + 8 * sc; j++)
+            memcpy(png_rgb + 3 * ((size_t)j * (size_t)w + (size_t)i), c, 3);
+    }
+    for (k = 0; k < 5; k++) {
+        int xc = x0 + (x1 - x0) * k / 4;
+        lce_font_draw(png_rgb, w, y0 + lce_rotation_legend_rows(w), 3,
+                      xc - lce_font_width(ticks[k], sc) / 2,
+                      yb + 8 * sc + pad, sc, ticks[k], ink);
+    }
+}
+
+int lce_png_write_rotation(const char *path, const lce_world *w,
+                           int width_px, lce_diag *d)
+{
+    lce_view v;
+    int extra = lce_rotation_legend_rows(width_px);
+    int r = top_render(path, w, width_px, 1, extra, &v, d);
+    if (r != LCE_OK)
+        return r;
+    rotation_legend(v.w, v.h);
+    return lce_png_write_rgb(path, png_rgb, v.w, v.h + extra, d);
 }

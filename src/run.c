@@ -338,6 +338,12 @@ static void image_name(char *b, size_t n, double e)
     snprintf(b, n, "polariser_e%g.png", e);
 }
 
+/* ... and of the signed-rotation image written beside it. */
+static void rotation_name(char *b, size_t n, double e)
+{
+    snprintf(b, n, "rotation_e%g.png", e);
+}
+
 static void vtk_name(char *b, size_t n, double e)
 {
     snprintf(b, n, "state_e%g.vtk", e);
@@ -352,13 +358,16 @@ static void remove_stale_tmps(const lce_scene *s, const char *dir)
         "checkpoint.lcec", "last_good.vtk"};
     char name[80], tmp[88], path[LCE_SCENE_PATH + 96];
     int k, nf = (int)(sizeof fixed / sizeof fixed[0]);
-    for (k = 0; k < nf + s->n_images + s->n_vtk; k++) {
+    for (k = 0; k < nf + 2 * s->n_images + s->n_vtk; k++) {
         if (k < nf)
             snprintf(name, sizeof name, "%s", fixed[k]);
         else if (k < nf + s->n_images)
             image_name(name, sizeof name, s->images_at[k - nf]);
-        else
+        else if (k < nf + s->n_images + s->n_vtk)
             vtk_name(name, sizeof name, s->vtk_at[k - nf - s->n_images]);
+        else
+            rotation_name(name, sizeof name,
+                          s->images_at[k - nf - s->n_images - s->n_vtk]);
         snprintf(tmp, sizeof tmp, "%s.tmp", name);
         if (join(path, sizeof path, dir, tmp, NULL) == LCE_OK)
             remove(path);
@@ -378,6 +387,11 @@ static int write_snapshots(const lce_scene *s, const lce_world *w,
         rc = join(path, sizeof path, dir, name, d);
         if (rc == LCE_OK)
             rc = lce_png_write_polariser(path, w, s->png_width, d);
+        rotation_name(name, sizeof name, s->images_at[*next_img]);
+        if (rc == LCE_OK)
+            rc = join(path, sizeof path, dir, name, d);
+        if (rc == LCE_OK)
+            rc = lce_png_write_rotation(path, w, s->png_width, d);
         if (rc != LCE_OK)
             return rc;
         (*next_img)++;

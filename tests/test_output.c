@@ -721,14 +721,10 @@ static void test_render_known_director_field(void)
 static lce_mesh hw_mesh;
 static lce_world hw;
 
-/* One box [0,2] x [0,1] x [0,0.5] mm as 6 tets, deformed by a homogeneous
- * stretch x -> 1.1 x plus a shift, velocity v = (node index, 0, -1) mm/s. */
-static void build_hand_world(void)
+/* hw_mesh from the boxes add_box made (no groups). */
+static void hand_mesh_from_boxes(void)
 {
-    static const unsigned char k[3] = {0, 0, 0};
     int32_t i;
-    rn_nodes = rn_tets = 0;
-    add_box(0, 0, 0, 2e-3, 1e-3, 0.5e-3, k);
     memset(&hw_mesh, 0, sizeof hw_mesh);
     hw_mesh.n_nodes = rn_nodes;
     hw_mesh.n_tets = rn_tets;
@@ -741,6 +737,17 @@ static void build_hand_world(void)
         memcpy(hw_mesh.tet[i], rtet + 4 * i, sizeof hw_mesh.tet[i]);
         hw_mesh.tet_group[i] = -1;
     }
+}
+
+/* One box [0,2] x [0,1] x [0,0.5] mm as 6 tets, deformed by a homogeneous
+ * stretch x -> 1.1 x plus a shift, velocity v = (node index, 0, -1) mm/s. */
+static void build_hand_world(void)
+{
+    static const unsigned char k[3] = {0, 0, 0};
+    int32_t i;
+    rn_nodes = rn_tets = 0;
+    add_box(0, 0, 0, 2e-3, 1e-3, 0.5e-3, k);
+    hand_mesh_from_boxes();
     /* hw is static (zero); only the fields the writers read are set (a
      * memset of the whole world would cost ~0.1 GB of stores). */
     hw.mesh = &hw_mesh;
@@ -916,6 +923,120 @@ static void test_polariser_png_hand_world(void)
     ENSURE(lce_png_write_polariser(path, &hw, 5, &d) == LCE_ERR_RANGE);
 }
 
+
+/* The signed rotation angle and its colours, against hand values: n0 = y,
+ * a director turned counter-clockwise by 40 degrees seen from +z is
+ * (-sin 40, cos 40, 0). */
+static void test_rotation_angle_and_colour(void)
+{
+    const double pi = 3.14159265358979323846, a = 40 * pi / 180;
+    const double n0[3] = {0, 1, 0};
+    double n[3], wt;
+    unsigned char c[3];
+    n[0] = -sin(a); n[1] = cos(a); n[2] = 0;
+    ENSURE_NEAR(lce_rotation_angle(n, n0, &wt), a, 1e-12);
+    ENSURE_NEAR(wt, 1, 1e-12);
+    n[0] = -n[0]; n[1] = -n[1];   /* -n is the same director */
+    ENSURE_NEAR(lce_rotation_angle(n, n0, &wt), a, 1e-12);
+    n[0] = sin(a); n[1] = cos(a);   /* clockwise */
+    ENSURE_NEAR(lce_rotation_angle(n, n0, &wt), -a, 1e-12);
+    n[0] = 1; n[1] = 0;             /* 90 degrees: the end of (-90, 90] */
+    ENSURE_NEAR(lce_rotation_angle(n, n0, &wt), pi / 2, 1e-12);
+    n[0] = 0; n[1] = 0; n[2] = 2;   /* along z: no in-plane part */
+    ENSURE(lce_rotation_angle(n, n0, &wt) == 0 && wt == 0);
+    n[0] = -1; n[1] = 1; n[2] = sqrt(2.0);  /* 45 deg ccw, half in plane */
+    ENSURE_NEAR(lce_rotation_angle(n, n0, &wt), pi / 4, 1e-12);
+    ENSURE_NEAR(wt, 0.5, 1e-12);
+    /* brightness b = |sin 40| = 0.6428: grey 25 + b (hue - 25) */
+    lce_rotation_colour(a, 1, c);
+    ENSURE(c[0] == 160 && c[1] == 89 && c[2] == 22);
+    lce_rotation_colour(-a, 1, c);
+    ENSURE(c[0] == 22 && c[1] == 99 && c[2] == 160);
+    lce_rotation_colour(0, 1, c);
+    ENSURE(c[0] == 25 && c[1] == 25 && c[2] == 25);
+    lce_rotation_colour(pi / 2, 1, c);
+    ENSURE(c[0] == 235 && c[1] == 125 && c[2] == 20);
+    lce_rotation_colour(a, 0, c);   /* director along z: grey */
+    ENSURE(c[0] == 25 && c[2] == 25);
+}
+
+/* The rotation image of a known field: two boxes side by side, the left
+ * one's directors turned +40 degrees from n0 = y, the right one's -40.
+ * Between crossed polarisers the halves are one colour; in the rotation
+ * image they are the two hues at brightness |sin 40|, and the legend
+ * below the body has its bar and its ink. */
+static void test_rotation_png_two_senses(void)
+{
+    static const unsigned char k[3] = {0, 0, 0};
+    const double a = 40 * 3.14159265358979323846 / 180;
+    lce_params p;
+    lce_diag d;
+    lce_view v;
+    char path[512];
+    const unsigned char *l, *r;
+    long n;
+    int32_t i;
+    int w = 0, h = 0, x, y, lr, ink = 0, bh;
+    rn_nodes = rn_tets = 0;
+    add_box(0, 0, 0, 1e-3, 1e-3, 0.5e-3, k);
+    add_box(1e-3, 0, 0, 1e-3, 1e-3, 0.5e-3, k);
+    hand_mesh_from_boxes();
+    ENSURE(lce_mesh_build_adjacency(&hw_mesh, &d) == LCE_OK);
+    lce_params_default(&p);
+    p.angle_deg = 90;
+    ENSURE(lce_world_init(&hw, &hw_mesh, &p, &d) == LCE_OK);
+    ENSURE_NEAR(hw.n0[1], 1, 1e-12);
+    for (i = 0; i < hw.n_tets; i++) {   /* undeformed: lab = body frame */
+        double sg = i < 6 ? -1 : 1;
+        hw.nx[i] = (lce_real)(sg * sin(a));
+        hw.ny[i] = (lce_real)cos(a);
+        hw.nz[i] = 0;
+    }
+    ENSURE(lce_png_view_fit(&hw, 120, &v, &d) == LCE_OK);
+    tmp_path(path, sizeof path, "rot.png");
+    ENSURE(lce_png_write_rotation(path, &hw, 120, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(png_decode(n, &w, &h) == 0);
+    bh = v.h;
+    ENSURE(w == 120 && h == bh + lce_rotation_legend_rows(120));
+    ENSURE(lce_rotation_legend_rows(120) == 34);
+    /* pixel centres at a quarter and three quarters of the body's length */
+    y = bh / 2;
+    l = png_img + 3 * (y * w + 4 + 112 / 4);
+    r = png_img + 3 * (y * w + 4 + 3 * 112 / 4);
+    ENSURE(l[0] == 160 && l[1] == 89 && l[2] == 22);   /* +40: orange */
+    ENSURE(r[0] == 22 && r[1] == 99 && r[2] == 160);   /* -40: blue */
+    /* every body pixel is one of the two (the halves meet at x = 1 mm) */
+    for (lr = 0, x = 4; x < 116; x++) {
+        const unsigned char *q = png_img + 3 * (y * w + x);
+        if (memcmp(q, x < 60 ? l : r, 3) != 0)
+            lr++;
+    }
+    ENSURE(lr <= 1);
+    /* the legend: caption ink (black) above the bar; the bar runs from
+     * the -90 hue (left) through grey (middle) to the +90 hue (right) */
+    for (y = bh; y < bh + 3 + 7; y++)
+        for (x = 0; x < w; x++)
+            if (memcmp(png_img + 3 * (y * w + x), "\0\0\0", 3) == 0)
+                ink++;
+    ENSURE(ink > 40);
+    y = bh + 3 + 7 + 3 + 4;   /* the bar's middle row */
+    l = png_img + 3 * (y * w + 20);
+    r = png_img + 3 * (y * w + 99);
+    ENSURE(abs(l[0] - 20) <= 1 && abs(l[1] - 140) <= 1 && abs(l[2] - 235) <= 1);
+    ENSURE(abs(r[0] - 235) <= 1 && abs(r[1] - 125) <= 1 && abs(r[2] - 20) <= 1);
+    l = png_img + 3 * (y * w + 59);
+    ENSURE(l[0] < 30 && l[1] < 30 && l[2] < 30);
+    /* between crossed polarisers the two senses are indistinguishable */
+    tmp_path(path, sizeof path, "rot_pol.png");
+    ENSURE(lce_png_write_polariser(path, &hw, 120, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(png_decode(n, &w, &h) == 0);
+    ENSURE(h == bh);
+    y = bh / 2;
+    ENSURE(memcmp(png_img + 3 * (y * w + 4 + 112 / 4),
+                  png_img + 3 * (y * w + 4 + 3 * 112 / 4), 3) == 0);
+}
 
 /* The writers on a world built by lce_world_init (the physics), under a
  * homogeneous deformation F = Rz(30 deg) diag(1.1, 1, 1): the polar
@@ -1121,6 +1242,8 @@ const lce_test_case lce_suite_output[] = {
     {"render_known_director_field", test_render_known_director_field},
     {"vtk_hand_world", test_vtk_hand_world},
     {"polariser_png_hand_world", test_polariser_png_hand_world},
+    {"rotation_angle_and_colour", test_rotation_angle_and_colour},
+    {"rotation_png_two_senses", test_rotation_png_two_senses},
     {"writers_real_world", test_writers_real_world},
     {"writers_committed_mesh", test_writers_committed_mesh},
     {NULL, NULL}};

@@ -81,6 +81,35 @@ void lce_polariser_colour_i(double I, unsigned char rgb[3]);
 #define LCE_POL_RED_G 40
 #define LCE_POL_RED_B 40
 
+/* The signed-rotation image (stripes of opposite sense look alike between
+ * crossed polarisers, sin^2 2phi being even in phi; here they differ):
+ * like lce_png_write_polariser, but each tet coloured by the in-plane angle
+ * of its lab director from the initial director w->n0
+ * (lce_rotation_angle), with a legend in lce_rotation_legend_rows(width_px)
+ * rows below the body: a caption, a colour bar from -90 to +90 degrees and
+ * its ticks. */
+int lce_png_write_rotation(const char *path, const lce_world *w,
+                           int width_px, lce_diag *d);
+int lce_rotation_legend_rows(int width_px);
+/* Signed in-plane angle of n from n0 seen from +z (counter-clockwise
+ * positive), radians, wrapped to (-pi/2, pi/2] as n = -n; *weight gets the
+ * in-plane part (n_x^2 + n_y^2) / |n|^2 (no unit, 0 to 1). */
+double lce_rotation_angle(const double n[3], const double n0[3],
+                          double *weight);
+/* Colour of a rotation: hue LCE_ROT_POS for dphi >= 0 (counter-clockwise),
+ * LCE_ROT_NEG for dphi < 0, blended from grey LCE_ROT_ZERO by the
+ * brightness b = |sin dphi| * weight (clamped to [0, 1]): |sin dphi| rather
+ * than |sin 2 dphi| because a rotation grows from 0 to 90 degrees and must
+ * stay bright at 90. */
+void lce_rotation_colour(double dphi, double weight, unsigned char rgb[3]);
+#define LCE_ROT_ZERO 25
+#define LCE_ROT_POS_R 235
+#define LCE_ROT_POS_G 125
+#define LCE_ROT_POS_B 20
+#define LCE_ROT_NEG_R 20
+#define LCE_ROT_NEG_G 140
+#define LCE_ROT_NEG_B 235
+
 /* An orthographic top view: pixel (i, j) (column i, row j from the top) has
  * its centre at x = x_min + (i + 0.5) / px_per_m, y = y_max - (j + 0.5) /
  * px_per_m. */
