@@ -315,18 +315,12 @@ int lce_png_render_top(unsigned char *rgb, const lce_view *v,
     return LCE_OK;
 }
 
-/* The view of w's deformed top at width_px columns; fit: shrink the scale
- * so that the image and extra_rows more (a legend) fit the buffer. */
-static int view_fit(const lce_world *w, int width_px, int fit, int extra_rows,
-                    lce_view *v, lce_diag *d)
+int lce_png_world_box(const lce_world *w, double box[4], lce_diag *d)
 {
-    double x0, x1, y0, y1, s, hh;
+    double x0, x1, y0, y1;
     int32_t i;
     if (w->n_nodes <= 0)
         return lce_diag_set(d, LCE_ERR_RANGE, "image: world has no nodes");
-    if (width_px <= 2 * LCE_PNG_MARGIN)
-        return lce_diag_set(d, LCE_ERR_RANGE, "image: width %d px too small",
-                            width_px);
     x0 = x1 = (double)w->x[0];
     y0 = y1 = (double)w->y[0];
     for (i = 1; i < w->n_nodes; i++) {
@@ -339,6 +333,30 @@ static int view_fit(const lce_world *w, int width_px, int fit, int extra_rows,
     if (!(x1 > x0) || !(y1 >= y0) || !isfinite(x1 - x0) || !isfinite(y1 - y0))
         return lce_diag_set(d, LCE_ERR_RANGE,
                             "image: degenerate or non-finite extent");
+    box[0] = x0;
+    box[1] = x1;
+    box[2] = y0;
+    box[3] = y1;
+    return LCE_OK;
+}
+
+/* The view of w's deformed top at width_px columns; fit: shrink the scale
+ * so that the image and extra_rows more (a legend) fit the buffer. */
+static int view_fit(const lce_world *w, int width_px, int fit, int extra_rows,
+                    lce_view *v, lce_diag *d)
+{
+    double box[4], x0, x1, y0, y1, s, hh;
+    int r;
+    if (width_px <= 2 * LCE_PNG_MARGIN)
+        return lce_diag_set(d, LCE_ERR_RANGE, "image: width %d px too small",
+                            width_px);
+    r = lce_png_world_box(w, box, d);
+    if (r != LCE_OK)
+        return r;
+    x0 = box[0];
+    x1 = box[1];
+    y0 = box[2];
+    y1 = box[3];
     s = (width_px - 2 * LCE_PNG_MARGIN) / (x1 - x0);
     hh = ceil((y1 - y0) * s) + 2 * LCE_PNG_MARGIN;
     if (fit && (hh + extra_rows) * width_px > (double)LCE_MAX_IMAGE_PIXELS) {

@@ -9,6 +9,7 @@
  */
 #include "lce/scene.h"
 #include "lce/output.h"
+#include "lce/gif.h"
 #include "lce/checkpoint.h"
 #include "lce/analysis.h"
 #include "lce/quasistatic.h"
@@ -355,7 +356,7 @@ static void remove_stale_tmps(const lce_scene *s, const char *dir)
 {
     static const char *const fixed[] = {
         "series.csv", "analysis.csv", "summary.txt", "stress_strain.svg",
-        "checkpoint.lcec", "last_good.vtk"};
+        "checkpoint.lcec", "last_good.vtk", "movie.gif"};
     char name[80], tmp[88], path[LCE_SCENE_PATH + 96];
     int k, nf = (int)(sizeof fixed / sizeof fixed[0]);
     for (k = 0; k < nf + 2 * s->n_images + s->n_vtk; k++) {
@@ -406,6 +407,16 @@ static int write_snapshots(const lce_scene *s, const lce_world *w,
         (*next_vtk)++;
     }
     return LCE_OK;
+}
+
+/* The movie's frames whose strain the run has reached (movie_frames). */
+static int movie_due(lce_movie *mv, const lce_world *w, double strain,
+                     double tol, lce_diag *d)
+{
+    int rc = LCE_OK;
+    while (rc == LCE_OK && strain >= lce_movie_next_strain(mv) - tol)
+        rc = lce_movie_frame(mv, w, strain, d);
+    return rc;
 }
 
 /* Keeps the running maxima of one observation. */
@@ -638,6 +649,9 @@ static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
         join(path, sizeof path, dir, "last_good.vtk", &d2) == LCE_OK)
         (void)lce_vtk_write(path, w, &d2);
     (void)write_plot(s, dir, r, &d2);
+    /* the movie up to here (nothing if movie_frames = 0) */
+    if (join(path, sizeof path, dir, "movie.gif", &d2) == LCE_OK)
+        (void)lce_gif_finish(path, &d2);
     (void)write_summary(dir, s, w, r,
                         code == LCE_ERR_UNSTABLE ? "unstable" : "failed",
                         d != NULL ? d->msg : "(no message)", &d2);
@@ -707,8 +721,10 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     clock_t c0, c_last;
     time_t t0;
     lce_obs o;
+    lce_movie mv;
 
     memset(r, 0, sizeof *r);
+    memset(&mv, 0, sizeof mv);   /* no frames: next strain HUGE_VAL */
     r->strain_sin2phi = -1;
     r->max_stress = -HUGE_VAL;
     if (!(checkpoint_every >= 0) || !isfinite(checkpoint_every))
@@ -850,6 +866,17 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         }
     }
 
+    if (s->movie_frames > 0) {
+        rc = join(path, sizeof path, r->out_dir, "movie.gif", d);
+        if (rc == LCE_OK)
+            rc = lce_movie_begin(&mv, path, w, s->movie_frames,
+                                 s->p.strain_end, s->png_width, d);
+        if (rc != LCE_OK) {
+            lce_csv_abort(&csv);
+            lce_analysis_csv_abort(&ac);
+            return rc;
+        }
+    }
     lce_world_observe(w, &o);
     strain = o.strain;
     if (restart == NULL) {
@@ -861,6 +888,8 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         if (rc == LCE_OK)
             rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
                                  &next_vtk, d);
+        if (rc == LCE_OK)
+            rc = movie_due(&mv, w, strain, tol, d);
     } else {
         /* the series so far, exactly as it was written */
         for (i = 0; i < r->n_rows && rc == LCE_OK; i++)
@@ -869,6 +898,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     if (rc != LCE_OK) {
         lce_csv_abort(&csv);
         lce_analysis_csv_abort(&ac);
+        lce_gif_abort(&mv.gif);
         return rc;
     }
     r->started = 1;
@@ -893,6 +923,9 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         double cpu;
         if (next_ckpt < target)
             target = next_ckpt;
+        if (lce_movie_next_strain(&mv) < target &&
+            lce_movie_next_strain(&mv) > strain)
+            target = lce_movie_next_strain(&mv);
         want = ceil((target - tol - strain) / de_step - 1e-6);
         n = want < 1 ? 1 : (int64_t)want;
         if (n > chunk)
@@ -953,6 +986,8 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         }
         rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
                              &next_vtk, d);
+        if (rc == LCE_OK)
+            rc = movie_due(&mv, w, strain, tol, d);
         if (rc == LCE_OK && strain >= next_ckpt - tol) {
             rc = write_checkpoint(s, w, r, next_sample, next_img, next_vtk,
                                   d);
@@ -982,6 +1017,14 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         fprintf(msgs(), "\r%5.1f%%  strain %.4f  done%30s\n", 100.0,
                 strain, "");
     stamp(r, w, c0, t0, strain);
+    if (s->movie_frames > 0) {
+        rc = lce_gif_finish(mv.gif.path, d);
+        if (rc != LCE_OK) {
+            lce_csv_abort(&csv);
+            lce_analysis_csv_abort(&ac);
+            return rc;
+        }
+    }
     if (checkpoint_every > 0) {
         /* the final state, for a resumed run to a larger strain_end */
         rc = write_checkpoint(s, w, r, next_sample, next_img, next_vtk, d);

@@ -90,6 +90,7 @@ static const key_def keys[] = {
     {"images_at", K_LIST, S(images_at), 0, 10, 0, NULL, 0, S(n_images)},
     {"vtk_at", K_LIST, S(vtk_at), 0, 10, 0, NULL, 0, S(n_vtk)},
     {"png_width", K_INT, S(png_width), 16, 2048, 0, NULL, 0, 0},
+    {"movie_frames", K_INT, S(movie_frames), 0, 1000, 0, NULL, 0, 0},
     ENUM("progress", S(progress), "auto|on|off"),
 };
 

@@ -8,6 +8,10 @@
 #include "test.h"
 
 #include "lce/output.h"
+#include "lce/gif.h"
+#include "lce/font.h"
+#include "lce/scene.h"
+#include "test_util.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -1038,6 +1042,301 @@ static void test_rotation_png_two_senses(void)
                   png_img + 3 * (y * w + 4 + 3 * 112 / 4), 3) == 0);
 }
 
+/* ---------------------------------------------------------------------- */
+/* GIF: an independent decoder (GIF89a spec sec. 17-27, appendix F LZW),
+ * sharing no code with the encoder */
+
+#define GD_MAX_FRAMES 8
+#define GD_MAX_PIX (200 * 160)
+typedef struct gd_info {
+    int w, h, frames, loop_seen, loop_count;
+    int delay[GD_MAX_FRAMES];
+    int max_bits, clears;   /* widest code read, clear codes seen */
+    unsigned char pal[768];
+} gd_info;
+static unsigned char gd_pix[GD_MAX_FRAMES][GD_MAX_PIX];
+static unsigned char gd_data[1 << 20];
+
+/* LZW-decodes n bytes of data (min code size mcs) into out (exactly npix
+ * pixels expected).  Returns 0 or the number of the failed check. */
+static int gd_lzw(const unsigned char *data, long n, int mcs,
+                  unsigned char *out, long npix, gd_info *gi)
+{
+    static int16_t pre[4096];
+    static unsigned char suf[4096], stack[4096];
+    const int clear = 1 << mcs, eoi = clear + 1;
+    int size = mcs + 1, next = eoi + 1, prev = -1;
+    long bitpos = 0, nout = 0;
+    for (;;) {
+        int code = 0, k, sp = 0, c;
+        if (bitpos + size > 8 * n)
+            return 1;   /* ran out before end-of-information */
+        for (k = 0; k < size; k++, bitpos++)
+            code |= ((data[bitpos >> 3] >> (bitpos & 7)) & 1) << k;
+        if (size > gi->max_bits)
+            gi->max_bits = size;
+        if (code == clear) {
+            size = mcs + 1;
+            next = eoi + 1;
+            prev = -1;
+            gi->clears++;
+            continue;
+        }
+        if (code == eoi)
+            break;
+        if (code > next || (prev < 0 && code >= clear))
+            return 2;
+        /* the string of code; code == next (not yet in the table) is the
+         * string of prev followed by prev's first pixel */
+        c = code == next ? prev : code;
+        while (c > eoi) {
+            stack[sp++] = suf[c];
+            c = pre[c];
+        }
+        stack[sp++] = (unsigned char)c;   /* c: the first pixel */
+        if (nout + sp + (code == next) > npix)
+            return 3;
+        for (k = sp - 1; k >= 0; k--)
+            out[nout++] = stack[k];
+        if (code == next)
+            out[nout++] = (unsigned char)c;
+        if (prev >= 0 && next < 4096) {   /* a full table waits for clear */
+            pre[next] = (int16_t)prev;
+            suf[next] = (unsigned char)c;
+            next++;
+            if (next == 1 << size && size < 12)
+                size++;
+        }
+        prev = code;
+    }
+    return nout == npix ? 0 : 4;
+}
+
+/* Decodes file_buf[0..n): header, screen, global table, extensions,
+ * frames, trailer.  Returns 0 or the number of the failed check. */
+static int gd_decode(long n, gd_info *gi)
+{
+    const unsigned char *b = file_buf;
+    long pos = 13;
+    memset(gi, 0, sizeof *gi);
+    if (n < 14 || memcmp(b, "GIF89a", 6) != 0)
+        return 10;
+    gi->w = b[6] | b[7] << 8;
+    gi->h = b[8] | b[9] << 8;
+    if ((b[10] & 0x80) == 0 || (b[10] & 7) != 7 || pos + 768 > n)
+        return 11;   /* the writer promises a 256-entry global table */
+    memcpy(gi->pal, b + pos, 768);
+    pos += 768;
+    while (pos < n) {
+        int t = b[pos++];
+        if (t == 0x3B)
+            return pos == n ? 0 : 12;
+        if (t == 0x21 && pos + 1 < n) {
+            int label = b[pos++];
+            if (label == 0xF9) {
+                if (pos + 6 > n || b[pos] != 4 || b[pos + 5] != 0)
+                    return 13;
+                if (gi->frames < GD_MAX_FRAMES)
+                    gi->delay[gi->frames] = b[pos + 2] | b[pos + 3] << 8;
+                pos += 6;
+            } else if (label == 0xFF) {
+                if (pos + 17 > n || b[pos] != 11 ||
+                    memcmp(b + pos + 1, "NETSCAPE2.0", 11) != 0 ||
+                    b[pos + 12] != 3 || b[pos + 13] != 1 || b[pos + 16] != 0)
+                    return 14;
+                gi->loop_seen = 1;
+                gi->loop_count = b[pos + 14] | b[pos + 15] << 8;
+                pos += 17;
+            } else {
+                return 15;
+            }
+        } else if (t == 0x2C) {
+            long dn = 0;
+            int fw, fh, r;
+            if (pos + 10 > n)
+                return 16;
+            fw = b[pos + 4] | b[pos + 5] << 8;
+            fh = b[pos + 6] | b[pos + 7] << 8;
+            if ((b[pos] | b[pos + 1] | b[pos + 2] | b[pos + 3]) != 0 ||
+                fw != gi->w || fh != gi->h || b[pos + 8] != 0 ||
+                gi->frames >= GD_MAX_FRAMES || (long)fw * fh > GD_MAX_PIX)
+                return 17;
+            pos += 9;
+            if (b[pos] < 2 || b[pos] > 8)
+                return 18;
+            r = b[pos++];
+            while (pos < n && b[pos] != 0) {   /* sub-blocks */
+                int len = b[pos];
+                if (pos + 1 + len > n || dn + len > (long)sizeof gd_data)
+                    return 19;
+                memcpy(gd_data + dn, b + pos + 1, (size_t)len);
+                dn += len;
+                pos += 1 + len;
+            }
+            if (pos >= n)
+                return 20;
+            pos++;   /* block terminator */
+            r = gd_lzw(gd_data, dn, r, gd_pix[gi->frames], (long)fw * fh, gi);
+            if (r != 0)
+                return 20 + r;
+            gi->frames++;
+        } else {
+            return 30;
+        }
+    }
+    return 31;   /* no trailer */
+}
+
+static unsigned char gif_src[3][160 * 120];
+
+/* Three 160 x 120 frames through lce_gif and back through the decoder
+ * above: pseudo-random bytes (the 4096-entry table fills and is cleared
+ * many times, codes grow to 12 bits), one colour (long runs: the string
+ * just added is sent at once), and 5-colour stripes. */
+static void test_gif_roundtrip(void)
+{
+    unsigned char pal[768];
+    char path[512];
+    lce_gif g;
+    lce_diag d;
+    gd_info gi;
+    uint32_t x = 12345;
+    long n, i;
+    int f;
+    for (i = 0; i < 768; i++)
+        pal[i] = (unsigned char)(i * 37 + 11);
+    for (i = 0; i < 160 * 120; i++) {
+        x = x * 1664525u + 1013904223u;
+        gif_src[0][i] = (unsigned char)(x >> 24);
+        gif_src[1][i] = 7;
+        gif_src[2][i] = (unsigned char)(((i % 160) / 9 + (i / 160) / 13) % 5);
+    }
+    tmp_path(path, sizeof path, "rt.gif");
+    remove(path);
+    ENSURE(lce_gif_begin(&g, path, 160, 120, pal, 25, &d) == LCE_OK);
+    for (f = 0; f < 3; f++)
+        ENSURE(lce_gif_frame(&g, gif_src[f], &d) == LCE_OK);
+    ENSURE(!file_exists(path));   /* only PATH.tmp until the end */
+    ENSURE(lce_gif_finish(path, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(n > 0);
+    ENSURE(gd_decode(n, &gi) == 0);
+    ENSURE(gi.w == 160 && gi.h == 120 && gi.frames == 3);
+    ENSURE(gi.loop_seen && gi.loop_count == 0);
+    ENSURE(gi.delay[0] == 25 && gi.delay[2] == 25);
+    ENSURE(memcmp(gi.pal, pal, 768) == 0);
+    for (f = 0; f < 3; f++)
+        ENSURE(memcmp(gd_pix[f], gif_src[f], 160 * 120) == 0);
+    ENSURE(gi.max_bits == 12);
+    /* ~19200 random bytes of ~9-12 bits each fill the table (3838
+     * strings) about 5 times: one clear to start each frame, plus those */
+    ENSURE(gi.clears >= 3 + 4);
+    /* 19200 equal pixels take ~195 codes (string lengths 1, 2, 3, ...) */
+    ENSURE(n < 3 * 160 * 120);
+    /* a 1 x 1 image */
+    ENSURE(lce_gif_begin(&g, path, 1, 1, pal, 0, &d) == LCE_OK);
+    ENSURE(lce_gif_frame(&g, gif_src[0], &d) == LCE_OK);
+    ENSURE(lce_gif_finish(path, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(gd_decode(n, &gi) == 0);
+    ENSURE(gi.frames == 1 && gd_pix[0][0] == gif_src[0][0]);
+    /* a file that was never begun: nothing to end */
+    tmp_path(path, sizeof path, "never.gif");
+    remove(path);
+    ENSURE(lce_gif_finish(path, &d) == LCE_OK);
+    ENSURE(!file_exists(path));
+    /* bad sizes and an unwritable place */
+    ENSURE(lce_gif_begin(&g, path, 0, 5, pal, 0, &d) == LCE_ERR_RANGE);
+    ENSURE(lce_gif_begin(&g, path, 70000, 5, pal, 0, &d) == LCE_ERR_RANGE);
+    tmp_path(path, sizeof path, "no_such_dir/m.gif");
+    ENSURE(lce_gif_begin(&g, path, 4, 4, pal, 0, &d) == LCE_ERR_IO);
+    ENSURE(strstr(d.msg, "no_such_dir/m.gif.tmp") != NULL);
+}
+
+static lce_run_result mv_res;
+
+/* lce run with movie_frames = 5 on a 48-tet film, quasi-static in
+ * increments of 0.5%: movie.gif has 5 frames at strains 0, 0.5, ..., 2%,
+ * each of the run's size, with the label of its strain (drawn with the
+ * font into the strip above the body) and polariser colours below; at
+ * strain 0 the director is along y, so every body pixel is I = 0. */
+static void test_movie_run(void)
+{
+    static lce_scene sc;
+    char text[1200], path[700], dir[600];
+    unsigned char strip[64 * 13];
+    lce_diag d;
+    gd_info gi;
+    long n, p;
+    int f, body = 0, bad = 0, rows;
+    ENSURE(lce_test_box(&hw_mesh, 4, 2, 1, 200e-6, 100e-6, 50e-6, 0.2) == 0);
+    tmp_path(path, sizeof path, "mv_box.lcem");
+    ENSURE(lce_mesh_write(&hw_mesh, path, &d) == LCE_OK);
+    tmp_path(dir, sizeof dir, "mv_out");
+    snprintf(text, sizeof text,
+             "mesh = mv_box.lcem\nload = film\nspeed = 1\nangle_deg = 90\n"
+             "strain_end = 0.02\nsample_every = 0.005\nsolver = fire\n"
+             "qs_strain_step = 0.005\npng_width = 64\nmovie_frames = 5\n"
+             "progress = off\nout = %s\n", dir);
+    lce_scene_default(&sc);
+    ENSURE(lce_scene_parse(&sc, text, "mv.scene", lce_test_tmp, &d) == LCE_OK);
+    ENSURE(lce_scene_finish(&sc, &d) == LCE_OK);
+    ENSURE(lce_run(&sc, 1, &hw, &hw_mesh, &mv_res, &d) == LCE_OK);
+    snprintf(path, sizeof path, "%s/movie.gif", dir);
+    n = read_file(path);
+    ENSURE(n > 0);
+    ENSURE(gd_decode(n, &gi) == 0);
+    ENSURE(gi.frames == 5 && gi.w == 64);
+    ENSURE(gi.delay[0] == 50);   /* 800 / 5 clamped to 50 */
+    rows = (LCE_FONT_ROWS + 6) * 1;   /* label strip at png_width < 480 */
+    ENSURE(gi.h > rows + 2 * LCE_PNG_MARGIN);
+    for (f = 0; f < 5; f++) {
+        static const unsigned char ink = LCE_MOVIE_INK;
+        char label[48];
+        memset(strip, LCE_MOVIE_WHITE, sizeof strip);
+        lce_movie_label(label, sizeof label, 0.005 * f);
+        lce_font_draw(strip, 64, rows, 1, 3, 3, 1, label, &ink);
+        ENSURE(memcmp(gd_pix[f], strip, (size_t)(64 * rows)) == 0);
+        for (p = 64L * rows; p < 64L * gi.h; p++)
+            if (gd_pix[f][p] != LCE_MOVIE_WHITE &&
+                gd_pix[f][p] >= LCE_MOVIE_LEVELS)
+                bad++;
+    }
+    ENSURE(bad == 0);
+    for (p = 64L * rows; p < 64L * gi.h; p++)
+        if (gd_pix[0][p] != LCE_MOVIE_WHITE) {
+            body++;
+            if (gd_pix[0][p] != 0)
+                bad++;
+        }
+    ENSURE(bad == 0 && body > 100);
+    /* the palette: index k is the polariser colour at I = k / 251 */
+    {
+        unsigned char c[3];
+        lce_polariser_colour_i(100.0 / (LCE_MOVIE_LEVELS - 1), c);
+        ENSURE(memcmp(gi.pal + 300, c, 3) == 0);
+        ENSURE(memcmp(gi.pal + 3 * LCE_MOVIE_INK, "\0\0\0", 3) == 0);
+        ENSURE(memcmp(gi.pal + 3 * 255, "\377\377\377", 3) == 0);
+    }
+    snprintf(path, sizeof path, "%s/movie.gif.tmp", dir);
+    ENSURE(!file_exists(path));
+    /* frames over the image buffer: 2048 x (~1000 + 8 + 26 label rows)
+     * of this 2:1 body (stretched 2%) is 2.12 M pixels > 2 M; refused
+     * before any frame */
+    {
+        static lce_movie mv;
+        snprintf(path, sizeof path, "%s/big.gif", dir);
+        ENSURE(lce_movie_begin(&mv, path, &hw, 5, 0.02, 2048, &d) ==
+               LCE_ERR_CAPACITY);
+        ENSURE(strstr(d.msg, "big.gif: movie frames of 2048 x ") != NULL);
+        ENSURE(strstr(d.msg, " pixels "
+                             "exceed LCE_MAX_IMAGE_PIXELS") != NULL);
+        ENSURE(strstr(d.msg, "lower png_width") != NULL);
+        snprintf(path, sizeof path, "%s/big.gif.tmp", dir);
+        ENSURE(!file_exists(path));
+    }
+}
+
 /* The writers on a world built by lce_world_init (the physics), under a
  * homogeneous deformation F = Rz(30 deg) diag(1.1, 1, 1): the polar
  * rotation is Rz(30 deg), so the initial director y turns to
@@ -1244,6 +1543,8 @@ const lce_test_case lce_suite_output[] = {
     {"polariser_png_hand_world", test_polariser_png_hand_world},
     {"rotation_angle_and_colour", test_rotation_angle_and_colour},
     {"rotation_png_two_senses", test_rotation_png_two_senses},
+    {"gif_roundtrip", test_gif_roundtrip},
+    {"movie_run", test_movie_run},
     {"writers_real_world", test_writers_real_world},
     {"writers_committed_mesh", test_writers_committed_mesh},
     {NULL, NULL}};

@@ -101,6 +101,7 @@ static const char good_scene[] =
     "images_at = 0.3, 0.1,0.2 , 0.1\n"
     "vtk_at = 0.25\n"
     "png_width = 800\n"
+    "movie_frames = 25\n"
     "progress = off\n";
 
 static void parse_every_key(void)
@@ -155,6 +156,7 @@ static void parse_every_key(void)
            sc.images_at[2] == 0.3);
     ENSURE(sc.n_vtk == 1 && sc.vtk_at[0] == 0.25);
     ENSURE(sc.png_width == 800);
+    ENSURE(sc.movie_frames == 25);
     ENSURE(sc.progress == LCE_PROGRESS_OFF);
     /* every key of the table was set by this text */
     for (i = 0; i < lce_scene_key_count(); i++)
@@ -174,6 +176,7 @@ static void defaults_match_model(void)
     ENSURE(sc.p.speed == p.speed && sc.p.strain_end == p.strain_end);
     ENSURE(sc.sample_every == 0.0025);
     ENSURE(sc.png_width == 600);
+    ENSURE(sc.movie_frames == 0);
     ENSURE(sc.progress == LCE_PROGRESS_AUTO);
     ENSURE(sc.n_images == 0 && sc.n_vtk == 0 && sc.mesh[0] == '\0');
 }
@@ -252,6 +255,8 @@ static void error_out_of_range(void)
     ENSURE(parse("angle_deg = -1\n", &d) == LCE_ERR_RANGE);
     ENSURE(parse("nematic = 2\n", &d) == LCE_ERR_RANGE);
     ENSURE(parse("png_width = 4000\n", &d) == LCE_ERR_RANGE);
+    ENSURE(parse("movie_frames = 1001\n", &d) == LCE_ERR_RANGE);
+    ENSURE(parse("movie_frames = -1\n", &d) == LCE_ERR_RANGE);
     ENSURE(parse("images_at = 0.1, -0.2\n", &d) == LCE_ERR_RANGE);
 }
 

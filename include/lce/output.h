@@ -136,6 +136,10 @@ int lce_png_render_top(unsigned char *rgb, const lce_view *v,
  * the deformed xy projection, width_px columns with a margin of
  * LCE_PNG_MARGIN pixels on each side, height from the aspect ratio. */
 #define LCE_PNG_MARGIN 4
+/* The xy bounding box of w's nodes: box = {x_min, x_max, y_min, y_max},
+ * m; LCE_ERR_RANGE without nodes or for a degenerate (x) or non-finite
+ * extent. */
+int lce_png_world_box(const lce_world *w, double box[4], lce_diag *d);
 int lce_png_view_fit(const lce_world *w, int width_px, lce_view *v,
                      lce_diag *d);
 

@@ -73,6 +73,7 @@ typedef struct lce_scene {
     int n_vtk;                       /* entries of vtk_at */
     double vtk_at[LCE_SCENE_MAX_LIST];    /* strains for VTK files */
     int png_width;                   /* PNG width, pixels (600) */
+    int movie_frames;                /* frames of movie.gif (0 = none) */
     int progress;                    /* LCE_PROGRESS_* */
     unsigned char set_by[LCE_SCENE_MAX_KEYS]; /* LCE_SET_* per key */
     int set_line[LCE_SCENE_MAX_KEYS];  /* scene-file line that set it */
