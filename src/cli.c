@@ -114,6 +114,10 @@ static const char help_homog[] =
     "of a mesh, a load or output files: those are refused).\n"
     "Prints '# ' header lines and the columns: strain  eng_stress_Pa  "
     "phi_deg\n"
+    "J (det F)  lambda1 lambda2 lambda3 (principal stretches, descending).\n"
+    "Where the path reaches or jumps to a collapsed branch (det F <= 1e-6,\n"
+    "the St Venant-Kirchhoff collapse) a '# ' line says so, phi is nan\n"
+    "(the rotation of a singular F is undefined) and stderr has a warning.\n"
     "exit codes: 0 ok, 1 no convergence, 2 bad key or value\n";
 
 static const char help_bench[] =
@@ -333,6 +337,32 @@ static int refuse_run_keys(const lce_scene *s, const char *cmd, int homog,
     return LCE_EXIT_OK;
 }
 
+/* Before point i of the homog table: a '# ' line where the path enters
+ * or leaves a collapsed branch (det F <= LCE_HOMOG_COLLAPSED_J; homog.h),
+ * and on entering a warning on err.  "reaches": det F was already small
+ * (< 0.05) at the point before; "jumps": it was not. */
+static void homog_branch_note(FILE *out, FILE *err, const lce_homog_point *q,
+                              int i)
+{
+    const lce_homog_point *a = i > 0 ? &q[i - 1] : NULL;
+    if (q[i].collapsed && (a == NULL || !a->collapsed)) {
+        const char *how = a == NULL || a->J < 0.05 ? "reaches" : "jumps to";
+        fprintf(out, "# strain %g: the path %s a collapsed branch: det F = "
+                "%.3g", q[i].strain, how, q[i].J);
+        if (a != NULL)
+            fprintf(out, " (%.3g at strain %g)", a->J, a->strain);
+        fprintf(out, ", <= %g counts as det F <= 0 (the minimiser keeps det "
+                "F > 0; the energy is even in it); phi undefined (nan)\n",
+                LCE_HOMOG_COLLAPSED_J);
+        fprintf(err, "lce homog: warning: det F <= 0 (collapsed: det F = "
+                "%.3g) at strain %g; the rows from there are the collapsed "
+                "branch, phi printed as nan\n", q[i].J, q[i].strain);
+    } else if (!q[i].collapsed && a != NULL && a->collapsed) {
+        fprintf(out, "# strain %g: the path leaves the collapsed branch: det "
+                "F = %.3g\n", q[i].strain, q[i].J);
+    }
+}
+
 static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
 {
     static lce_scene s;
@@ -394,10 +424,20 @@ static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
             "angle=%g deg vol_mode=%s nematic=%d\n", s.p.mu, s.p.bulk,
             s.p.S, s.p.alpha, s.p.beta, s.p.angle_deg,
             s.p.vol_mode == LCE_VOL_J ? "j" : "svk", s.p.nematic);
-    fprintf(out, "# strain  eng_stress_Pa  phi_deg\n");
-    for (i = 0; i < n; i++)
-        fprintf(out, "%.6f  %.6e  %.4f\n", cli_points[i].strain,
-                cli_points[i].stress, cli_points[i].phi_deg);
+    fprintf(out, "# strain  eng_stress_Pa  phi_deg  J  lambda1  lambda2  "
+            "lambda3\n");
+    for (i = 0; i < n; i++) {
+        const lce_homog_point *q = &cli_points[i];
+        homog_branch_note(out, err, cli_points, i);
+        fprintf(out, "%.6f  %.6e  ", q->strain, q->stress);
+        if (q->collapsed)
+            fprintf(out, "nan");   /* printf's NaN spelling is the C
+                                      library's; this one is fixed */
+        else
+            fprintf(out, "%.4f", q->phi_deg);
+        fprintf(out, "  %.6e  %.6f  %.6f  %.6f\n", q->J, q->stretch[0],
+                q->stretch[1], q->stretch[2]);
+    }
     return ferror(out) ? LCE_EXIT_IO : LCE_EXIT_OK;
 }
 

@@ -776,6 +776,57 @@ static void test_homog_linear(void)
     ENSURE_REL((1.0 - pts[1].F[8]) / 0.0005, nu, 3e-3);
 }
 
+/* J and the principal stretches of each point against F itself: J = det F
+ * by cofactors (F is not assumed triangular), J = l1 l2 l3, sum l_i^2 =
+ * tr F^T F; nematic off at small strain: l1 = 1 + e, l2 = l3 = 1 - nu e.
+ * At 90 degrees (S = 1) the path jumps from det F = 0.11 at 34% to the
+ * collapsed branch (det F ~ 1e-12 at 35%, shared/NOTES.md: F_yy -> 0):
+ * flagged, phi NAN, one stretch 0. */
+static void test_homog_stretches_and_collapse(void)
+{
+    lce_params p;
+    lce_diag d;
+    int n, k, first = -1;
+    double nu;
+    lce_params_default(&p);
+    p.nematic = 0;
+    ENSURE(lce_homog_sweep(&p, 0.002, 0.001, pts, 400, &n, &d) == 0);
+    nu = (3.0 * p.bulk - 2.0 * p.mu) / (2.0 * (3.0 * p.bulk + p.mu));
+    ENSURE_NEAR(pts[2].stretch[0], 1.002, 1e-12);
+    ENSURE_NEAR(pts[2].stretch[1], 1 - nu * 0.002, 2e-5);
+    ENSURE_NEAR(pts[2].stretch[2], 1 - nu * 0.002, 2e-5);
+    lce_params_default(&p);
+    p.angle_deg = 90;
+    p.S = 1;
+    ENSURE(lce_homog_sweep(&p, 0.4, 0.01, pts, 400, &n, &d) == 0);
+    ENSURE(n == 41);
+    for (k = 0; k < n; k++) {
+        const double *F = pts[k].F, *l = pts[k].stretch;
+        double det = F[0] * (F[4] * F[8] - F[5] * F[7]) -
+                     F[1] * (F[3] * F[8] - F[5] * F[6]) +
+                     F[2] * (F[3] * F[7] - F[4] * F[6]);
+        double f2 = 0;
+        int i;
+        for (i = 0; i < 9; i++)
+            f2 += F[i] * F[i];
+        ENSURE_NEAR(pts[k].J, det, 1e-12);
+        ENSURE_NEAR(l[0] * l[1] * l[2], det, 1e-9);
+        ENSURE_NEAR(l[0] * l[0] + l[1] * l[1] + l[2] * l[2], f2, 1e-9 * f2);
+        ENSURE(l[0] >= l[1] - 1e-12 && l[1] >= l[2] - 1e-12 && l[2] >= 0);
+        ENSURE(pts[k].collapsed == (det <= LCE_HOMOG_COLLAPSED_J));
+        ENSURE(pts[k].collapsed ? isnan(pts[k].phi_deg)
+                                : pts[k].phi_deg >= 0);
+        if (pts[k].collapsed && first < 0)
+            first = k;
+    }
+    ENSURE(first == 35);   /* 35% strain */
+    ENSURE_NEAR(pts[34].J, 0.109, 0.005);
+    ENSURE(pts[34].phi_deg > 55);
+    ENSURE(pts[first].stretch[2] < 1e-5);
+    for (k = first; k < n; k++)
+        ENSURE(pts[k].collapsed);
+}
+
 /* Strain at which phi first exceeds 1 degree. */
 static double threshold(const lce_homog_point *q, int n)
 {
@@ -1187,6 +1238,7 @@ const lce_test_case lce_suite_model[] = {
     {"tiny_ghosts", test_tiny_ghosts},
     {"frank_converges", test_frank_converges},
     {"homog_linear", test_homog_linear},
+    {"homog_stretches_and_collapse", test_homog_stretches_and_collapse},
     {"fe_matches_homog", test_fe_matches_homog},
     {"homog_threshold", test_homog_threshold},
     {"homog_stability_bound", test_homog_stability_bound},

@@ -533,8 +533,9 @@ static void prepare_dir_checks(void)
 static void cli_stdout_full(void)
 {
     char a0[] = "lce", a1[] = "info", a2[] = "meshes/box_small.lcem";
-    char h1[] = "homog";
-    char *argv[] = {a0, a1, a2, NULL}, *hv[] = {a0, h1, NULL};
+    char h1[] = "homog", h2[] = "emax=0.3";   /* short of the collapse,
+                                                 whose warning is on err */
+    char *argv[] = {a0, a1, a2, NULL}, *hv[] = {a0, h1, h2, NULL};
     char ep[512], msg[256];
     FILE *full = fopen("/dev/full", "wb"), *err;
     size_t n;
@@ -549,7 +550,7 @@ static void cli_stdout_full(void)
     }
     ENSURE(lce_cli_main_io(3, argv, full, err) == 3);
     clearerr(full);
-    ENSURE(lce_cli_main_io(2, hv, full, err) == 3);
+    ENSURE(lce_cli_main_io(3, hv, full, err) == 3);
     rewind(err);
     n = fread(msg, 1, sizeof msg - 1, err);
     msg[n] = '\0';
@@ -1105,14 +1106,49 @@ static void bench_and_info_tiny(void)
 
 /* Without a director the homogeneous stretch is St Venant-Kirchhoff:
  * P = E_Y e (1 + O(e)) with Young's modulus E_Y = 9 B mu / (3 B + mu). */
+/* At 90 degrees (S = 1) the path jumps at 35% strain from det F = 0.109
+ * to the collapsed branch (det F ~ 1e-12): a '# ' line says so before the
+ * row, phi is nan from there, stderr warns; exit 0 (a result). */
+static void homog_collapse_said(void)
+{
+    const char *note, *row;
+    double e, P, J;
+    char phi[16];
+    ENSURE(cli("homog angle=90 S=1 emax=0.36 de=0.01") == 0);
+    note = strstr(out_text, "# strain 0.35: the path jumps to a collapsed "
+                            "branch: det F = ");
+    ENSURE(note != NULL);
+    ENSURE(strstr(note, "(0.109 at strain 0.34)") != NULL);
+    /* the first mention of it is the note */
+    ENSURE(strstr(out_text, "collapsed") == strstr(note, "collapsed"));
+    row = strchr(note, '\n') + 1;
+    ENSURE(sscanf(row, "%lf %lf %15s %lf", &e, &P, phi, &J) == 4);
+    ENSURE_NEAR(e, 0.35, 1e-9);
+    ENSURE(strcmp(phi, "nan") == 0 && J <= 1e-6);
+    row = strchr(row, '\n') + 1;   /* 0.36: still collapsed, no new note */
+    ENSURE(sscanf(row, "%lf %lf %15s", &e, &P, phi) == 3);
+    ENSURE(strcmp(phi, "nan") == 0);
+    /* the row before: finite phi, J = 0.109 */
+    ENSURE(strstr(out_text, "0.340000  ") != NULL);
+    ENSURE(sscanf(strstr(out_text, "0.340000  "), "%lf %lf %15s %lf", &e, &P,
+                  phi, &J) == 4);
+    ENSURE(strcmp(phi, "nan") != 0);
+    ENSURE_NEAR(J, 0.109, 0.001);
+    ENSURE(strstr(err_text, "lce homog: warning: det F <= 0 (collapsed: det "
+                            "F = ") == err_text);
+    ENSURE(strstr(err_text, "at strain 0.35;") != NULL);
+}
+
 static void homog_table(void)
 {
     double B = 2.8e7, mu = 5.7e5, EY = 9 * B * mu / (3 * B + mu);
     double e, P, phi;
     const char *row;
     ENSURE(cli("homog nematic=0 emax=0.01 de=0.005") == 0);
-    ENSURE(strstr(out_text, "# strain  eng_stress_Pa  phi_deg\n") != NULL);
-    row = strstr(out_text, "phi_deg\n") + 8;
+    ENSURE(strstr(out_text, "# strain  eng_stress_Pa  phi_deg  J  lambda1  "
+                            "lambda2  lambda3\n") != NULL);
+    ENSURE(strstr(out_text, "collapsed") == NULL);
+    row = strstr(out_text, "lambda3\n") + 8;
     ENSURE(sscanf(row, "%lf %lf %lf", &e, &P, &phi) == 3);
     ENSURE(e == 0);
     ENSURE_NEAR(P, 0, 1e-6 * EY);
@@ -1121,6 +1157,15 @@ static void homog_table(void)
     ENSURE(sscanf(row, "%lf %lf %lf", &e, &P, &phi) == 3);
     ENSURE_NEAR(e, 0.01, 1e-9);
     ENSURE_REL(P, EY * 0.01, 0.03);
+    /* J = (1 + e) l2 l3 and the stretches, after phi */
+    {
+        double J, l1, l2, l3;
+        ENSURE(sscanf(row, "%lf %lf %lf %lf %lf %lf %lf", &e, &P, &phi, &J,
+                      &l1, &l2, &l3) == 7);
+        ENSURE_NEAR(l1, 1.01, 1e-6);
+        ENSURE_NEAR(J, l1 * l2 * l3, 2e-6);
+        ENSURE(l2 < 1 && l3 < 1);
+    }
     ENSURE(cli("homog emax=1 de=1e-5") == 2);   /* 100001 points */
     ENSURE(strstr(err_text, "LCE_HOMOG_MAX_POINTS") != NULL);
     ENSURE(cli("homog de=1e-300") == 2);
@@ -1163,4 +1208,5 @@ const lce_test_case lce_suite_scene[] = {
     {"run_warnings_tiny", run_warnings_tiny},
     {"bench_and_info_tiny", bench_and_info_tiny},
     {"homog_table", homog_table},
+    {"homog_collapse_said", homog_collapse_said},
     {NULL, NULL}};

@@ -9,13 +9,26 @@
 #include <stdio.h>
 #include "lce/model.h"
 
+/* det F at or below which a point counts as collapsed.  The minimiser keeps
+ * det F > 0 (F upper triangular with positive diagonal: every C = F^T F
+ * has one such F), and the energy depends on C only, so a state "through"
+ * det F = 0 shows as det F pinned near 0+ (the St Venant-Kirchhoff
+ * collapse, ~34.5% at 90 degrees: shared/NOTES.md).  There the polar
+ * rotation, and with it phi, is undefined. */
+#define LCE_HOMOG_COLLAPSED_J 1e-6
+
 typedef struct lce_homog_point {
     double strain;      /* F_xx - 1 */
     double stress;      /* P_xx, first Piola-Kirchhoff = engineering, Pa */
-    double phi_deg;     /* lab-frame director angle from its initial one */
+    double phi_deg;     /* lab-frame director angle from its initial one,
+                           degrees; NAN on a collapsed point */
     double F[9];        /* the minimising deformation gradient (row-major) */
     double n[3];        /* body-frame director */
     double energy;      /* energy density at the minimum, J/m^3 */
+    double J;           /* det F (no unit) */
+    double stretch[3];  /* principal stretches, sqrt of the eigenvalues of
+                           F^T F, descending (no unit) */
+    int collapsed;      /* 1 if J <= LCE_HOMOG_COLLAPSED_J */
 } lce_homog_point;
 
 /* Sweeps strain 0, de, 2de, ... emax (continuation from the previous
