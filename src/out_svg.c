@@ -186,14 +186,97 @@ static void svg_markers(FILE *f, const svg_map *m, const lce_obs *o, int n,
     }
 }
 
-static void svg_legend(FILE *f, const char *const *labels, int k)
+/* Whether the segment (ax, ay)-(bx, by) meets the rectangle [x0, x1] x
+ * [y0, y1] (Liang-Barsky clipping: the parameter interval of the segment
+ * inside each slab, intersected). */
+static int seg_hits_box(double ax, double ay, double bx, double by,
+                        double x0, double y0, double x1, double y1)
 {
-    const int x = LCE_SVG_LEFT + 12, y = LCE_SVG_TOP + 12;
+    const double p[4] = {-(bx - ax), bx - ax, -(by - ay), by - ay};
+    const double q[4] = {ax - x0, x1 - ax, ay - y0, y1 - ay};
+    double t0 = 0, t1 = 1;
+    int i;
+    for (i = 0; i < 4; i++) {
+        if (p[i] == 0) {
+            if (q[i] < 0)
+                return 0;   /* parallel to this edge and outside it */
+        } else {
+            double t = q[i] / p[i];
+            if (p[i] < 0 && t > t0)
+                t0 = t;
+            if (p[i] > 0 && t < t1)
+                t1 = t;
+        }
+    }
+    return t0 <= t1;
+}
+
+/* Whether a box at (x, y), w x h pixels, is clear of everything the plot
+ * draws for the series: each curve's polyline (segments between
+ * consecutive finite rows, as svg_curve draws them) and its markers, with
+ * a margin of pad pixels (the markers' half size and a gap). */
+static int svg_box_clear(const svg_map *m, const lce_obs *const *series,
+                         const int *n_rows, int k, double x, double y,
+                         double w, double h)
+{
+    const double pad = 6;
+    const double x0 = x - pad, y0 = y - pad, x1 = x + w + pad, y1 = y + h + pad;
+    int s, which, i;
+    for (s = 0; s < k; s++)
+        for (which = 0; which < 2; which++) {
+            double px = 0, py = 0;
+            int pen = 0;
+            for (i = 0; i < n_rows[s]; i++) {
+                const lce_obs *o = &series[s][i];
+                double v = which ? o->sin2phi : o->stress / 1000, qx, qy;
+                if (!finite2(o->strain, v)) {
+                    pen = 0;
+                    continue;
+                }
+                qx = map_x(m, 100 * o->strain);
+                qy = which ? map_yr(v) : map_yl(m, v);
+                if (seg_hits_box(pen ? px : qx, pen ? py : qy, qx, qy, x0,
+                                 y0, x1, y1))
+                    return 0;
+                px = qx;
+                py = qy;
+                pen = 1;
+            }
+        }
+    return 1;
+}
+
+/* Where the legend (LCE_SVG_LEGEND_W x lh) goes: the first corner of the
+ * plot area (top left, top right, bottom right, bottom left, 12 px in)
+ * that no curve or marker touches; if none is clear, below the x-axis
+ * title, outside the axes (the canvas then grows to hold it). */
+static void svg_legend_place(const svg_map *m, const lce_obs *const *series,
+                             const int *n_rows, int k, int lh, int *x,
+                             int *y)
+{
+    const int L = LCE_SVG_LEFT, T = LCE_SVG_TOP, R = L + LCE_SVG_PW,
+              B = T + LCE_SVG_PH, W = LCE_SVG_LEGEND_W;
+    const int cx[4] = {L + 12, R - 12 - W, R - 12 - W, L + 12};
+    const int cy[4] = {T + 12, T + 12, B - 12 - lh, B - 12 - lh};
+    int c;
+    for (c = 0; c < 4; c++)
+        if (svg_box_clear(m, series, n_rows, k, cx[c], cy[c], W, lh)) {
+            *x = cx[c];
+            *y = cy[c];
+            return;
+        }
+    *x = L + (LCE_SVG_PW - W) / 2;
+    *y = B + 56;
+}
+
+static void svg_legend(FILE *f, const char *const *labels, int k, int x,
+                       int y)
+{
     int s;
     fprintf(f, "<g class=\"lg\" font-family=\"sans-serif\" font-size=\"12\">\n"
-               "<rect class=\"lg\" x=\"%d\" y=\"%d\" width=\"250\" "
-               "height=\"%d\" fill=\"#fff\" fill-opacity=\"0.85\" "
-               "stroke=\"#999\"/>\n", x, y, 8 + 36 * k);
+               "<rect class=\"lg\" x=\"%d\" y=\"%d\" width=\"%d\" "
+               "height=\"%d\" fill=\"#fff\" stroke=\"#999\"/>\n", x, y,
+            LCE_SVG_LEGEND_W, 8 + 36 * k);
     for (s = 0; s < k; s++) {
         const char *c = svg_colour[s];
         const char *lab = labels != NULL && labels[s] != NULL ? labels[s] : "";
@@ -225,7 +308,7 @@ int lce_svg_write_curves(const char *path, const char *title,
 {
     svg_map m;
     double xmin = 0, xmax = 0, ymin = 0, ymax = 0, xs, ys;
-    int s, i, r;
+    int s, i, r, lx, ly, height;
     lce_outfile o;
     const char *p = path != NULL ? path : "(null)";
     if (k < 1 || k > SVG_MAX_SERIES)
@@ -252,6 +335,9 @@ int lce_svg_write_curves(const char *path, const char *title,
     }
     xs = lce_nice_axis(xmin, xmax, &m.x0, &m.x1);
     ys = lce_nice_axis(ymin, ymax, &m.y0, &m.y1);
+    svg_legend_place(&m, series, n_rows, k, 8 + 36 * k, &lx, &ly);
+    height = ly + 8 + 36 * k + 12 > LCE_SVG_HEIGHT ? ly + 8 + 36 * k + 12
+                                                  : LCE_SVG_HEIGHT;
     r = lce_outfile_open(&o, path, "w", d);
     if (r != LCE_OK)
         return r;
@@ -260,8 +346,8 @@ int lce_svg_write_curves(const char *path, const char *title,
                  "height=\"%d\" viewBox=\"0 0 %d %d\">\n"
                  "<rect class=\"bg\" x=\"0\" y=\"0\" width=\"%d\" "
                  "height=\"%d\" fill=\"#fff\"/>\n",
-            LCE_SVG_WIDTH, LCE_SVG_HEIGHT, LCE_SVG_WIDTH, LCE_SVG_HEIGHT,
-            LCE_SVG_WIDTH, LCE_SVG_HEIGHT);
+            LCE_SVG_WIDTH, height, LCE_SVG_WIDTH, height, LCE_SVG_WIDTH,
+            height);
     fprintf(o.f, "<text x=\"%d\" y=\"%d\" text-anchor=\"middle\" "
                  "font-family=\"sans-serif\" font-size=\"16\">",
             LCE_SVG_WIDTH / 2, LCE_SVG_TOP - 25);
@@ -273,7 +359,7 @@ int lce_svg_write_curves(const char *path, const char *title,
         svg_curve(o.f, &m, series[s], n_rows[s], 1, svg_colour[s]);
         svg_markers(o.f, &m, series[s], n_rows[s], svg_colour[s]);
     }
-    svg_legend(o.f, labels, k);
+    svg_legend(o.f, labels, k, lx, ly);
     fputs("</svg>\n", o.f);
     return lce_outfile_commit(&o, d);
 }

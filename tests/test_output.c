@@ -430,6 +430,159 @@ static void test_svg_thinning_and_errors(void)
     ENSURE(strstr(d.msg, "no_such_dir/c.svg") != NULL);
 }
 
+/* Checks file_buf (an SVG of lce_svg_write_curves): the legend box
+ * (rect class="lg") keeps clear of every plotted thing: each path's
+ * segments sampled every 0.25 px, each circle (r = 3) and square marker
+ * (6 x 6) by its bounding box.  Returns the number of intrusions, -1 if
+ * the legend is missing; *lx, *ly, *svg_h get its corner and the canvas
+ * height. */
+static int svg_legend_intrusions(double *lx, double *ly, double *svg_h)
+{
+    const char *s = (const char *)file_buf, *p;
+    double x0 = svg_attr(s, "<rect class=\"lg\"", 0, "x");
+    double y0 = svg_attr(s, "<rect class=\"lg\"", 0, "y");
+    double x1 = x0 + svg_attr(s, "<rect class=\"lg\"", 0, "width");
+    double y1 = y0 + svg_attr(s, "<rect class=\"lg\"", 0, "height");
+    int bad = 0, k;
+    *lx = x0;
+    *ly = y0;
+    p = strstr(s, "<svg ");
+    *svg_h = p != NULL ? strtod(strstr(p, "height=\"") + 8, NULL) : -1;
+    if (x0 < -1e299 || y0 < -1e299)
+        return -1;
+    for (p = strstr(s, "<path "); p != NULL; p = strstr(p + 1, "<path ")) {
+        const char *q = strstr(p, " d=\"") + 4;
+        double ax = 0, ay = 0;
+        int have = 0;
+        while (*q != '"') {
+            char *e;
+            double bx, by;
+            int pen;
+            while (*q == ' ')
+                q++;
+            pen = *q == 'L';
+            if (*q == 'M' || *q == 'L')
+                q++;
+            bx = strtod(q, &e);
+            by = strtod(e, &e);
+            q = e;
+            if (pen && have) {
+                int j, nseg = (int)(4 * (fabs(bx - ax) + fabs(by - ay))) + 1;
+                for (j = 0; j <= nseg; j++) {
+                    double t = (double)j / nseg, x = ax + t * (bx - ax),
+                           y = ay + t * (by - ay);
+                    if (x >= x0 && x <= x1 && y >= y0 && y <= y1)
+                        bad++;
+                }
+            } else if (bx >= x0 && bx <= x1 && by >= y0 && by <= y1) {
+                bad++;
+            }
+            ax = bx;
+            ay = by;
+            have = 1;
+        }
+    }
+    for (k = 0; svg_attr(s, "<circle class=\"mk\"", k, "cx") > -1e299; k++) {
+        double cx = svg_attr(s, "<circle class=\"mk\"", k, "cx"),
+               cy = svg_attr(s, "<circle class=\"mk\"", k, "cy");
+        if (cx + 3 >= x0 && cx - 3 <= x1 && cy + 3 >= y0 && cy - 3 <= y1)
+            bad++;
+    }
+    for (k = 0; svg_attr(s, "<rect class=\"mk\"", k, "x") > -1e299; k++) {
+        double rx0 = svg_attr(s, "<rect class=\"mk\"", k, "x"),
+               ry0 = svg_attr(s, "<rect class=\"mk\"", k, "y");
+        if (rx0 + 6 >= x0 && rx0 <= x1 && ry0 + 6 >= y0 && ry0 <= y1)
+            bad++;
+    }
+    return bad;
+}
+
+static lce_obs lg_rows[4][60];
+
+/* The legend never covers a plotted point: (1) the paper's Fig. 5 layout
+ * (report/rate.svg), two speeds whose stress overshoots to 300 kPa
+ * between 10 and 18% strain, under the top-left corner where the legend
+ * used to sit: it moves to a clear corner; (2) curves that fill every
+ * corner: it goes below the axes and the canvas grows; (3) 40 random sets
+ * of 1-4 series. */
+static void test_svg_legend_clear(void)
+{
+    const lce_obs *series[4];
+    const char *labels[4] = {"a", "b", "c", "d"};
+    int n[4], i, s, trial;
+    char path[512];
+    lce_diag d;
+    double lx, ly, h;
+    uint32_t x = 777;
+    tmp_path(path, sizeof path, "legend.svg");
+    for (s = 0; s < 2; s++) {   /* (1) */
+        for (i = 0; i < 60; i++) {
+            double e = 0.005 * i, peak = s ? 300e3 : 260e3;
+            lce_obs *o = &lg_rows[s][i];
+            memset(o, 0, sizeof *o);
+            o->strain = e;
+            o->stress = e < 0.1 ? peak * e / 0.1
+                        : e < 0.18 ? peak
+                                   : 230e3 + 100e3 * (e - 0.18);
+            o->sin2phi = e < 0.08 ? 0 : 0.9 * (e - 0.08) / 0.22;
+        }
+        series[s] = lg_rows[s];
+        n[s] = 60;
+    }
+    ENSURE(lce_svg_write_curves(path, "rate", series, n, labels, 2, &d) == 0);
+    ENSURE(read_file(path) > 0);
+    ENSURE(svg_legend_intrusions(&lx, &ly, &h) == 0);
+    ENSURE(!(lx == LCE_SVG_LEFT + 12 && ly == LCE_SVG_TOP + 12));
+    /* (1b) one straight rise, sin^2 phi flat at 0.5: the top-left corner
+     * is free and is the first choice; the canvas keeps its size */
+    for (i = 0; i < 60; i++) {
+        lce_obs *o = &lg_rows[0][i];
+        o->stress = 5e3 * i;
+        o->sin2phi = 0.5;
+    }
+    ENSURE(lce_svg_write_curves(path, "rise", series, n, labels, 1, &d) == 0);
+    ENSURE(read_file(path) > 0);
+    ENSURE(svg_legend_intrusions(&lx, &ly, &h) == 0);
+    ENSURE(lx == LCE_SVG_LEFT + 12 && ly == LCE_SVG_TOP + 12);
+    ENSURE(h == LCE_SVG_HEIGHT);
+    for (i = 0; i < 60; i++) {   /* (2) a zigzag over the whole area */
+        lce_obs *o = &lg_rows[0][i];
+        memset(o, 0, sizeof *o);
+        o->strain = 0.005 * i;
+        o->stress = (i % 2) * 100e3;
+        o->sin2phi = (i % 3) * 0.5;
+    }
+    n[0] = 60;
+    ENSURE(lce_svg_write_curves(path, "full", series, n, labels, 1, &d) == 0);
+    ENSURE(read_file(path) > 0);
+    ENSURE(svg_legend_intrusions(&lx, &ly, &h) == 0);
+    ENSURE(ly > LCE_SVG_TOP + LCE_SVG_PH + 42);   /* below the axis title */
+    ENSURE(h >= ly + 44 && h > LCE_SVG_HEIGHT);
+    ENSURE(xml_well_formed((const char *)file_buf));
+    for (trial = 0; trial < 40; trial++) {   /* (3) */
+        int k = 1 + trial % 4;
+        for (s = 0; s < k; s++) {
+            double a = 0, b = 0;
+            n[s] = 5 + (int)((x >> 20) % 50);
+            for (i = 0; i < n[s]; i++) {
+                lce_obs *o = &lg_rows[s][i];
+                x = x * 1664525u + 1013904223u;
+                a += (double)(x >> 8) / 16777216.0 * 40e3 - 10e3;
+                x = x * 1664525u + 1013904223u;
+                b += (double)(x >> 8) / 16777216.0 * 0.1 - 0.03;
+                memset(o, 0, sizeof *o);
+                o->strain = 0.004 * i;
+                o->stress = a;
+                o->sin2phi = b < 0 ? 0 : b > 1 ? 1 : b;
+            }
+            series[s] = lg_rows[s];
+        }
+        ENSURE(lce_svg_write_curves(path, "r", series, n, labels, k, &d) == 0);
+        ENSURE(read_file(path) > 0);
+        ENSURE(svg_legend_intrusions(&lx, &ly, &h) == 0);
+    }
+}
+
 /* ---------------------------------------------------------------------- */
 /* PNG: an independent decoder of what the writer promises */
 
@@ -1535,6 +1688,7 @@ const lce_test_case lce_suite_output[] = {
     {"nice_axis", test_nice_axis},
     {"svg_structure_and_mapping", test_svg_structure_and_mapping},
     {"svg_thinning_and_errors", test_svg_thinning_and_errors},
+    {"svg_legend_clear", test_svg_legend_clear},
     {"png_rgb_roundtrip", test_png_rgb_roundtrip},
     {"png_errors", test_png_errors},
     {"polariser_colours", test_polariser_colours},

@@ -155,6 +155,12 @@ int lce_png_view_fit(const lce_world *w, int width_px, lce_view *v,
 #define LCE_SVG_PW 520
 #define LCE_SVG_PH 340
 #define LCE_SVG_MAX_MARKERS 80
+/* The legend box: LCE_SVG_LEGEND_W x (8 + 36 k) pixels for k series, in
+ * the first corner of the plot area (12 px in: top left, top right, bottom
+ * right, bottom left) that no curve or marker comes within 6 px of, else
+ * centred below the x-axis title (the canvas taller than LCE_SVG_HEIGHT
+ * to hold it). */
+#define LCE_SVG_LEGEND_W 250
 
 /* Axis ticks: returns the step, the smallest 1, 2 or 5 times a power of ten
  * that is >= (b - a) / 5, and sets [*lo, *hi] = [floor(a / step),
