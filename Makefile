@@ -150,10 +150,13 @@ omp-check: all
 	@echo 'omp-check: threads=2 in parallel == one after another (bitwise)'
 
 # Executables to PREFIX/bin; meshes and scenes to PREFIX/share/lce/meshes
-# (scenes keep their relative mesh paths: share/lce/meshes/scenes/*.scene).
+# (scenes keep their relative mesh paths: share/lce/meshes/scenes/*.scene);
+# the manual pages lce(1), msh2lce(1) to PREFIX/share/man/man1.
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/lce/meshes/scenes
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/lce/meshes/scenes \
+	    $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 755 $(BUILD)/lce $(BUILD)/msh2lce $(DESTDIR)$(PREFIX)/bin
+	install -m 644 src/lce.1 tools/msh2lce.1 $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 644 meshes/*.lcem meshes/*.geo meshes/README.md $(DESTDIR)$(PREFIX)/share/lce/meshes
 	install -m 644 meshes/scenes/*.scene meshes/scenes/README.md $(DESTDIR)$(PREFIX)/share/lce/meshes/scenes
 

@@ -74,6 +74,8 @@ static const char help_run[] =
     "  stress_strain.svg   engineering stress and <sin^2 phi> vs strain\n"
     "  summary.txt         final strain, steps, times, dt, max stress, ...\n"
     "  polariser_eX.png    crossed-polariser image at each images_at strain\n"
+    "  rotation_eX.png     beside it: the director's signed rotation\n"
+    "  movie.gif           with movie_frames=N: the polariser view, N frames\n"
     "  state_eX.vtk        VTK state at each vtk_at strain\n"
     "  last_good.vtk       the last good state when a run goes unstable\n"
     "\n"

@@ -13,6 +13,7 @@
 
 #include "lce/mesh.h"
 #include "lce/msh.h"
+#include "test_util.h"
 
 static lce_mesh ma, mb;
 static unsigned char buf[1 << 16], evil[1 << 16];
@@ -796,6 +797,23 @@ static int msh2lce(const char *args, const char *stdout_to)
     return rc[0] >= '0' && rc[0] <= '9' ? atoi(rc) : -2;
 }
 
+/* tools/msh2lce.1 keeps step with `msh2lce --help`: every option and
+ * key= token of the help appears in the page. */
+static void test_man_page_msh2lce(void)
+{
+    static char man[16384];
+    char missing[64];
+    int c;
+    if (msh2lce("--help", NULL) < 0)
+        return;
+    ENSURE(lce_test_man_text("tools/msh2lce.1", man, sizeof man) > 500);
+    ENSURE(strstr(man, ".TH MSH2LCE 1") != NULL);
+    c = lce_test_man_covers(m2l_out, man, missing, sizeof missing);
+    if (c < 0)
+        fprintf(stderr, "  msh2lce.1 lacks '%s'\n", missing);
+    ENSURE(c >= 3);   /* --no-reorder, --bench-order, --help */
+}
+
 /* m2l_err is exactly "msh2lce: " + tail + newline: one line. */
 static int err_is(const char *tail)
 {
@@ -1031,6 +1049,7 @@ const lce_test_case lce_suite_mesh[] = {
     {"msh_errors", test_msh_errors},
     {"msh_refusals", test_msh_refusals},
     {"msh2lce_cli", test_msh2lce_cli},
+    {"man_page_msh2lce", test_man_page_msh2lce},
     {"reorder", test_reorder},
     {"adjacency_rebuild", test_adjacency_rebuild},
     {"info", test_info},

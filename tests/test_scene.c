@@ -1139,6 +1139,51 @@ static void homog_collapse_said(void)
     ENSURE(strstr(err_text, "at strain 0.35;") != NULL);
 }
 
+/* src/lce.1 (man(7)) keeps step with --help: every subcommand that `lce
+ * --help` lists has its own .TP entry, and every option and key= token of
+ * `lce --help` and of each `lce SUBCOMMAND --help` appears in the page. */
+static void man_pages_match_help(void)
+{
+    static char man[32768];
+    static const char *const sub[] = {"run", "info", "homog", "bench",
+                                      "report"};
+    char missing[64], args[64], entry[48];
+    const char *p;
+    int k, listed = 0;
+    ENSURE(lce_test_man_text("src/lce.1", man, sizeof man) > 1000);
+    ENSURE(strstr(man, ".TH LCE 1") != NULL);
+    ENSURE(cli("--help") == 0);
+    /* the subcommands --help lists: lines "  lce NAME" */
+    for (p = strstr(out_text, "\n  lce "); p != NULL;
+         p = strstr(p + 1, "\n  lce ")) {
+        char name[32];
+        if (sscanf(p + 7, "%31[a-z]", name) != 1 ||
+            strcmp(name, "") == 0)
+            continue;
+        snprintf(entry, sizeof entry, ".TP\n.B %s\n", name);
+        if (strstr(man, entry) == NULL)
+            fprintf(stderr, "  lce.1 lacks subcommand '%s'\n", name);
+        ENSURE(strstr(man, entry) != NULL);
+        listed++;
+    }
+    ENSURE(listed == 5);
+    ENSURE(lce_test_man_covers(out_text, man, missing, sizeof missing) > 0);
+    for (k = 0; k < 5; k++) {
+        int c;
+        snprintf(args, sizeof args, "%s --help", sub[k]);
+        ENSURE(cli(args) == 0);
+        c = lce_test_man_covers(out_text, man, missing, sizeof missing);
+        if (c < 0)
+            fprintf(stderr, "  lce.1 lacks '%s' of lce %s\n", missing,
+                    args);
+        ENSURE(c >= 0);
+    }
+    /* and the page is not satisfied by anything: a made-up option fails */
+    ENSURE(lce_test_man_covers("use --no-such-option", man, missing,
+                               sizeof missing) == -1);
+    ENSURE(strcmp(missing, "--no-such-option") == 0);
+}
+
 static void homog_table(void)
 {
     double B = 2.8e7, mu = 5.7e5, EY = 9 * B * mu / (3 * B + mu);
@@ -1208,5 +1253,6 @@ const lce_test_case lce_suite_scene[] = {
     {"run_warnings_tiny", run_warnings_tiny},
     {"bench_and_info_tiny", bench_and_info_tiny},
     {"homog_table", homog_table},
+    {"man_pages_match_help", man_pages_match_help},
     {"homog_collapse_said", homog_collapse_said},
     {NULL, NULL}};

@@ -186,3 +186,73 @@ int lce_test_exists(const char *dir, const char *name)
         fclose(f);
     return f != NULL;
 }
+
+long lce_test_man_text(const char *path, char *b, size_t cap)
+{
+    FILE *f = fopen(path, "rb");
+    long n = 0;
+    int c, e;
+    if (f == NULL || cap < 2)
+        return -1;
+    while ((c = fgetc(f)) != EOF && n + 1 < (long)cap) {
+        if (c != '\\') {
+            b[n++] = (char)c;
+            continue;
+        }
+        e = fgetc(f);
+        if (e == '-' || e == '\\')
+            b[n++] = (char)e;
+        else if (e == 'f')
+            (void)fgetc(f);   /* \fB, \fI, \fR, \fP: the font letter */
+        /* \c (no break) and others: dropped */
+    }
+    fclose(f);
+    b[n] = '\0';
+    return n;
+}
+
+/* Whether c may be part of an option or key name. */
+static int man_name_char(int c)
+{
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' ||
+           c == '_';
+}
+
+int lce_test_man_covers(const char *help, const char *man, char *missing,
+                        size_t n)
+{
+    const char *p;
+    int count = 0;
+    for (p = help; *p != '\0'; p++) {
+        char tok[64];
+        size_t k = 0;
+        const char *q = p;
+        int start = p == help || !(man_name_char((unsigned char)p[-1]) ||
+                                   (p[-1] >= 'A' && p[-1] <= 'Z'));
+        if (!start)
+            continue;
+        if (*q == '-' && (q[1] == '-' || (q[1] >= 'a' && q[1] <= 'z'))) {
+            /* --option or -x */
+            while (man_name_char((unsigned char)*q) && k + 1 < sizeof tok)
+                tok[k++] = *q++;
+            if (k < 2 || tok[k - 1] == '-')
+                continue;
+        } else if (*q >= 'a' && *q <= 'z') {
+            /* key=, as in steps=N */
+            while (man_name_char((unsigned char)*q) && k + 1 < sizeof tok)
+                tok[k++] = *q++;
+            if (*q != '=' || k + 2 >= sizeof tok)
+                continue;
+            tok[k++] = '=';
+        } else {
+            continue;
+        }
+        tok[k] = '\0';
+        count++;
+        if (strstr(man, tok) == NULL) {
+            snprintf(missing, n, "%s", tok);
+            return -1;
+        }
+    }
+    return count;
+}

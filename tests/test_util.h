@@ -18,6 +18,16 @@ int lce_test_box(lce_mesh *m, int nx, int ny, int nz, double Lx, double Ly,
  * tag); returns the exit code, or -1000 if the scratch files cannot be
  * opened. */
 int lce_test_cli(const char *args, const char *tag);
+
+/* Reads the man(7) page at path into b (cap bytes) as plain text: the
+ * escapes \- (a hyphen), \fB \fI \fR \fP and \c removed.  Returns
+ * its length, or -1. */
+long lce_test_man_text(const char *path, char *b, size_t cap);
+/* Every option (--word, -x) and every key= token of help must appear in
+ * man; the first one that does not goes into missing (n bytes).  Returns
+ * the number of tokens checked, or -1 if one is missing. */
+int lce_test_man_covers(const char *help, const char *man, char *missing,
+                        size_t n);
 extern char lce_test_out[16384];
 extern char lce_test_err[4096];
 
