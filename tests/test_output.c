@@ -8,6 +8,10 @@
 #include "test.h"
 
 #include "lce/output.h"
+#include "lce/gif.h"
+#include "lce/font.h"
+#include "lce/scene.h"
+#include "test_util.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -426,6 +430,159 @@ static void test_svg_thinning_and_errors(void)
     ENSURE(strstr(d.msg, "no_such_dir/c.svg") != NULL);
 }
 
+/* Checks file_buf (an SVG of lce_svg_write_curves): the legend box
+ * (rect class="lg") keeps clear of every plotted thing: each path's
+ * segments sampled every 0.25 px, each circle (r = 3) and square marker
+ * (6 x 6) by its bounding box.  Returns the number of intrusions, -1 if
+ * the legend is missing; *lx, *ly, *svg_h get its corner and the canvas
+ * height. */
+static int svg_legend_intrusions(double *lx, double *ly, double *svg_h)
+{
+    const char *s = (const char *)file_buf, *p;
+    double x0 = svg_attr(s, "<rect class=\"lg\"", 0, "x");
+    double y0 = svg_attr(s, "<rect class=\"lg\"", 0, "y");
+    double x1 = x0 + svg_attr(s, "<rect class=\"lg\"", 0, "width");
+    double y1 = y0 + svg_attr(s, "<rect class=\"lg\"", 0, "height");
+    int bad = 0, k;
+    *lx = x0;
+    *ly = y0;
+    p = strstr(s, "<svg ");
+    *svg_h = p != NULL ? strtod(strstr(p, "height=\"") + 8, NULL) : -1;
+    if (x0 < -1e299 || y0 < -1e299)
+        return -1;
+    for (p = strstr(s, "<path "); p != NULL; p = strstr(p + 1, "<path ")) {
+        const char *q = strstr(p, " d=\"") + 4;
+        double ax = 0, ay = 0;
+        int have = 0;
+        while (*q != '"') {
+            char *e;
+            double bx, by;
+            int pen;
+            while (*q == ' ')
+                q++;
+            pen = *q == 'L';
+            if (*q == 'M' || *q == 'L')
+                q++;
+            bx = strtod(q, &e);
+            by = strtod(e, &e);
+            q = e;
+            if (pen && have) {
+                int j, nseg = (int)(4 * (fabs(bx - ax) + fabs(by - ay))) + 1;
+                for (j = 0; j <= nseg; j++) {
+                    double t = (double)j / nseg, x = ax + t * (bx - ax),
+                           y = ay + t * (by - ay);
+                    if (x >= x0 && x <= x1 && y >= y0 && y <= y1)
+                        bad++;
+                }
+            } else if (bx >= x0 && bx <= x1 && by >= y0 && by <= y1) {
+                bad++;
+            }
+            ax = bx;
+            ay = by;
+            have = 1;
+        }
+    }
+    for (k = 0; svg_attr(s, "<circle class=\"mk\"", k, "cx") > -1e299; k++) {
+        double cx = svg_attr(s, "<circle class=\"mk\"", k, "cx"),
+               cy = svg_attr(s, "<circle class=\"mk\"", k, "cy");
+        if (cx + 3 >= x0 && cx - 3 <= x1 && cy + 3 >= y0 && cy - 3 <= y1)
+            bad++;
+    }
+    for (k = 0; svg_attr(s, "<rect class=\"mk\"", k, "x") > -1e299; k++) {
+        double rx0 = svg_attr(s, "<rect class=\"mk\"", k, "x"),
+               ry0 = svg_attr(s, "<rect class=\"mk\"", k, "y");
+        if (rx0 + 6 >= x0 && rx0 <= x1 && ry0 + 6 >= y0 && ry0 <= y1)
+            bad++;
+    }
+    return bad;
+}
+
+static lce_obs lg_rows[4][60];
+
+/* The legend never covers a plotted point: (1) the paper's Fig. 5 layout
+ * (report/rate.svg), two speeds whose stress overshoots to 300 kPa
+ * between 10 and 18% strain, under the top-left corner where the legend
+ * used to sit: it moves to a clear corner; (2) curves that fill every
+ * corner: it goes below the axes and the canvas grows; (3) 40 random sets
+ * of 1-4 series. */
+static void test_svg_legend_clear(void)
+{
+    const lce_obs *series[4];
+    const char *labels[4] = {"a", "b", "c", "d"};
+    int n[4], i, s, trial;
+    char path[512];
+    lce_diag d;
+    double lx, ly, h;
+    uint32_t x = 777;
+    tmp_path(path, sizeof path, "legend.svg");
+    for (s = 0; s < 2; s++) {   /* (1) */
+        for (i = 0; i < 60; i++) {
+            double e = 0.005 * i, peak = s ? 300e3 : 260e3;
+            lce_obs *o = &lg_rows[s][i];
+            memset(o, 0, sizeof *o);
+            o->strain = e;
+            o->stress = e < 0.1 ? peak * e / 0.1
+                        : e < 0.18 ? peak
+                                   : 230e3 + 100e3 * (e - 0.18);
+            o->sin2phi = e < 0.08 ? 0 : 0.9 * (e - 0.08) / 0.22;
+        }
+        series[s] = lg_rows[s];
+        n[s] = 60;
+    }
+    ENSURE(lce_svg_write_curves(path, "rate", series, n, labels, 2, &d) == 0);
+    ENSURE(read_file(path) > 0);
+    ENSURE(svg_legend_intrusions(&lx, &ly, &h) == 0);
+    ENSURE(!(lx == LCE_SVG_LEFT + 12 && ly == LCE_SVG_TOP + 12));
+    /* (1b) one straight rise, sin^2 phi flat at 0.5: the top-left corner
+     * is free and is the first choice; the canvas keeps its size */
+    for (i = 0; i < 60; i++) {
+        lce_obs *o = &lg_rows[0][i];
+        o->stress = 5e3 * i;
+        o->sin2phi = 0.5;
+    }
+    ENSURE(lce_svg_write_curves(path, "rise", series, n, labels, 1, &d) == 0);
+    ENSURE(read_file(path) > 0);
+    ENSURE(svg_legend_intrusions(&lx, &ly, &h) == 0);
+    ENSURE(lx == LCE_SVG_LEFT + 12 && ly == LCE_SVG_TOP + 12);
+    ENSURE(h == LCE_SVG_HEIGHT);
+    for (i = 0; i < 60; i++) {   /* (2) a zigzag over the whole area */
+        lce_obs *o = &lg_rows[0][i];
+        memset(o, 0, sizeof *o);
+        o->strain = 0.005 * i;
+        o->stress = (i % 2) * 100e3;
+        o->sin2phi = (i % 3) * 0.5;
+    }
+    n[0] = 60;
+    ENSURE(lce_svg_write_curves(path, "full", series, n, labels, 1, &d) == 0);
+    ENSURE(read_file(path) > 0);
+    ENSURE(svg_legend_intrusions(&lx, &ly, &h) == 0);
+    ENSURE(ly > LCE_SVG_TOP + LCE_SVG_PH + 42);   /* below the axis title */
+    ENSURE(h >= ly + 44 && h > LCE_SVG_HEIGHT);
+    ENSURE(xml_well_formed((const char *)file_buf));
+    for (trial = 0; trial < 40; trial++) {   /* (3) */
+        int k = 1 + trial % 4;
+        for (s = 0; s < k; s++) {
+            double a = 0, b = 0;
+            n[s] = 5 + (int)((x >> 20) % 50);
+            for (i = 0; i < n[s]; i++) {
+                lce_obs *o = &lg_rows[s][i];
+                x = x * 1664525u + 1013904223u;
+                a += (double)(x >> 8) / 16777216.0 * 40e3 - 10e3;
+                x = x * 1664525u + 1013904223u;
+                b += (double)(x >> 8) / 16777216.0 * 0.1 - 0.03;
+                memset(o, 0, sizeof *o);
+                o->strain = 0.004 * i;
+                o->stress = a;
+                o->sin2phi = b < 0 ? 0 : b > 1 ? 1 : b;
+            }
+            series[s] = lg_rows[s];
+        }
+        ENSURE(lce_svg_write_curves(path, "r", series, n, labels, k, &d) == 0);
+        ENSURE(read_file(path) > 0);
+        ENSURE(svg_legend_intrusions(&lx, &ly, &h) == 0);
+    }
+}
+
 /* ---------------------------------------------------------------------- */
 /* PNG: an independent decoder of what the writer promises */
 
@@ -721,14 +878,10 @@ static void test_render_known_director_field(void)
 static lce_mesh hw_mesh;
 static lce_world hw;
 
-/* One box [0,2] x [0,1] x [0,0.5] mm as 6 tets, deformed by a homogeneous
- * stretch x -> 1.1 x plus a shift, velocity v = (node index, 0, -1) mm/s. */
-static void build_hand_world(void)
+/* hw_mesh from the boxes add_box made (no groups). */
+static void hand_mesh_from_boxes(void)
 {
-    static const unsigned char k[3] = {0, 0, 0};
     int32_t i;
-    rn_nodes = rn_tets = 0;
-    add_box(0, 0, 0, 2e-3, 1e-3, 0.5e-3, k);
     memset(&hw_mesh, 0, sizeof hw_mesh);
     hw_mesh.n_nodes = rn_nodes;
     hw_mesh.n_tets = rn_tets;
@@ -741,6 +894,17 @@ static void build_hand_world(void)
         memcpy(hw_mesh.tet[i], rtet + 4 * i, sizeof hw_mesh.tet[i]);
         hw_mesh.tet_group[i] = -1;
     }
+}
+
+/* One box [0,2] x [0,1] x [0,0.5] mm as 6 tets, deformed by a homogeneous
+ * stretch x -> 1.1 x plus a shift, velocity v = (node index, 0, -1) mm/s. */
+static void build_hand_world(void)
+{
+    static const unsigned char k[3] = {0, 0, 0};
+    int32_t i;
+    rn_nodes = rn_tets = 0;
+    add_box(0, 0, 0, 2e-3, 1e-3, 0.5e-3, k);
+    hand_mesh_from_boxes();
     /* hw is static (zero); only the fields the writers read are set (a
      * memset of the whole world would cost ~0.1 GB of stores). */
     hw.mesh = &hw_mesh;
@@ -916,6 +1080,415 @@ static void test_polariser_png_hand_world(void)
     ENSURE(lce_png_write_polariser(path, &hw, 5, &d) == LCE_ERR_RANGE);
 }
 
+
+/* The signed rotation angle and its colours, against hand values: n0 = y,
+ * a director turned counter-clockwise by 40 degrees seen from +z is
+ * (-sin 40, cos 40, 0). */
+static void test_rotation_angle_and_colour(void)
+{
+    const double pi = 3.14159265358979323846, a = 40 * pi / 180;
+    const double n0[3] = {0, 1, 0};
+    double n[3], wt;
+    unsigned char c[3];
+    n[0] = -sin(a); n[1] = cos(a); n[2] = 0;
+    ENSURE_NEAR(lce_rotation_angle(n, n0, &wt), a, 1e-12);
+    ENSURE_NEAR(wt, 1, 1e-12);
+    n[0] = -n[0]; n[1] = -n[1];   /* -n is the same director */
+    ENSURE_NEAR(lce_rotation_angle(n, n0, &wt), a, 1e-12);
+    n[0] = sin(a); n[1] = cos(a);   /* clockwise */
+    ENSURE_NEAR(lce_rotation_angle(n, n0, &wt), -a, 1e-12);
+    n[0] = 1; n[1] = 0;             /* 90 degrees: the end of (-90, 90] */
+    ENSURE_NEAR(lce_rotation_angle(n, n0, &wt), pi / 2, 1e-12);
+    n[0] = 0; n[1] = 0; n[2] = 2;   /* along z: no in-plane part */
+    ENSURE(lce_rotation_angle(n, n0, &wt) == 0 && wt == 0);
+    n[0] = -1; n[1] = 1; n[2] = sqrt(2.0);  /* 45 deg ccw, half in plane */
+    ENSURE_NEAR(lce_rotation_angle(n, n0, &wt), pi / 4, 1e-12);
+    ENSURE_NEAR(wt, 0.5, 1e-12);
+    /* brightness b = |sin 40| = 0.6428: grey 25 + b (hue - 25) */
+    lce_rotation_colour(a, 1, c);
+    ENSURE(c[0] == 160 && c[1] == 89 && c[2] == 22);
+    lce_rotation_colour(-a, 1, c);
+    ENSURE(c[0] == 22 && c[1] == 99 && c[2] == 160);
+    lce_rotation_colour(0, 1, c);
+    ENSURE(c[0] == 25 && c[1] == 25 && c[2] == 25);
+    lce_rotation_colour(pi / 2, 1, c);
+    ENSURE(c[0] == 235 && c[1] == 125 && c[2] == 20);
+    lce_rotation_colour(a, 0, c);   /* director along z: grey */
+    ENSURE(c[0] == 25 && c[2] == 25);
+}
+
+/* The rotation image of a known field: two boxes side by side, the left
+ * one's directors turned +40 degrees from n0 = y, the right one's -40.
+ * Between crossed polarisers the halves are one colour; in the rotation
+ * image they are the two hues at brightness |sin 40|, and the legend
+ * below the body has its bar and its ink. */
+static void test_rotation_png_two_senses(void)
+{
+    static const unsigned char k[3] = {0, 0, 0};
+    const double a = 40 * 3.14159265358979323846 / 180;
+    lce_params p;
+    lce_diag d;
+    lce_view v;
+    char path[512];
+    const unsigned char *l, *r;
+    long n;
+    int32_t i;
+    int w = 0, h = 0, x, y, lr, ink = 0, bh;
+    rn_nodes = rn_tets = 0;
+    add_box(0, 0, 0, 1e-3, 1e-3, 0.5e-3, k);
+    add_box(1e-3, 0, 0, 1e-3, 1e-3, 0.5e-3, k);
+    hand_mesh_from_boxes();
+    ENSURE(lce_mesh_build_adjacency(&hw_mesh, &d) == LCE_OK);
+    lce_params_default(&p);
+    p.angle_deg = 90;
+    ENSURE(lce_world_init(&hw, &hw_mesh, &p, &d) == LCE_OK);
+    ENSURE_NEAR(hw.n0[1], 1, 1e-12);
+    for (i = 0; i < hw.n_tets; i++) {   /* undeformed: lab = body frame */
+        double sg = i < 6 ? -1 : 1;
+        hw.nx[i] = (lce_real)(sg * sin(a));
+        hw.ny[i] = (lce_real)cos(a);
+        hw.nz[i] = 0;
+    }
+    ENSURE(lce_png_view_fit(&hw, 120, &v, &d) == LCE_OK);
+    tmp_path(path, sizeof path, "rot.png");
+    ENSURE(lce_png_write_rotation(path, &hw, 120, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(png_decode(n, &w, &h) == 0);
+    bh = v.h;
+    ENSURE(w == 120 && h == bh + lce_rotation_legend_rows(120));
+    ENSURE(lce_rotation_legend_rows(120) == 34);
+    /* pixel centres at a quarter and three quarters of the body's length */
+    y = bh / 2;
+    l = png_img + 3 * (y * w + 4 + 112 / 4);
+    r = png_img + 3 * (y * w + 4 + 3 * 112 / 4);
+    ENSURE(l[0] == 160 && l[1] == 89 && l[2] == 22);   /* +40: orange */
+    ENSURE(r[0] == 22 && r[1] == 99 && r[2] == 160);   /* -40: blue */
+    /* every body pixel is one of the two (the halves meet at x = 1 mm) */
+    for (lr = 0, x = 4; x < 116; x++) {
+        const unsigned char *q = png_img + 3 * (y * w + x);
+        if (memcmp(q, x < 60 ? l : r, 3) != 0)
+            lr++;
+    }
+    ENSURE(lr <= 1);
+    /* the legend: caption ink (black) above the bar; the bar runs from
+     * the -90 hue (left) through grey (middle) to the +90 hue (right) */
+    for (y = bh; y < bh + 3 + 7; y++)
+        for (x = 0; x < w; x++)
+            if (memcmp(png_img + 3 * (y * w + x), "\0\0\0", 3) == 0)
+                ink++;
+    ENSURE(ink > 40);
+    y = bh + 3 + 7 + 3 + 4;   /* the bar's middle row */
+    l = png_img + 3 * (y * w + 20);
+    r = png_img + 3 * (y * w + 99);
+    ENSURE(abs(l[0] - 20) <= 1 && abs(l[1] - 140) <= 1 && abs(l[2] - 235) <= 1);
+    ENSURE(abs(r[0] - 235) <= 1 && abs(r[1] - 125) <= 1 && abs(r[2] - 20) <= 1);
+    l = png_img + 3 * (y * w + 59);
+    ENSURE(l[0] < 30 && l[1] < 30 && l[2] < 30);
+    /* between crossed polarisers the two senses are indistinguishable */
+    tmp_path(path, sizeof path, "rot_pol.png");
+    ENSURE(lce_png_write_polariser(path, &hw, 120, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(png_decode(n, &w, &h) == 0);
+    ENSURE(h == bh);
+    y = bh / 2;
+    ENSURE(memcmp(png_img + 3 * (y * w + 4 + 112 / 4),
+                  png_img + 3 * (y * w + 4 + 3 * 112 / 4), 3) == 0);
+}
+
+/* ---------------------------------------------------------------------- */
+/* GIF: an independent decoder (GIF89a spec sec. 17-27, appendix F LZW),
+ * sharing no code with the encoder */
+
+#define GD_MAX_FRAMES 8
+#define GD_MAX_PIX (200 * 160)
+typedef struct gd_info {
+    int w, h, frames, loop_seen, loop_count;
+    int delay[GD_MAX_FRAMES];
+    int max_bits, clears;   /* widest code read, clear codes seen */
+    unsigned char pal[768];
+} gd_info;
+static unsigned char gd_pix[GD_MAX_FRAMES][GD_MAX_PIX];
+static unsigned char gd_data[1 << 20];
+
+/* LZW-decodes n bytes of data (min code size mcs) into out (exactly npix
+ * pixels expected).  Returns 0 or the number of the failed check. */
+static int gd_lzw(const unsigned char *data, long n, int mcs,
+                  unsigned char *out, long npix, gd_info *gi)
+{
+    static int16_t pre[4096];
+    static unsigned char suf[4096], stack[4096];
+    const int clear = 1 << mcs, eoi = clear + 1;
+    int size = mcs + 1, next = eoi + 1, prev = -1;
+    long bitpos = 0, nout = 0;
+    for (;;) {
+        int code = 0, k, sp = 0, c;
+        if (bitpos + size > 8 * n)
+            return 1;   /* ran out before end-of-information */
+        for (k = 0; k < size; k++, bitpos++)
+            code |= ((data[bitpos >> 3] >> (bitpos & 7)) & 1) << k;
+        if (size > gi->max_bits)
+            gi->max_bits = size;
+        if (code == clear) {
+            size = mcs + 1;
+            next = eoi + 1;
+            prev = -1;
+            gi->clears++;
+            continue;
+        }
+        if (code == eoi)
+            break;
+        if (code > next || (prev < 0 && code >= clear))
+            return 2;
+        /* the string of code; code == next (not yet in the table) is the
+         * string of prev followed by prev's first pixel */
+        c = code == next ? prev : code;
+        while (c > eoi) {
+            stack[sp++] = suf[c];
+            c = pre[c];
+        }
+        stack[sp++] = (unsigned char)c;   /* c: the first pixel */
+        if (nout + sp + (code == next) > npix)
+            return 3;
+        for (k = sp - 1; k >= 0; k--)
+            out[nout++] = stack[k];
+        if (code == next)
+            out[nout++] = (unsigned char)c;
+        if (prev >= 0 && next < 4096) {   /* a full table waits for clear */
+            pre[next] = (int16_t)prev;
+            suf[next] = (unsigned char)c;
+            next++;
+            if (next == 1 << size && size < 12)
+                size++;
+        }
+        prev = code;
+    }
+    return nout == npix ? 0 : 4;
+}
+
+/* Decodes file_buf[0..n): header, screen, global table, extensions,
+ * frames, trailer.  Returns 0 or the number of the failed check. */
+static int gd_decode(long n, gd_info *gi)
+{
+    const unsigned char *b = file_buf;
+    long pos = 13;
+    memset(gi, 0, sizeof *gi);
+    if (n < 14 || memcmp(b, "GIF89a", 6) != 0)
+        return 10;
+    gi->w = b[6] | b[7] << 8;
+    gi->h = b[8] | b[9] << 8;
+    if ((b[10] & 0x80) == 0 || (b[10] & 7) != 7 || pos + 768 > n)
+        return 11;   /* the writer promises a 256-entry global table */
+    memcpy(gi->pal, b + pos, 768);
+    pos += 768;
+    while (pos < n) {
+        int t = b[pos++];
+        if (t == 0x3B)
+            return pos == n ? 0 : 12;
+        if (t == 0x21 && pos + 1 < n) {
+            int label = b[pos++];
+            if (label == 0xF9) {
+                if (pos + 6 > n || b[pos] != 4 || b[pos + 5] != 0)
+                    return 13;
+                if (gi->frames < GD_MAX_FRAMES)
+                    gi->delay[gi->frames] = b[pos + 2] | b[pos + 3] << 8;
+                pos += 6;
+            } else if (label == 0xFF) {
+                if (pos + 17 > n || b[pos] != 11 ||
+                    memcmp(b + pos + 1, "NETSCAPE2.0", 11) != 0 ||
+                    b[pos + 12] != 3 || b[pos + 13] != 1 || b[pos + 16] != 0)
+                    return 14;
+                gi->loop_seen = 1;
+                gi->loop_count = b[pos + 14] | b[pos + 15] << 8;
+                pos += 17;
+            } else {
+                return 15;
+            }
+        } else if (t == 0x2C) {
+            long dn = 0;
+            int fw, fh, r;
+            if (pos + 10 > n)
+                return 16;
+            fw = b[pos + 4] | b[pos + 5] << 8;
+            fh = b[pos + 6] | b[pos + 7] << 8;
+            if ((b[pos] | b[pos + 1] | b[pos + 2] | b[pos + 3]) != 0 ||
+                fw != gi->w || fh != gi->h || b[pos + 8] != 0 ||
+                gi->frames >= GD_MAX_FRAMES || (long)fw * fh > GD_MAX_PIX)
+                return 17;
+            pos += 9;
+            if (b[pos] < 2 || b[pos] > 8)
+                return 18;
+            r = b[pos++];
+            while (pos < n && b[pos] != 0) {   /* sub-blocks */
+                int len = b[pos];
+                if (pos + 1 + len > n || dn + len > (long)sizeof gd_data)
+                    return 19;
+                memcpy(gd_data + dn, b + pos + 1, (size_t)len);
+                dn += len;
+                pos += 1 + len;
+            }
+            if (pos >= n)
+                return 20;
+            pos++;   /* block terminator */
+            r = gd_lzw(gd_data, dn, r, gd_pix[gi->frames], (long)fw * fh, gi);
+            if (r != 0)
+                return 20 + r;
+            gi->frames++;
+        } else {
+            return 30;
+        }
+    }
+    return 31;   /* no trailer */
+}
+
+static unsigned char gif_src[3][160 * 120];
+
+/* Three 160 x 120 frames through lce_gif and back through the decoder
+ * above: pseudo-random bytes (the 4096-entry table fills and is cleared
+ * many times, codes grow to 12 bits), one colour (long runs: the string
+ * just added is sent at once), and 5-colour stripes. */
+static void test_gif_roundtrip(void)
+{
+    unsigned char pal[768];
+    char path[512];
+    lce_gif g;
+    lce_diag d;
+    gd_info gi;
+    uint32_t x = 12345;
+    long n, i;
+    int f;
+    for (i = 0; i < 768; i++)
+        pal[i] = (unsigned char)(i * 37 + 11);
+    for (i = 0; i < 160 * 120; i++) {
+        x = x * 1664525u + 1013904223u;
+        gif_src[0][i] = (unsigned char)(x >> 24);
+        gif_src[1][i] = 7;
+        gif_src[2][i] = (unsigned char)(((i % 160) / 9 + (i / 160) / 13) % 5);
+    }
+    tmp_path(path, sizeof path, "rt.gif");
+    remove(path);
+    ENSURE(lce_gif_begin(&g, path, 160, 120, pal, 25, &d) == LCE_OK);
+    for (f = 0; f < 3; f++)
+        ENSURE(lce_gif_frame(&g, gif_src[f], &d) == LCE_OK);
+    ENSURE(!file_exists(path));   /* only PATH.tmp until the end */
+    ENSURE(lce_gif_finish(path, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(n > 0);
+    ENSURE(gd_decode(n, &gi) == 0);
+    ENSURE(gi.w == 160 && gi.h == 120 && gi.frames == 3);
+    ENSURE(gi.loop_seen && gi.loop_count == 0);
+    ENSURE(gi.delay[0] == 25 && gi.delay[2] == 25);
+    ENSURE(memcmp(gi.pal, pal, 768) == 0);
+    for (f = 0; f < 3; f++)
+        ENSURE(memcmp(gd_pix[f], gif_src[f], 160 * 120) == 0);
+    ENSURE(gi.max_bits == 12);
+    /* ~19200 random bytes of ~9-12 bits each fill the table (3838
+     * strings) about 5 times: one clear to start each frame, plus those */
+    ENSURE(gi.clears >= 3 + 4);
+    /* 19200 equal pixels take ~195 codes (string lengths 1, 2, 3, ...) */
+    ENSURE(n < 3 * 160 * 120);
+    /* a 1 x 1 image */
+    ENSURE(lce_gif_begin(&g, path, 1, 1, pal, 0, &d) == LCE_OK);
+    ENSURE(lce_gif_frame(&g, gif_src[0], &d) == LCE_OK);
+    ENSURE(lce_gif_finish(path, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(gd_decode(n, &gi) == 0);
+    ENSURE(gi.frames == 1 && gd_pix[0][0] == gif_src[0][0]);
+    /* a file that was never begun: nothing to end */
+    tmp_path(path, sizeof path, "never.gif");
+    remove(path);
+    ENSURE(lce_gif_finish(path, &d) == LCE_OK);
+    ENSURE(!file_exists(path));
+    /* bad sizes and an unwritable place */
+    ENSURE(lce_gif_begin(&g, path, 0, 5, pal, 0, &d) == LCE_ERR_RANGE);
+    ENSURE(lce_gif_begin(&g, path, 70000, 5, pal, 0, &d) == LCE_ERR_RANGE);
+    tmp_path(path, sizeof path, "no_such_dir/m.gif");
+    ENSURE(lce_gif_begin(&g, path, 4, 4, pal, 0, &d) == LCE_ERR_IO);
+    ENSURE(strstr(d.msg, "no_such_dir/m.gif.tmp") != NULL);
+}
+
+static lce_run_result mv_res;
+
+/* lce run with movie_frames = 5 on a 48-tet film, quasi-static in
+ * increments of 0.5%: movie.gif has 5 frames at strains 0, 0.5, ..., 2%,
+ * each of the run's size, with the label of its strain (drawn with the
+ * font into the strip above the body) and polariser colours below; at
+ * strain 0 the director is along y, so every body pixel is I = 0. */
+static void test_movie_run(void)
+{
+    static lce_scene sc;
+    char text[1200], path[700], dir[600];
+    unsigned char strip[64 * 13];
+    lce_diag d;
+    gd_info gi;
+    long n, p;
+    int f, body = 0, bad = 0, rows;
+    ENSURE(lce_test_box(&hw_mesh, 4, 2, 1, 200e-6, 100e-6, 50e-6, 0.2) == 0);
+    tmp_path(path, sizeof path, "mv_box.lcem");
+    ENSURE(lce_mesh_write(&hw_mesh, path, &d) == LCE_OK);
+    tmp_path(dir, sizeof dir, "mv_out");
+    snprintf(text, sizeof text,
+             "mesh = mv_box.lcem\nload = film\nspeed = 1\nangle_deg = 90\n"
+             "strain_end = 0.02\nsample_every = 0.005\nsolver = fire\n"
+             "qs_strain_step = 0.005\npng_width = 64\nmovie_frames = 5\n"
+             "progress = off\nout = %s\n", dir);
+    lce_scene_default(&sc);
+    ENSURE(lce_scene_parse(&sc, text, "mv.scene", lce_test_tmp, &d) == LCE_OK);
+    ENSURE(lce_scene_finish(&sc, &d) == LCE_OK);
+    ENSURE(lce_run(&sc, 1, &hw, &hw_mesh, &mv_res, &d) == LCE_OK);
+    snprintf(path, sizeof path, "%s/movie.gif", dir);
+    n = read_file(path);
+    ENSURE(n > 0);
+    ENSURE(gd_decode(n, &gi) == 0);
+    ENSURE(gi.frames == 5 && gi.w == 64);
+    ENSURE(gi.delay[0] == 50);   /* 800 / 5 clamped to 50 */
+    rows = (LCE_FONT_ROWS + 6) * 1;   /* label strip at png_width < 480 */
+    ENSURE(gi.h > rows + 2 * LCE_PNG_MARGIN);
+    for (f = 0; f < 5; f++) {
+        static const unsigned char ink = LCE_MOVIE_INK;
+        char label[48];
+        memset(strip, LCE_MOVIE_WHITE, sizeof strip);
+        lce_movie_label(label, sizeof label, 0.005 * f);
+        lce_font_draw(strip, 64, rows, 1, 3, 3, 1, label, &ink);
+        ENSURE(memcmp(gd_pix[f], strip, (size_t)(64 * rows)) == 0);
+        for (p = 64L * rows; p < 64L * gi.h; p++)
+            if (gd_pix[f][p] != LCE_MOVIE_WHITE &&
+                gd_pix[f][p] >= LCE_MOVIE_LEVELS)
+                bad++;
+    }
+    ENSURE(bad == 0);
+    for (p = 64L * rows; p < 64L * gi.h; p++)
+        if (gd_pix[0][p] != LCE_MOVIE_WHITE) {
+            body++;
+            if (gd_pix[0][p] != 0)
+                bad++;
+        }
+    ENSURE(bad == 0 && body > 100);
+    /* the palette: index k is the polariser colour at I = k / 251 */
+    {
+        unsigned char c[3];
+        lce_polariser_colour_i(100.0 / (LCE_MOVIE_LEVELS - 1), c);
+        ENSURE(memcmp(gi.pal + 300, c, 3) == 0);
+        ENSURE(memcmp(gi.pal + 3 * LCE_MOVIE_INK, "\0\0\0", 3) == 0);
+        ENSURE(memcmp(gi.pal + 3 * 255, "\377\377\377", 3) == 0);
+    }
+    snprintf(path, sizeof path, "%s/movie.gif.tmp", dir);
+    ENSURE(!file_exists(path));
+    /* frames over the image buffer: 2048 x (~1000 + 8 + 26 label rows)
+     * of this 2:1 body (stretched 2%) is 2.12 M pixels > 2 M; refused
+     * before any frame */
+    {
+        static lce_movie mv;
+        snprintf(path, sizeof path, "%s/big.gif", dir);
+        ENSURE(lce_movie_begin(&mv, path, &hw, 5, 0.02, 2048, &d) ==
+               LCE_ERR_CAPACITY);
+        ENSURE(strstr(d.msg, "big.gif: movie frames of 2048 x ") != NULL);
+        ENSURE(strstr(d.msg, " pixels "
+                             "exceed LCE_MAX_IMAGE_PIXELS") != NULL);
+        ENSURE(strstr(d.msg, "lower png_width") != NULL);
+        snprintf(path, sizeof path, "%s/big.gif.tmp", dir);
+        ENSURE(!file_exists(path));
+    }
+}
 
 /* The writers on a world built by lce_world_init (the physics), under a
  * homogeneous deformation F = Rz(30 deg) diag(1.1, 1, 1): the polar
@@ -1115,12 +1688,17 @@ const lce_test_case lce_suite_output[] = {
     {"nice_axis", test_nice_axis},
     {"svg_structure_and_mapping", test_svg_structure_and_mapping},
     {"svg_thinning_and_errors", test_svg_thinning_and_errors},
+    {"svg_legend_clear", test_svg_legend_clear},
     {"png_rgb_roundtrip", test_png_rgb_roundtrip},
     {"png_errors", test_png_errors},
     {"polariser_colours", test_polariser_colours},
     {"render_known_director_field", test_render_known_director_field},
     {"vtk_hand_world", test_vtk_hand_world},
     {"polariser_png_hand_world", test_polariser_png_hand_world},
+    {"rotation_angle_and_colour", test_rotation_angle_and_colour},
+    {"rotation_png_two_senses", test_rotation_png_two_senses},
+    {"gif_roundtrip", test_gif_roundtrip},
+    {"movie_run", test_movie_run},
     {"writers_real_world", test_writers_real_world},
     {"writers_committed_mesh", test_writers_committed_mesh},
     {NULL, NULL}};
