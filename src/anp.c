@@ -13,7 +13,7 @@ void lce_anp_setup(lce_world *w)
     int a;
     for (i = 0; i < w->n_nodes; i++) {
         w->anp_vol[i] = 0.0;
-        w->anp_theta[i] = 0;
+        w->anp_theta[i] = 0.0;
     }
     for (t = 0; t < w->n_tets; t++)
         for (a = 0; a < 4; a++)
@@ -26,7 +26,7 @@ double lce_anp_update(lce_world *w)
     int32_t t, i;
     lce_mat_init(&m, &w->p, w->n0);
     for (i = 0; i < w->n_nodes; i++)
-        w->anp_theta[i] = 0;
+        w->anp_theta[i] = 0.0;
     for (t = 0; t < w->n_tets; t++) {
         double xa[4][3], dm[9], F[9], E[9], q;
         int a, k;
@@ -42,10 +42,10 @@ double lce_anp_update(lce_world *w)
         lce_tet_green(F, E);
         q = 0.25 * (double)w->vol0[t] * lce_tet_theta(&m, F, E);
         for (a = 0; a < 4; a++)
-            w->anp_theta[w->mesh->tet[t][a]] += (lce_real)q;
+            w->anp_theta[w->mesh->tet[t][a]] += q;
     }
     for (i = 0; i < w->n_nodes; i++)
-        w->anp_theta[i] = (lce_real)((double)w->anp_theta[i] / w->anp_vol[i]);
+        w->anp_theta[i] /= w->anp_vol[i];
     return lce_anp_energy(w);
 }
 

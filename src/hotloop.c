@@ -287,8 +287,8 @@ HOT_INLINE void tet_lane(const lce_world *w, const kconst *k,
                        2 * (E01 * E01 + E02 * E02 + E12 * E12);
         R pb = 0;
         if (anp) {
-            const lce_real *restrict th = w->anp_theta;
-            pb = k->bulk4 * (th[i0] + th[i1] + th[i2] + th[i3]);
+            const double *restrict th = w->anp_theta;
+            pb = k->bulk4 * (R)(th[i0] + th[i1] + th[i2] + th[i3]);
         }
         if (volj) {
             const R C00 = 2 * E00 + 1, C11 = 2 * E11 + 1, C22 = 2 * E22 + 1;
@@ -960,7 +960,7 @@ void lce_hotloop_pass(lce_world *w, const lce_hotloop_ctx *c,
             int q;
             for (q = 1; q < np; q++)
                 s += w->hot_fp[q - 1][i][3];
-            w->anp_theta[i] = (lce_real)((double)s / w->anp_vol[i]);
+            w->anp_theta[i] = (double)s / w->anp_vol[i];
         }
         e_pot = lce_anp_energy(w);
     }

@@ -128,7 +128,10 @@ for lb in "$@"; do
         st=$steps; [ "$m" = "$big" ] && st=$bigsteps
         # "skeleton": the element pass's memory accesses alone (lce bench
         # skeleton=1), a ceiling for the full step's rate on this mesh
-        for c in "full" "nematic=0" "eta=0" "frank_mode=off" \
+        # "element=anp": the averaged-nodal-pressure element (src/anp.c:
+        # a first pass for the nodal volumetric strain), against "full"
+        for c in "full" "element=anp" "vol_mode=j" "element=anp vol_mode=j" \
+                 "nematic=0" "eta=0" "frank_mode=off" \
                  "eta=0 frank_mode=off" "relax_every=10" "nematic=0 eta=0" \
                  "skeleton"; do
             case $c in full) args="" ;; skeleton) args="skeleton=1" ;;

@@ -72,7 +72,7 @@ typedef struct lce_world {
      * each node at the last force evaluation (J - 1 for vol_mode j, tr E
      * for svk; dimensionless), and each node's reference patch volume
      * sum V0/4 over its tets, m^3 */
-    lce_real anp_theta[LCE_MAX_NODES];
+    double anp_theta[LCE_MAX_NODES];
     double anp_vol[LCE_MAX_NODES];
 
     /* --- hot per-tet reference data --- */
