@@ -44,6 +44,12 @@ endif
 endif
 endif
 endif
+# x86-64's default code model reaches 2 GB of static data; the test
+# runner's four worlds and solver = lbfgs's work arrays (lbfgs.h) are more,
+# and the medium model places arrays that large beyond it.
+ifneq ($(filter __x86_64__,$(shell $(CC) -dM -E -x c /dev/null 2>/dev/null)),)
+OPT    += -mcmodel=medium
+endif
 DEFS    =
 ifeq ($(OMP),1)
 OPT    += -fopenmp
@@ -58,7 +64,7 @@ endif
 # passes -DLCE_KNOB=N
 KNOBS   = MAX_GHOSTS MAX_THREADS MAX_NODES MAX_TETS MAX_GROUPS \
           MAX_MSH_ENTRIES MAX_SAMPLES GATHER_PREFETCH_BYTES \
-          DIRECTOR_PREFETCH_BYTES
+          DIRECTOR_PREFETCH_BYTES LBFGS_M LBFGS_PROFILE
 DEFS   += $(strip $(foreach k,$(KNOBS),$(if $($(k)),-DLCE_$(k)=$($(k)))))
 CFLAGS_ALL = $(WARN) $(OPT) $(DEFS) -Iinclude $(CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS  = -lm

@@ -25,6 +25,9 @@
 /* The big state lives here, once: the program runs one thing at a time. */
 static lce_mesh cli_mesh;
 static lce_world cli_world;
+static lce_lbfgs_work cli_lbfgs; /* solver = lbfgs (lbfgs.h) */
+
+lce_lbfgs_work *lce_cli_lbfgs(void) { return &cli_lbfgs; }
 static lce_run_result cli_result;
 static lce_homog_point cli_points[LCE_HOMOG_MAX_POINTS];
 static lce_report_work cli_report;
@@ -243,6 +246,7 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
     if (quiet)
         s.progress = LCE_PROGRESS_OFF;
     lce_run_set_messages(err);
+    cli_world.lbfgs = &cli_lbfgs;
     rc = lce_run_checkpointed(&s, force, ck_every, restart, &cli_world,
                               &cli_mesh, &cli_result, &d);
     lce_run_set_messages(NULL);

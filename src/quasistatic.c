@@ -63,8 +63,7 @@ static int is_free_x(const lce_world *w, int32_t i)
     return w->drive[i] == LCE_NODE_FREE;
 }
 
-/* The mean node spacing a, a^3 the reference volume per node, m. */
-static double node_spacing(const lce_world *w)
+double lce_qs_node_spacing(const lce_world *w)
 {
     double v = 0.0;
     int32_t t;
@@ -75,13 +74,13 @@ static double node_spacing(const lce_world *w)
 
 double lce_qs_force_tol(const lce_world *w)
 {
-    const double a = node_spacing(w);
+    const double a = lce_qs_node_spacing(w);
     return w->p.qs_tol * w->p.mu * a * a;
 }
 
 double lce_qs_force_floor(const lce_world *w)
 {
-    const double a = node_spacing(w);
+    const double a = lce_qs_node_spacing(w);
     const double xmax = lce_world_max_coord(w);
     /* strain noise: the positions' eps_coord xmax / a, plus the element
      * arithmetic's eps_real (F near I); stress noise B times that, on area
@@ -208,36 +207,24 @@ static void zero_velocities(lce_world *w)
         w->vx[i] = w->vy[i] = w->vz[i] = 0;
 }
 
-/* One try at raising the strain by de: guess, FIRE, and on success the
- * rate and the clamp work; adds to info.  Returns -1, or the tet found
- * inverted (the state is then restored to that at the call). */
-static int32_t attempt(lce_world *w, double de, lce_qs_info *info)
+/* FIRE from the current state (quasistatic.h). */
+int32_t lce_qs_fire(lce_world *w, int32_t max_it, double *e_pot, double *dn,
+                    lce_qs_info *info, int32_t *used)
 {
-    const double e_old = lce_world_strain(w), e_new = e_old + de;
-    const double react_old = w->react, t_old = w->t;
     const double dt0 = w->dt, dt_max = w->dt_limit,
                  dt_min = FIRE_DT_MIN * w->dt;
     const double ftol = lce_qs_force_tol(w);
-    double dt = dt0, alpha = FIRE_ALPHA0, e_pot, dn = HUGE_VAL, t_new, h;
-    int32_t n_pos = 0, it, bad, i;
+    double dt = dt0, alpha = FIRE_ALPHA0;
+    int32_t n_pos = 0, it, bad = -1, i;
 
-    info->force_tol = ftol;
-    info->converged = 0;
-    lce_world_snapshot(w);
-    t_new = lce_world_drive_time_inverse(w, e_new * w->gauge0 / w->p.speed);
-    h = t_new - t_old;
-    predict(w, e_old, e_new, h);
-    lce_world_drive_to(w, t_new);
-    zero_velocities(w);
-    bad = lce_world_static_forces(w, &e_pot, &dn);
     for (it = 0; bad < 0; it++) {
         double P, fn, vn, mix;
         info->residual = residual_power(w, &P);
-        if (info->residual < ftol && dn < w->p.relax_tol) {
+        if (info->residual < ftol && *dn < w->p.relax_tol) {
             info->converged = 1;
             break;
         }
-        if (it >= w->p.qs_max_iter)
+        if (it >= max_it)
             break;
         if (P > 0.0) {
             if (++n_pos > FIRE_N_DELAY) {
@@ -274,8 +261,37 @@ static int32_t attempt(lce_world *w, double de, lce_qs_info *info)
             w->y[i] += (lce_coord)dt * w->vy[i];
             w->z[i] += (lce_coord)dt * w->vz[i];
         }
-        bad = lce_world_static_forces(w, &e_pot, &dn);
+        bad = lce_world_static_forces(w, e_pot, dn);
     }
+    *used = it;
+    zero_velocities(w);
+    return bad;
+}
+
+/* One try at raising the strain by de: guess, minimise (FIRE or L-BFGS),
+ * and on success the rate and the clamp work; adds to info.  Returns -1,
+ * or the tet found inverted (the state is then restored to that at the
+ * call). */
+static int32_t attempt(lce_world *w, double de, lce_qs_info *info)
+{
+    const double e_old = lce_world_strain(w), e_new = e_old + de;
+    const double react_old = w->react, t_old = w->t;
+    double e_pot, dn = HUGE_VAL, t_new, h;
+    int32_t it = 0, bad, i;
+
+    info->force_tol = lce_qs_force_tol(w);
+    info->converged = 0;
+    lce_world_snapshot(w);
+    t_new = lce_world_drive_time_inverse(w, e_new * w->gauge0 / w->p.speed);
+    h = t_new - t_old;
+    predict(w, e_old, e_new, h);
+    lce_world_drive_to(w, t_new);
+    zero_velocities(w);
+    bad = lce_world_static_forces(w, &e_pot, &dn);
+    if (bad < 0)
+        bad = w->p.solver == LCE_SOLVER_LBFGS
+                  ? lce_qs_lbfgs(w, w->p.qs_max_iter, e_pot, &dn, info, &it)
+                  : lce_qs_fire(w, w->p.qs_max_iter, &e_pot, &dn, info, &it);
     info->iters += it;
     info->max_dn = dn;
     w->qs_iters += it;
@@ -303,10 +319,22 @@ int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
 {
     const double e_old = lce_world_strain(w);
     double left = de, sub = de;
+    const char *name = w->p.solver == LCE_SOLVER_LBFGS ? "lbfgs" : "fire";
     int all_converged = 1;
     info->iters = 0;
     info->resets = 0;
     info->cuts = 0;
+    info->fallbacks = 0;
+    info->steps = 0;
+    if (!(w->p.load == LCE_LOAD_FILM || w->p.load == LCE_LOAD_DISK))
+        return lce_diag_set(d, LCE_ERR_RANGE,
+                            "solver = %s needs load = film or disk (the "
+                            "strain is imposed by the driven nodes)",
+                            name);
+    if (w->p.solver == LCE_SOLVER_LBFGS && w->lbfgs == NULL)
+        return lce_diag_set(d, LCE_ERR_RANGE,
+                            "solver = lbfgs needs work arrays: set "
+                            "lce_world.lbfgs (sim.h)");
     /* Load-step cutback: an inverted element sends the increment back to
      * its start, and it is redone in halves (a quarter, ...) from rest
      * (the affine guess), at most QS_MAX_CUTS times.  Each part is
@@ -318,11 +346,11 @@ int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
             if (info->cuts >= QS_MAX_CUTS)
                 return lce_diag_set(
                     d, LCE_ERR_UNSTABLE,
-                    "solver fire: increment %lld (strain %.6g -> %.6g): det "
+                    "solver %s: increment %lld (strain %.6g -> %.6g): det "
                     "F <= 0 in tet %ld even in parts of 1/%d; state "
                     "restored to strain %.6g (try a smaller "
                     "qs_strain_step)",
-                    (long long)(w->step + 1), e_old, e_old + de, (long)bad,
+                    name, (long long)(w->step + 1), e_old, e_old + de, (long)bad,
                     1 << QS_MAX_CUTS, lce_world_strain(w));
             info->cuts++;
             w->qs_cuts++;

@@ -279,8 +279,10 @@ static int write_summary(const char *dir, const lce_scene *s,
     fprintf(f, "dt_s: %.6g\n", w->dt);
     fprintf(f, "dt_cutbacks: %d\n", (int)w->n_cutbacks);
     fprintf(f, "solver: %s\n",
-            s->p.solver == LCE_SOLVER_FIRE ? "fire" : "dynamic");
-    if (s->p.solver == LCE_SOLVER_FIRE) {
+            s->p.solver == LCE_SOLVER_FIRE
+                ? "fire"
+                : s->p.solver == LCE_SOLVER_LBFGS ? "lbfgs" : "dynamic");
+    if (s->p.solver != LCE_SOLVER_DYNAMIC) {
         fprintf(f, "qs_strain_step: %.6g\n", s->p.qs_strain_step);
         fprintf(f, "qs_iterations: %lld\n", (long long)w->qs_iters);
         fprintf(f, "qs_increments_unconverged: %ld\n",
@@ -313,8 +315,10 @@ static int write_summary(const char *dir, const lce_scene *s,
     }
     if (w->qs_unconverged > 0)
         fprintf(msgs(), "lce run: warning: %ld increments were not balanced "
-                        "within qs_max_iter = %d FIRE iterations\n",
-                (long)w->qs_unconverged, s->p.qs_max_iter);
+                        "within qs_max_iter = %d %s\n",
+                (long)w->qs_unconverged, s->p.qs_max_iter,
+                s->p.solver == LCE_SOLVER_FIRE ? "FIRE iterations"
+                                               : "force evaluations");
     if (w->relax_unconverged > 0)
         fprintf(msgs(), "lce run: warning: director relaxation ran out of "
                         "its %d sweeps in %lld steps (relax_sweeps)\n",
@@ -499,14 +503,14 @@ static void warn_long_run(const lce_scene *s, const lce_world *w,
         fprintf(msgs(), "lce run: warning: images_at or vtk_at lists strains "
                         "beyond strain_end %g; those files are not "
                         "written\n", s->p.strain_end);
-    if (s->p.solver == LCE_SOLVER_FIRE &&
+    if (s->p.solver != LCE_SOLVER_DYNAMIC &&
         s->p.strain_end / s->p.qs_strain_step > 1e5)
         fprintf(msgs(), "lce run: warning: strain_end %g in increments of "
                         "qs_strain_step %g is %.3g increments, each a force "
                         "balance of hundreds of element passes\n",
                 s->p.strain_end, s->p.qs_strain_step,
                 s->p.strain_end / s->p.qs_strain_step);
-    if (s->p.solver != LCE_SOLVER_FIRE && s->p.strain_end / de_step > 1e9)
+    if (s->p.solver == LCE_SOLVER_DYNAMIC && s->p.strain_end / de_step > 1e9)
         fprintf(msgs(), "lce run: warning: %s: strain_end %g needs ~%.3g "
                         "steps of dt = %.3g s (%.3g element-steps); the "
                         "smallest element sets dt (lce info shows the mesh "
@@ -564,7 +568,7 @@ static void stamp(lce_run_result *r, const lce_world *w, clock_t c0,
      * counts from this call's start, as steps - steps0 does) */
     r->elem_steps_per_s =
         r->cpu_s > 0 ? (double)w->n_tets *
-                           (double)(w->p.solver == LCE_SOLVER_FIRE
+                           (double)(w->p.solver != LCE_SOLVER_DYNAMIC
                                         ? w->qs_iters
                                         : r->steps - r->steps0) /
                            r->cpu_s
@@ -594,7 +598,7 @@ static int analysis_row(lce_analysis_csv *ac, const lce_world *w,
 static int64_t strain_steps(const lce_scene *s, const lce_world *w,
                             double strain, double *de_step)
 {
-    if (s->p.solver == LCE_SOLVER_FIRE) { /* a step is one increment */
+    if (s->p.solver != LCE_SOLVER_DYNAMIC) { /* a step is one increment */
         *de_step = s->p.qs_strain_step;
         return (int64_t)ceil(strain / *de_step) + 2;
     }
@@ -729,7 +733,12 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         return lce_diag_set(d, LCE_ERR_RANGE, "%s: no strain rate (speed %g"
                             " m/s, dt %g s, gauge %g m)", s->mesh,
                             s->p.speed, w->dt, w->gauge0);
-    if (s->p.solver == LCE_SOLVER_FIRE) {
+    if (s->p.solver == LCE_SOLVER_LBFGS &&
+        !(s->p.load == LCE_LOAD_FILM || s->p.load == LCE_LOAD_DISK))
+        return lce_diag_set(d, LCE_ERR_RANGE,
+                            "solver = lbfgs needs load = film or disk (the "
+                            "strain is imposed by the driven nodes)");
+    if (s->p.solver != LCE_SOLVER_DYNAMIC) {
         /* no time steps: the speed only maps strain to the time column */
         if (!isfinite((s->p.strain_end + s->p.ramp_strain) * w->gauge0 /
                       s->p.speed))
@@ -742,7 +751,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                             "than 9e15 steps of dt = %g s (speed %g m/s, "
                             "gauge %g m)", s->mesh, s->p.strain_end, w->dt,
                             s->p.speed, w->gauge0);
-    if (s->p.solver == LCE_SOLVER_FIRE &&
+    if (s->p.solver != LCE_SOLVER_DYNAMIC &&
         s->p.strain_end / s->p.qs_strain_step > 1e8)
         return lce_diag_set(d, LCE_ERR_RANGE, "strain_end %g in increments "
                             "of qs_strain_step %g is more than 1e8 "
@@ -776,7 +785,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     }
     /* warnings only for a run that passed every check above */
     warn_long_run(s, w, de_step);
-    if (s->p.solver == LCE_SOLVER_FIRE &&
+    if (s->p.solver != LCE_SOLVER_DYNAMIC &&
         lce_qs_force_tol(w) < 2.0 * lce_qs_force_floor(w))
         fprintf(msgs(), "lce run: warning: qs_tol = %g is near the round-off "
                         "floor of this build's %d-byte reals (~%.2g): "
@@ -786,7 +795,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                 s->p.qs_tol * 4.0 * lce_qs_force_floor(w) /
                     lce_qs_force_tol(w),
                 sizeof(lce_real) < sizeof(double) ? " or a double build" : "");
-    if (s->p.solver != LCE_SOLVER_FIRE) {
+    if (s->p.solver == LCE_SOLVER_DYNAMIC) {
         const double ulps = lce_run_drift_ulps(w, LCE_COORD_EPS),
                      xmax = lce_world_max_coord(w);
         if (ulps < LCE_RUN_MIN_DRIFT_ULPS)
@@ -889,13 +898,13 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                          (long long)r->steps, s->p.strain_end);
             return run_fail(s, w, r, &csv, &ac, c0, t0, LCE_ERR_NOCONV, d);
         }
-        if (s->p.solver == LCE_SOLVER_FIRE)
+        if (s->p.solver != LCE_SOLVER_DYNAMIC)
             rc = qs_steps(s, w, n, de_step, d);
         else
             rc = lce_world_step(w, n, d);
         r->steps = w->step;
         if (rc == LCE_ERR_UNSTABLE && w->n_cutbacks < s->p.dt_cutbacks &&
-            s->p.solver != LCE_SOLVER_FIRE) {
+            s->p.solver == LCE_SOLVER_DYNAMIC) {
             /* dt_cutbacks: go on from the restored last good state with
              * half the time step (the rows written since it stay) */
             w->dt *= 0.5;

@@ -79,7 +79,7 @@ static const key_def keys[] = {
     REAL("energy_guard", energy_guard, 0, 0, LO_OPEN | NO_HI),
     INT("threads", threads, 1, LCE_MAX_THREADS),
     INT("dt_cutbacks", dt_cutbacks, 0, 30),
-    ENUM("solver", P(solver), "dynamic|fire"),
+    ENUM("solver", P(solver), "dynamic|fire|lbfgs"),
     REAL("qs_strain_step", qs_strain_step, 0, 0.1, LO_OPEN),
     REAL("qs_tol", qs_tol, 0, 0, LO_OPEN | NO_HI),
     INT("qs_max_iter", qs_max_iter, 1, 100000000),

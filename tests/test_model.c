@@ -9,6 +9,7 @@
 #include "lce/homog.h"
 #include "lce/hotloop.h"
 #include "lce/quasistatic.h"
+#include "lce/scene.h"
 #include "lce/sim.h"
 #include "lce/tet.h"
 
@@ -1169,6 +1170,118 @@ static void test_qs_refuses(void)
         ENSURE(world.x[i] == x0[i]);
 }
 
+/* solver = lbfgs against FIRE on film_coarse at 90 degrees (clamped,
+ * vol_mode = j, 1% increments to 10%, through the stripe threshold at
+ * ~8-10%), both balanced to qs_tol = 1e-6.  Below the threshold the
+ * balanced state is unique: the energies agree to 1e-6 (measured 3e-7:
+ * FIRE's own residual; L-BFGS at 1e-5 and 1e-6 agree to 2e-9) and the
+ * stresses to 1e-4 (measured <= 1e-5).  Past it several stripe states are
+ * minima: L-BFGS's energy must be no higher than FIRE's at every strain,
+ * within 1e-8 of it (30x the two tolerances' measured energy change,
+ * <= 3e-10: a balanced state's energy error is second order in its
+ * residual), and the director must rotate at the same increment (first
+ * <sin^2 phi> > 0.05: no stall on the saddle) and by the same amount to
+ * 1e-3 (measured 1e-6).  L-BFGS must take under a fifth of FIRE's force
+ * evaluations (measured 1/30: the rest-state stiffness preconditioner).
+ * Double only: in float the balance floor is above 1e-6 (BENCH.md). */
+static void test_qs_lbfgs_matches_fire(void)
+{
+    static double e_f[10], s_f[10], q_f[10];
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    int64_t it_fire = 0;
+    int solver, k, th[2] = {-1, -1};
+    if (sizeof(lce_real) != 8)
+        return;
+    world.lbfgs = lce_cli_lbfgs();
+    ENSURE_OK(lce_mesh_read(&mesh, "meshes/film_coarse.lcem", &d));
+    for (solver = 0; solver < 2; solver++) {
+        lce_params_default(&p);
+        p.load = LCE_LOAD_FILM;
+        p.angle_deg = 90.0;
+        p.vol_mode = LCE_VOL_J;
+        p.speed = 0.2;
+        p.solver = solver == 0 ? LCE_SOLVER_FIRE : LCE_SOLVER_LBFGS;
+        p.qs_tol = 1e-6;
+        ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+        for (k = 0; k < 10; k++) {
+            lce_qs_info info;
+            double e;
+            ENSURE_OK(lce_qs_increment(&world, 0.01, &info, &d));
+            ENSURE(info.converged && info.residual < info.force_tol);
+            ENSURE(free_force_max(&world) < lce_qs_force_tol(&world));
+            lce_world_observe(&world, &o);
+            e = o.e_elastic + o.e_nematic + o.e_frank;
+            if (o.sin2phi > 0.05 && th[solver] < 0)
+                th[solver] = k;
+            if (solver == 0) {
+                e_f[k] = e, s_f[k] = o.stress, q_f[k] = o.sin2phi;
+                continue;
+            }
+            if (k < 6) { /* below the threshold: one state */
+                ENSURE_REL(e, e_f[k], 1e-6);
+                ENSURE_REL(o.stress, s_f[k], 1e-4);
+            }
+            ENSURE(e <= e_f[k] * (1.0 + 1e-8));
+            ENSURE_NEAR(o.sin2phi, q_f[k], 1e-3);
+        }
+        if (solver == 0)
+            it_fire = world.qs_iters;
+        ENSURE(world.qs_unconverged == 0);
+    }
+    ENSURE(th[0] >= 7 && th[1] == th[0]); /* rotated past 8% strain */
+    ENSURE(world.qs_iters * 5 < it_fire);
+}
+
+/* solver = lbfgs's bounds and preconditioners on a small clamped box:
+ * the pure elastomer at 0.2% strain is nearly linear, and with the
+ * rest-state stiffness factored (its envelope fits) L-BFGS balances it in
+ * a handful of evaluations (the first step is nearly Newton's); on
+ * rollers K0 is singular (rigid slides free), the nodal block-Jacobi
+ * preconditioner takes over, and the balance is still reached; a bound of
+ * 2 evaluations is reported as unconverged (counted in qs_unconverged),
+ * with at most one evaluation over it; and load = none is refused. */
+static void test_qs_lbfgs_bounds(void)
+{
+    lce_params p;
+    lce_diag d;
+    lce_qs_info info;
+    ENSURE(lce_test_box(&mesh, 3, 2, 2, 200e-6, 100e-6, 50e-6, 0.25) == 0);
+    params_free(&p);
+    p.load = LCE_LOAD_FILM;
+    p.solver = LCE_SOLVER_LBFGS;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    world.lbfgs = NULL;
+    ENSURE(lce_qs_increment(&world, 0.01, &info, &d) == LCE_ERR_RANGE);
+    ENSURE(strstr(d.msg, "solver = lbfgs needs work arrays") != NULL);
+    world.lbfgs = lce_cli_lbfgs();
+    p.load = LCE_LOAD_NONE;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    ENSURE(lce_qs_increment(&world, 0.01, &info, &d) == LCE_ERR_RANGE);
+    ENSURE(strstr(d.msg, "solver = lbfgs needs load = film or disk") != NULL);
+    p.load = LCE_LOAD_FILM;
+    p.nematic = 0;
+    p.qs_tol = PREC(1e-6, 3e-5); /* float: the floor is ~6e-6 mu a^2 */
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    ENSURE_OK(lce_qs_increment(&world, 0.002, &info, &d));
+    ENSURE(info.converged && free_force_max(&world) < info.force_tol);
+    ENSURE(world.lbfgs->factored == 1 && world.lbfgs->need <= LCE_LBFGS_PROFILE);
+    ENSURE(info.iters <= 6 && info.fallbacks == 0);
+    p.roller = 1;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    ENSURE_OK(lce_qs_increment(&world, 0.002, &info, &d));
+    ENSURE(world.lbfgs->factored == -1);
+    ENSURE(info.converged && free_force_max(&world) < info.force_tol);
+    p.roller = 0;
+    p.nematic = 1;
+    p.qs_max_iter = 2;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    ENSURE_OK(lce_qs_increment(&world, 0.01, &info, &d));
+    ENSURE(!info.converged && info.iters >= 2 && info.iters <= 3);
+    ENSURE(info.residual > info.force_tol && world.qs_unconverged == 1);
+}
+
 const lce_test_case lce_suite_model[] = {
     {"director_bruteforce", test_director_bruteforce},
     {"director_degenerate", test_director_degenerate},
@@ -1193,4 +1306,6 @@ const lce_test_case lce_suite_model[] = {
     {"qs_matches_homog", test_qs_matches_homog},
     {"qs_matches_dynamic", test_qs_matches_dynamic},
     {"qs_refuses", test_qs_refuses},
+    {"qs_lbfgs_matches_fire", test_qs_lbfgs_matches_fire},
+    {"qs_lbfgs_bounds_tiny", test_qs_lbfgs_bounds},
     {NULL, NULL}};

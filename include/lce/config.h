@@ -48,6 +48,24 @@
 #define LCE_MAX_GHOSTS (LCE_MAX_TETS / 16 + 64)
 #endif
 
+/* Correction pairs (s, y) kept by the L-BFGS quasi-static solver (scene
+ * key solver = lbfgs, src/lbfgs.c): two vectors of 3 doubles per node
+ * each, i.e. LCE_MAX_NODES x 48 bytes per pair in the world, plus 13
+ * doubles per node of other work arrays (tools/BENCH.md). */
+#ifndef LCE_LBFGS_M
+#define LCE_LBFGS_M 8
+#endif
+
+/* Entries (floats, 4 bytes each) of the envelope of the rest-state
+ * stiffness's Cholesky factor, solver = lbfgs's preconditioner
+ * (src/lbfgs.c): film_paper needs 2.93e7, disk_fine 3.30e7, film_big
+ * 5.17e8 (make LBFGS_PROFILE=520000000: 2.1 GB).  A mesh whose envelope
+ * does not fit runs with the nodal block-Jacobi preconditioner instead,
+ * and lce run says so. */
+#ifndef LCE_LBFGS_PROFILE
+#define LCE_LBFGS_PROFILE ((long)LCE_MAX_NODES * 144L)
+#endif
+
 /* Not capacities: tuning thresholds of the fast loop (src/hotloop.c,
  * tools/BENCH.md "Prefetching the gathers").  When the node and director
  * arrays its gathers and scatter touch (10 reals per node, 3 per tet)
@@ -65,6 +83,10 @@
 
 #if LCE_MAX_THREADS < 1
 #error "LCE_MAX_THREADS must be >= 1"
+#endif
+
+#if LCE_LBFGS_M < 1
+#error "LCE_LBFGS_M must be >= 1"
 #endif
 
 #if LCE_MAX_GROUPS > 32

@@ -34,8 +34,11 @@ enum {
 /* How the loading is followed (scene key solver; src/quasistatic.c). */
 enum {
     LCE_SOLVER_DYNAMIC = 0, /* the paper: elastodynamics at the pull speed */
-    LCE_SOLVER_FIRE = 1     /* quasi-static: strain increments, each relaxed
+    LCE_SOLVER_FIRE = 1,    /* quasi-static: strain increments, each relaxed
                                to a force balance by FIRE minimisation */
+    LCE_SOLVER_LBFGS = 2    /* the same increments, each minimised by
+                               preconditioned L-BFGS with a line search
+                               (src/lbfgs.c) */
 };
 
 /* Loading geometry: which nodes are driven and how. */

@@ -14,12 +14,17 @@
 
 /* What one increment did. */
 typedef struct lce_qs_info {
-    int32_t iters;      /* FIRE iterations (force evaluations) */
+    int32_t iters;      /* force evaluations (FIRE: one per iteration;
+                           L-BFGS: one per line-search trial) */
     int converged;      /* 1 if the balance test passed within qs_max_iter */
     double residual;    /* largest free nodal force at the end, N */
     double force_tol;   /* the force it had to be below, N */
     double max_dn;      /* director change of the last iteration, rad */
-    int32_t resets;     /* FIRE restarts (power F.v <= 0) */
+    int32_t resets;     /* FIRE restarts (power F.v <= 0); L-BFGS:
+                           history dropped (not a descent direction) */
+    int32_t steps;      /* L-BFGS: accepted steps (iterations) */
+    int32_t fallbacks;  /* L-BFGS: line searches that failed and were
+                           followed by FIRE iterations */
     int32_t cuts;       /* times the increment was halved after an
                            element inverted in it */
 } lce_qs_info;
@@ -41,6 +46,29 @@ typedef struct lce_qs_info {
  * inverts, with the state the last balanced one. */
 int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
                      lce_diag *d);
+
+/* FIRE from the current state (its forces w->fx.. current, *e_pot and
+ * *dn the energy and director change of their evaluation as
+ * lce_world_static_forces gives them; velocities zero) until the balance
+ * test passes (info->converged = 1, info->residual) or max_it force
+ * evaluations, counted in *used; *e_pot and *dn then those of the last
+ * evaluation; ends at rest.  Returns -1, or a tet found inverted (the
+ * state is then the inverted one: the caller restores).  The minimiser of
+ * solver = fire, and L-BFGS's fallback. */
+int32_t lce_qs_fire(lce_world *w, int32_t max_it, double *e_pot, double *dn,
+                    lce_qs_info *info, int32_t *used);
+
+/* Preconditioned L-BFGS (src/lbfgs.c, src/README.md section 13) from the
+ * current state, under the same contract as lce_qs_fire (e_pot: the
+ * energy of the current forces' evaluation, J): the minimiser of solver =
+ * lbfgs.  A line search that fails hands over to FIRE for a few
+ * iterations (info->fallbacks); *used may exceed max_it by one (the
+ * return to the last accepted point when the bound cuts a line search). */
+int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
+                     lce_qs_info *info, int32_t *used);
+
+/* The mean node spacing a, a^3 the mean reference volume per node, m. */
+double lce_qs_node_spacing(const lce_world *w);
 
 /* The largest nodal force on a free degree of freedom of the current
  * forces w->fx.. (a roller: y and z only), N. */

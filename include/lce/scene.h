@@ -198,4 +198,9 @@ int lce_cli_main(int argc, char **argv);
 /* The same with explicit streams for normal output and messages (tests). */
 int lce_cli_main_io(int argc, char **argv, FILE *out, FILE *err);
 
+/* The command line's solver = lbfgs work arrays (one per program: they
+ * are hundreds of MB at the default capacities), for a caller that runs
+ * its own world with solver = lbfgs (the tests) while not running lce_cli_main. */
+lce_lbfgs_work *lce_cli_lbfgs(void);
+
 #endif

@@ -9,6 +9,7 @@
 #ifndef LCE_SIM_H
 #define LCE_SIM_H
 
+#include "lce/lbfgs.h"
 #include "lce/mesh.h"
 #include "lce/model.h"
 
@@ -137,6 +138,12 @@ typedef struct lce_world {
     int32_t ghost_src[LCE_MAX_GHOSTS]; /* tet whose director ghost k copies */
     lce_real hot_fp[LCE_MAX_THREADS > 1 ? LCE_MAX_THREADS - 1 : 1]
                    [LCE_MAX_NODES][4]; /* accumulators of partitions 1.., N */
+
+    /* --- solver = lbfgs: the minimiser's work arrays (lbfgs.h), owned by
+     * the caller (static lce_lbfgs_work b; w.lbfgs = &b;) and kept out of
+     * the world: they are as large as it on a big mesh; NULL: solver =
+     * lbfgs is refused.  lce_world_init leaves the pointer alone. --- */
+    lce_lbfgs_work *lbfgs;
 } lce_world;
 
 /* After the caller edits the state (positions, velocities, director):

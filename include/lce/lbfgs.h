@@ -1,0 +1,61 @@
+/*
+ * lbfgs.h -- the work arrays of the L-BFGS quasi-static minimiser (scene
+ * key solver = lbfgs; src/lbfgs.c, quasistatic.h lce_qs_lbfgs,
+ * src/README.md section 13).  The world holds one (sim.h), so the caller
+ * owns it like every other array; nothing in it survives from one
+ * increment to the next.
+ */
+#ifndef LCE_LBFGS_H
+#define LCE_LBFGS_H
+
+#include "lce/lce.h"
+
+/* Vectors run over 3 degrees of freedom per node (x y z of node i at
+ * 3i, 3i+1, 3i+2); the fixed ones (driven nodes, a roller's x) are 0 in
+ * every vector, so plain dot products are over the free ones.  Memory:
+ * (2 LCE_LBFGS_M + 4) x 3 + 6 doubles per node of LCE_MAX_NODES. */
+typedef struct lce_lbfgs_work {
+    double s[LCE_LBFGS_M][3 * LCE_MAX_NODES]; /* steps x_k+1 - x_k, m */
+    double y[LCE_LBFGS_M][3 * LCE_MAX_NODES]; /* gradient changes
+                                                 g_k+1 - g_k, N */
+    double rho[LCE_LBFGS_M];      /* 1 / (s . y) of each pair, 1/J */
+    double a[LCE_LBFGS_M];        /* the two-loop recursion's
+                                     coefficients, 1/m (scratch) */
+    double x0[3 * LCE_MAX_NODES]; /* positions at the line search's
+                                     start, m */
+    double g0[3 * LCE_MAX_NODES]; /* energy gradient there (minus the
+                                     free nodal forces), N */
+    double g[3 * LCE_MAX_NODES];  /* gradient at the trial point, N */
+    double d[3 * LCE_MAX_NODES];  /* search direction, m */
+    double pinv[LCE_MAX_NODES][6];/* inverse of each node's 3x3 block of
+                                     the rest-state stiffness (xx yy zz
+                                     xy xz yz; fixed rows 0), m/N: the
+                                     preconditioner when the factor below
+                                     does not fit or does not exist */
+
+    /* The rest-state stiffness K0 (free DOFs; a fixed DOF's row and
+     * column replaced by the identity's) in the nodes' order along the
+     * mesh's longest axis, and its Cholesky factor L (K0 = L L^T) in
+     * envelope storage: row r holds columns fcol[r]..r at
+     * L[row0[r]..row0[r+1]-1].  Built once per mesh, parameters and drive
+     * pattern (the key below), kept from one increment to the next. */
+    float L[LCE_LBFGS_PROFILE];   /* factor entries, sqrt(N/m) (float:
+                                     half the memory and the solve's
+                                     traffic; formed and applied in
+                                     double) */
+    long row0[3 * LCE_MAX_NODES + 1];
+    int32_t fcol[3 * LCE_MAX_NODES];
+    int32_t perm[LCE_MAX_NODES];  /* node at each position of the order */
+    int32_t pos[LCE_MAX_NODES];   /* position of each node */
+    double z[3 * LCE_MAX_NODES];  /* a vector in that order (scratch) */
+    int factored;   /* 1: L is K0's factor for key; -1: K0 has no factor
+                       here (envelope over capacity, or not positive
+                       definite: a film on rollers), block-Jacobi used */
+    long need;      /* envelope entries K0 needs (its capacity:
+                       LCE_LBFGS_PROFILE) */
+    double key[7];  /* what the factor was built from: mesh address, n
+                       nodes, n tets, mu, lambda, a checksum of the drive
+                       flags, a checksum of the reference volumes */
+} lce_lbfgs_work;
+
+#endif

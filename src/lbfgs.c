@@ -1,0 +1,609 @@
+/*
+ * lbfgs.c -- the L-BFGS minimiser of the quasi-static solver (scene key
+ * solver = lbfgs; quasistatic.h lce_qs_lbfgs; src/README.md section 13).
+ *
+ * Each increment minimises the relaxed potential energy
+ *     U(x) = min_n [ W_elastic + W_nematic + W_Frank ]      (eqs. 1-2)
+ * over the free nodal degrees of freedom.  Every evaluation is one pass of
+ * the fast loop (lce_world_static_forces): one Gauss-Seidel sweep of the
+ * director, each move an exact minimisation given the neighbours, then the
+ * nodal forces with the director held.  With n at its minimum the forces
+ * are -dU/dx (no dn/dx term: the energy is stationary in n), and the
+ * energy of the same evaluation, W_elastic + W_nematic from the pass plus
+ * W_Frank summed here, is U at that x: the line search below compares
+ * energies and slopes of one function.  (One sweep is the minimum only
+ * while the neighbour coupling is weak against the local terms, as here:
+ * penetration length 0.4 um against 8-16 um elements; a sweep at fixed x
+ * can only lower the energy, so a lagging director never makes a step look
+ * better than it is.)
+ *
+ * The method: limited-memory BFGS (Nocedal, Math. Comp. 35, 773 (1980);
+ * Nocedal & Wright, Numerical Optimization, 2nd ed., Algorithm 7.4, the
+ * two-loop recursion) with LCE_LBFGS_M pairs, the initial inverse Hessian
+ * H0 = gamma P^-1 with P the 3x3 nodal blocks of the rest-state linear
+ * elastic stiffness (a block-Jacobi preconditioner: it carries the element
+ * size, which varies 3x over film_paper's elements, and B/mu's coupling of
+ * a node's three directions) and gamma = s.y / y.P^-1.y of the newest pair
+ * (N&W eq. 7.20 in P's metric).  The line search starts at the unit step,
+ * capped so that no coordinate moves more than LB_STEP_CAP node spacings,
+ * and backtracks by cubic interpolation (N&W eq. 3.59) until the Armijo
+ * condition holds, or, where energy differences are at round-off, the
+ * approximate Wolfe condition of Hager & Zhang (SIAM J. Optim. 16, 170
+ * (2005), eq. 4.1): the energy within noise and the slope at the step at
+ * most (1 - 2 delta) of the first slope's size.  A trial that inverts an
+ * element counts as infinite energy (the step is cut by 4).
+ *
+ * The energy is not convex: at the stripe threshold the unrotated film
+ * becomes a saddle.  A pair with s.y <= 0 (negative curvature along the
+ * step) is not stored; a direction that is not downhill (g.d >= 0) drops
+ * the history and falls back to -P^-1 g, which always is.  A line search
+ * that fails (LB_MAX_TRIALS trials) returns to its start and hands over to
+ * LB_FIRE_ITERS iterations of FIRE (lce_qs_fire), after which L-BFGS starts
+ * afresh.  Symmetry breaking: nothing is added.  The mesh is unstructured,
+ * so the film is never exactly symmetric and the forces carry a component
+ * along the unstable mode; the secant guess of the next increment carries
+ * whatever pattern grew in the last one.  Whether that is enough is
+ * measured, not assumed: tests/test_model.c qs_lbfgs_through_threshold and
+ * tools/BENCH.md (the stripes start at the same strain as with FIRE).
+ */
+#include "lce/quasistatic.h"
+
+#include <math.h>
+
+#define LB_C1 1e-4          /* Armijo: sufficient decrease (N&W 3.4) */
+#define LB_SLOPE_UP 0.8     /* approximate Wolfe: 1 - 2 delta, delta 0.1 */
+#define LB_EPS_E 1e4        /* energy noise: LB_EPS_E eps_real |U| */
+#define LB_MAX_TRIALS 12    /* line-search trials before the fallback */
+#define LB_STEP_CAP 0.25    /* largest coordinate move per step, in node
+                               spacings (an element inverts at ~1) */
+#define LB_FIRE_ITERS 100   /* FIRE iterations after a failed search */
+
+/* 1 if DOF c of node i is free: not driven, and not a roller's x. */
+static int dof_free(const lce_world *w, int32_t i, int c)
+{
+    return w->minv[i] > 0 && (c > 0 || w->drive[i] == LCE_NODE_FREE);
+}
+
+/* a . b in 8 interleaved partial sums (the compiler may not reorder a
+ * floating-point sum, and one chain of dependent adds runs at a quarter
+ * of the machine's rate: the factor's rows are hundreds long), summed in
+ * double; for double vectors, float rows of the factor against floats
+ * (the factorisation) or doubles (the solve). */
+#define LB_DOT(name, TA, TB)                                               \
+    static double name(const TA *a, const TB *b, int32_t n)               \
+    {                                                                      \
+        double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0}, s;                       \
+        int32_t k = 0;                                                     \
+        int l;                                                             \
+        for (; k + 8 <= n; k += 8)                                         \
+            for (l = 0; l < 8; l++)                                        \
+                acc[l] += (double)a[k + l] * (double)b[k + l];             \
+        s = ((acc[0] + acc[1]) + (acc[2] + acc[3])) +                      \
+            ((acc[4] + acc[5]) + (acc[6] + acc[7]));                       \
+        for (; k < n; k++)                                                 \
+            s += (double)a[k] * (double)b[k];                              \
+        return s;                                                          \
+    }
+LB_DOT(dot, double, double)
+LB_DOT(dot_ff, float, float)
+LB_DOT(dot_fd, float, double)
+
+/* g <- minus the free nodal forces (0 on fixed DOFs); returns max |g|. */
+static double gradient_load(const lce_world *w, double *g)
+{
+    double r = 0.0;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        const lce_real *f[3];
+        int c;
+        f[0] = &w->fx[i];
+        f[1] = &w->fy[i];
+        f[2] = &w->fz[i];
+        for (c = 0; c < 3; c++) {
+            double v = dof_free(w, i, c) ? -(double)*f[c] : 0.0;
+            g[3 * i + c] = v;
+            if (fabs(v) > r)
+                r = fabs(v);
+        }
+    }
+    return r;
+}
+
+/* The neighbour energy sum over faces (each once) of
+ * w_pq (9 S^2 / 2) (1 - (n_p . n_q)^2) (src/README.md section 5), J: the
+ * pass's energy leaves it out.  (The same sum as sim.c's frank_energy.) */
+static double frank_energy(const lce_world *w)
+{
+    const double c = 4.5 * w->p.S * w->p.S;
+    double e = 0.0;
+    int32_t t;
+    if (!w->p.nematic || w->p.frank_mode == LCE_FRANK_OFF)
+        return 0.0;
+    for (t = 0; t < w->n_tets; t++) {
+        const double ax = w->nx[t], ay = w->ny[t], az = w->nz[t];
+        const double na = ax * ax + ay * ay + az * az;
+        int k;
+        for (k = 0; k < 4; k++) {
+            const int32_t q = w->mesh->adj[t][k];
+            if (q > t) {
+                const double bx = w->nx[q], by = w->ny[q], bz = w->nz[q];
+                const double d = ax * bx + ay * by + az * bz;
+                /* the directors normalised: (n_p . n_q)^2 / |n_p|^2 |n_q|^2 */
+                e += (double)w->fw[t][k] * c *
+                     (1.0 - d * d / (na * (bx * bx + by * by + bz * bz)));
+            }
+        }
+    }
+    return e;
+}
+
+/* The gradients of a tet's four shape functions (rows of Dm^-1 for
+ * N_1..3, N_0 = minus their sum), 1/m. */
+static void shape_gradients(const lce_world *w, int32_t t, double gr[4][3])
+{
+    const lce_real *dm = w->dminv[t];
+    int c;
+    for (c = 0; c < 3; c++) {
+        gr[1][c] = (double)dm[c];
+        gr[2][c] = (double)dm[3 + c];
+        gr[3][c] = (double)dm[6 + c];
+        gr[0][c] = -(gr[1][c] + gr[2][c] + gr[3][c]);
+    }
+}
+
+/* Entry (i, j) of the rest-state stiffness block of nodes a, b of a tet of
+ * volume V: V [lambda ga_i gb_j + mu (ga.gb delta_ij + ga_j gb_i)]
+ * (linear isotropic elasticity, lambda = B - 2 mu / 3 for both volume
+ * terms: they agree to second order at rest), N/m. */
+static double stiffness_entry(double V, double lam, double mu,
+                              const double *ga, const double *gb, int i,
+                              int j)
+{
+    const double gg = ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2];
+    return V * (lam * ga[i] * gb[j] + mu * ((i == j ? gg : 0.0) + ga[j] * gb[i]));
+}
+
+/* pinv: each node's 3x3 diagonal block of K0 (the block-Jacobi
+ * preconditioner), inverted with the fixed DOFs' rows and columns out. */
+static void jacobi_build(const lce_world *w, lce_lbfgs_work *b)
+{
+    const double mu = w->p.mu, lam = lce_params_lambda(&w->p);
+    static const int ij[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+    int32_t t, i;
+    for (i = 0; i < w->n_nodes; i++) {
+        int k;
+        for (k = 0; k < 6; k++)
+            b->pinv[i][k] = 0.0;
+    }
+    for (t = 0; t < w->n_tets; t++) {
+        double gr[4][3];
+        int a, k;
+        shape_gradients(w, t, gr);
+        for (a = 0; a < 4; a++)
+            for (k = 0; k < 6; k++)
+                b->pinv[w->mesh->tet[t][a]][k] +=
+                    stiffness_entry((double)w->vol0[t], lam, mu, gr[a], gr[a],
+                                    ij[k][0], ij[k][1]);
+    }
+    for (i = 0; i < w->n_nodes; i++) {
+        double *P = b->pinv[i], A[9], C[6], det;
+        int r, c;
+        A[0] = P[0], A[4] = P[1], A[8] = P[2];
+        A[1] = A[3] = P[3], A[2] = A[6] = P[4], A[5] = A[7] = P[5];
+        for (r = 0; r < 3; r++) /* a fixed DOF: its row and column out */
+            if (!dof_free(w, i, r))
+                for (c = 0; c < 3; c++)
+                    A[3 * r + c] = A[3 * c + r] = r == c ? 1.0 : 0.0;
+        /* adjugate / determinant (xx yy zz xy xz yz) */
+        C[0] = A[4] * A[8] - A[5] * A[7];
+        C[1] = A[0] * A[8] - A[2] * A[6];
+        C[2] = A[0] * A[4] - A[1] * A[3];
+        C[3] = A[2] * A[7] - A[1] * A[8];
+        C[4] = A[1] * A[5] - A[2] * A[4];
+        C[5] = A[2] * A[3] - A[0] * A[5];
+        det = A[0] * C[0] + A[1] * C[3] + A[2] * C[4];
+        for (r = 0; r < 6; r++)
+            P[r] = det > 0.0 && dof_free(w, i, ij[r][0]) &&
+                           dof_free(w, i, ij[r][1])
+                       ? C[r] / det
+                       : 0.0; /* a node in no tet is left out */
+    }
+}
+
+/* Heap sort's sift-down on perm[lo..n) by the key k (ties by index). */
+static void sift(int32_t *perm, const double *k, int32_t i, int32_t n)
+{
+    for (;;) {
+        int32_t c = 2 * i + 1, top = i;
+        if (c < n && (k[perm[c]] > k[perm[top]] ||
+                      (k[perm[c]] == k[perm[top]] && perm[c] > perm[top])))
+            top = c;
+        c++;
+        if (c < n && (k[perm[c]] > k[perm[top]] ||
+                      (k[perm[c]] == k[perm[top]] && perm[c] > perm[top])))
+            top = c;
+        if (top == i)
+            return;
+        c = perm[i];
+        perm[i] = perm[top];
+        perm[top] = c;
+        i = top;
+    }
+}
+
+/* The nodes ordered along the mesh's longest axis (a thin film pulled
+ * along x: the envelope is then one cross-section wide, the profile
+ * measured smallest of the three axes on every committed mesh), and the
+ * envelope of K0 in that order; b->need its entries. */
+static void envelope_build(const lce_world *w, lce_lbfgs_work *b)
+{
+    const lce_mesh *m = w->mesh;
+    const double *ax[3];
+    const int32_t n = w->n_nodes;
+    double ext = -1.0;
+    const double *k = m->x;
+    int32_t i, t, r;
+    int c;
+    ax[0] = m->x, ax[1] = m->y, ax[2] = m->z;
+    for (c = 0; c < 3; c++) {
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        for (i = 0; i < n; i++) {
+            lo = fmin(lo, ax[c][i]);
+            hi = fmax(hi, ax[c][i]);
+        }
+        if (hi - lo > ext) {
+            ext = hi - lo;
+            k = ax[c];
+        }
+    }
+    for (i = 0; i < n; i++)
+        b->perm[i] = i;
+    for (i = n / 2 - 1; i >= 0; i--)
+        sift(b->perm, k, i, n);
+    for (i = n - 1; i > 0; i--) {
+        int32_t tmp = b->perm[0];
+        b->perm[0] = b->perm[i];
+        b->perm[i] = tmp;
+        sift(b->perm, k, 0, i);
+    }
+    for (i = 0; i < n; i++)
+        b->pos[b->perm[i]] = i;
+    for (r = 0; r < 3 * n; r++)
+        b->fcol[r] = 3 * (r / 3);
+    for (t = 0; t < w->n_tets; t++) {
+        int32_t lo = n;
+        int a;
+        for (a = 0; a < 4; a++)
+            if (b->pos[m->tet[t][a]] < lo)
+                lo = b->pos[m->tet[t][a]];
+        for (a = 0; a < 4; a++)
+            for (c = 0; c < 3; c++) {
+                int32_t *f = &b->fcol[3 * b->pos[m->tet[t][a]] + c];
+                if (3 * lo < *f)
+                    *f = 3 * lo;
+            }
+    }
+    b->row0[0] = 0;
+    for (r = 0; r < 3 * n; r++)
+        b->row0[r + 1] = b->row0[r] + (long)(r - b->fcol[r] + 1);
+    b->need = b->row0[3 * n];
+}
+
+/* K0 assembled into the envelope (fixed DOFs: identity rows), then
+ * factored in place, row by row (the envelope of L is that of K0: the
+ * profile method, Jennings 1966; George & Liu, Computer Solution of Large
+ * Sparse Positive Definite Systems, ch. 4).  Returns 0, or -1 if a pivot
+ * is not positive to 1e-10 of its diagonal (K0 singular: rollers leave
+ * rigid motions free). */
+static int factor_build(const lce_world *w, lce_lbfgs_work *b)
+{
+    const double mu = w->p.mu, lam = lce_params_lambda(&w->p);
+    const int32_t n3 = 3 * w->n_nodes;
+    int32_t t, r, j;
+    long q;
+    for (q = 0; q < b->need; q++)
+        b->L[q] = 0.0;
+    for (t = 0; t < w->n_tets; t++) {
+        double gr[4][3];
+        int a, e, i, c;
+        shape_gradients(w, t, gr);
+        for (a = 0; a < 4; a++)
+            for (e = 0; e < 4; e++) {
+                const int32_t na = w->mesh->tet[t][a], nb = w->mesh->tet[t][e];
+                for (i = 0; i < 3; i++)
+                    for (c = 0; c < 3; c++) {
+                        const int32_t ra = 3 * b->pos[na] + i,
+                                      cb = 3 * b->pos[nb] + c;
+                        if (cb > ra || !dof_free(w, na, i) || !dof_free(w, nb, c))
+                            continue;
+                        b->L[b->row0[ra] + cb - b->fcol[ra]] += (float)
+                            stiffness_entry((double)w->vol0[t], lam, mu, gr[a],
+                                            gr[e], i, c);
+                    }
+            }
+    }
+    for (r = 0; r < n3; r++) {
+        const int32_t fr = b->fcol[r];
+        const long orr = b->row0[r] - fr; /* L(r, k) = L[orr + k] */
+        double sum, d0;
+        if (!dof_free(w, b->perm[r / 3], r % 3))
+            b->L[orr + r] = 1.0f;
+        d0 = (double)b->L[orr + r];
+        for (j = fr; j < r; j++) {
+            const int32_t fj = b->fcol[j], k0 = fr > fj ? fr : fj;
+            const long oj = b->row0[j] - fj;
+            sum = (double)b->L[orr + j] -
+                  dot_ff(b->L + orr + k0, b->L + oj + k0, j - k0);
+            b->L[orr + j] = (float)(sum / (double)b->L[oj + j]);
+        }
+        sum = d0 - dot_ff(b->L + orr + fr, b->L + orr + fr, r - fr);
+        if (!(sum > 1e-10 * d0))
+            return -1;
+        b->L[orr + r] = (float)sqrt(sum);
+    }
+    return 0;
+}
+
+/* The preconditioner for this world: K0's factor, rebuilt only when the
+ * mesh, mu, lambda or the drive pattern changed; block-Jacobi when the
+ * envelope exceeds LCE_LBFGS_PROFILE or K0 is singular. */
+static void precond_build(const lce_world *w, lce_lbfgs_work *b)
+{
+    double key[7], c1 = 0.0, c2 = 0.0;
+    int32_t i;
+    int same = b->factored != 0, k;
+    for (i = 0; i < w->n_nodes; i++)
+        c1 += (double)(2 * w->drive[i] + (w->minv[i] > 0)) * (double)(i + 1);
+    for (i = 0; i < w->n_tets; i++)
+        c2 += (double)w->vol0[i] * (double)(i + 1);
+    key[0] = (double)(uintptr_t)w->mesh;
+    key[1] = w->n_nodes;
+    key[2] = w->n_tets;
+    key[3] = w->p.mu;
+    key[4] = lce_params_lambda(&w->p);
+    key[5] = c1;
+    key[6] = c2;
+    for (k = 0; k < 7; k++)
+        same &= key[k] == b->key[k];
+    if (same)
+        return;
+    for (k = 0; k < 7; k++)
+        b->key[k] = key[k];
+    envelope_build(w, b);
+    b->factored = b->need <= LCE_LBFGS_PROFILE && factor_build(w, b) == 0 ? 1 : -1;
+    if (b->factored < 0)
+        jacobi_build(w, b);
+}
+
+/* v <- g P^-1 v: K0^-1 by the factor (forward and back substitution in
+ * the envelope order), or the nodal blocks. */
+static void precond_apply(const lce_world *w, lce_lbfgs_work *b, double g,
+                          double *v)
+{
+    const int32_t n = w->n_nodes;
+    int32_t i, r, k;
+    if (b->factored < 0) {
+        for (i = 0; i < n; i++) {
+            const double *P = b->pinv[i];
+            double *u = v + 3 * i;
+            const double a = u[0], c = u[1], e = u[2];
+            u[0] = g * (P[0] * a + P[3] * c + P[4] * e);
+            u[1] = g * (P[3] * a + P[1] * c + P[5] * e);
+            u[2] = g * (P[4] * a + P[5] * c + P[2] * e);
+        }
+        return;
+    }
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 3; k++)
+            b->z[3 * b->pos[i] + k] = v[3 * i + k];
+    for (r = 0; r < 3 * n; r++) { /* L z' = z */
+        const int32_t f = b->fcol[r];
+        const long o = b->row0[r] - f;
+        b->z[r] = (b->z[r] - dot_fd(b->L + o + f, b->z + f, r - f)) /
+                  (double)b->L[o + r];
+    }
+    for (r = 3 * n - 1; r >= 0; r--) { /* L^T z'' = z' */
+        const long o = b->row0[r] - b->fcol[r];
+        const double zr = b->z[r] / (double)b->L[o + r];
+        b->z[r] = zr;
+        for (k = b->fcol[r]; k < r; k++)
+            b->z[k] -= (double)b->L[o + k] * zr;
+    }
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 3; k++)
+            v[3 * i + k] = g * b->z[3 * b->pos[i] + k];
+}
+
+/* d <- -H g0 by the two-loop recursion over the np newest pairs (newest
+ * at slot head - 1, cyclic), H0 = gamma P^-1 (N&W Algorithm 7.4). */
+static void direction(const lce_world *w, lce_lbfgs_work *b, int np, int head,
+                      double gamma)
+{
+    const int32_t n = 3 * w->n_nodes;
+    int32_t k;
+    int j;
+    for (k = 0; k < n; k++)
+        b->d[k] = b->g0[k];
+    for (j = 0; j < np; j++) {
+        const int s = (head - 1 - j + 2 * LCE_LBFGS_M) % LCE_LBFGS_M;
+        const double a = b->rho[s] * dot(b->s[s], b->d, n);
+        const double *y = b->y[s];
+        b->a[s] = a;
+        for (k = 0; k < n; k++)
+            b->d[k] -= a * y[k];
+    }
+    precond_apply(w, b, gamma, b->d);
+    for (j = np - 1; j >= 0; j--) {
+        const int s = (head - 1 - j + 2 * LCE_LBFGS_M) % LCE_LBFGS_M;
+        const double c = b->a[s] - b->rho[s] * dot(b->y[s], b->d, n);
+        const double *sv = b->s[s];
+        for (k = 0; k < n; k++)
+            b->d[k] += c * sv[k];
+    }
+    for (k = 0; k < n; k++)
+        b->d[k] = -b->d[k];
+}
+
+/* The free DOFs moved to x0 + a d. */
+static void move_to(lce_world *w, const lce_lbfgs_work *b, double a)
+{
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        const double *x0 = b->x0 + 3 * i, *d = b->d + 3 * i;
+        if (!(w->minv[i] > 0))
+            continue;
+        if (w->drive[i] == LCE_NODE_FREE)
+            w->x[i] = (lce_coord)(x0[0] + a * d[0]);
+        w->y[i] = (lce_coord)(x0[1] + a * d[1]);
+        w->z[i] = (lce_coord)(x0[2] + a * d[2]);
+    }
+}
+
+static void positions_save(const lce_world *w, lce_lbfgs_work *b)
+{
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        b->x0[3 * i] = (double)w->x[i];
+        b->x0[3 * i + 1] = (double)w->y[i];
+        b->x0[3 * i + 2] = (double)w->z[i];
+    }
+}
+
+/* The next trial step after a rejected one at a: the minimiser of the
+ * cubic through phi(0) = e0, phi'(0) = d0, phi(a) = ea, phi'(a) = da
+ * (N&W eq. 3.59), kept in [a/10, a/2] (bisection when the cubic has no
+ * minimiser or the values are not finite). */
+static double backtrack(double a, double e0, double d0, double ea, double da)
+{
+    const double d1 = d0 + da - 3.0 * (ea - e0) / a;
+    const double disc = d1 * d1 - d0 * da;
+    double an = 0.5 * a;
+    if (disc >= 0.0 && isfinite(disc)) {
+        const double d2 = sqrt(disc), den = da - d0 + 2.0 * d2;
+        if (den != 0.0)
+            an = a - a * (da + d2 - d1) / den;
+    }
+    if (!(an >= 0.1 * a))
+        an = 0.1 * a;
+    return an > 0.5 * a ? 0.5 * a : an;
+}
+
+int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
+                     lce_qs_info *info, int32_t *used)
+{
+    lce_lbfgs_work *b = w->lbfgs;
+    const int32_t n = 3 * w->n_nodes;
+    const double ftol = lce_qs_force_tol(w);
+    const double cap = LB_STEP_CAP * lce_qs_node_spacing(w);
+    double e0 = e_pot + frank_energy(w), res, gamma = 1.0;
+    int32_t it = 0, bad = -1, k;
+    int np = 0, head = 0;
+
+    precond_build(w, b);
+    res = gradient_load(w, b->g0);
+    positions_save(w, b);
+    for (;;) {
+        double slope, dmax = 0.0, a = 1.0, e = e0, sa = 0.0, rt = res;
+        int trial, ok = 0;
+        info->residual = res;
+        if (res < ftol && *dn < w->p.relax_tol) {
+            info->converged = 1;
+            break;
+        }
+        if (it >= max_it)
+            break;
+        direction(w, b, np, head, gamma);
+        slope = dot(b->g0, b->d, n);
+        if (!(slope < 0.0)) { /* not downhill: history dropped */
+            np = 0;
+            gamma = 1.0;
+            info->resets++;
+            direction(w, b, 0, head, gamma);
+            slope = dot(b->g0, b->d, n);
+        }
+        for (k = 0; k < n; k++)
+            if (fabs(b->d[k]) > dmax)
+                dmax = fabs(b->d[k]);
+        if (dmax > cap)
+            a = cap / dmax;
+        for (trial = 0; trial < LB_MAX_TRIALS && it < max_it && slope < 0.0;
+             trial++) {
+            move_to(w, b, a);
+            bad = lce_world_static_forces(w, &e_pot, dn);
+            it++;
+            if (bad >= 0) { /* inverted: as if the energy were infinite */
+                a *= 0.25;
+                continue;
+            }
+            e = e_pot + frank_energy(w);
+            rt = gradient_load(w, b->g);
+            sa = dot(b->g, b->d, n);
+            if ((rt < ftol && *dn < w->p.relax_tol) ||
+                e - e0 <= LB_C1 * a * slope ||
+                (fabs(e - e0) <= LB_EPS_E * LCE_REAL_EPS * fabs(e0) &&
+                 sa <= -LB_SLOPE_UP * slope)) {
+                ok = 1;
+                break;
+            }
+            a = backtrack(a, e0, slope, e, sa);
+        }
+        if (!ok) { /* back to the search's start, then FIRE for a while */
+            int32_t fit = 0;
+            move_to(w, b, 0.0);
+            bad = lce_world_static_forces(w, &e_pot, dn);
+            it++;
+            if (bad < 0 && it < max_it) {
+                info->fallbacks++;
+                bad = lce_qs_fire(w, max_it - it < LB_FIRE_ITERS
+                                         ? max_it - it
+                                         : LB_FIRE_ITERS,
+                                  &e_pot, dn, info, &fit);
+                it += fit;
+            }
+            if (bad >= 0)
+                break;
+            np = 0;
+            gamma = 1.0;
+            e0 = e_pot + frank_energy(w);
+            res = gradient_load(w, b->g0);
+            positions_save(w, b);
+            info->converged = 0;
+            continue;
+        }
+        { /* the pair: s = a d, y = g - g0; kept if s.y > 0 */
+            double *s = b->s[head], *y = b->y[head];
+            double sy = 0.0, yy;
+            for (k = 0; k < n; k++) {
+                s[k] = a * b->d[k];
+                y[k] = b->g[k] - b->g0[k];
+                sy += s[k] * y[k];
+            }
+            if (sy > 0.0) {
+                /* gamma = s.y / y.P^-1.y (d is scratch here).  It costs a
+                 * second solve per step; gamma = 1 or s.y / s.K0.s
+                 * instead took 1.9x and 2.4x the evaluations on
+                 * film_medium (tools/BENCH.md): past the threshold the
+                 * unit step of either was ~5x too long. */
+                for (k = 0; k < n; k++)
+                    b->d[k] = y[k];
+                precond_apply(w, b, 1.0, b->d);
+                yy = dot(y, b->d, n);
+                if (yy > 0.0) {
+                    b->rho[head] = 1.0 / sy;
+                    gamma = sy / yy;
+                    head = (head + 1) % LCE_LBFGS_M;
+                    if (np < LCE_LBFGS_M)
+                        np++;
+                }
+            }
+            for (k = 0; k < n; k++) /* g0 <- g */
+                b->g0[k] = b->g[k];
+        }
+        positions_save(w, b);
+        e0 = e;
+        res = rt;
+        info->steps++;
+    }
+    *used = it;
+    return bad;
+}
