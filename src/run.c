@@ -288,6 +288,9 @@ static int write_summary(const char *dir, const lce_scene *s,
         fprintf(f, "qs_increments_unconverged: %ld\n",
                 (long)w->qs_unconverged);
         fprintf(f, "qs_cutbacks: %ld\n", (long)w->qs_cuts);
+        if (s->p.solver == LCE_SOLVER_LBFGS && w->lbfgs != NULL)
+            fprintf(f, "lbfgs_preconditioner: %s\n",
+                    w->lbfgs->factored > 0 ? "cholesky" : "block-jacobi");
     }
     fprintf(f, "dt_limit_s: %.6g\n", w->dt_limit);
     fprintf(f, "speed_m_per_s: %.6g\n", s->p.speed);
@@ -313,6 +316,15 @@ static int write_summary(const char *dir, const lce_scene *s,
         fprintf(f, "energy_balance_rel_error: %.3g\n",
                 budget != 0.0 ? (total - budget) / budget : 0.0);
     }
+    if (s->p.solver == LCE_SOLVER_LBFGS && w->lbfgs != NULL &&
+        w->lbfgs->factored < 0)
+        fprintf(msgs(), "lce run: warning: solver = lbfgs used the nodal "
+                        "block-Jacobi preconditioner (slow): %s\n",
+                w->lbfgs->need > LCE_LBFGS_PROFILE
+                    ? "the stiffness factor's envelope exceeds "
+                      "LCE_LBFGS_PROFILE (rebuild with make "
+                      "LBFGS_PROFILE=N, N in include/lce/config.h)"
+                    : "the rest-state stiffness is singular (rollers)");
     if (w->qs_unconverged > 0)
         fprintf(msgs(), "lce run: warning: %ld increments were not balanced "
                         "within qs_max_iter = %d %s\n",
