@@ -11,10 +11,11 @@
  * is carried by the nodes:
  *     theta_a = over the tets t of a (V_t/4) theta_t  /  V_a,   V_a = over the tets t of a V_t/4,
  *     W_vol   = sum_a V_a B/2 theta_a^2,
- * so a patch of ~20 tets shares one volumetric constraint per node instead
- * of one per tet: linear tets no longer lock (about 5 tets per node in a
- * tet mesh against the ~1 constraint per node an incompressible field can
- * satisfy).  Its gradient is exact: dW_vol/dx = sum_t V_t pbar_t
+ * so the ~20 tets around a node share one volumetric constraint instead of
+ * carrying one each (a tet mesh has ~5 tets per node and 3 degrees of
+ * freedom per node): linear tets lock far less (tools/BENCH.md "Locking":
+ * 1.8% instead of 4.3% too stiff on film_coarse, 0.4% instead of 1.4% on
+ * film_paper).  Its gradient is exact: dW_vol/dx = sum_t V_t pbar_t
  * dtheta_t/dx with pbar_t = B (theta_a + theta_b + theta_c + theta_d)/4,
  * so the element's stress is 2 mu dev E + pbar_t dtheta/dE (tet.h
  * lce_tet_elastic_dev) and the forces are the gradient of one energy:
