@@ -3,6 +3,11 @@
  * the step loop in chunks, the observable series, images, VTK files, the
  * plot and the summary.
  *
+ * Reading order: run_setup (every check, the mesh, the world, a restart,
+ * the warnings), the table `writers` ("what is written when": one entry
+ * per output with its strain marks), and lce_run_checkpointed at the end
+ * (open the outputs, loop over chunks, write what is due after each).
+ *
  * The loop is bounded: every chunk takes at least one step and the run
  * stops with LCE_ERR_NOCONV if the applied strain has not reached
  * strain_end after 1.5 x the expected number of steps + 1000.
@@ -398,50 +403,6 @@ static void remove_stale_tmps(const lce_scene *s, const char *dir)
     }
 }
 
-/* Writes the images and VTK files whose strain the run has reached. */
-static int write_snapshots(const lce_scene *s, const lce_world *w,
-                           const char *dir, double strain, double tol,
-                           int *next_img, int *next_vtk, lce_diag *d)
-{
-    char name[64], path[LCE_SCENE_PATH + 64];
-    int rc;
-    while (*next_img < s->n_images &&
-           strain >= s->images_at[*next_img] - tol) {
-        image_name(name, sizeof name, s->images_at[*next_img]);
-        rc = join(path, sizeof path, dir, name, d);
-        if (rc == LCE_OK)
-            rc = lce_png_write_polariser(path, w, s->png_width, d);
-        rotation_name(name, sizeof name, s->images_at[*next_img]);
-        if (rc == LCE_OK)
-            rc = join(path, sizeof path, dir, name, d);
-        if (rc == LCE_OK)
-            rc = lce_png_write_rotation(path, w, s->png_width, d);
-        if (rc != LCE_OK)
-            return rc;
-        (*next_img)++;
-    }
-    while (*next_vtk < s->n_vtk && strain >= s->vtk_at[*next_vtk] - tol) {
-        vtk_name(name, sizeof name, s->vtk_at[*next_vtk]);
-        rc = join(path, sizeof path, dir, name, d);
-        if (rc == LCE_OK)
-            rc = lce_vtk_write(path, w, d);
-        if (rc != LCE_OK)
-            return rc;
-        (*next_vtk)++;
-    }
-    return LCE_OK;
-}
-
-/* The movie's frames whose strain the run has reached (movie_frames). */
-static int movie_due(lce_movie *mv, const lce_world *w, double strain,
-                     double tol, lce_diag *d)
-{
-    int rc = LCE_OK;
-    while (rc == LCE_OK && strain >= lce_movie_next_strain(mv) - tol)
-        rc = lce_movie_frame(mv, w, strain, d);
-    return rc;
-}
-
 /* Keeps the running maxima of one observation. */
 static void track(lce_run_result *r, const lce_obs *o)
 {
@@ -449,24 +410,6 @@ static void track(lce_run_result *r, const lce_obs *o)
         r->max_stress = o->stress;
     if (r->strain_sin2phi < 0 && o->sin2phi > SIN2PHI_ONSET)
         r->strain_sin2phi = o->strain;
-}
-
-/* The smallest of the strains the next chunk must not pass. */
-static double next_target(const lce_scene *s, double next_sample,
-                          int next_img, int next_vtk, double strain)
-{
-    double t = s->p.strain_end;
-    if (next_sample < t)
-        t = next_sample;
-    if (next_img < s->n_images && s->images_at[next_img] < t &&
-        s->images_at[next_img] > strain)
-        t = s->images_at[next_img];
-    if (next_vtk < s->n_vtk && s->vtk_at[next_vtk] < t &&
-        s->vtk_at[next_vtk] > strain)
-        t = s->vtk_at[next_vtk];
-    if (strain + CHUNK_STRAIN < t)
-        t = strain + CHUNK_STRAIN;
-    return t;
 }
 
 /* Writes the plot of the series. */
@@ -635,8 +578,6 @@ static int analysis_row(lce_analysis_csv *ac, const lce_world *w,
                                 r->ana[k], d);
 }
 
-/* Ends an unstable or failed run: the CSV so far, the last good state and
- * the summary.  Returns the original code, d keeping its message. */
 /* The strain per step at w's current dt (*de_step), and a bound on the
  * steps to add `strain` more: 1.5x the steady-rate count + 1000, plus
  * the ramp's extra (uniform acceleration to ramp_strain takes twice the
@@ -652,55 +593,6 @@ static int64_t strain_steps(const lce_scene *s, const lce_world *w,
     }
     *de_step = s->p.speed * w->dt / w->gauge0;
     return (int64_t)((1.5 * strain + s->p.ramp_strain) / *de_step) + 1000;
-}
-
-static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
-                    lce_csv *csv, lce_analysis_csv *ac, clock_t c0,
-                    time_t t0, int code, lce_diag *d)
-{
-    lce_diag d2;
-    char path[LCE_SCENE_PATH + 16];
-    const char *dir = r->out_dir;
-    lce_obs o;
-    lce_world_observe(w, &o);
-    stamp(r, w, c0, t0, o.strain);
-    if (r->n_rows < LCE_MAX_SAMPLES &&
-        (r->n_rows == 0 || o.step > r->rows[r->n_rows - 1].step)) {
-        r->rows[r->n_rows++] = o;
-        (void)lce_csv_row(csv, &o, &d2);
-        (void)analysis_row(ac, w, r, r->n_rows - 1, &d2);
-    }
-    (void)lce_csv_close(csv, &d2);
-    (void)lce_analysis_csv_close(ac, &d2);
-    if (code == LCE_ERR_UNSTABLE &&
-        join(path, sizeof path, dir, "last_good.vtk", &d2) == LCE_OK)
-        (void)lce_vtk_write(path, w, &d2);
-    (void)write_plot(s, dir, r, &d2);
-    /* the movie up to here (nothing if movie_frames = 0) */
-    if (join(path, sizeof path, dir, "movie.gif", &d2) == LCE_OK)
-        (void)lce_gif_finish(path, &d2);
-    (void)write_summary(dir, s, w, r,
-                        code == LCE_ERR_UNSTABLE ? "unstable" : "failed",
-                        d != NULL ? d->msg : "(no message)", &d2);
-    return code;
-}
-
-/* Writes DIR/checkpoint.lcec: the world, the series so far and the
- * driver's cursor. */
-static int write_checkpoint(const lce_scene *s, const lce_world *w,
-                            const lce_run_result *r, double next_sample,
-                            int next_img, int next_vtk, lce_diag *d)
-{
-    char path[LCE_SCENE_PATH + 32];
-    lce_ckpt_cursor c;
-    int rc = join(path, sizeof path, r->out_dir, "checkpoint.lcec", d);
-    if (rc != LCE_OK)
-        return rc;
-    c.sample_every = s->sample_every;
-    c.next_sample = next_sample;
-    c.next_img = next_img;
-    c.next_vtk = next_vtk;
-    return lce_checkpoint_write(w, r, &c, path, d);
 }
 
 /* solver = fire: n increments of de (the last one cut to end on
@@ -732,37 +624,363 @@ int lce_run(const lce_scene *s, int force, lce_world *w, lce_mesh *m,
     return lce_run_checkpointed(s, force, 0.0, NULL, w, m, r, d);
 }
 
-int lce_run_checkpointed(const lce_scene *s, int force,
-                         double checkpoint_every, const char *restart,
-                         lce_world *w, lce_mesh *m, lce_run_result *r,
-                         lce_diag *d)
-{
-    lce_csv csv;
-    lce_analysis_csv ac;
-    char path[LCE_SCENE_PATH + 16];
-    int keep, same = 0;
-    double de_step, strain, next_sample, tol, steps_per_s = 0;
-    double next_ckpt = HUGE_VAL;
-    int64_t max_steps, chunk = 10;
-    int next_img = 0, next_vtk = 0, show, rc, i;
-    clock_t c0, c_last;
-    time_t t0;
-    lce_obs o;
-    lce_movie mv;
 
-    memset(r, 0, sizeof *r);
-    memset(&mv, 0, sizeof mv);   /* no frames: next strain HUGE_VAL */
-    r->strain_sin2phi = -1;
-    r->max_stress = -HUGE_VAL;
+/* ===================================================================
+ * The outputs of a run: what is written when.
+ *
+ * Every file written while the run goes on has one writer in the table
+ * `writers` below: its strain marks (`next`: the strain of its next file
+ * or row, HUGE_VAL when none is left) and what it writes once the run has
+ * reached them (`due`).  The loop calls outputs_due once after every chunk
+ * and never steps past the nearest mark of any writer (outputs_next), so
+ * each file lands on the first step that reaches its strain (within tol),
+ * however the loop is cut into chunks: what makes a restarted run match an
+ * uninterrupted one.  Files written once: stress_strain.svg and
+ * summary.txt at the end (outputs_end), last_good.vtk on a blow-up
+ * (run_fail).  A new output is a writer here and a line in the table.
+ * =================================================================== */
+
+/* The state of every output of one run. */
+typedef struct run_out {
+    const lce_scene *s;
+    const char *dir;        /* the output directory */
+    double tol;             /* a strain is reached within tol (no unit) */
+    lce_csv csv;            /* series.csv */
+    lce_analysis_csv ac;    /* analysis.csv */
+    lce_movie mv;           /* movie.gif (movie_frames > 0) */
+    double next_sample;     /* strain of the next row (no unit) */
+    int next_img, next_vtk; /* next entries of images_at, vtk_at */
+    double ckpt_every;      /* --checkpoint-every (0: never) */
+    double next_ckpt;       /* strain of the next checkpoint */
+} run_out;
+
+typedef struct run_writer {
+    const char *files;   /* what it writes, and when */
+    double (*next)(const run_out *o);
+    int (*due)(run_out *o, const lce_world *w, lce_run_result *r,
+               const lce_obs *ob, lce_diag *d);
+} run_writer;
+
+/* series.csv, analysis.csv: a row every sample_every and at strain_end. */
+static double rows_next(const run_out *o) { return o->next_sample; }
+
+static int rows_due(run_out *o, const lce_world *w, lce_run_result *r,
+                    const lce_obs *ob, lce_diag *d)
+{
+    const lce_scene *s = o->s;
+    const double strain = ob->strain;
+    int rc;
+    if (strain < o->next_sample - o->tol && strain < s->p.strain_end - o->tol)
+        return LCE_OK;
+    r->rows[r->n_rows++] = *ob;
+    rc = lce_csv_row(&o->csv, ob, d);
+    if (rc == LCE_OK)
+        rc = analysis_row(&o->ac, w, r, r->n_rows - 1, d);
+    if (rc != LCE_OK)
+        return rc;
+    while (o->next_sample <= strain + o->tol)
+        o->next_sample += s->sample_every;
+    if (r->n_rows == LCE_MAX_SAMPLES && strain < s->p.strain_end - o->tol)
+        return lce_diag_set(d, LCE_ERR_CAPACITY, "more than %d rows "
+                            "(LCE_MAX_SAMPLES)", LCE_MAX_SAMPLES);
+    return LCE_OK;
+}
+
+/* polariser_eX.png and rotation_eX.png at each images_at strain. */
+static double images_next(const run_out *o)
+{
+    return o->next_img < o->s->n_images ? o->s->images_at[o->next_img]
+                                        : HUGE_VAL;
+}
+
+static int images_due(run_out *o, const lce_world *w, lce_run_result *r,
+                      const lce_obs *ob, lce_diag *d)
+{
+    char name[64], path[LCE_SCENE_PATH + 64];
+    int rc;
+    (void)r;
+    while (ob->strain >= images_next(o) - o->tol) {
+        const double e = o->s->images_at[o->next_img];
+        image_name(name, sizeof name, e);
+        rc = join(path, sizeof path, o->dir, name, d);
+        if (rc == LCE_OK)
+            rc = lce_png_write_polariser(path, w, o->s->png_width, d);
+        rotation_name(name, sizeof name, e);
+        if (rc == LCE_OK)
+            rc = join(path, sizeof path, o->dir, name, d);
+        if (rc == LCE_OK)
+            rc = lce_png_write_rotation(path, w, o->s->png_width, d);
+        if (rc != LCE_OK)
+            return rc;
+        o->next_img++;
+    }
+    return LCE_OK;
+}
+
+/* state_eX.vtk at each vtk_at strain. */
+static double vtk_next(const run_out *o)
+{
+    return o->next_vtk < o->s->n_vtk ? o->s->vtk_at[o->next_vtk] : HUGE_VAL;
+}
+
+static int vtk_due(run_out *o, const lce_world *w, lce_run_result *r,
+                   const lce_obs *ob, lce_diag *d)
+{
+    char name[64], path[LCE_SCENE_PATH + 64];
+    int rc;
+    (void)r;
+    while (ob->strain >= vtk_next(o) - o->tol) {
+        vtk_name(name, sizeof name, o->s->vtk_at[o->next_vtk]);
+        rc = join(path, sizeof path, o->dir, name, d);
+        if (rc == LCE_OK)
+            rc = lce_vtk_write(path, w, d);
+        if (rc != LCE_OK)
+            return rc;
+        o->next_vtk++;
+    }
+    return LCE_OK;
+}
+
+/* movie.gif: movie_frames frames evenly from 0 to strain_end. */
+static double movie_next(const run_out *o)
+{
+    return lce_movie_next_strain(&o->mv);
+}
+
+static int movie_due(run_out *o, const lce_world *w, lce_run_result *r,
+                     const lce_obs *ob, lce_diag *d)
+{
+    int rc = LCE_OK;
+    (void)r;
+    while (rc == LCE_OK && ob->strain >= movie_next(o) - o->tol)
+        rc = lce_movie_frame(&o->mv, w, ob->strain, d);
+    return rc;
+}
+
+/* Writes DIR/checkpoint.lcec: the world, the series so far and the
+ * writers' marks. */
+static int write_checkpoint(const run_out *o, const lce_world *w,
+                            const lce_run_result *r, lce_diag *d)
+{
+    char path[LCE_SCENE_PATH + 32];
+    lce_ckpt_cursor c;
+    int rc = join(path, sizeof path, o->dir, "checkpoint.lcec", d);
+    if (rc != LCE_OK)
+        return rc;
+    c.sample_every = o->s->sample_every;
+    c.next_sample = o->next_sample;
+    c.next_img = o->next_img;
+    c.next_vtk = o->next_vtk;
+    return lce_checkpoint_write(w, r, &c, path, d);
+}
+
+/* checkpoint.lcec every checkpoint_every (last in the table: it saves the
+ * other writers' marks as they are after this chunk). */
+static double ckpt_next(const run_out *o) { return o->next_ckpt; }
+
+static int ckpt_due(run_out *o, const lce_world *w, lce_run_result *r,
+                    const lce_obs *ob, lce_diag *d)
+{
+    int rc;
+    if (ob->strain < o->next_ckpt - o->tol)
+        return LCE_OK;
+    rc = write_checkpoint(o, w, r, d);
+    o->next_ckpt = next_multiple(o->ckpt_every, ob->strain, o->tol);
+    return rc;
+}
+
+/* What is written when, in the order it is written after a chunk. */
+static const run_writer writers[] = {
+    {"series.csv, analysis.csv: every sample_every, at strain_end",
+     rows_next, rows_due},
+    {"polariser_eX.png, rotation_eX.png: at images_at", images_next,
+     images_due},
+    {"state_eX.vtk: at vtk_at", vtk_next, vtk_due},
+    {"movie.gif: movie_frames frames from 0 to strain_end", movie_next,
+     movie_due},
+    {"checkpoint.lcec: every --checkpoint-every", ckpt_next, ckpt_due},
+};
+#define N_WRITERS ((int)(sizeof writers / sizeof writers[0]))
+
+/* Every writer's files whose strain the run has reached at ob. */
+static int outputs_due(run_out *o, const lce_world *w, lce_run_result *r,
+                       const lce_obs *ob, lce_diag *d)
+{
+    int k, rc = LCE_OK;
+    for (k = 0; k < N_WRITERS && rc == LCE_OK; k++)
+        rc = writers[k].due(o, w, r, ob, d);
+    return rc;
+}
+
+/* The strain the next chunk must not pass: the nearest mark of any
+ * writer beyond strain, strain_end, and at most CHUNK_STRAIN ahead. */
+static double outputs_next(const run_out *o, double strain)
+{
+    double t = o->s->p.strain_end;
+    int k;
+    for (k = 0; k < N_WRITERS; k++) {
+        double e = writers[k].next(o);
+        if (e < t && e > strain)
+            t = e;
+    }
+    return fmin(t, strain + CHUNK_STRAIN);
+}
+
+/* Opens series.csv, analysis.csv and movie.gif (after the stale .tmp
+ * files of a killed run are gone). */
+static int outputs_open(run_out *o, const lce_world *w, int keep,
+                        lce_diag *d)
+{
+    char path[LCE_SCENE_PATH + 16];
+    int rc = join(path, sizeof path, o->dir, "series.csv", d);
+    /* again now that DIR exists: "res/new/.." is res only once res/new
+     * is there; then the leftovers of a killed run go */
+    if (rc == LCE_OK && !keep && path_exists(path))
+        rc = refuse_existing(path, d);
+    if (rc == LCE_OK)
+        remove_stale_tmps(o->s, o->dir);
+    if (rc == LCE_OK)
+        rc = lce_csv_open(&o->csv, path, d);
+    if (rc != LCE_OK)
+        return rc;
+    rc = join(path, sizeof path, o->dir, "analysis.csv", d);
+    if (rc == LCE_OK)
+        rc = lce_analysis_csv_open(&o->ac, path, d);
+    if (rc != LCE_OK) {
+        lce_csv_abort(&o->csv);
+        return rc;
+    }
+    if (o->s->movie_frames > 0) {
+        rc = join(path, sizeof path, o->dir, "movie.gif", d);
+        if (rc == LCE_OK)
+            rc = lce_movie_begin(&o->mv, path, w, o->s->movie_frames,
+                                 o->s->p.strain_end, o->s->png_width, d);
+        if (rc != LCE_OK) {
+            lce_csv_abort(&o->csv);
+            lce_analysis_csv_abort(&o->ac);
+            return rc;
+        }
+    }
+    return LCE_OK;
+}
+
+/* Removes the files being written (a run that fails before it starts). */
+static void outputs_abort(run_out *o)
+{
+    lce_csv_abort(&o->csv);
+    lce_analysis_csv_abort(&o->ac);
+    lce_gif_abort(&o->mv.gif);
+}
+
+/* A restart: the series and the analysis so far, exactly as they were
+ * written (the checkpoint holds both; the files of a killed run were only
+ * PATH.tmp, removed by outputs_open), so a restart, also from a checkpoint
+ * copied elsewhere, writes every row the run it continues wrote. */
+static int outputs_replay(run_out *o, const lce_run_result *r, lce_diag *d)
+{
+    int i, rc = LCE_OK;
+    for (i = 0; i < r->n_rows && rc == LCE_OK; i++) {
+        rc = lce_csv_row(&o->csv, &r->rows[i], d);
+        if (rc == LCE_OK)
+            rc = lce_analysis_csv_row(&o->ac, r->rows[i].step,
+                                      r->rows[i].strain, r->ana[i], d);
+    }
+    return rc;
+}
+
+/* The end of a finished run: the movie, the final checkpoint (for a
+ * resumed run to a larger strain_end), series.csv and analysis.csv
+ * renamed into place, the plot and the summary. */
+static int outputs_end(run_out *o, const lce_world *w,
+                       const lce_run_result *r, lce_diag *d)
+{
+    int rc = LCE_OK;
+    if (o->s->movie_frames > 0)
+        rc = lce_gif_finish(o->mv.gif.path, d);
+    if (rc == LCE_OK && o->ckpt_every > 0)
+        rc = write_checkpoint(o, w, r, d);
+    if (rc != LCE_OK) {
+        lce_csv_abort(&o->csv);
+        lce_analysis_csv_abort(&o->ac);
+        return rc;
+    }
+    rc = lce_csv_close(&o->csv, d);
+    if (rc == LCE_OK)
+        rc = lce_analysis_csv_close(&o->ac, d);
+    else
+        lce_analysis_csv_abort(&o->ac);
+    if (rc == LCE_OK)
+        rc = write_plot(o->s, o->dir, r, d);
+    if (rc == LCE_OK)
+        rc = write_summary(o->dir, o->s, w, r, "ok", NULL, d);
+    return rc;
+}
+
+/* Ends an unstable or failed run: the CSV so far, the last good state,
+ * the plot, the movie so far and the summary.  Returns the original
+ * code, d keeping its message. */
+static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
+                    run_out *out, clock_t c0, time_t t0, int code,
+                    lce_diag *d)
+{
+    lce_diag d2;
+    char path[LCE_SCENE_PATH + 16];
+    const char *dir = r->out_dir;
+    lce_obs o;
+    lce_world_observe(w, &o);
+    stamp(r, w, c0, t0, o.strain);
+    if (r->n_rows < LCE_MAX_SAMPLES &&
+        (r->n_rows == 0 || o.step > r->rows[r->n_rows - 1].step)) {
+        r->rows[r->n_rows++] = o;
+        (void)lce_csv_row(&out->csv, &o, &d2);
+        (void)analysis_row(&out->ac, w, r, r->n_rows - 1, &d2);
+    }
+    (void)lce_csv_close(&out->csv, &d2);
+    (void)lce_analysis_csv_close(&out->ac, &d2);
+    if (code == LCE_ERR_UNSTABLE &&
+        join(path, sizeof path, dir, "last_good.vtk", &d2) == LCE_OK)
+        (void)lce_vtk_write(path, w, &d2);
+    (void)write_plot(s, dir, r, &d2);
+    /* the movie up to here (nothing if movie_frames = 0) */
+    if (join(path, sizeof path, dir, "movie.gif", &d2) == LCE_OK)
+        (void)lce_gif_finish(path, &d2);
+    (void)write_summary(dir, s, w, r,
+                        code == LCE_ERR_UNSTABLE ? "unstable" : "failed",
+                        d != NULL ? d->msg : "(no message)", &d2);
+    return code;
+}
+
+/* ===================================================================
+ * Setup: everything checked, the mesh read and the world built before
+ * any output exists.
+ * =================================================================== */
+
+/* What the loop needs from the setup. */
+typedef struct run_plan {
+    double de_step;      /* strain per step (fire: per increment) */
+    double tol;          /* a strain is reached within tol */
+    int64_t max_steps;   /* the loop's bound */
+} run_plan;
+
+/* Checks the scene, the output directory and the options, reads the mesh,
+ * builds the world, resumes a checkpoint (cursor c, else c untouched),
+ * prints the warnings of a run that will start, and makes the output
+ * directory. */
+static int run_setup(const lce_scene *s, int force, double checkpoint_every,
+                     const char *restart, lce_world *w, lce_mesh *m,
+                     lce_run_result *r, lce_ckpt_cursor *c, run_plan *pl,
+                     int *keep, lce_diag *d)
+{
+    int rc;
+    double de_step;
     if (!(checkpoint_every >= 0) || !isfinite(checkpoint_every))
         return lce_diag_set(d, LCE_ERR_RANGE, "checkpoint_every %g must be "
                             ">= 0", checkpoint_every);
     /* a restart from a checkpoint in DIR continues the results in DIR, so
      * series.csv may exist; a checkpoint from elsewhere would replace
      * results it did not write, and needs --force */
-    same = restart != NULL && restart_in_own_dir(s, restart);
-    keep = force || same;
-    rc = run_check(s, keep, r->out_dir, d);
+    *keep = force || (restart != NULL && restart_in_own_dir(s, restart));
+    rc = run_check(s, *keep, r->out_dir, d);
     if (rc != LCE_OK)
         return rc;
     rc = lce_mesh_read(m, s->mesh, d);
@@ -805,34 +1023,29 @@ int lce_run_checkpointed(const lce_scene *s, int force,
                             "of qs_strain_step %g is more than 1e8 "
                             "increments", s->p.strain_end,
                             s->p.qs_strain_step);
-    max_steps = strain_steps(s, w, s->p.strain_end, &de_step);
+    pl->max_steps = strain_steps(s, w, s->p.strain_end, &pl->de_step);
     /* "Reached" a strain: within half a step, but never so loose that a
      * step larger than the whole run (a test of the blow-up guard) is
      * skipped or that two samples merge. */
-    tol = fmin(0.5 * de_step,
-               0.25 * fmin(s->sample_every, s->p.strain_end));
-    next_sample = s->sample_every;
+    pl->tol = fmin(0.5 * pl->de_step,
+                   0.25 * fmin(s->sample_every, s->p.strain_end));
     if (restart != NULL) {
-        lce_ckpt_cursor c;
-        c.sample_every = s->sample_every;
-        rc = lce_checkpoint_read(w, r, &c, restart, d);
+        c->sample_every = s->sample_every;
+        rc = lce_checkpoint_read(w, r, c, restart, d);
         if (rc != LCE_OK)
             return rc;
-        if (lce_world_strain(w) > s->p.strain_end + tol)
+        if (lce_world_strain(w) > s->p.strain_end + pl->tol)
             return lce_diag_set(d, LCE_ERR_RANGE, "%s: checkpoint at strain "
                                 "%g, beyond strain_end %g (a restart goes on "
                                 "to the same or a larger strain_end)",
                                 restart, lce_world_strain(w),
                                 s->p.strain_end);
-        next_sample = c.next_sample;
-        next_img = c.next_img;
-        next_vtk = c.next_vtk;
         if (w->n_cutbacks > 0) /* the checkpoint's halved dt */
-            max_steps = r->steps +
-                        strain_steps(s, w, s->p.strain_end, &de_step);
+            pl->max_steps = r->steps +
+                            strain_steps(s, w, s->p.strain_end, &pl->de_step);
     }
     /* warnings only for a run that passed every check above */
-    warn_long_run(s, w, de_step);
+    warn_long_run(s, w, pl->de_step);
     if (s->p.solver == LCE_SOLVER_FIRE &&
         lce_qs_force_tol(w) < 2.0 * lce_qs_force_floor(w))
         fprintf(msgs(), "lce run: warning: qs_tol = %g is near the round-off "
@@ -859,180 +1072,146 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     }
     /* the directory is made only now, when the run is sure to start, so a
      * run refused above leaves no empty directory behind */
-    rc = lce_run_prepare_dir(r->out_dir, d);
-    if (rc == LCE_OK)
-        rc = join(path, sizeof path, r->out_dir, "series.csv", d);
-    /* again now that DIR exists: "res/new/.." is res only once res/new
-     * is there; then the leftovers of a killed run go */
-    if (rc == LCE_OK && !keep && path_exists(path))
-        rc = refuse_existing(path, d);
-    if (rc == LCE_OK)
-        remove_stale_tmps(s, r->out_dir);
-    if (rc == LCE_OK)
-        rc = lce_csv_open(&csv, path, d);
+    return lce_run_prepare_dir(r->out_dir, d);
+}
+
+/* ===================================================================
+ * The loop.
+ * =================================================================== */
+
+/* One chunk of n steps (solver = fire: n increments).  A blow-up with
+ * dt_cutbacks left halves dt and goes on from the restored last good
+ * state (the rows written since it stay): returns 1 then. */
+static int run_chunk(const lce_scene *s, lce_world *w, lce_run_result *r,
+                     int64_t n, run_plan *pl, int show, lce_diag *d)
+{
+    int rc;
+    if (s->p.solver == LCE_SOLVER_FIRE)
+        rc = qs_steps(s, w, n, pl->de_step, d);
+    else
+        rc = lce_world_step(w, n, d);
+    r->steps = w->step;
+    if (rc == LCE_ERR_UNSTABLE && w->n_cutbacks < s->p.dt_cutbacks &&
+        s->p.solver != LCE_SOLVER_FIRE) {
+        w->dt *= 0.5;
+        w->n_cutbacks++;
+        pl->max_steps = r->steps +
+                        strain_steps(s, w, s->p.strain_end -
+                                     lce_world_strain(w), &pl->de_step);
+        if (show)
+            fputc('\n', msgs());
+        fprintf(msgs(), "lce run: %s; dt halved to %.6g s (cutback %d of "
+                "%d)\n", d->msg, w->dt, (int)w->n_cutbacks,
+                s->p.dt_cutbacks);
+        return 1;
+    }
+    if (rc != LCE_OK && show)
+        fputc('\n', msgs());
+    return rc;
+}
+
+int lce_run_checkpointed(const lce_scene *s, int force,
+                         double checkpoint_every, const char *restart,
+                         lce_world *w, lce_mesh *m, lce_run_result *r,
+                         lce_diag *d)
+{
+    run_out out;
+    run_plan pl;
+    lce_ckpt_cursor c;
+    double strain, steps_per_s = 0;
+    int64_t chunk = 10;
+    int keep = 0, show, rc;
+    clock_t c0, c_last;
+    time_t t0;
+    lce_obs o;
+
+    memset(r, 0, sizeof *r);
+    memset(&out, 0, sizeof out);   /* no movie frames: next HUGE_VAL */
+    memset(&pl, 0, sizeof pl);
+    r->strain_sin2phi = -1;
+    r->max_stress = -HUGE_VAL;
+    c.next_sample = 0.0;   /* a new run: a row, images, ... at strain 0 */
+    c.next_img = c.next_vtk = 0;
+    rc = run_setup(s, force, checkpoint_every, restart, w, m, r, &c, &pl,
+                   &keep, d);
     if (rc != LCE_OK)
         return rc;
-    rc = join(path, sizeof path, r->out_dir, "analysis.csv", d);
-    if (rc == LCE_OK)
-        rc = lce_analysis_csv_open(&ac, path, d);
-    if (rc != LCE_OK) {
-        lce_csv_abort(&csv);
+    out.s = s;
+    out.dir = r->out_dir;
+    out.tol = pl.tol;
+    out.next_sample = c.next_sample;
+    out.next_img = c.next_img;
+    out.next_vtk = c.next_vtk;
+    out.ckpt_every = checkpoint_every;
+    out.next_ckpt = HUGE_VAL;
+    rc = outputs_open(&out, w, keep, d);
+    if (rc != LCE_OK)
         return rc;
-    }
-
-    if (s->movie_frames > 0) {
-        rc = join(path, sizeof path, r->out_dir, "movie.gif", d);
-        if (rc == LCE_OK)
-            rc = lce_movie_begin(&mv, path, w, s->movie_frames,
-                                 s->p.strain_end, s->png_width, d);
-        if (rc != LCE_OK) {
-            lce_csv_abort(&csv);
-            lce_analysis_csv_abort(&ac);
-            return rc;
-        }
-    }
     lce_world_observe(w, &o);
     strain = o.strain;
     if (restart == NULL) {
-        r->rows[r->n_rows++] = o;
         track(r, &o);
-        rc = lce_csv_row(&csv, &o, d);
-        if (rc == LCE_OK)
-            rc = analysis_row(&ac, w, r, 0, d);
-        if (rc == LCE_OK)
-            rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
-                                 &next_vtk, d);
-        if (rc == LCE_OK)
-            rc = movie_due(&mv, w, strain, tol, d);
-    } else {
-        /* the series and the analysis so far, exactly as they were
-         * written (the checkpoint holds both; the files of a killed run
-         * were only PATH.tmp, removed above), so a restart, also from a
-         * checkpoint copied elsewhere, writes every row the run it
-         * continues wrote */
-        for (i = 0; i < r->n_rows && rc == LCE_OK; i++) {
-            rc = lce_csv_row(&csv, &r->rows[i], d);
-            if (rc == LCE_OK)
-                rc = lce_analysis_csv_row(&ac, r->rows[i].step,
-                                          r->rows[i].strain, r->ana[i], d);
-        }
-    }
+        rc = outputs_due(&out, w, r, &o, d);
+    } else
+        rc = outputs_replay(&out, r, d);
     if (rc != LCE_OK) {
-        lce_csv_abort(&csv);
-        lce_analysis_csv_abort(&ac);
-        lce_gif_abort(&mv.gif);
+        outputs_abort(&out);
         return rc;
     }
     r->started = 1;
     if (checkpoint_every > 0)
-        next_ckpt = next_multiple(checkpoint_every, strain, tol);
+        out.next_ckpt = next_multiple(checkpoint_every, strain, pl.tol);
     show = progress_wanted(s->progress);
     r->steps0 = r->steps;
     r->qs_iters0 = w->qs_iters;
     c0 = c_last = clock();
     t0 = time(NULL);
 
-    while (strain < s->p.strain_end - tol) {
-        double target = next_target(s, next_sample, next_img, next_vtk,
-                                    strain);
-        /* Steps at the full rate to come within tol of the target: no
+    while (strain < s->p.strain_end - pl.tol) {
+        /* Steps at the full rate to come within tol of the next mark: no
          * earlier step of the chunk can be within tol (the rate never
-         * exceeds de_step), so a row or file lands on the first step that
-         * reaches its strain however the loop is cut into chunks -- which
-         * is what makes a restarted run match an uninterrupted one. */
-        double want;
-        int64_t n;
+         * exceeds de_step). */
+        double want = ceil((outputs_next(&out, strain) - pl.tol - strain) /
+                           pl.de_step - 1e-6);
+        int64_t n = want < 1 ? 1 : (int64_t)want;
         clock_t c1;
         double cpu;
-        if (next_ckpt < target)
-            target = next_ckpt;
-        if (lce_movie_next_strain(&mv) < target &&
-            lce_movie_next_strain(&mv) > strain)
-            target = lce_movie_next_strain(&mv);
-        want = ceil((target - tol - strain) / de_step - 1e-6);
-        n = want < 1 ? 1 : (int64_t)want;
         if (n > chunk)
             n = chunk;
-        if (r->steps + n > max_steps) {
+        if (r->steps + n > pl.max_steps) {
             lce_diag_set(d, LCE_ERR_NOCONV, "%s: strain %g after %lld steps"
                          " has not reached strain_end %g", s->mesh, strain,
                          (long long)r->steps, s->p.strain_end);
-            return run_fail(s, w, r, &csv, &ac, c0, t0, LCE_ERR_NOCONV, d);
+            return run_fail(s, w, r, &out, c0, t0, LCE_ERR_NOCONV, d);
         }
-        if (s->p.solver == LCE_SOLVER_FIRE)
-            rc = qs_steps(s, w, n, de_step, d);
-        else
-            rc = lce_world_step(w, n, d);
-        r->steps = w->step;
-        if (rc == LCE_ERR_UNSTABLE && w->n_cutbacks < s->p.dt_cutbacks &&
-            s->p.solver != LCE_SOLVER_FIRE) {
-            /* dt_cutbacks: go on from the restored last good state with
-             * half the time step (the rows written since it stay) */
-            w->dt *= 0.5;
-            w->n_cutbacks++;
-            lce_world_observe(w, &o);
-            strain = o.strain;
-            max_steps = r->steps +
-                        strain_steps(s, w, s->p.strain_end - strain, &de_step);
-            if (show)
-                fputc('\n', msgs());
-            fprintf(msgs(), "lce run: %s; dt halved to %.6g s (cutback %d of "
-                    "%d)\n", d->msg, w->dt, (int)w->n_cutbacks,
-                    s->p.dt_cutbacks);
+        rc = run_chunk(s, w, r, n, &pl, show, d);
+        if (rc == 1) {   /* cut back: on from the last good state */
+            strain = lce_world_strain(w);
             continue;
         }
-        if (rc != LCE_OK) {
-            if (show)
-                fputc('\n', msgs());
-            return run_fail(s, w, r, &csv, &ac, c0, t0, rc, d);
-        }
+        if (rc != LCE_OK)
+            return run_fail(s, w, r, &out, c0, t0, rc, d);
         lce_world_observe(w, &o);
         track(r, &o);
         strain = o.strain;
-        if (strain >= next_sample - tol ||
-            strain >= s->p.strain_end - tol) {
-            r->rows[r->n_rows++] = o;
-            rc = lce_csv_row(&csv, &o, d);
-            if (rc == LCE_OK)
-                rc = analysis_row(&ac, w, r, r->n_rows - 1, d);
-            if (rc != LCE_OK)
-                return run_fail(s, w, r, &csv, &ac, c0, t0, rc, d);
-            while (next_sample <= strain + tol)
-                next_sample += s->sample_every;
-            if (r->n_rows == LCE_MAX_SAMPLES &&
-                strain < s->p.strain_end - tol) {
-                lce_diag_set(d, LCE_ERR_CAPACITY, "more than %d rows "
-                             "(LCE_MAX_SAMPLES)", LCE_MAX_SAMPLES);
-                return run_fail(s, w, r, &csv, &ac, c0, t0, LCE_ERR_CAPACITY,
-                                d);
-            }
-        }
-        rc = write_snapshots(s, w, r->out_dir, strain, tol, &next_img,
-                             &next_vtk, d);
-        if (rc == LCE_OK)
-            rc = movie_due(&mv, w, strain, tol, d);
-        if (rc == LCE_OK && strain >= next_ckpt - tol) {
-            rc = write_checkpoint(s, w, r, next_sample, next_img, next_vtk,
-                                  d);
-            next_ckpt = next_multiple(checkpoint_every, strain, tol);
-        }
+        rc = outputs_due(&out, w, r, &o, d);
         if (rc != LCE_OK)
-            return run_fail(s, w, r, &csv, &ac, c0, t0, rc, d);
+            return run_fail(s, w, r, &out, c0, t0, rc, d);
 
         /* Size the chunks to ~CHUNK_SECONDS of processor time. */
         c1 = clock();
         cpu = (double)(c1 - c0) / CLOCKS_PER_SEC;
         if (cpu > 0.05) {
             double sps = (double)r->steps / cpu;
-            int64_t c = (int64_t)(sps * CHUNK_SECONDS);
-            chunk = c < 1 ? 1 : c;
+            int64_t k = (int64_t)(sps * CHUNK_SECONDS);
+            chunk = k < 1 ? 1 : k;
         } else if (chunk < ((int64_t)1 << 40)) {
             chunk *= 2;
         }
         if (show && (double)(c1 - c_last) / CLOCKS_PER_SEC >= 1.0) {
             steps_per_s = cpu > 0 ? (double)r->steps / cpu : 0;
             progress_print(strain, s->p.strain_end, steps_per_s,
-                           steps_per_s * de_step);
+                           steps_per_s * pl.de_step);
             c_last = c1;
         }
     }
@@ -1040,31 +1219,5 @@ int lce_run_checkpointed(const lce_scene *s, int force,
         fprintf(msgs(), "\r%5.1f%%  strain %.4f  done%30s\n", 100.0,
                 strain, "");
     stamp(r, w, c0, t0, strain);
-    if (s->movie_frames > 0) {
-        rc = lce_gif_finish(mv.gif.path, d);
-        if (rc != LCE_OK) {
-            lce_csv_abort(&csv);
-            lce_analysis_csv_abort(&ac);
-            return rc;
-        }
-    }
-    if (checkpoint_every > 0) {
-        /* the final state, for a resumed run to a larger strain_end */
-        rc = write_checkpoint(s, w, r, next_sample, next_img, next_vtk, d);
-        if (rc != LCE_OK) {
-            lce_csv_abort(&csv);
-            lce_analysis_csv_abort(&ac);
-            return rc;
-        }
-    }
-    rc = lce_csv_close(&csv, d);
-    if (rc == LCE_OK)
-        rc = lce_analysis_csv_close(&ac, d);
-    else
-        lce_analysis_csv_abort(&ac);
-    if (rc == LCE_OK)
-        rc = write_plot(s, r->out_dir, r, d);
-    if (rc == LCE_OK)
-        rc = write_summary(r->out_dir, s, w, r, "ok", NULL, d);
-    return rc;
+    return outputs_end(&out, w, r, d);
 }
