@@ -78,6 +78,8 @@ static const char help_run[] =
     "  rotation_eX.png     beside it: the director's signed rotation\n"
     "  movie.gif           with movie_frames=N: the polariser view, N frames\n"
     "  state_eX.vtk        VTK state at each vtk_at strain\n"
+    "  frames.pvd          with vtk_every=DE: ParaView time series of\n"
+    "                      frame_NNNN.vtu, one every DE of strain\n"
     "  last_good.vtk       the last good state when a run goes unstable\n"
     "\n"
     "  --out DIR   output directory (default: key out, else\n"
@@ -324,7 +326,8 @@ static int refuse_run_keys(const lce_scene *s, const char *cmd, int homog,
     /* lce run's outputs and driver */
     static const char *const run_keys[] = {
         "mesh", "out", "title", "strain_end", "sample_every", "images_at",
-        "vtk_at", "png_width", "movie_frames", "progress", NULL};
+        "vtk_at", "png_width", "movie_frames", "vtk_every", "progress",
+        NULL};
     /* homog also: one material point, no mesh to load or step */
     static const char *const load_keys[] = {
         "load", "speed", "clamp_depth", "ramp_strain", "dt_cutbacks",

@@ -44,6 +44,21 @@ void lce_sym3_eigenvalues(const double A[9], double lam[3])
     lam[1] = 3.0 * m - lam[0] - lam[2];
 }
 
+void lce_principal_stretches(const double F[9], double s[3])
+{
+    double C[9];
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            C[3 * i + j] = 0.0;
+            for (k = 0; k < 3; k++)
+                C[3 * i + j] += F[3 * k + i] * F[3 * k + j];
+        }
+    lce_sym3_eigenvalues(C, s);
+    for (i = 0; i < 3; i++)
+        s[i] = s[i] > 0.0 ? sqrt(s[i]) : 0.0;
+}
+
 /* Unit vector along the largest cross product of the rows of B (a rank-<=2
  * matrix whose null space is wanted); returns its squared norm before
  * normalisation. */

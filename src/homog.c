@@ -208,23 +208,6 @@ static int minimise(const lce_params *p, double lam, double u[5], double n[3])
     }
 }
 
-/* Principal stretches of F, descending: square roots of the eigenvalues of
- * C = F^T F (a singular F has a zero stretch; round-off below 0 is 0). */
-static void principal_stretches(const double F[9], double s[3])
-{
-    double C[9];
-    int i, j, k;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            C[3 * i + j] = 0.0;
-            for (k = 0; k < 3; k++)
-                C[3 * i + j] += F[3 * k + i] * F[3 * k + j];
-        }
-    lce_sym3_eigenvalues(C, s);
-    for (i = 0; i < 3; i++)
-        s[i] = s[i] > 0.0 ? sqrt(s[i]) : 0.0;
-}
-
 int lce_homog_sweep(const lce_params *p, double emax, double de,
                     lce_homog_point *out, int cap, int *n_out, lce_diag *d)
 {
@@ -270,7 +253,7 @@ int lce_homog_sweep(const lce_params *p, double emax, double de,
         out[k].stress = Pxx;
         /* F upper triangular: det F is the diagonal's product */
         out[k].J = F[0] * F[4] * F[8];
-        principal_stretches(F, out[k].stretch);
+        lce_principal_stretches(F, out[k].stretch);
         out[k].collapsed = out[k].J <= LCE_HOMOG_COLLAPSED_J;
         out[k].phi_deg = out[k].collapsed
                              ? NAN

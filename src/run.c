@@ -33,6 +33,9 @@
 /* Wanted processor time of one chunk, s (sets the progress refresh). */
 #define CHUNK_SECONDS 0.25
 
+/* Most frames of a vtk_every time series (frame_NNNN.vtu has 4 digits). */
+#define RUN_MAX_FRAMES 10000
+
 /* Threshold of <sin^2 phi> for the "rotation onset" strain in the summary. */
 #define SIN2PHI_ONSET 0.05
 
@@ -384,7 +387,7 @@ static void remove_stale_tmps(const lce_scene *s, const char *dir)
 {
     static const char *const fixed[] = {
         "series.csv", "analysis.csv", "summary.txt", "stress_strain.svg",
-        "checkpoint.lcec", "last_good.vtk", "movie.gif"};
+        "checkpoint.lcec", "last_good.vtk", "movie.gif", "frames.pvd"};
     char name[80], tmp[88], path[LCE_SCENE_PATH + 96];
     int k, nf = (int)(sizeof fixed / sizeof fixed[0]);
     for (k = 0; k < nf + 2 * s->n_images + s->n_vtk; k++) {
@@ -397,6 +400,14 @@ static void remove_stale_tmps(const lce_scene *s, const char *dir)
         else
             rotation_name(name, sizeof name,
                           s->images_at[k - nf - s->n_images - s->n_vtk]);
+        snprintf(tmp, sizeof tmp, "%s.tmp", name);
+        if (join(path, sizeof path, dir, tmp, NULL) == LCE_OK)
+            remove(path);
+    }
+    for (k = 0; s->vtk_every > 0 && k < RUN_MAX_FRAMES &&
+                (double)k * s->vtk_every <= s->p.strain_end * (1 + 1e-9);
+         k++) {
+        lce_vtu_frame_name(name, sizeof name, k);
         snprintf(tmp, sizeof tmp, "%s.tmp", name);
         if (join(path, sizeof path, dir, tmp, NULL) == LCE_OK)
             remove(path);
@@ -527,6 +538,12 @@ static int run_check(const lce_scene *s, int force, char *dir,
                             "raise sample_every or rebuild with make "
                             "MAX_SAMPLES=%ld", s->p.strain_end,
                             s->sample_every, rows, LCE_MAX_SAMPLES, rows);
+    if (s->vtk_every > 0 &&
+        s->p.strain_end / s->vtk_every >= RUN_MAX_FRAMES)
+        return lce_diag_set(d, LCE_ERR_CAPACITY, "vtk_every %g with "
+                            "strain_end %g makes more than %d frames "
+                            "(frame_NNNN.vtu): raise vtk_every",
+                            s->vtk_every, s->p.strain_end, RUN_MAX_FRAMES);
     if (s->out[0] != '\0')
         snprintf(dir, LCE_SCENE_PATH, "%s", s->out);
     else if (snprintf(dir, LCE_SCENE_PATH, "out/%s", s->name) >=
@@ -650,6 +667,7 @@ typedef struct run_out {
     lce_movie mv;           /* movie.gif (movie_frames > 0) */
     double next_sample;     /* strain of the next row (no unit) */
     int next_img, next_vtk; /* next entries of images_at, vtk_at */
+    int next_frame;         /* index of the next vtk_every frame */
     double ckpt_every;      /* --checkpoint-every (0: never) */
     double next_ckpt;       /* strain of the next checkpoint */
 } run_out;
@@ -741,6 +759,61 @@ static int vtk_due(run_out *o, const lce_world *w, lce_run_result *r,
     return LCE_OK;
 }
 
+/* frame_NNNN.vtu and frames.pvd every vtk_every: frame k at the applied
+ * strain k * vtk_every <= strain_end, the collection rewritten (atomically)
+ * after each frame so that it always lists the frames on disk. */
+static double frames_mark(const run_out *o, int k)
+{
+    const double e = (double)k * o->s->vtk_every;
+    return o->s->vtk_every > 0 && e <= o->s->p.strain_end + o->tol ? e
+                                                                     : HUGE_VAL;
+}
+
+static double frames_next(const run_out *o)
+{
+    return frames_mark(o, o->next_frame);
+}
+
+/* The index of the first frame due after strain (a restart goes on from
+ * it): what frames_due leaves after a call at strain, as the frames and
+ * the .pvd a checkpoint's run wrote are a function of its strain alone. */
+static int frames_after(const run_out *o, double strain)
+{
+    int k;
+    if (!(o->s->vtk_every > 0))
+        return 0;
+    k = (int)fmin(floor((strain + o->tol) / o->s->vtk_every), RUN_MAX_FRAMES);
+    if (k < 0)
+        k = 0;
+    while (k > 0 && frames_mark(o, k - 1) - o->tol > strain)
+        k--;
+    while (k < RUN_MAX_FRAMES && frames_mark(o, k) - o->tol <= strain)
+        k++;
+    return k;
+}
+
+static int frames_due(run_out *o, const lce_world *w, lce_run_result *r,
+                      const lce_obs *ob, lce_diag *d)
+{
+    char name[32], path[LCE_SCENE_PATH + 32];
+    int rc;
+    (void)r;
+    while (ob->strain >= frames_next(o) - o->tol) {
+        lce_vtu_frame_name(name, sizeof name, o->next_frame);
+        rc = join(path, sizeof path, o->dir, name, d);
+        if (rc == LCE_OK)
+            rc = lce_vtu_write(path, w, ob->strain, d);
+        if (rc == LCE_OK)
+            rc = join(path, sizeof path, o->dir, "frames.pvd", d);
+        if (rc == LCE_OK)
+            rc = lce_pvd_write(path, o->next_frame + 1, o->s->vtk_every, d);
+        if (rc != LCE_OK)
+            return rc;
+        o->next_frame++;
+    }
+    return LCE_OK;
+}
+
 /* movie.gif: movie_frames frames evenly from 0 to strain_end. */
 static double movie_next(const run_out *o)
 {
@@ -796,6 +869,7 @@ static const run_writer writers[] = {
     {"polariser_eX.png, rotation_eX.png: at images_at", images_next,
      images_due},
     {"state_eX.vtk: at vtk_at", vtk_next, vtk_due},
+    {"frame_NNNN.vtu, frames.pvd: every vtk_every", frames_next, frames_due},
     {"movie.gif: movie_frames frames from 0 to strain_end", movie_next,
      movie_due},
     {"checkpoint.lcec: every --checkpoint-every", ckpt_next, ckpt_due},
@@ -1142,6 +1216,8 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     out.next_sample = c.next_sample;
     out.next_img = c.next_img;
     out.next_vtk = c.next_vtk;
+    out.next_frame = restart != NULL ? frames_after(&out, lce_world_strain(w))
+                                     : 0;
     out.ckpt_every = checkpoint_every;
     out.next_ckpt = HUGE_VAL;
     rc = outputs_open(&out, w, keep, d);

@@ -92,6 +92,7 @@ static const key_def keys[] = {
     {"vtk_at", K_LIST, S(vtk_at), 0, 10, 0, NULL, 0, S(n_vtk)},
     {"png_width", K_INT, S(png_width), 16, 2048, 0, NULL, 0, 0},
     {"movie_frames", K_INT, S(movie_frames), 0, 1000, 0, NULL, 0, 0},
+    {"vtk_every", K_REAL, S(vtk_every), 0, 1, 0, NULL, 0, 0},
     ENUM("progress", S(progress), "auto|on|off"),
 };
 

@@ -573,14 +573,17 @@ static void restart_series_bitwise_tiny(void)
     char args[2048], dir_a[600], dir_b[600], path[700];
     static const char *const files[] = {
         "polariser_e0.004.png", "polariser_e0.014.png", "state_e0.004.vtk",
-        "state_e0.014.vtk"};
+        "state_e0.014.vtk", "frames.pvd", "frame_0000.vtu", "frame_0001.vtu",
+        "frame_0002.vtu", "frame_0003.vtu", "frame_0004.vtu",
+        "frame_0005.vtu"};
+    const int n_files = (int)(sizeof files / sizeof files[0]);
     const char *sc;
     lce_params p;
     int rows = 0, i;
     ENSURE(alloc_once());
     ENSURE(film_setup(hm, &p, 0.2));
     sc = film_scene("rs", "images_at = 0.004, 0.014\npng_width = 32\n"
-                    "vtk_at = 0.004, 0.014\n");
+                    "vtk_at = 0.004, 0.014\nvtk_every = 0.004\n");
     ENSURE(sc != NULL);
     snprintf(dir_a, sizeof dir_a, "%s/rs_a", lce_test_tmp);
     snprintf(dir_b, sizeof dir_b, "%s/rs_b", lce_test_tmp);
@@ -601,7 +604,7 @@ static void restart_series_bitwise_tiny(void)
     if (i != 0)
         fprintf(stderr, "  %s", err_text);
     ENSURE(i == 0);
-    ENSURE(same_outputs(dir_a, dir_b, files, 4));
+    ENSURE(same_outputs(dir_a, dir_b, files, n_files));
     ENSURE(same_series(dir_a, dir_b));
     for (i = 0; txt_a[i] != '\0'; i++)
         rows += txt_a[i] == '\n';
@@ -637,7 +640,7 @@ static void restart_series_bitwise_tiny(void)
     if (i != 0)
         fprintf(stderr, "  %s", err_text);
     ENSURE(i == 0);
-    ENSURE(same_outputs(dir_a, dir_b, files, 4));
+    ENSURE(same_outputs(dir_a, dir_b, files, n_files));
     /* that checkpoint was the last (at strain_end): nothing was left to
      * do, and the rate counts this call's steps only (it gave tets x all
      * the steps over ~0 s) */

@@ -1018,6 +1018,23 @@ static void test_vtk_hand_world(void)
             ENSURE(be_f64(file_buf + p + 8 * t) == f.J);
         }
         p += 8 * 6 + 1;
+        /* F and its stretches, as lce_world_tet_fields gives F (their
+         * values under a known F: output/vtu_homogeneous_F) */
+        p = vtk_line(n, p, "TENSORS F double", line, sizeof line);
+        ENSURE(p > 0);
+        for (t = 0; t < 6; t++) {
+            lce_tet_fields f;
+            lce_world_tet_fields(&hw, t, &f);
+            for (k = 0; k < 9; k++)
+                ENSURE(be_f64(file_buf + p + 8 * (9 * t + k)) == f.F[k]);
+        }
+        p += 8 * 9 * 6 + 1;
+        p = vtk_line(n, p, "SCALARS principal_stretch double 3", line,
+                     sizeof line);
+        ENSURE(p > 0);
+        p = vtk_line(n, p, "LOOKUP_TABLE default", line, sizeof line);
+        ENSURE(p > 0);
+        p += 8 * 3 * 6 + 1;
     }
     p = vtk_line(n, p, "POINT_DATA 8", line, sizeof line);
     ENSURE(p > 0);
@@ -1413,28 +1430,43 @@ static lce_run_result mv_res;
  * each of the run's size, with the label of its strain (drawn with the
  * font into the strip above the body) and polariser colours below; at
  * strain 0 the director is along y, so every body pixel is I = 0. */
+/* Runs a fire-solver film scene on a 4 x 2 x 1 box (200 x 100 x 50 um)
+ * into tmp/TAG_out (dir): the common keys, then extra; lce_run's code. */
+static int box_run(lce_scene *sc, const char *tag, const char *extra,
+                   char *dir, size_t cap, lce_diag *d)
+{
+    char text[1200], path[700], name[64];
+    if (lce_test_box(&hw_mesh, 4, 2, 1, 200e-6, 100e-6, 50e-6, 0.2) != 0)
+        return -1;
+    snprintf(name, sizeof name, "%s_box.lcem", tag);
+    tmp_path(path, sizeof path, name);
+    if (lce_mesh_write(&hw_mesh, path, d) != LCE_OK)
+        return -1;
+    snprintf(name, sizeof name, "%s_out", tag);
+    tmp_path(dir, cap, name);
+    snprintf(text, sizeof text,
+             "mesh = %s_box.lcem\nload = film\nspeed = 1\nangle_deg = 90\n"
+             "solver = fire\nprogress = off\nout = %s\n%s", tag, dir, extra);
+    snprintf(name, sizeof name, "%s.scene", tag);
+    lce_scene_default(sc);
+    if (lce_scene_parse(sc, text, name, lce_test_tmp, d) != LCE_OK ||
+        lce_scene_finish(sc, d) != LCE_OK)
+        return -1;
+    return lce_run(sc, 1, &hw, &hw_mesh, &mv_res, d);
+}
+
 static void test_movie_run(void)
 {
     static lce_scene sc;
-    char text[1200], path[700], dir[600];
+    char path[700], dir[600];
     unsigned char strip[64 * 13];
     lce_diag d;
     gd_info gi;
     long n, p;
     int f, body = 0, bad = 0, rows;
-    ENSURE(lce_test_box(&hw_mesh, 4, 2, 1, 200e-6, 100e-6, 50e-6, 0.2) == 0);
-    tmp_path(path, sizeof path, "mv_box.lcem");
-    ENSURE(lce_mesh_write(&hw_mesh, path, &d) == LCE_OK);
-    tmp_path(dir, sizeof dir, "mv_out");
-    snprintf(text, sizeof text,
-             "mesh = mv_box.lcem\nload = film\nspeed = 1\nangle_deg = 90\n"
-             "strain_end = 0.02\nsample_every = 0.005\nsolver = fire\n"
-             "qs_strain_step = 0.005\npng_width = 64\nmovie_frames = 5\n"
-             "progress = off\nout = %s\n", dir);
-    lce_scene_default(&sc);
-    ENSURE(lce_scene_parse(&sc, text, "mv.scene", lce_test_tmp, &d) == LCE_OK);
-    ENSURE(lce_scene_finish(&sc, &d) == LCE_OK);
-    ENSURE(lce_run(&sc, 1, &hw, &hw_mesh, &mv_res, &d) == LCE_OK);
+    ENSURE(box_run(&sc, "mv", "strain_end = 0.02\nsample_every = 0.005\n"
+                   "qs_strain_step = 0.005\npng_width = 64\n"
+                   "movie_frames = 5\n", dir, sizeof dir, &d) == LCE_OK);
     snprintf(path, sizeof path, "%s/movie.gif", dir);
     n = read_file(path);
     ENSURE(n > 0);
@@ -1644,7 +1676,9 @@ static void test_writers_committed_mesh(void)
         sprintf(head, "CELL_TYPES %ld\nCELL_DATA %ld\n", (long)T, (long)T);
         want += (long)strlen(head) + 4L * T + 1;
         want += 24 + 24L * T + 1 + 17 + 72L * T + 1 + 24 + 72L * T + 1
-                + 22 + 72L * T + 1 + 43 + 8L * T + 1;
+                + 22 + 72L * T + 1 + 43 + 8L * T + 1
+                /* F, principal_stretch */
+                + 17 + 72L * T + 1 + 56 + 24L * T + 1;
         sprintf(head, "POINT_DATA %ld\n", (long)N);
         want += (long)strlen(head) + 28 + 24L * N + 1 + 24 + 24L * N + 1;
     }
@@ -1682,6 +1716,244 @@ static void test_writers_committed_mesh(void)
     ENSURE(abs(blue - 392 * 196) <= 2 * (392 + 196));
 }
 
+/* --- VTK XML frames and the ParaView collection (vtk_every) --- */
+
+/* Decodes the base64 text b[0..n) into out (cap bytes); returns the byte
+ * count or -1 (an independent decoder: RFC 4648, '=' padding). */
+static long b64_decode(const char *b, long n, unsigned char *out, long cap)
+{
+    long i, o = 0;
+    unsigned v = 0;
+    int bits = 0;
+    for (i = 0; i < n && b[i] != '='; i++) {
+        const char c = b[i];
+        int x = c >= 'A' && c <= 'Z'   ? c - 'A'
+                : c >= 'a' && c <= 'z' ? c - 'a' + 26
+                : c >= '0' && c <= '9' ? c - '0' + 52
+                : c == '+'             ? 62
+                : c == '/'             ? 63
+                                       : -1;
+        if (x < 0)
+            return -1;
+        v = (v << 6) | (unsigned)x;
+        bits += 6;
+        if (bits >= 8) {
+            bits -= 8;
+            if (o >= cap)
+                return -1;
+            out[o++] = (unsigned char)(v >> bits);
+            v &= (1u << bits) - 1;
+        }
+    }
+    return o;
+}
+
+static unsigned char vtu_raw[1 << 16];
+
+/* Finds the binary DataArray NAME in file_buf[0..n) and decodes it into
+ * vtu_raw; checks its NumberOfComponents and that the UInt32 byte count
+ * in front equals the bytes that follow.  Returns the value bytes, or -1. */
+static long vtu_array(long n, const char *name, int ncomp)
+{
+    char key[96];
+    long p, e, got;
+    uint32_t count;
+    snprintf(key, sizeof key, "Name=\"%s\" NumberOfComponents=\"%d\" "
+             "format=\"binary\">", name, ncomp);
+    p = find_bytes(n, 0, key);
+    if (p < 0)
+        return -1;
+    p += (long)strlen(key);
+    for (e = p; e < n && file_buf[e] != '<'; e++)
+        ;
+    got = b64_decode((const char *)file_buf + p, e - p, vtu_raw,
+                     (long)sizeof vtu_raw);
+    if (got < 4)
+        return -1;
+    count = (uint32_t)vtu_raw[0] | (uint32_t)vtu_raw[1] << 8 |
+            (uint32_t)vtu_raw[2] << 16 | (uint32_t)vtu_raw[3] << 24;
+    if ((long)count != got - 4)
+        return -1;
+    memmove(vtu_raw, vtu_raw + 4, (size_t)count);
+    return got - 4;
+}
+
+static double le_f64(const unsigned char *b)
+{
+    uint64_t u = 0;
+    double v;
+    int k;
+    for (k = 7; k >= 0; k--)
+        u = u << 8 | b[k];
+    memcpy(&v, &u, 8);
+    return v;
+}
+
+/* A homogeneous deformation x = F X, F = [[1.1, 0.2, 0], [0, 0.9, 0],
+ * [0, 0, 1.05]], of a world built by lce_world_init: the .vtu frame holds
+ * F in every tet and the principal stretches, the square roots of the
+ * eigenvalues of C = F^T F, computed here by hand: z is a principal
+ * direction (1.05), the xy block C2 = [[1.21, 0.22], [0.22, 0.85]] has
+ * eigenvalues 1.03 +- sqrt(0.18^2 + 0.22^2).  Also the points, cells and
+ * the legacy file's F. */
+static void test_vtu_homogeneous_F(void)
+{
+    static const double F[9] = {1.1, 0.2, 0, 0, 0.9, 0, 0, 0, 1.05};
+    const double r = sqrt(0.18 * 0.18 + 0.22 * 0.22);
+    const double want_s[3] = {sqrt(1.03 + r), 1.05, sqrt(1.03 - r)};
+    lce_params p;
+    lce_diag d;
+    char path[512];
+    long n, got, q;
+    int32_t i, t;
+    int k;
+    build_hand_world();
+    ENSURE(lce_mesh_build_adjacency(&hw_mesh, &d) == LCE_OK);
+    lce_params_default(&p);
+    ENSURE(lce_world_init(&hw, &hw_mesh, &p, &d) == LCE_OK);
+    for (i = 0; i < hw.n_nodes; i++) {
+        const double X[3] = {hw_mesh.x[i], hw_mesh.y[i], hw_mesh.z[i]};
+        hw.x[i] = (lce_coord)(F[0] * X[0] + F[1] * X[1] + F[2] * X[2]);
+        hw.y[i] = (lce_coord)(F[3] * X[0] + F[4] * X[1] + F[5] * X[2]);
+        hw.z[i] = (lce_coord)(F[6] * X[0] + F[7] * X[1] + F[8] * X[2]);
+    }
+    ENSURE(want_s[0] > 1.05 && want_s[2] < 1.0);   /* sorted descending */
+    tmp_path(path, sizeof path, "homog.vtu");
+    ENSURE(lce_vtu_write(path, &hw, 0.125, &d) == LCE_OK);
+    n = read_file(path);
+    ENSURE(n > 0 && n < (long)sizeof file_buf - 1);
+    ENSURE(strncmp((const char *)file_buf, "<?xml version=\"1.0\"?>\n", 22)
+           == 0);
+    ENSURE(find_bytes(n, 0, "<VTKFile type=\"UnstructuredGrid\" "
+                            "version=\"0.1\" byte_order=\"LittleEndian\">")
+           > 0);
+    ENSURE(find_bytes(n, 0, "<Piece NumberOfPoints=\"8\" "
+                            "NumberOfCells=\"6\">") > 0);
+    ENSURE(find_bytes(n, 0, "Name=\"strain\" NumberOfTuples=\"1\" "
+                            "format=\"ascii\">0.125<") > 0);
+    got = vtu_array(n, "F", 9);
+    ENSURE(got == 6 * 9 * 8);
+    for (t = 0; t < 6; t++)
+        for (k = 0; k < 9; k++)
+            ENSURE_NEAR(le_f64(vtu_raw + 8 * (9 * t + k)), F[k],
+                        PREC(1e-12, 1e-6));
+    got = vtu_array(n, "principal_stretch", 3);
+    ENSURE(got == 6 * 3 * 8);
+    for (t = 0; t < 6; t++)
+        for (k = 0; k < 3; k++)
+            ENSURE_NEAR(le_f64(vtu_raw + 8 * (3 * t + k)), want_s[k],
+                        PREC(1e-12, 1e-6));
+    got = vtu_array(n, "detF", 1);
+    ENSURE(got == 6 * 8);
+    for (t = 0; t < 6; t++)
+        ENSURE_NEAR(le_f64(vtu_raw + 8 * t), 1.1 * 0.9 * 1.05,
+                    PREC(1e-12, 1e-6));
+    got = vtu_array(n, "Points", 3);
+    ENSURE(got == 8 * 3 * 8);
+    for (i = 0; i < 8; i++)
+        ENSURE(le_f64(vtu_raw + 24 * i + 8) == (double)hw.y[i]);
+    got = vtu_array(n, "connectivity", 1);
+    ENSURE(got == 6 * 4 * 4);
+    for (t = 0, q = 0; t < 6; t++)
+        for (k = 0; k < 4; k++, q += 4)
+            ENSURE((int32_t)(vtu_raw[q] | vtu_raw[q + 1] << 8 |
+                             vtu_raw[q + 2] << 16) == hw_mesh.tet[t][k]);
+    got = vtu_array(n, "offsets", 1);
+    ENSURE(got == 6 * 4 && vtu_raw[20] == 24);
+    got = vtu_array(n, "types", 1);
+    ENSURE(got == 6 && vtu_raw[0] == 10 && vtu_raw[5] == 10);
+    ENSURE(vtu_array(n, "displacement", 3) == 8 * 3 * 8);
+    ENSURE(vtu_array(n, "velocity", 3) == 8 * 3 * 8);
+    /* the legacy file carries the same F */
+    tmp_path(path, sizeof path, "homog.vtk");
+    ENSURE(lce_vtk_write(path, &hw, &d) == LCE_OK);
+    n = read_file(path);
+    q = find_bytes(n, 0, "TENSORS F double\n");
+    ENSURE(q > 0);
+    q += 17;
+    for (k = 0; k < 9; k++)
+        ENSURE_NEAR(be_f64(file_buf + q + 8 * (9 * 5 + k)), F[k],
+                    PREC(1e-12, 1e-6));
+    /* bad path: a clear error, nothing left */
+    tmp_path(path, sizeof path, "no_such_dir/f.vtu");
+    ENSURE(lce_vtu_write(path, &hw, 0, &d) == LCE_ERR_IO);
+    ENSURE(strstr(d.msg, "no_such_dir/f.vtu") != NULL);
+}
+
+/* A run with vtk_every: frames.pvd is a VTKFile of type Collection whose
+ * DataSets list exactly the frames written (frame_0000.vtu ...), in order,
+ * with increasing timesteps k * vtk_every, each frame's FieldData strain
+ * within half an increment of its timestep. */
+static void test_pvd_frames_run(void)
+{
+    static lce_scene sc;
+    static char pvd[8192];
+    char path[700], dir[600], want[64];
+    lce_diag d;
+    long n;
+    int k, frames = 0;
+    const char *c;
+    double last = -1;
+    ENSURE(box_run(&sc, "pvd", "strain_end = 0.021\nsample_every = 0.003\n"
+                   "qs_strain_step = 0.0015\nvtk_every = 0.006\n", dir,
+                   sizeof dir, &d) == LCE_OK);
+    snprintf(path, sizeof path, "%s/frames.pvd", dir);
+    n = read_file(path);
+    ENSURE(n > 0 && n < (long)sizeof pvd);
+    memcpy(pvd, file_buf, (size_t)n + 1);
+    ENSURE(strstr(pvd, "<VTKFile type=\"Collection\" version=\"0.1\"") !=
+           NULL);
+    ENSURE(strstr(pvd, "</Collection>\n</VTKFile>\n") != NULL);
+    for (c = strstr(pvd, "<DataSet "); c != NULL;
+         c = strstr(c + 1, "<DataSet ")) {
+        const char *ts = strstr(c, "timestep=\""), *fl = strstr(c, "file=\"");
+        const char *end = strchr(c, '>');
+        char *stop;
+        double step, strain;
+        long m;
+        ENSURE(ts != NULL && fl != NULL && end != NULL && ts < end &&
+               fl < end);
+        step = strtod(ts + 10, &stop);
+        ENSURE(*stop == '"');
+        ENSURE(step > last);   /* increasing */
+        ENSURE_NEAR(step, 0.006 * frames, 1e-12);
+        last = step;
+        lce_vtu_frame_name(want, sizeof want, frames);
+        ENSURE(strncmp(fl + 6, want, strlen(want)) == 0 &&
+               fl[6 + strlen(want)] == '"');
+        snprintf(path, sizeof path, "%s/%s", dir, want);
+        m = read_file(path);
+        ENSURE(m > 0);
+        {
+            static const char key[] = "Name=\"strain\" NumberOfTuples=\"1\" "
+                                      "format=\"ascii\">";
+            long at = find_bytes(m, 0, key);
+            ENSURE(at > 0);
+            strain = strtod((const char *)file_buf + at + strlen(key), &stop);
+            ENSURE(*stop == '<');
+            ENSURE_NEAR(strain, step, 0.5 * 0.0015 + 1e-12);
+        }
+        frames++;
+    }
+    /* 0, 0.006, 0.012, 0.018 <= strain_end 0.021; no frame 4 on disk */
+    ENSURE(frames == 4);
+    lce_vtu_frame_name(want, sizeof want, 4);
+    snprintf(path, sizeof path, "%s/%s", dir, want);
+    ENSURE(!file_exists(path));
+    for (k = 0; k < 5; k++) {
+        lce_vtu_frame_name(want, sizeof want, k);
+        snprintf(path, sizeof path, "%s/%s.tmp", dir, want);
+        ENSURE(!file_exists(path));
+    }
+    snprintf(path, sizeof path, "%s/frames.pvd.tmp", dir);
+    ENSURE(!file_exists(path));
+    /* too many frames: refused before the mesh is read */
+    sc.vtk_every = 1e-6;
+    ENSURE(lce_run(&sc, 1, &hw, &hw_mesh, &mv_res, &d) == LCE_ERR_CAPACITY);
+    ENSURE(strstr(d.msg, "vtk_every 1e-06 with strain_end 0.021 makes more "
+                         "than 10000 frames") != NULL);
+}
+
 const lce_test_case lce_suite_output[] = {
     {"csv_roundtrip", test_csv_roundtrip},
     {"csv_abort_and_bad_path", test_csv_abort_and_bad_path},
@@ -1700,5 +1972,7 @@ const lce_test_case lce_suite_output[] = {
     {"gif_roundtrip", test_gif_roundtrip},
     {"movie_run", test_movie_run},
     {"writers_real_world", test_writers_real_world},
+    {"vtu_homogeneous_F", test_vtu_homogeneous_F},
+    {"pvd_frames_run", test_pvd_frames_run},
     {"writers_committed_mesh", test_writers_committed_mesh},
     {NULL, NULL}};

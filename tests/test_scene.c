@@ -103,6 +103,7 @@ static const char good_scene[] =
     "vtk_at = 0.25\n"
     "png_width = 800\n"
     "movie_frames = 25\n"
+    "vtk_every = 0.05\n"
     "progress = off\n";
 
 static void parse_every_key(void)
@@ -159,6 +160,7 @@ static void parse_every_key(void)
     ENSURE(sc.n_vtk == 1 && sc.vtk_at[0] == 0.25);
     ENSURE(sc.png_width == 800);
     ENSURE(sc.movie_frames == 25);
+    ENSURE(sc.vtk_every == 0.05);
     ENSURE(sc.progress == LCE_PROGRESS_OFF);
     /* every key of the table was set by this text */
     for (i = 0; i < lce_scene_key_count(); i++)

@@ -28,6 +28,12 @@
 /* Eigenvalues of symmetric A, descending (closed form, trigonometric). */
 void lce_sym3_eigenvalues(const double A[9], double lam[3]);
 
+/* Principal stretches of a deformation gradient F (row-major,
+ * F[3*i+j] = dx_i/dX_j), descending: the square roots of the eigenvalues of
+ * C = F^T F (no unit; a singular F has a zero stretch, round-off below 0 is
+ * taken as 0).  lce homog and the VTK writers use it. */
+void lce_principal_stretches(const double F[9], double s[3]);
+
 /* Unit eigenvector of the largest eigenvalue of symmetric A, with the sign
  * that makes it agree with prev (and, where the top eigenvalue is
  * degenerate, the vector of the top eigenspace closest to prev).  Returns

@@ -169,8 +169,24 @@ int lce_png_view_fit(const lce_world *w, int width_px, lce_view *v,
 double lce_nice_axis(double a, double b, double *lo, double *hi);
 
 /* --- VTK (legacy binary, big-endian as the format requires): the deformed
- * mesh, per-cell director (lab), Q (lab), strain E, Cauchy stress, det F;
- * per-node displacement and velocity. --- */
+ * mesh, per-cell director (lab), Q (lab), strain E, Cauchy stress, det F,
+ * deformation gradient F (9, row-major) and principal stretches (3,
+ * descending); per-node displacement and velocity. --- */
 int lce_vtk_write(const char *path, const lce_world *w, lce_diag *d);
+
+/* --- ParaView time series (scene key vtk_every) --- */
+/* The same mesh and fields as a VTK XML UnstructuredGrid (.vtu, format
+ * "binary": inline base64 of a UInt32 byte count and the little-endian
+ * values), with FieldData TimeValue (w->t, s) and strain (the applied
+ * strain given, no unit). */
+int lce_vtu_write(const char *path, const lce_world *w, double strain,
+                  lce_diag *d);
+/* Name of frame k: "frame_%04d.vtu". */
+void lce_vtu_frame_name(char *b, size_t n, int k);
+/* Writes the collection PATH (.pvd, XML, read by ParaView's PVD reader):
+ * frames 0..n_frames-1, DataSet k with timestep = k * every (the applied
+ * strain, no unit) and file = its frame name, relative to the .pvd. */
+int lce_pvd_write(const char *path, int n_frames, double every,
+                  lce_diag *d);
 
 #endif
