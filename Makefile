@@ -312,6 +312,25 @@ paper: paper-runs
 	    case "$$c" in 0|1) ;; *) bad=1; echo "make paper: run $$r" \
 	        "failed (exit $${c:-unknown}); see $(PAPER_OUT)/report.md" >&2;; \
 	    esac; done; exit $$bad
+# After each run, one line: its exit status and wall time, how many of the
+# runs have finished, and the time left at the mean wall time of the
+# finished runs (summary.txt's wall_time_s) times the runs still to do
+# (one after another: less with -j).  POSIX sh arithmetic only.
+PAPER_ALL = $(PAPER_MAIN) $(PAPER_SENS)
+define paper_progress
+n=0; k=0; s=0; m=0; for r in $(PAPER_ALL); do n=$$((n + 1)); \
+    [ -f $(PAPER_OUT)/$$r/exit_code ] || continue; k=$$((k + 1)); \
+    w=$$(sed -n 's/^wall_time_s: \([0-9]*\)$$/\1/p' \
+        $(PAPER_OUT)/$$r/summary.txt 2>/dev/null); \
+    [ -n "$$w" ] && { s=$$((s + w)); m=$$((m + 1)); }; done; \
+    me=$$(sed -n 's/^wall_time_s: \([0-9]*\)$$/\1/p' \
+        $(PAPER_OUT)/$(1)/summary.txt 2>/dev/null); \
+    if [ $$m -gt 0 ]; then l=$$((s / m * (n - k))); \
+        left=$$(printf '%d:%02d:%02d' $$((l / 3600)) $$((l / 60 % 60)) \
+            $$((l % 60))); else left=unknown; fi; \
+    echo "make paper: $(1) finished (exit $$rc, $${me:-?} s); $$k of $$n" \
+        "runs done, about $$left left"
+endef
 paper-runs: $(PAPER_MAIN:%=$(PAPER_OUT)/%/summary.txt) \
             $(PAPER_SENS:%=$(PAPER_OUT)/%/summary.txt)
 .SECONDEXPANSION:
@@ -320,7 +339,7 @@ $(PAPER_OUT)/%/summary.txt: $$(call paper_scene,$$*) | all
 	    $(if $(filter disk disk_j sens_% film90_fine,$*),,$(PAPER_MESH)) \
 	    --out $(PAPER_OUT)/$* --force --quiet; rc=$$?; \
 	    mkdir -p $(PAPER_OUT)/$* && echo $$rc > $(PAPER_OUT)/$*/exit_code; \
-	    exit $$rc
+	    $(call paper_progress,$*); exit $$rc
 paper-clean:
 	rm -rf $(PAPER_OUT)
 .PHONY: paper paper-runs paper-clean

@@ -61,7 +61,8 @@ int lce_analysis_csv_row(lce_analysis_csv *c, int64_t step, double strain,
                 "%.0f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
                 step, strain, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7],
                 v[8], v[9], v[10], v[11], v[12], v[13], v[14], v[15],
-                v[16]) < 0)
+                v[16]) < 0 ||
+        fflush(c->out.f) != 0)   /* readable at once, as series.csv */
         return lce_diag_set(d, LCE_ERR_IO, "%s: write failed (step %" PRId64
                             ")", c->out.tmp, step);
     return LCE_OK;

@@ -48,7 +48,9 @@ int lce_csv_row(lce_csv *c, const lce_obs *o, lce_diag *d)
                 o->step, o->t, o->strain, o->stress, o->sin2phi,
                 o->e_elastic, o->e_nematic, o->e_frank, o->e_kinetic,
                 o->w_clamp, o->w_diss, o->w_relax, o->min_detF, o->max_speed,
-                o->relax_sweeps) < 0)
+                o->relax_sweeps) < 0 ||
+        fflush(c->f) != 0)   /* each row readable at once in PATH.tmp: a
+                                person or a plot can follow a long run */
         return lce_diag_set(d, LCE_ERR_IO, "%s: write failed (step %" PRId64
                             ")", c->tmp, o->step);
     return LCE_OK;

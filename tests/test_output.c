@@ -125,8 +125,16 @@ static void test_csv_roundtrip(void)
     remove(path);
     ENSURE(lce_csv_open(&c, path, &d) == LCE_OK);
     for (i = 0; i < 3; i++) {
+        long n;
+        int k, rows = 0;
         fill_obs(&o[i], i);
         ENSURE(lce_csv_row(&c, &o[i], &d) == LCE_OK);
+        /* flushed at each row: the tmp file holds the header and every row
+         * so far, the last one whole */
+        n = read_file(c.tmp);
+        for (k = 0; k < n; k++)
+            rows += file_buf[k] == '\n';
+        ENSURE(rows == i + 2 && n > 0 && file_buf[n - 1] == '\n');
     }
     /* Until closed only the tmp file exists. */
     ENSURE(!file_exists(path));
