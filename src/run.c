@@ -1029,6 +1029,50 @@ static int run_fail(const lce_scene *s, lce_world *w, lce_run_result *r,
  * any output exists.
  * =================================================================== */
 
+/* A mesh that is not there: the message says where it was looked for and
+ * why, since the same text resolves differently by where it is given
+ * (mesh = in a scene file: from the scene's directory, like an include;
+ * mesh= on the command line: from the current directory, like any
+ * argument), and names the other place when the file is there. */
+static int mesh_missing(const lce_scene *s, lce_diag *d)
+{
+    char sdir[LCE_SCENE_PATH], alt[2 * LCE_SCENE_PATH + 2];
+    const char *slash = strrchr(s->path, '/'), *raw = s->mesh;
+    size_t n;
+    int k, by = LCE_SET_DEFAULT, line = 0;
+    for (k = 0; k < lce_scene_key_count(); k++)
+        if (strcmp(lce_scene_key_name(k), "mesh") == 0) {
+            by = s->set_by[k];
+            line = s->set_line[k];
+        }
+    if (slash == NULL)
+        snprintf(sdir, sizeof sdir, ".");
+    else
+        snprintf(sdir, sizeof sdir, "%.*s", (int)(slash - s->path),
+                 s->path);
+    n = strlen(sdir);
+    if (by == LCE_SET_FILE && strncmp(raw, sdir, n) == 0 && raw[n] == '/')
+        raw += n + 1;   /* the text of the scene's line */
+    if (raw[0] == '/' || by == LCE_SET_DEFAULT || s->path[0] == '\0')
+        return lce_diag_set(d, LCE_ERR_IO, "%s: cannot open", s->mesh);
+    if (by == LCE_SET_CLI) {
+        int there;
+        snprintf(alt, sizeof alt, "%s/%s", sdir, raw);
+        there = path_exists(alt);
+        return lce_diag_set(d, LCE_ERR_IO, "%s: cannot open (mesh= on the "
+                            "command line is relative to the current "
+                            "directory%s%s%s)", s->mesh,
+                            there ? "; relative to the scene's directory "
+                                    "it is " : "",
+                            there ? alt : "", there ? ", which exists" : "");
+    }
+    return lce_diag_set(d, LCE_ERR_IO, "%s: cannot open (mesh = %s at %s:%d "
+                        "is relative to the scene's directory %s%s)",
+                        s->mesh, raw, s->path, line, sdir,
+                        path_exists(raw) ? "; the current directory has a "
+                                           "file of that name" : "");
+}
+
 /* What the loop needs from the setup. */
 typedef struct run_plan {
     double de_step;      /* strain per step (fire: per increment) */
@@ -1058,6 +1102,8 @@ static int run_setup(const lce_scene *s, int force, double checkpoint_every,
     if (rc != LCE_OK)
         return rc;
     rc = lce_mesh_read(m, s->mesh, d);
+    if (rc == LCE_ERR_IO && !path_exists(s->mesh))
+        return mesh_missing(s, d);
     if (rc != LCE_OK)
         return rc;
     rc = lce_world_init(w, m, &s->p, d);

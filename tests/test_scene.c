@@ -1376,6 +1376,48 @@ static void homog_table(void)
     ENSURE(strstr(err_text, "duplicate key 'emax=0.2'") != NULL);
 }
 
+/* A missing mesh: the message says from which directory the path was
+ * resolved and why (mesh = in a scene: the scene's directory; mesh= on
+ * the command line: the current directory), and names the other place
+ * when the file is there.  The tests run in the repository's root, where
+ * Makefile is. */
+static void mesh_path_said(void)
+{
+    char args[1400], dir[600], want[900];
+    const char *p = scratch("mp_box.lcem", "not read: only its name counts");
+    ENSURE(p != NULL);
+    p = scratch("mp.scene", "load = film\nmesh = Makefile\n");
+    ENSURE(p != NULL);
+    snprintf(dir, sizeof dir, "%s/mp_out", lce_test_tmp);
+    /* in the scene: relative to the scene's directory, not to the current
+     * one (which has a Makefile) */
+    snprintf(args, sizeof args, "run %s --quiet --out %s", p, dir);
+    ENSURE(cli(args) == 3);
+    snprintf(want, sizeof want, "lce run: %s/Makefile: cannot open (mesh = "
+             "Makefile at %s:2 is relative to the scene's directory %s; the "
+             "current directory has a file of that name)\n", lce_test_tmp, p,
+             lce_test_tmp);
+    ENSURE(strcmp(err_text, want) == 0);
+    /* on the command line: relative to the current directory, not to the
+     * scene's (which has mp_box.lcem) */
+    snprintf(args, sizeof args, "run %s --quiet --out %s mesh=mp_box.lcem", p,
+             dir);
+    ENSURE(cli(args) == 3);
+    snprintf(want, sizeof want, "lce run: mp_box.lcem: cannot open (mesh= on "
+             "the command line is relative to the current directory; "
+             "relative to the scene's directory it is %s/mp_box.lcem, which "
+             "exists)\n", lce_test_tmp);
+    ENSURE(strcmp(err_text, want) == 0);
+    /* neither: where it looked, no other place named */
+    snprintf(args, sizeof args, "run %s --quiet --out %s mesh=none.lcem", p,
+             dir);
+    ENSURE(cli(args) == 3);
+    ENSURE(strcmp(err_text, "lce run: none.lcem: cannot open (mesh= on the "
+                  "command line is relative to the current directory)\n") ==
+           0);
+    ENSURE(!file_exists(dir));
+}
+
 const lce_test_case lce_suite_scene[] = {
     {"parse_every_key", parse_every_key},
     {"defaults_match_model", defaults_match_model},
@@ -1402,6 +1444,7 @@ const lce_test_case lce_suite_scene[] = {
     {"run_unstable_tiny", run_unstable_tiny},
     {"run_partial_grip_tiny", run_partial_grip_tiny},
     {"run_refusals_tiny", run_refusals_tiny},
+    {"mesh_path_said", mesh_path_said},
     {"run_warnings_tiny", run_warnings_tiny},
     {"bench_and_info_tiny", bench_and_info_tiny},
     {"homog_table", homog_table},
