@@ -826,7 +826,10 @@ static void test_homog_stretches_and_collapse(void)
         for (i = 0; i < 9; i++)
             f2 += F[i] * F[i];
         ENSURE_NEAR(pts[k].J, det, 1e-12);
-        ENSURE_NEAR(l[0] * l[1] * l[2], det, 1e-9);
+        /* the smallest stretch is the square root of C's smallest
+         * eigenvalue, resolved to ~sqrt(eps) l0 (1.85e-8 at a collapsed
+         * row in the FAST=1 build, where det F is 5.6e-47) */
+        ENSURE_NEAR(l[0] * l[1] * l[2], det, 1e-9 + 3e-8 * l[0] * l[0] * l[1]);
         ENSURE_NEAR(l[0] * l[0] + l[1] * l[1] + l[2] * l[2], f2, 1e-9 * f2);
         ENSURE(l[0] >= l[1] - 1e-12 && l[1] >= l[2] - 1e-12 && l[2] >= 0);
         ENSURE(pts[k].collapsed == (det <= LCE_HOMOG_COLLAPSED_J));
