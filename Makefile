@@ -189,15 +189,20 @@ bench:
 # build/msh2lce orients, reorders (Hilbert) and writes the .lcem.  The
 # converter is an order-only prerequisite: `make -B meshes` forces a redo.
 MESHES     = box_small film_coarse film_medium film_paper film_big film_thin2 \
-             disk_coarse disk_fine
+             disk_coarse disk_fine disk_grip4 disk_grip8 disk_grip16
 MSH_FORMAT = msh41
 meshes: $(MESHES:%=meshes/%.lcem)
 meshes/%.lcem: meshes/%.geo | $(BUILD)/msh2lce
 	@mkdir -p $(BUILD)/msh
 	gmsh -3 -format $(MSH_FORMAT) -v 2 -o $(BUILD)/msh/$*.msh $<
 	$(BUILD)/msh2lce $(BUILD)/msh/$*.msh $@
-meshes/film_%.lcem: meshes/film_base.geo
-meshes/disk_%.lcem: meshes/disk_base.geo
+# the included base files: explicit rules (a pattern rule without a recipe
+# adds no prerequisite, so `meshes/film_%.lcem: meshes/film_base.geo` did
+# nothing)
+mesh_of = $(patsubst %,meshes/%.lcem,$(1))
+$(call mesh_of,$(filter film_%,$(MESHES))): meshes/film_base.geo
+$(call mesh_of,$(filter disk_grip%,$(MESHES))): meshes/disk_grip_base.geo
+$(call mesh_of,$(filter-out disk_grip%,$(filter disk_%,$(MESHES)))): meshes/disk_base.geo
 .PHONY: meshes
 
 # ---- hostile input: fuzzing, sanitizers, valgrind (tests/README.md) ----

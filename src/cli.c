@@ -111,10 +111,13 @@ static const char help_homog[] =
     "\n"
     "Stress-strain of one homogeneous material point under uniaxial stretch\n"
     "along x (lateral faces free), minimised over F and the director.\n"
+    "load=biaxial: equibiaxial stretch in the xy plane instead (F_xx = F_yy\n"
+    "= 1 + strain, F_xy = 0, the z face free: the uniformly pulled disk;\n"
+    "the stress is P_xx = P_yy); load=uniaxial is the default.\n"
     "Keys: angle (degrees, = angle_deg), S, mu (Pa), B (Pa, = bulk),\n"
     "alpha (Pa), beta (Pa), emax (largest strain, 0.5), de (strain step,\n"
-    "0.005), and any model key of meshes/scenes/README.md (not the keys\n"
-    "of a mesh, a load or output files: those are refused).\n"
+    "0.005), load, and any model key of meshes/scenes/README.md (not the\n"
+    "keys of a mesh, a run's driver or output files: those are refused).\n"
     "Prints '# ' header lines and the columns: strain  eng_stress_Pa  "
     "phi_deg\n"
     "J (det F)  lambda1 lambda2 lambda3 (principal stretches, descending).\n"
@@ -376,7 +379,8 @@ static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
     static lce_scene s;
     lce_diag d;
     double emax = 0.5, de = 0.005, npts;
-    int i, rc, n = 0, seen_emax = 0, seen_de = 0;
+    int i, rc, n = 0, seen_emax = 0, seen_de = 0, seen_load = 0;
+    lce_homog_load load = LCE_HOMOG_UNIAXIAL;
     lce_scene_default(&s);
     for (i = 0; i < argc; i++) {
         const char *a = argv[i];
@@ -396,6 +400,17 @@ static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
             if (parse_pos(eq + 1, x) != 0 || *x > 10)
                 return usage_error(err, "homog", "bad value (must be a "
                                    "number in (0, 10]) in", a);
+            continue;
+        }
+        /* homog's own loads (a scene's load keys name a mesh's driver) */
+        if (strncmp(a, "load=", 5) == 0) {
+            if (seen_load++)
+                return usage_error(err, "homog", "duplicate key", a);
+            if (strcmp(eq + 1, "biaxial") == 0)
+                load = LCE_HOMOG_BIAXIAL;
+            else if (strcmp(eq + 1, "uniaxial") != 0)
+                return usage_error(err, "homog", "bad value (must be "
+                                   "uniaxial or biaxial) in", a);
             continue;
         }
         /* The short names of the paper's symbols. */
@@ -422,12 +437,15 @@ static int cmd_homog(int argc, char **argv, FILE *out, FILE *err)
                 LCE_HOMOG_MAX_POINTS);
         return LCE_EXIT_USAGE;
     }
-    rc = lce_homog_sweep(&s.p, emax, de, cli_points, LCE_HOMOG_MAX_POINTS,
-                         &n, &d);
+    rc = lce_homog_sweep_load(&s.p, load, emax, de, cli_points,
+                              LCE_HOMOG_MAX_POINTS, &n, &d);
     if (rc != LCE_OK)
         return fail(err, "homog", rc, &d);
-    fprintf(out, "# lce homog: uniaxial stretch along x, one material "
-            "point\n");
+    fprintf(out, "# lce homog: %s, one material point\n",
+            load == LCE_HOMOG_BIAXIAL
+                ? "equibiaxial stretch in the xy plane (F_xx = F_yy = 1 + "
+                  "strain, z face free)"
+                : "uniaxial stretch along x");
     fprintf(out, "# mu=%g Pa B=%g Pa S=%g alpha=%g Pa beta=%g Pa "
             "angle=%g deg vol_mode=%s nematic=%d\n", s.p.mu, s.p.bulk,
             s.p.S, s.p.alpha, s.p.beta, s.p.angle_deg,

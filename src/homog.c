@@ -17,6 +17,12 @@
  * P_zz).  Newton's method with a finite-difference Hessian made positive
  * definite by a diagonal shift, and a backtracking line search on Wr, finds
  * the minimum; the strain sweep continues from the previous minimum.
+ *
+ * Equibiaxial in-plane stretch (LCE_HOMOG_BIAXIAL, the uniformly pulled
+ * disk): F_xx = F_yy = 1 + e and F_xy = 0 are prescribed as well, the
+ * lateral (z) face is free: the unknowns are F's third column (b, d, f)
+ * and the gradient is (P_xz, P_yz, P_zz) = P e_z.  src/README.md section
+ * 11b proves that this stretch exerts no torque on an in-plane director.
  */
 #include "lce/homog.h"
 #include "lce/director.h"
@@ -127,15 +133,39 @@ static int chol_solve(const double A[25], double tau, const double b[5],
     return 1;
 }
 
-/* Minimises Wr over u at stretch lam; returns iterations used or -1. */
-static int minimise(const lce_params *p, double lam, double u[5], double n[3])
+/* Which of u = (a, b, c, d, f) are unknowns: all under uniaxial stretch;
+ * under equibiaxial stretch a = F_xy = 0 and c = F_yy = lam are held. */
+static int u_free(lce_homog_load load, int i)
+{
+    return load == LCE_HOMOG_UNIAXIAL || (i != 0 && i != 2);
+}
+
+/* The reduced gradient with the held components zeroed. */
+static double reduced_free(const lce_params *p, lce_homog_load load,
+                           double lam, const double u[5], double n[3],
+                           double g[5])
+{
+    double W = reduced(p, lam, u, n, g, NULL);
+    int i;
+    if (g != NULL)
+        for (i = 0; i < 5; i++)
+            if (!u_free(load, i))
+                g[i] = 0.0;
+    return W;
+}
+
+/* Minimises Wr over the free u at stretch lam; returns iterations used or
+ * -1.  A held component has g = 0 and an identity row and column in H, so
+ * its step is 0. */
+static int minimise(const lce_params *p, lce_homog_load load, double lam,
+                    double u[5], double n[3])
 {
     int it;
     const double gtol = 1e-10 * p->mu;
     for (it = 0; it < NEWTON_MAX; it++) {
         double g[5], H[25], step[5], W0, gn = 0.0, tau, hmax = 0.0;
         int i, j, ok = 0;
-        W0 = reduced(p, lam, u, n, g, NULL);
+        W0 = reduced_free(p, load, lam, u, n, g);
         for (i = 0; i < 5; i++)
             gn += g[i] * g[i];
         if (sqrt(gn) < gtol)
@@ -148,12 +178,19 @@ static int minimise(const lce_params *p, double lam, double u[5], double n[3])
             memcpy(um, u, sizeof um);
             up[j] += hs;
             um[j] -= hs;
+            if (!u_free(load, j)) {
+                for (i = 0; i < 5; i++)
+                    H[5 * i + j] = H[5 * j + i] = i == j ? 1.0 : 0.0;
+                continue;
+            }
             memcpy(nn, n, sizeof nn);
-            reduced(p, lam, up, nn, gp, NULL);
+            reduced_free(p, load, lam, up, nn, gp);
             memcpy(nn, n, sizeof nn);
-            reduced(p, lam, um, nn, gm, NULL);
+            reduced_free(p, load, lam, um, nn, gm);
             for (i = 0; i < 5; i++)
-                H[5 * i + j] = (gp[i] - gm[i]) / (2.0 * hs);
+                H[5 * i + j] = u_free(load, i)
+                                   ? (gp[i] - gm[i]) / (2.0 * hs)
+                                   : (i == j ? 1.0 : 0.0);
         }
         for (i = 0; i < 5; i++)
             for (j = 0; j < i; j++)
@@ -201,7 +238,7 @@ static int minimise(const lce_params *p, double lam, double u[5], double n[3])
     {
         double g[5], gn = 0.0;
         int i;
-        reduced(p, lam, u, n, g, NULL);
+        reduced_free(p, load, lam, u, n, g);
         for (i = 0; i < 5; i++)
             gn += g[i] * g[i];
         return sqrt(gn) < 1e4 * gtol ? NEWTON_MAX : -1;
@@ -228,6 +265,14 @@ static void principal_stretches(const double F[9], double s[3])
 int lce_homog_sweep(const lce_params *p, double emax, double de,
                     lce_homog_point *out, int cap, int *n_out, lce_diag *d)
 {
+    return lce_homog_sweep_load(p, LCE_HOMOG_UNIAXIAL, emax, de, out, cap,
+                                n_out, d);
+}
+
+int lce_homog_sweep_load(const lce_params *p, lce_homog_load load,
+                         double emax, double de, lce_homog_point *out,
+                         int cap, int *n_out, lce_diag *d)
+{
     double u[5] = {0.0, 0.0, 1.0, 0.0, 1.0}, n[3], n0[3];
     lce_mat m;
     int k, count;
@@ -250,14 +295,19 @@ int lce_homog_sweep(const lce_params *p, double emax, double de,
         double e = k * de, lam = 1.0 + e, F[9], R[9], nl[3], c, Pxx;
         int i;
         /* break the symmetry of the unrotated branch so an instability
-         * can be found (a saddle has zero gradient) */
-        if (fabs(u[0]) < 1e-7)
+         * can be found (a saddle has zero gradient); biaxial: F_xy and
+         * F_yy are held, the director is still nudged */
+        if (load == LCE_HOMOG_BIAXIAL) {
+            u[0] = 0.0;
+            u[2] = lam;
+        } else if (fabs(u[0]) < 1e-7) {
             u[0] = 1e-7;
+        }
         if (fabs(n[0] * n0[1] - n[1] * n0[0]) < 1e-7) {
             n[0] += 1e-6 * n0[1];
             n[1] -= 1e-6 * n0[0];
         }
-        if (minimise(p, lam, u, n) < 0)
+        if (minimise(p, load, lam, u, n) < 0)
             return lce_diag_set(d, LCE_ERR_NOCONV,
                                 "Newton did not converge at strain %g", e);
         out[k].energy = reduced(p, lam, u, n, NULL, &Pxx);

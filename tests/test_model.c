@@ -896,6 +896,77 @@ static void test_homog_stability_bound(void)
     ENSURE(pts[n - 1].phi_deg < 1e-3);
 }
 
+/* Equibiaxial in-plane stretch (src/README.md section 11b): no torque on
+ * an in-plane director at any stretch.  (1) For in-plane n0 at any angle
+ * the director stays at n0 and the energy is the same to round-off; with
+ * n = n0, Q = Q0 and the stress is St Venant-Kirchhoff's: S_zz = 0 gives
+ * E_zz = -2 lambda E / (lambda + 2 mu), P_xx = (1 + e)(lambda (2E + E_zz)
+ * + 2 mu E), E = ((1 + e)^2 - 1)/2, up to the collapse E_zz = -1/2
+ * (23.3%).  (2) The second variation: at the biaxial F, an in-plane
+ * director rotation theta and an in-plane shear E_xy = g change the energy
+ * by exactly 2 mu g^2 - 3 S alpha g sin cos + (9/2) S^2 beta sin^2 (W is
+ * quadratic in E); no term in E_nn - E_tt, which vanishes -- the
+ * uniaxial stretch's torque. */
+static void test_homog_biaxial_no_torque(void)
+{
+    static lce_homog_point ref[32];
+    static const double angles[] = {0.0, 17.0, 45.0, 90.0, 137.0};
+    lce_params p;
+    lce_diag d;
+    int n, nr, a, k;
+    double lam_l;
+    lce_params_default(&p);
+    lam_l = p.bulk - 2.0 * p.mu / 3.0;
+    p.angle_deg = 0.0;
+    ENSURE(lce_homog_sweep_load(&p, LCE_HOMOG_BIAXIAL, 0.22, 0.02, ref, 32,
+                                &nr, &d) == 0);
+    ENSURE(nr == 12);
+    for (k = 0; k < nr; k++) {
+        double lam = 1.0 + ref[k].strain, E = 0.5 * (lam * lam - 1.0);
+        double Ez = -2.0 * lam_l * E / (lam_l + 2.0 * p.mu);
+        double P = lam * (lam_l * (2.0 * E + Ez) + 2.0 * p.mu * E);
+        ENSURE(!ref[k].collapsed);
+        ENSURE_NEAR(ref[k].stress, P, 1e-7 * p.mu);
+        ENSURE_NEAR(ref[k].F[8], sqrt(1.0 + 2.0 * Ez), 1e-9);
+        ENSURE_NEAR(ref[k].F[2], 0.0, 1e-12);
+        ENSURE_NEAR(ref[k].F[5], 0.0, 1e-12);
+    }
+    for (a = 0; a < 5; a++) {
+        p.angle_deg = angles[a];
+        ENSURE(lce_homog_sweep_load(&p, LCE_HOMOG_BIAXIAL, 0.22, 0.02, pts,
+                                    400, &n, &d) == 0);
+        ENSURE(n == nr);
+        for (k = 0; k < n; k++) {
+            ENSURE(pts[k].phi_deg < 1e-6);
+            ENSURE_NEAR(pts[k].energy, ref[k].energy,
+                        1e-12 * (fabs(ref[k].energy) + p.mu * 1e-3));
+            ENSURE_NEAR(pts[k].stress, ref[k].stress, 1e-8 * p.mu);
+        }
+    }
+    /* (2) at 6% and 20%, n0 = x */
+    p.angle_deg = 0.0;
+    for (k = 3; k < nr; k += 7) {
+        const double *F = ref[k].F;
+        double lam = F[0], W0 = lce_homog_energy(&p, F, ref[k].n);
+        int i, j;
+        for (i = 1; i <= 3; i++)
+            for (j = -2; j <= 2; j++) {
+                double th = 0.3 * i, g = 0.02 * j, s = sin(th), c = cos(th);
+                double b = 2.0 * g / lam, Fs[9], nt[3], dW;
+                memcpy(Fs, F, sizeof Fs);
+                Fs[1] = b;                  /* C_xy = 2 g, C_yy kept */
+                Fs[4] = sqrt(lam * lam - b * b);
+                nt[0] = c;
+                nt[1] = s;
+                nt[2] = 0.0;
+                dW = 2.0 * p.mu * g * g - 3.0 * p.S * p.alpha * g * s * c +
+                     4.5 * p.S * p.S * p.beta * s * s;
+                ENSURE_NEAR(lce_homog_energy(&p, Fs, nt) - W0, dW,
+                            1e-9 * p.mu);
+            }
+    }
+}
+
 /* Homogeneous oracle's strain and sin^2 phi at engineering stress P
  * (linear interpolation in the sweep). */
 static void homog_at_stress(const lce_homog_point *q, int n, double P,
@@ -1269,6 +1340,7 @@ const lce_test_case lce_suite_model[] = {
     {"fe_matches_homog", test_fe_matches_homog},
     {"homog_threshold", test_homog_threshold},
     {"homog_stability_bound", test_homog_stability_bound},
+    {"homog_biaxial_no_torque", test_homog_biaxial_no_torque},
     {"qs_matches_homog", test_qs_matches_homog},
     {"qs_matches_dynamic", test_qs_matches_dynamic},
     {"qs_refuses", test_qs_refuses},

@@ -661,6 +661,21 @@ static void cli_exit_codes(void)
     ENSURE(cli("homog mu=-1") == 2);
     ENSURE(cli("homog emax=x") == 2);
     ENSURE(cli("homog nonsense") == 2);
+    ENSURE(cli("homog load=film") == 2);
+    ENSURE(strstr(err_text, "lce homog: bad value (must be uniaxial or "
+                            "biaxial) in 'load=film'") != NULL);
+    ENSURE(cli("homog load=biaxial load=biaxial") == 2);
+    ENSURE(cli("homog load=biaxial angle=30 emax=0.1 de=0.05") == 0);
+    ENSURE(strstr(out_text, "# lce homog: equibiaxial stretch in the xy "
+                            "plane") != NULL);
+    /* the director stays put: phi 0 in every row */
+    ENSURE(strstr(out_text, "0.100000  ") != NULL);
+    {
+        double e, P, phi;
+        ENSURE(sscanf(strstr(out_text, "0.100000  "), "%lf %lf %lf", &e, &P,
+                      &phi) == 3);
+        ENSURE(phi == 0.0 && P > 3e5);
+    }
     ENSURE(cli("bench") == 2);
     ENSURE(cli("bench m.lcem steps=0") == 2);
 }

@@ -31,10 +31,25 @@ typedef struct lce_homog_point {
     int collapsed;      /* 1 if J <= LCE_HOMOG_COLLAPSED_J */
 } lce_homog_point;
 
+/* The load of a sweep: uniaxial along x (lateral faces free, shear free),
+ * or equibiaxial in the xy plane (F_xx = F_yy = 1 + e, F_xy = 0; the z
+ * face free: the uniformly pulled disk, src/README.md section 11b). */
+typedef enum lce_homog_load {
+    LCE_HOMOG_UNIAXIAL = 0,
+    LCE_HOMOG_BIAXIAL = 1
+} lce_homog_load;
+
 /* Sweeps strain 0, de, 2de, ... emax (continuation from the previous
- * minimum); writes up to cap points into out, *n_out their number. */
+ * minimum); writes up to cap points into out, *n_out their number.
+ * Uniaxial; stress = P_xx. */
 int lce_homog_sweep(const lce_params *p, double emax, double de,
                     lce_homog_point *out, int cap, int *n_out, lce_diag *d);
+
+/* The same under the given load; biaxial: strain = F_xx - 1 = F_yy - 1,
+ * stress = P_xx = P_yy (the engineering in-plane stress, Pa). */
+int lce_homog_sweep_load(const lce_params *p, lce_homog_load load,
+                         double emax, double de, lce_homog_point *out,
+                         int cap, int *n_out, lce_diag *d);
 
 /* Energy density W(F, n) of the model at one material point, J/m^3
  * (elastic + coupling + memory; no neighbour term). */
