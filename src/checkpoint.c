@@ -49,7 +49,8 @@ static const field params[] = {
     FI(load), FD(speed), FD(strain_end), FD(clamp_depth), FD(ramp_strain),
     FD(stress_rate), FI(roller), FD(dt), FD(cfl_fraction), FI(allow_unstable),
     FD(energy_guard), FI(threads), FI(dt_cutbacks), FI(solver),
-    FD(qs_strain_step), FD(qs_tol), FI(qs_max_iter), FI(element)};
+    FD(qs_strain_step), FD(qs_tol), FI(qs_max_iter), FI(element),
+    FI(svk_pass_inverted)};
 #define N_PARAMS ((int)(sizeof params / sizeof params[0]))
 
 int lce_checkpoint_param_count(void) { return N_PARAMS; }

@@ -694,6 +694,8 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
                             int frank, int visc, int gpf)
 {
     const int32_t nt = w->n_tets;
+    const int pass_inv =
+        w->p.svk_pass_inverted && w->p.vol_mode == LCE_VOL_SVK;
     lanes_out lo;
     int32_t b;
     int l;
@@ -732,10 +734,11 @@ HOT_INLINE void pass_blocks(lce_world *w, const kconst *k, int32_t b0,
             /* 3a. the block's new directors */
             store_directors(w, t0, nl, &lo);
         }
-        /* det F <= 0 (or NaN): the first such tet stops the run */
+        /* det F <= 0 (or NaN): the first such tet stops the run;
+         * with svk_pass_inverted (SVK) only a NaN does */
         if (*bad < 0)
             for (l = 0; l < nl; l++)
-                if (!(lo.J[l] > 0)) {
+                if (!(lo.J[l] > 0) && !(pass_inv && lo.J[l] <= 0)) {
                     *bad = t0 + l;
                     break;
                 }

@@ -41,6 +41,7 @@ void lce_params_default(lce_params *p)
     p->energy_guard = 10.0;
     p->threads = 1;
     p->dt_cutbacks = 0;
+    p->svk_pass_inverted = 0;
     p->solver = LCE_SOLVER_DYNAMIC;
     p->qs_strain_step = 0.0025;
     p->qs_tol = 1e-4;

@@ -80,6 +80,7 @@ static const key_def keys[] = {
     REAL("energy_guard", energy_guard, 0, 0, LO_OPEN | NO_HI),
     INT("threads", threads, 1, LCE_MAX_THREADS),
     INT("dt_cutbacks", dt_cutbacks, 0, 30),
+    INT("svk_pass_inverted", svk_pass_inverted, 0, 1),
     ENUM("solver", P(solver), "dynamic|fire"),
     REAL("qs_strain_step", qs_strain_step, 0, 0.1, LO_OPEN),
     REAL("qs_tol", qs_tol, 0, 0, LO_OPEN | NO_HI),
@@ -677,6 +678,12 @@ int lce_scene_finish(lce_scene *s, lce_diag *d)
         s->p.alpha = s->p.mu;
     if (!lce_scene_is_set(s, "beta"))
         s->p.beta = 0.3 * s->p.mu;
+    /* through det F = 0 only SVK's energy (a function of C) is defined;
+     * the J term's C^-1 is not */
+    if (s->p.svk_pass_inverted && s->p.vol_mode != LCE_VOL_SVK)
+        return lce_diag_set(d, LCE_ERR_RANGE, "svk_pass_inverted = 1 needs "
+                            "vol_mode = svk (the J-based volume term is not "
+                            "defined through det F = 0)");
     if (s->name[0] == '\0')
         memcpy(s->name, "scene", 6);
     if (s->title[0] == '\0') {
@@ -686,6 +693,5 @@ int lce_scene_finish(lce_scene *s, lce_diag *d)
         memcpy(s->title, s->name, n);
         s->title[n] = '\0';
     }
-    (void)d;
     return LCE_OK;
 }

@@ -269,7 +269,9 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
         J = lce_mat3_det(F);
         if (J < o->min_J)
             o->min_J = J;
-        if (!(J > 0.0) && o->bad < 0)
+        if (!(J > 0.0) && o->bad < 0 &&
+            !(J <= 0.0 && w->p.svk_pass_inverted &&
+              w->p.vol_mode == LCE_VOL_SVK))
             o->bad = t;
         lce_tet_green(F, E);
         if (flags & PASS_ELASTIC)

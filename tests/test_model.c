@@ -523,6 +523,89 @@ static void test_cfl(void)
  * compute: one step from the same perturbed, stretched state with all terms
  * on gives the same positions, velocities and directors. */
 static lce_world world_ref;
+
+/* svk_pass_inverted (issue 23 item 2).  A box squashed through its
+ * thickness, z -> zc + k (z - zc): with k = -0.5 every tet has det F < 0.
+ * Default: the first step stops, naming tet 0 (the first in the pass).
+ * With the key (SVK): the step goes on, and since the energy depends on F
+ * only through C = F^T F, the inverted box moves as the exact mirror image
+ * (z -> 2 zc - z) of the one squashed to k = +0.5, forces, director and
+ * damping included; and a box sent through det F = 0 (k = 0.05, moving
+ * inwards at up to 5 m/s) comes out on the other side (det F down to
+ * -0.82) with its energy conserved (eta 0, 200 steps at cfl 0.05), in
+ * both the fast loop and the reference kernels. */
+static void squash(lce_world *w, double k, double v0)
+{
+    int32_t i;
+    const double zc = 25e-6;
+    for (i = 0; i < w->n_nodes; i++) {
+        double z = (double)mesh.z[i] - zc;
+        w->z[i] = (lce_coord)(zc + k * z);
+        w->vz[i] = (lce_real)(-v0 * z / zc);
+    }
+}
+
+static void test_svk_pass_inverted(void)
+{
+    lce_world *const mirror = &world_ref;   /* a world is large: reuse */
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    int32_t i;
+    int ref, s;
+    ENSURE(small_box(2, 1, 1) == 0);
+    params_free(&p);
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    squash(&world, -0.5, 0.0);
+    ENSURE(lce_world_step(&world, 1, &d) == LCE_ERR_UNSTABLE);
+    ENSURE(strstr(d.msg, "det F <= 0 in tet 0;") != NULL);
+    p.svk_pass_inverted = 1;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    ENSURE_OK(lce_world_init(mirror, &mesh, &p, &d));
+    squash(&world, -0.5, 0.0);
+    squash(mirror, 0.5, 0.0);
+    lce_world_rebase(&world);
+    lce_world_rebase(mirror);
+    ENSURE_OK(lce_world_step(&world, 200, &d));
+    ENSURE_OK(lce_world_step(mirror, 200, &d));
+    lce_world_observe(&world, &o);
+    ENSURE(o.min_detF < 0);
+    for (i = 0; i < world.n_nodes; i++) {
+        ENSURE_NEAR(world.x[i], mirror->x[i], PREC(1e-12, 1e-6) * 200e-6);
+        ENSURE_NEAR(world.y[i], mirror->y[i], PREC(1e-12, 1e-6) * 200e-6);
+        ENSURE_NEAR(world.z[i] - 25e-6, -(mirror->z[i] - 25e-6),
+                    PREC(1e-12, 1e-6) * 200e-6);
+    }
+    /* through det F = 0 and out, energy conserved */
+    for (ref = 0; ref < 2; ref++) {
+        double e0, worst = 0.0, jmin = 1.0;
+        p.eta = 0.0;
+        p.cfl_fraction = 0.05;
+        p.reference_kernels = ref;
+        ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+        squash(&world, 0.05, 5.0);
+        lce_world_rebase(&world);
+        lce_world_observe(&world, &o);
+        e0 = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
+        for (s = 0; s < 200; s++) {
+            ENSURE_OK(lce_world_step(&world, 1, &d));
+            lce_world_observe(&world, &o);
+            if (o.min_detF < jmin)
+                jmin = o.min_detF;
+            worst = fmax(worst, fabs(o.e_elastic + o.e_nematic + o.e_frank +
+                                     o.e_kinetic - e0));
+        }
+        ENSURE(jmin < -0.2);
+        ENSURE(worst < 3e-3 * e0);   /* measured 1.1e-3 at cfl 0.05 */
+    }
+    /* the J-based volume term is not defined there: refused */
+    p.vol_mode = LCE_VOL_J;
+    p.reference_kernels = 0;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    squash(&world, -0.5, 0.0);
+    ENSURE(lce_world_step(&world, 1, &d) == LCE_ERR_UNSTABLE);
+}
+
 /* The same sheared, jittered state with random velocities in world and
  * world_ref. */
 static void deform_both(unsigned seed)
@@ -1341,6 +1424,7 @@ const lce_test_case lce_suite_model[] = {
     {"homog_threshold", test_homog_threshold},
     {"homog_stability_bound", test_homog_stability_bound},
     {"homog_biaxial_no_torque", test_homog_biaxial_no_torque},
+    {"svk_pass_inverted", test_svk_pass_inverted},
     {"qs_matches_homog", test_qs_matches_homog},
     {"qs_matches_dynamic", test_qs_matches_dynamic},
     {"qs_refuses", test_qs_refuses},

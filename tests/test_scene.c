@@ -87,6 +87,7 @@ static const char good_scene[] =
     "energy_guard = 20\n"
     "threads = 2\n"
     "dt_cutbacks = 4\n"
+    "svk_pass_inverted = 0   # 1 needs vol_mode = svk\n"
     "solver = fire\n"
     "qs_strain_step = 0.005\n"
     "qs_tol = 3e-5\n"
@@ -138,6 +139,7 @@ static void parse_every_key(void)
     ENSURE(sc.p.energy_guard == 20);
     ENSURE(sc.p.threads == 2);
     ENSURE(sc.p.dt_cutbacks == 4);
+    ENSURE(sc.p.svk_pass_inverted == 0);
     ENSURE(sc.p.solver == LCE_SOLVER_FIRE);
     ENSURE(sc.p.qs_strain_step == 0.005);
     ENSURE(sc.p.qs_tol == 3e-5);
@@ -661,6 +663,9 @@ static void cli_exit_codes(void)
     ENSURE(cli("homog mu=-1") == 2);
     ENSURE(cli("homog emax=x") == 2);
     ENSURE(cli("homog nonsense") == 2);
+    ENSURE(cli("homog vol_mode=j svk_pass_inverted=1") == 2);
+    ENSURE(strstr(err_text, "svk_pass_inverted = 1 needs vol_mode = svk")
+           != NULL);
     ENSURE(cli("homog load=film") == 2);
     ENSURE(strstr(err_text, "lce homog: bad value (must be uniaxial or "
                             "biaxial) in 'load=film'") != NULL);

@@ -114,6 +114,13 @@ typedef struct lce_params {
     int dt_cutbacks;    /* lce run: blow-ups (det F <= 0, energy growth)
                            survived by halving dt and continuing from the
                            restored state (0: stop at the first) */
+    int svk_pass_inverted; /* 1: under vol_mode = svk an element may pass
+                           through det F <= 0 and the run goes on (SVK's
+                           energy depends on F only through C = F^T F, so
+                           forces stay defined; the hypothesis of issue
+                           23 item 2); 0 (default): the first det F <= 0
+                           stops the run with the tet named.  A NaN det F
+                           stops it either way */
 
     /* --- quasi-static loading (solver = fire, src/quasistatic.c) --- */
     int solver;         /* LCE_SOLVER_* */
