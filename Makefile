@@ -279,7 +279,8 @@ PAPER_HALF = speed=0.1 strain_end=0.25
 PAPER_FINE = mesh=meshes/film_medium.lcem strain_end=0.2
 endif
 PAPER_MAIN = film90_fine film90_j disk_j film90_fast_j film60 film70 \
-             film80 film90 film90_half film90_fast disk
+             film80 film90 film90_half film90_fast disk \
+             disk_grip4 disk_grip8 disk_grip16
 PAPER_SENS = sens_base sens_S08 sens_eta025 sens_eta2 sens_clamp100 \
              sens_pair sens_off sens_rho4 sens_speed01
 PAPER_SCN_film90_j      = $(PAPER_DIR)/film90.scene
@@ -287,6 +288,9 @@ PAPER_OVR_film90_j      = vol_mode=j
 PAPER_SCN_film90_fast_j = $(PAPER_DIR)/film90_fast.scene
 PAPER_OVR_film90_fast_j = vol_mode=j
 PAPER_SCN_disk_j        = $(PAPER_DIR)/disk.scene
+PAPER_SCN_disk_grip4    = meshes/scenes/disk_grip4.scene
+PAPER_SCN_disk_grip8    = meshes/scenes/disk_grip8.scene
+PAPER_SCN_disk_grip16   = meshes/scenes/disk_grip16.scene
 PAPER_OVR_disk_j        = vol_mode=j
 PAPER_SCN_film90_half   = $(PAPER_DIR)/film90.scene
 PAPER_OVR_film90_half   = $(PAPER_HALF) images_at=0.09,0.15 vtk_at=none
@@ -322,7 +326,7 @@ paper-runs: $(PAPER_MAIN:%=$(PAPER_OUT)/%/summary.txt) \
 .SECONDEXPANSION:
 $(PAPER_OUT)/%/summary.txt: $$(call paper_scene,$$*) | all
 	-nice $(BUILD)/lce run $< $(PAPER_OVR_$*) \
-	    $(if $(filter disk disk_j sens_% film90_fine,$*),,$(PAPER_MESH)) \
+	    $(if $(filter disk disk_j disk_grip% sens_% film90_fine,$*),,$(PAPER_MESH)) \
 	    --out $(PAPER_OUT)/$* --force --quiet; rc=$$?; \
 	    mkdir -p $(PAPER_OUT)/$* && echo $$rc > $(PAPER_OUT)/$*/exit_code; \
 	    exit $$rc

@@ -215,7 +215,7 @@ typedef struct run_info {
 } run_info;
 
 enum { R_90, R_80, R_70, R_60, R_FAST, R_DISK, R_90J, R_FASTJ, R_HALF,
-       R_FINE, R_DISKJ, R_NMAIN };
+       R_FINE, R_DISKJ, R_GRIP4, R_GRIP8, R_GRIP16, R_NMAIN };
 
 static const run_info main_runs[R_NMAIN] = {
     {"film90", "90 deg, paper's SVK model"},
@@ -229,7 +229,23 @@ static const run_info main_runs[R_NMAIN] = {
     {"film90_half", "90 deg, half speed (fidelity check)"},
     {"film90_fine", "90 deg, finer mesh (fidelity check)"},
     {"disk_j", "disk, vol_mode=j"},
+    {"disk_grip4", "disk pulled by 4 grips, quasi-static"},
+    {"disk_grip8", "disk pulled by 8 grips, quasi-static"},
+    {"disk_grip16", "disk pulled by 16 grips, quasi-static"},
 };
+
+/* The disk runs (no paper speed; the radial-order table). */
+static const int disk_runs[] = {R_DISK, R_DISKJ, R_GRIP4, R_GRIP8, R_GRIP16};
+#define N_DISK ((int)(sizeof disk_runs / sizeof disk_runs[0]))
+
+static int is_disk(int i)
+{
+    int k;
+    for (k = 0; k < N_DISK; k++)
+        if (disk_runs[k] == i)
+            return 1;
+    return 0;
+}
 
 #define N_SENS 9
 static const run_info sens_runs[N_SENS] = {
@@ -769,7 +785,7 @@ static void fidelity_table(FILE *f, const metrics *mm, double *cpu_total)
             continue;
         }
         *cpu_total += m->cpu_s;
-        if (i == R_DISK || i == R_DISKJ)
+        if (is_disk(i))
             fprintf(f, "| %s | %s | %s (%ld) | %g m/s (paper: not given) |"
                        " %g | %.3g s | %s | %.0f | %.0f |\n",
                     main_runs[i].name, main_runs[i].label, m->mesh, m->tets,
@@ -1001,16 +1017,15 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
                "initial state.\n\n| run | at the start | at the end | "
                "status |\n|---|---|---|---|\n");
     {
-        static const int dk[2] = {R_DISK, R_DISKJ};
         int k;
-        for (k = 0; k < 2; k++) {
-            const metrics *m = &mm[dk[k]];
+        for (k = 0; k < N_DISK; k++) {
+            const metrics *m = &mm[disk_runs[k]];
+            const char *name = main_runs[disk_runs[k]].name;
             if (m->present && m->has_analysis)
-                fprintf(f, "| %s | %.3f | %.3f | %s |\n", main_runs[dk[k]].name,
-                        m->radial0, m->radial_end, status(b1, sizeof b1, m));
+                fprintf(f, "| %s | %.3f | %.3f | %s |\n", name, m->radial0,
+                        m->radial_end, status(b1, sizeof b1, m));
             else
-                fprintf(f, "| %s | | | %s |\n", main_runs[dk[k]].name,
-                        m->absent);
+                fprintf(f, "| %s | | | %s |\n", name, m->absent);
         }
     }
 
