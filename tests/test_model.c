@@ -530,8 +530,9 @@ static lce_world world_ref;
  * With the key (SVK): the step goes on, and since the energy depends on F
  * only through C = F^T F, the inverted box moves as the exact mirror image
  * (z -> 2 zc - z) of the one squashed to k = +0.5, forces, director and
- * damping included; and a box sent through det F = 0 (k = 0.05, moving
- * inwards at up to 5 m/s) comes out on the other side (det F down to
+ * damping included (to 1e-9 of the box; at -O2 it holds to 1e-12, FMA
+ * in the FAST build breaks the mirror symmetry in the last bit); and a
+ * box sent through det F = 0 (k = 0.05, moving inwards at up to 5 m/s) comes out on the other side (det F down to
  * -0.82) with its energy conserved (eta 0, 200 steps at cfl 0.05), in
  * both the fast loop and the reference kernels. */
 static void squash(lce_world *w, double k, double v0)
@@ -571,10 +572,10 @@ static void test_svk_pass_inverted(void)
     lce_world_observe(&world, &o);
     ENSURE(o.min_detF < 0);
     for (i = 0; i < world.n_nodes; i++) {
-        ENSURE_NEAR(world.x[i], mirror->x[i], PREC(1e-12, 1e-6) * 200e-6);
-        ENSURE_NEAR(world.y[i], mirror->y[i], PREC(1e-12, 1e-6) * 200e-6);
+        ENSURE_NEAR(world.x[i], mirror->x[i], PREC(1e-9, 1e-6) * 200e-6);
+        ENSURE_NEAR(world.y[i], mirror->y[i], PREC(1e-9, 1e-6) * 200e-6);
         ENSURE_NEAR(world.z[i] - 25e-6, -(mirror->z[i] - 25e-6),
-                    PREC(1e-12, 1e-6) * 200e-6);
+                    PREC(1e-9, 1e-6) * 200e-6);
     }
     /* through det F = 0 and out, energy conserved */
     for (ref = 0; ref < 2; ref++) {
