@@ -195,15 +195,20 @@ bench:
 # build/msh2lce orients, reorders (Hilbert) and writes the .lcem.  The
 # converter is an order-only prerequisite: `make -B meshes` forces a redo.
 MESHES     = box_small film_coarse film_medium film_paper film_big film_thin2 \
-             disk_coarse disk_fine
+             disk_coarse disk_fine disk_grip4 disk_grip8 disk_grip16
 MSH_FORMAT = msh41
 meshes: $(MESHES:%=meshes/%.lcem)
 meshes/%.lcem: meshes/%.geo | $(BUILD)/msh2lce
 	@mkdir -p $(BUILD)/msh
 	gmsh -3 -format $(MSH_FORMAT) -v 2 -o $(BUILD)/msh/$*.msh $<
 	$(BUILD)/msh2lce $(BUILD)/msh/$*.msh $@
-meshes/film_%.lcem: meshes/film_base.geo
-meshes/disk_%.lcem: meshes/disk_base.geo
+# the included base files: explicit rules (a pattern rule without a recipe
+# adds no prerequisite, so `meshes/film_%.lcem: meshes/film_base.geo` did
+# nothing)
+mesh_of = $(patsubst %,meshes/%.lcem,$(1))
+$(call mesh_of,$(filter film_%,$(MESHES))): meshes/film_base.geo
+$(call mesh_of,$(filter disk_grip%,$(MESHES))): meshes/disk_grip_base.geo
+$(call mesh_of,$(filter-out disk_grip%,$(filter disk_%,$(MESHES)))): meshes/disk_base.geo
 .PHONY: meshes
 
 # ---- hostile input: fuzzing, sanitizers, valgrind (tests/README.md) ----
@@ -280,7 +285,8 @@ PAPER_HALF = speed=0.1 strain_end=0.25
 PAPER_FINE = mesh=meshes/film_medium.lcem strain_end=0.2
 endif
 PAPER_MAIN = film90_fine film90_j disk_j film90_fast_j film60 film70 \
-             film80 film90 film90_half film90_fast disk
+             film80 film90 film90_half film90_fast disk \
+             disk_grip4 disk_grip8 disk_grip16
 PAPER_SENS = sens_base sens_S08 sens_eta025 sens_eta2 sens_clamp100 \
              sens_pair sens_off sens_rho4 sens_speed01
 PAPER_SCN_film90_j      = $(PAPER_DIR)/film90.scene
@@ -288,6 +294,9 @@ PAPER_OVR_film90_j      = vol_mode=j
 PAPER_SCN_film90_fast_j = $(PAPER_DIR)/film90_fast.scene
 PAPER_OVR_film90_fast_j = vol_mode=j
 PAPER_SCN_disk_j        = $(PAPER_DIR)/disk.scene
+PAPER_SCN_disk_grip4    = meshes/scenes/disk_grip4.scene
+PAPER_SCN_disk_grip8    = meshes/scenes/disk_grip8.scene
+PAPER_SCN_disk_grip16   = meshes/scenes/disk_grip16.scene
 PAPER_OVR_disk_j        = vol_mode=j
 PAPER_SCN_film90_half   = $(PAPER_DIR)/film90.scene
 PAPER_OVR_film90_half   = $(PAPER_HALF) images_at=0.09,0.15 vtk_at=none
@@ -342,7 +351,7 @@ paper-runs: $(PAPER_MAIN:%=$(PAPER_OUT)/%/summary.txt) \
 .SECONDEXPANSION:
 $(PAPER_OUT)/%/summary.txt: $$(call paper_scene,$$*) | all
 	-nice $(BUILD)/lce run $< $(PAPER_OVR_$*) \
-	    $(if $(filter disk disk_j sens_% film90_fine,$*),,$(PAPER_MESH)) \
+	    $(if $(filter disk disk_j disk_grip% sens_% film90_fine,$*),,$(PAPER_MESH)) \
 	    --out $(PAPER_OUT)/$* --force --quiet; rc=$$?; \
 	    mkdir -p $(PAPER_OUT)/$* && echo $$rc > $(PAPER_OUT)/$*/exit_code; \
 	    $(call paper_progress,$*); exit $$rc

@@ -524,6 +524,90 @@ static void test_cfl(void)
  * compute: one step from the same perturbed, stretched state with all terms
  * on gives the same positions, velocities and directors. */
 static lce_world world_ref;
+
+/* svk_pass_inverted (issue 23 item 2).  A box squashed through its
+ * thickness, z -> zc + k (z - zc): with k = -0.5 every tet has det F < 0.
+ * Default: the first step stops, naming tet 0 (the first in the pass).
+ * With the key (SVK): the step goes on, and since the energy depends on F
+ * only through C = F^T F, the inverted box moves as the exact mirror image
+ * (z -> 2 zc - z) of the one squashed to k = +0.5, forces, director and
+ * damping included (to 1e-9 of the box; at -O2 it holds to 1e-12, FMA
+ * in the FAST build breaks the mirror symmetry in the last bit); and a
+ * box sent through det F = 0 (k = 0.05, moving inwards at up to 5 m/s) comes out on the other side (det F down to
+ * -0.82) with its energy conserved (eta 0, 200 steps at cfl 0.05), in
+ * both the fast loop and the reference kernels. */
+static void squash(lce_world *w, double k, double v0)
+{
+    int32_t i;
+    const double zc = 25e-6;
+    for (i = 0; i < w->n_nodes; i++) {
+        double z = (double)mesh.z[i] - zc;
+        w->z[i] = (lce_coord)(zc + k * z);
+        w->vz[i] = (lce_real)(-v0 * z / zc);
+    }
+}
+
+static void test_svk_pass_inverted(void)
+{
+    lce_world *const mirror = &world_ref;   /* a world is large: reuse */
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    int32_t i;
+    int ref, s;
+    ENSURE(small_box(2, 1, 1) == 0);
+    params_free(&p);
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    squash(&world, -0.5, 0.0);
+    ENSURE(lce_world_step(&world, 1, &d) == LCE_ERR_UNSTABLE);
+    ENSURE(strstr(d.msg, "det F <= 0 in tet 0;") != NULL);
+    p.svk_pass_inverted = 1;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    ENSURE_OK(lce_world_init(mirror, &mesh, &p, &d));
+    squash(&world, -0.5, 0.0);
+    squash(mirror, 0.5, 0.0);
+    lce_world_rebase(&world);
+    lce_world_rebase(mirror);
+    ENSURE_OK(lce_world_step(&world, 200, &d));
+    ENSURE_OK(lce_world_step(mirror, 200, &d));
+    lce_world_observe(&world, &o);
+    ENSURE(o.min_detF < 0);
+    for (i = 0; i < world.n_nodes; i++) {
+        ENSURE_NEAR(world.x[i], mirror->x[i], PREC(1e-9, 1e-6) * 200e-6);
+        ENSURE_NEAR(world.y[i], mirror->y[i], PREC(1e-9, 1e-6) * 200e-6);
+        ENSURE_NEAR(world.z[i] - 25e-6, -(mirror->z[i] - 25e-6),
+                    PREC(1e-9, 1e-6) * 200e-6);
+    }
+    /* through det F = 0 and out, energy conserved */
+    for (ref = 0; ref < 2; ref++) {
+        double e0, worst = 0.0, jmin = 1.0;
+        p.eta = 0.0;
+        p.cfl_fraction = 0.05;
+        p.reference_kernels = ref;
+        ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+        squash(&world, 0.05, 5.0);
+        lce_world_rebase(&world);
+        lce_world_observe(&world, &o);
+        e0 = o.e_elastic + o.e_nematic + o.e_frank + o.e_kinetic;
+        for (s = 0; s < 200; s++) {
+            ENSURE_OK(lce_world_step(&world, 1, &d));
+            lce_world_observe(&world, &o);
+            if (o.min_detF < jmin)
+                jmin = o.min_detF;
+            worst = fmax(worst, fabs(o.e_elastic + o.e_nematic + o.e_frank +
+                                     o.e_kinetic - e0));
+        }
+        ENSURE(jmin < -0.2);
+        ENSURE(worst < 3e-3 * e0);   /* measured 1.1e-3 at cfl 0.05 */
+    }
+    /* the J-based volume term is not defined there: refused */
+    p.vol_mode = LCE_VOL_J;
+    p.reference_kernels = 0;
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    squash(&world, -0.5, 0.0);
+    ENSURE(lce_world_step(&world, 1, &d) == LCE_ERR_UNSTABLE);
+}
+
 /* The same sheared, jittered state with random velocities in world and
  * world_ref. */
 static void deform_both(unsigned seed)
@@ -898,6 +982,77 @@ static void test_homog_stability_bound(void)
     p.beta = 0.3 * p.mu;
     ENSURE(lce_homog_sweep(&p, 0.01, 0.0025, pts, 400, &n, &d) == 0);
     ENSURE(pts[n - 1].phi_deg < 1e-3);
+}
+
+/* Equibiaxial in-plane stretch (src/README.md section 11b): no torque on
+ * an in-plane director at any stretch.  (1) For in-plane n0 at any angle
+ * the director stays at n0 and the energy is the same to round-off; with
+ * n = n0, Q = Q0 and the stress is St Venant-Kirchhoff's: S_zz = 0 gives
+ * E_zz = -2 lambda E / (lambda + 2 mu), P_xx = (1 + e)(lambda (2E + E_zz)
+ * + 2 mu E), E = ((1 + e)^2 - 1)/2, up to the collapse E_zz = -1/2
+ * (23.3%).  (2) The second variation: at the biaxial F, an in-plane
+ * director rotation theta and an in-plane shear E_xy = g change the energy
+ * by exactly 2 mu g^2 - 3 S alpha g sin cos + (9/2) S^2 beta sin^2 (W is
+ * quadratic in E); no term in E_nn - E_tt, which vanishes -- the
+ * uniaxial stretch's torque. */
+static void test_homog_biaxial_no_torque(void)
+{
+    static lce_homog_point ref[32];
+    static const double angles[] = {0.0, 17.0, 45.0, 90.0, 137.0};
+    lce_params p;
+    lce_diag d;
+    int n, nr, a, k;
+    double lam_l;
+    lce_params_default(&p);
+    lam_l = p.bulk - 2.0 * p.mu / 3.0;
+    p.angle_deg = 0.0;
+    ENSURE(lce_homog_sweep_load(&p, LCE_HOMOG_BIAXIAL, 0.22, 0.02, ref, 32,
+                                &nr, &d) == 0);
+    ENSURE(nr == 12);
+    for (k = 0; k < nr; k++) {
+        double lam = 1.0 + ref[k].strain, E = 0.5 * (lam * lam - 1.0);
+        double Ez = -2.0 * lam_l * E / (lam_l + 2.0 * p.mu);
+        double P = lam * (lam_l * (2.0 * E + Ez) + 2.0 * p.mu * E);
+        ENSURE(!ref[k].collapsed);
+        ENSURE_NEAR(ref[k].stress, P, 1e-7 * p.mu);
+        ENSURE_NEAR(ref[k].F[8], sqrt(1.0 + 2.0 * Ez), 1e-9);
+        ENSURE_NEAR(ref[k].F[2], 0.0, 1e-12);
+        ENSURE_NEAR(ref[k].F[5], 0.0, 1e-12);
+    }
+    for (a = 0; a < 5; a++) {
+        p.angle_deg = angles[a];
+        ENSURE(lce_homog_sweep_load(&p, LCE_HOMOG_BIAXIAL, 0.22, 0.02, pts,
+                                    400, &n, &d) == 0);
+        ENSURE(n == nr);
+        for (k = 0; k < n; k++) {
+            ENSURE(pts[k].phi_deg < 1e-6);
+            ENSURE_NEAR(pts[k].energy, ref[k].energy,
+                        1e-12 * (fabs(ref[k].energy) + p.mu * 1e-3));
+            ENSURE_NEAR(pts[k].stress, ref[k].stress, 1e-8 * p.mu);
+        }
+    }
+    /* (2) at 6% and 20%, n0 = x */
+    p.angle_deg = 0.0;
+    for (k = 3; k < nr; k += 7) {
+        const double *F = ref[k].F;
+        double lam = F[0], W0 = lce_homog_energy(&p, F, ref[k].n);
+        int i, j;
+        for (i = 1; i <= 3; i++)
+            for (j = -2; j <= 2; j++) {
+                double th = 0.3 * i, g = 0.02 * j, s = sin(th), c = cos(th);
+                double b = 2.0 * g / lam, Fs[9], nt[3], dW;
+                memcpy(Fs, F, sizeof Fs);
+                Fs[1] = b;                  /* C_xy = 2 g, C_yy kept */
+                Fs[4] = sqrt(lam * lam - b * b);
+                nt[0] = c;
+                nt[1] = s;
+                nt[2] = 0.0;
+                dW = 2.0 * p.mu * g * g - 3.0 * p.S * p.alpha * g * s * c +
+                     4.5 * p.S * p.S * p.beta * s * s;
+                ENSURE_NEAR(lce_homog_energy(&p, Fs, nt) - W0, dW,
+                            1e-9 * p.mu);
+            }
+    }
 }
 
 /* Homogeneous oracle's strain and sin^2 phi at engineering stress P
@@ -1388,6 +1543,8 @@ const lce_test_case lce_suite_model[] = {
     {"fe_matches_homog", test_fe_matches_homog},
     {"homog_threshold", test_homog_threshold},
     {"homog_stability_bound", test_homog_stability_bound},
+    {"homog_biaxial_no_torque", test_homog_biaxial_no_torque},
+    {"svk_pass_inverted", test_svk_pass_inverted},
     {"qs_matches_homog", test_qs_matches_homog},
     {"qs_matches_dynamic", test_qs_matches_dynamic},
     {"qs_refuses", test_qs_refuses},

@@ -87,6 +87,7 @@ static const char good_scene[] =
     "energy_guard = 20\n"
     "threads = 2\n"
     "dt_cutbacks = 4\n"
+    "svk_pass_inverted = 0   # 1 needs vol_mode = svk\n"
     "solver = fire\n"
     "qs_strain_step = 0.005\n"
     "qs_tol = 3e-5\n"
@@ -139,6 +140,7 @@ static void parse_every_key(void)
     ENSURE(sc.p.energy_guard == 20);
     ENSURE(sc.p.threads == 2);
     ENSURE(sc.p.dt_cutbacks == 4);
+    ENSURE(sc.p.svk_pass_inverted == 0);
     ENSURE(sc.p.solver == LCE_SOLVER_FIRE);
     ENSURE(sc.p.qs_strain_step == 0.005);
     ENSURE(sc.p.qs_tol == 3e-5);
@@ -663,6 +665,24 @@ static void cli_exit_codes(void)
     ENSURE(cli("homog mu=-1") == 2);
     ENSURE(cli("homog emax=x") == 2);
     ENSURE(cli("homog nonsense") == 2);
+    ENSURE(cli("homog vol_mode=j svk_pass_inverted=1") == 2);
+    ENSURE(strstr(err_text, "svk_pass_inverted = 1 needs vol_mode = svk")
+           != NULL);
+    ENSURE(cli("homog load=film") == 2);
+    ENSURE(strstr(err_text, "lce homog: bad value (must be uniaxial or "
+                            "biaxial) in 'load=film'") != NULL);
+    ENSURE(cli("homog load=biaxial load=biaxial") == 2);
+    ENSURE(cli("homog load=biaxial angle=30 emax=0.1 de=0.05") == 0);
+    ENSURE(strstr(out_text, "# lce homog: equibiaxial stretch in the xy "
+                            "plane") != NULL);
+    /* the director stays put: phi 0 in every row */
+    ENSURE(strstr(out_text, "0.100000  ") != NULL);
+    {
+        double e, P, phi;
+        ENSURE(sscanf(strstr(out_text, "0.100000  "), "%lf %lf %lf", &e, &P,
+                      &phi) == 3);
+        ENSURE(phi == 0.0 && P > 3e5);
+    }
     ENSURE(cli("bench") == 2);
     ENSURE(cli("bench m.lcem steps=0") == 2);
 }
