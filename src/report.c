@@ -840,7 +840,10 @@ static const char key_head[] =
     "peak stress kPa | status |\n|---|---|---|---|---|---|---|---|---|\n";
 
 /* Links to the polariser images a run wrote (the strains the paper
- * shows, and a few more). */
+ * shows, and a few more), each followed by the signed-rotation image
+ * beside it when there is one: between crossed polarisers the two senses
+ * of the stripes look the same, in the rotation image they take two
+ * hues (out_png.c). */
 static void images(FILE *f, const char *dir, const char *name)
 {
     static const char *const at[] = {"0.05", "0.085", "0.09", "0.1", "0.12",
@@ -855,6 +858,10 @@ static void images(FILE *f, const char *dir, const char *name)
             continue;
         fprintf(f, "%s[%g%%](%s/polariser_e%s.png)", any ? ", " : "",
                 100.0 * strtod(at[i], NULL), name, at[i]);
+        snprintf(path, sizeof path, "%s/%s/rotation_e%s.png", dir, name,
+                 at[i]);
+        if (file_exists(path))
+            fprintf(f, " ([senses](%s/rotation_e%s.png))", name, at[i]);
         any = 1;
     }
     if (!any)

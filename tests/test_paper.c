@@ -387,7 +387,9 @@ static void rep_clean(void)
     static const char *const runs[] = {"film90", "film60", "film80"};
     static const char *const files[] = {"series.csv/x", "series.csv",
                                         "analysis.csv", "summary.txt",
-                                        "exit_code"};
+                                        "exit_code", "polariser_e0.15.png",
+                                        "rotation_e0.15.png",
+                                        "polariser_e0.1.png"};
     char rel[64];
     size_t i, k;
     for (k = 0; k < sizeof runs / sizeof runs[0]; k++) {
@@ -425,6 +427,19 @@ static void report_refuses_bad_results(void)
     ENSURE(strstr(buf, "ok to 2.0%") != NULL);
     ENSURE(strstr(buf, "| film80 | 80 deg | - | - | - | - | not run |") !=
            NULL);
+    ENSURE(strstr(buf, "polariser_e") == NULL);
+    /* the images a run wrote are linked, each rotation image (the two
+     * senses of the stripes) beside its polariser image (the files need
+     * only exist) */
+    ENSURE(rep_write("film90/polariser_e0.15.png", "x") == 0);
+    ENSURE(rep_write("film90/rotation_e0.15.png", "x") == 0);
+    ENSURE(rep_write("film90/polariser_e0.1.png", "x") == 0);
+    ENSURE(lce_test_cli(args, "report") == 0);
+    ENSURE(rep_read_report(buf, sizeof buf) == 0);
+    ENSURE(strstr(buf, "[10%](film90/polariser_e0.1.png), [15%](film90/"
+                       "polariser_e0.15.png) ([senses](film90/"
+                       "rotation_e0.15.png))") != NULL);
+    ENSURE(strstr(buf, "rotation_e0.1.png") == NULL);
     /* a stopped run: its status with the cause given in stop_reason, and
      * no cause where that names none (it said "det F -> 0" for all) */
     {
