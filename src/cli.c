@@ -328,7 +328,8 @@ static int refuse_run_keys(const lce_scene *s, const char *cmd, int homog,
     /* lce run's outputs and driver */
     static const char *const run_keys[] = {
         "mesh", "out", "title", "strain_end", "sample_every", "images_at",
-        "vtk_at", "png_width", "movie_frames", "progress", NULL};
+        "vtk_at", "png_width", "movie_frames", "progress", "perturb_amp",
+        "perturb_seed", NULL};
     /* homog also: one material point, no mesh to load or step */
     static const char *const load_keys[] = {
         "load", "speed", "clamp_depth", "ramp_strain", "dt_cutbacks",

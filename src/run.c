@@ -14,6 +14,7 @@
 #include "lce/analysis.h"
 #include "lce/quasistatic.h"
 #include "lce/drive.h"
+#include "lce/perturb.h"
 
 #include <float.h>
 #include <math.h>
@@ -784,7 +785,9 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     rc = lce_mesh_read(m, s->mesh, d);
     if (rc != LCE_OK)
         return rc;
-    rc = lce_world_init(w, m, &s->p, d);
+    rc = lce_perturb_mesh(m, s->perturb_amp, (uint64_t)s->perturb_seed, d);
+    if (rc == LCE_OK) /* ^ seeded symmetry breaking (perturb.h; 0: off) */
+        rc = lce_world_init(w, m, &s->p, d);
     if (rc != LCE_OK) {   /* the scene's physics on this mesh: name it */
         char why[sizeof d->msg];
         if (d == NULL)

@@ -92,6 +92,8 @@ static const key_def keys[] = {
     {"vtk_at", K_LIST, S(vtk_at), 0, 10, 0, NULL, 0, S(n_vtk)},
     {"png_width", K_INT, S(png_width), 16, 2048, 0, NULL, 0, 0},
     {"movie_frames", K_INT, S(movie_frames), 0, 1000, 0, NULL, 0, 0},
+    {"perturb_amp", K_REAL, S(perturb_amp), 0, 0, NO_HI, NULL, 0, 0},
+    {"perturb_seed", K_INT, S(perturb_seed), 0, 2147483647.0, 0, NULL, 0, 0},
     ENUM("progress", S(progress), "auto|on|off"),
 };
 

@@ -65,6 +65,7 @@ extern const lce_test_case lce_suite_scene[];
 extern const lce_test_case lce_suite_hard[];
 extern const lce_test_case lce_suite_paper[];
 extern const lce_test_case lce_suite_anp[];
+extern const lce_test_case lce_suite_stripes[];
 
 /* Directory holding the committed fixtures (set by test_main from argv). */
 extern const char *lce_test_dir;

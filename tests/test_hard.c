@@ -147,18 +147,7 @@ static int cli(const char *args) { return lce_test_cli(args, "hard"); }
 /* Writes text to lce_test_tmp/name; returns the path (static, two slots). */
 static const char *scratch(const char *name, const char *text)
 {
-    static char path[2][512];
-    static int k;
-    FILE *f;
-    char *p = path[k];
-    k ^= 1;
-    snprintf(p, 512, "%s/%s", lce_test_tmp, name);
-    f = fopen(p, "wb");
-    if (f == NULL)
-        return NULL;
-    fputs(text, f);
-    fclose(f);
-    return p;
+    return lce_test_scratch(name, text);
 }
 
 /* --- checkpoint and restart --- */

@@ -24,7 +24,7 @@ static const suite suites[] = {
     {"mesh", lce_suite_mesh},     {"model", lce_suite_model},
     {"output", lce_suite_output}, {"scene", lce_suite_scene},
     {"hard", lce_suite_hard},     {"paper", lce_suite_paper},
-    {"anp", lce_suite_anp},
+    {"anp", lce_suite_anp},       {"stripes", lce_suite_stripes},
 };
 
 int main(int argc, char **argv)

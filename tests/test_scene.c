@@ -26,18 +26,7 @@ static int parse(const char *text, lce_diag *d)
 /* Writes text to the scratch file name; returns its path (static). */
 static const char *scratch(const char *name, const char *text)
 {
-    static char path[2][512];
-    static int k;
-    FILE *f;
-    char *p = path[k];
-    k ^= 1;
-    snprintf(p, 512, "%s/%s", lce_test_tmp, name);
-    f = fopen(p, "wb");
-    if (f == NULL)
-        return NULL;
-    fputs(text, f);
-    fclose(f);
-    return p;
+    return lce_test_scratch(name, text);
 }
 
 /* `lce ARGS` in-process (tests/test_util.c); output in out_text/err_text. */
@@ -103,6 +92,8 @@ static const char good_scene[] =
     "vtk_at = 0.25\n"
     "png_width = 800\n"
     "movie_frames = 25\n"
+    "perturb_amp = 2e-6\n"
+    "perturb_seed = 17\n"
     "progress = off\n";
 
 static void parse_every_key(void)
@@ -159,6 +150,7 @@ static void parse_every_key(void)
     ENSURE(sc.n_vtk == 1 && sc.vtk_at[0] == 0.25);
     ENSURE(sc.png_width == 800);
     ENSURE(sc.movie_frames == 25);
+    ENSURE(sc.perturb_amp == 2e-6 && sc.perturb_seed == 17);
     ENSURE(sc.progress == LCE_PROGRESS_OFF);
     /* every key of the table was set by this text */
     for (i = 0; i < lce_scene_key_count(); i++)

@@ -47,6 +47,33 @@ int lce_test_cli(const char *args, const char *tag)
     return code;
 }
 
+const char *lce_test_scratch(const char *name, const char *text)
+{
+    static char path[2][512];
+    static int k;
+    FILE *f;
+    char *p = path[k];
+    k ^= 1;
+    snprintf(p, 512, "%s/%s", lce_test_tmp, name);
+    f = fopen(p, "wb");
+    if (f == NULL)
+        return NULL;
+    fputs(text, f);
+    return fclose(f) == 0 ? p : NULL;
+}
+
+long lce_test_read(const char *path, char *b, size_t cap)
+{
+    FILE *f = fopen(path, "rb");
+    size_t n;
+    if (f == NULL)
+        return -1;
+    n = fread(b, 1, cap - 1, f);
+    fclose(f);
+    b[n] = '\0';
+    return (long)n;
+}
+
 double lce_test_rand(unsigned *state)
 {
     *state = *state * 1103515245u + 12345u;

@@ -34,6 +34,14 @@ extern char lce_test_err[4096];
 /* Deterministic pseudo-random number in [-1, 1]. */
 double lce_test_rand(unsigned *state);
 
+/* Writes text to lce_test_tmp/name; returns the path (static, two
+ * alternate slots), NULL if it cannot be written. */
+const char *lce_test_scratch(const char *name, const char *text);
+
+/* Reads the file at path into b (cap bytes, NUL-terminated, the rest cut);
+ * its length, or -1 if it cannot be opened. */
+long lce_test_read(const char *path, char *b, size_t cap);
+
 /* 1 if the file dir/name can be opened for reading, else 0. */
 int lce_test_exists(const char *dir, const char *name);
 

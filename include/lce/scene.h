@@ -75,6 +75,10 @@ typedef struct lce_scene {
     double vtk_at[LCE_SCENE_MAX_LIST];    /* strains for VTK files */
     int png_width;                   /* PNG width, pixels (600) */
     int movie_frames;                /* frames of movie.gif (0 = none) */
+    double perturb_amp;              /* largest in-plane jitter of a
+                                        reference node, m (0 = off;
+                                        include/lce/perturb.h) */
+    int perturb_seed;                /* seed of the jitter */
     int progress;                    /* LCE_PROGRESS_* */
     unsigned char set_by[LCE_SCENE_MAX_KEYS]; /* LCE_SET_* per key */
     int set_line[LCE_SCENE_MAX_KEYS];  /* scene-file line that set it */
