@@ -247,3 +247,44 @@ int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d)
     a->dft_stripe_width = line_dft(a);
     return LCE_OK;
 }
+
+double lce_analysis_inplane_h(const lce_mesh *m)
+{
+    static const int edge[6][2] = {{0, 1}, {0, 2}, {0, 3},
+                                   {1, 2}, {1, 3}, {2, 3}};
+    double flat = 0, all = 0;
+    long n_flat = 0, n_all = 0;
+    int32_t t;
+    int e;
+    for (t = 0; t < m->n_tets; t++)
+        for (e = 0; e < 6; e++) {
+            const int32_t a = m->tet[t][edge[e][0]], b = m->tet[t][edge[e][1]];
+            const double dx = m->x[b] - m->x[a], dy = m->y[b] - m->y[a],
+                         dz = m->z[b] - m->z[a];
+            const double p2 = dx * dx + dy * dy, lp = sqrt(p2);
+            all += lp;
+            n_all++;
+            /* within 30 degrees of the plane: dz^2 <= (p2 + dz^2) / 4 */
+            if (3.0 * dz * dz <= p2) {
+                flat += lp;
+                n_flat++;
+            }
+        }
+    if (n_flat > 0)
+        return flat / (double)n_flat;
+    return n_all > 0 ? all / (double)n_all : 0.0;
+}
+
+void lce_analysis_walls(const lce_mesh *m, const lce_params *p,
+                        lce_walls *wl)
+{
+    memset(wl, 0, sizeof *wl);
+    if (!p->nematic || p->frank_mode != LCE_FRANK_AREA ||
+        !(p->frank_K > 0.0) || !(p->mu > 0.0))
+        return;
+    wl->applies = 1;
+    wl->xi = sqrt(p->frank_K / p->mu);
+    wl->h = lce_analysis_inplane_h(m);
+    wl->ratio = wl->xi > 0.0 ? wl->h / wl->xi : HUGE_VAL;
+    wl->resolved = wl->ratio <= LCE_ANALYSIS_WALL_RATIO;
+}

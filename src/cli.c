@@ -10,6 +10,7 @@
 #include "lce/report.h"
 #include "lce/hotloop.h"
 #include "lce/drive.h"
+#include "lce/analysis.h"
 
 #include <errno.h>
 #include <math.h>
@@ -82,6 +83,9 @@ static const char help_run[] =
     "  movie.gif           with movie_frames=N: the polariser view, N frames\n"
     "  state_eX.vtk        VTK state at each vtk_at strain\n"
     "  last_good.vtk       the last good state when a run goes unstable\n"
+    "Before the run it prints the domain-wall width xi = sqrt(frank_K/mu)\n"
+    "beside the mesh's in-plane element size h (mean in-plane edge), with\n"
+    "a warning when h > 1.5 xi: the stripes are then the mesh's.\n"
     "\n"
     "  --out DIR   output directory (default: key out, else\n"
     "              out/<scene name>);"
@@ -161,6 +165,36 @@ static int fail(FILE *err, const char *cmd, int code, const lce_diag *d)
 }
 
 /* --- run --- */
+
+/* lce run's wall-resolution lines (issue 20 item 7; analysis.h): xi =
+ * sqrt(frank_K/mu) beside the mesh's in-plane element size, and a warning
+ * when h > LCE_ANALYSIS_WALL_RATIO xi, on out before the run starts.  Not
+ * on the message stream: at the paper's frank_K (xi = 0.42 um) every
+ * committed mesh is unresolved, so it is a property of the result, printed
+ * with the result lines, not a problem of the run.  The mesh is read here
+ * once more (~1% of even a short run); a mesh that cannot be read prints
+ * nothing, and lce_run reports it in its own order. */
+static void walls_print(const lce_scene *s, FILE *out)
+{
+    lce_walls wl;
+    if (lce_mesh_read(&cli_mesh, s->mesh, NULL) != LCE_OK)
+        return;
+    lce_analysis_walls(&cli_mesh, &s->p, &wl);
+    if (!wl.applies)
+        return;
+    fprintf(out, "%s: walls: xi = sqrt(frank_K/mu) = %.3g m, in-plane "
+            "element size h = %.3g m (mean in-plane edge), h/xi = %.3g\n",
+            s->name, wl.xi, wl.h, wl.ratio);
+    if (!wl.resolved)
+        fprintf(out, "%s: warning: domain walls unresolved: h/xi = %.3g > "
+                "%g, so stripe widths and counts are set by the mesh "
+                "(issue 20: they converge for h <~ xi); use elements of at "
+                "most %.3g m in the film plane or frank_K >= %.3g N\n",
+                s->name, wl.ratio, LCE_ANALYSIS_WALL_RATIO,
+                LCE_ANALYSIS_WALL_RATIO * wl.xi,
+                s->p.mu * (wl.h / LCE_ANALYSIS_WALL_RATIO) *
+                    (wl.h / LCE_ANALYSIS_WALL_RATIO));
+}
 
 static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
 {
@@ -252,6 +286,7 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
     }
     if (quiet)
         s.progress = LCE_PROGRESS_OFF;
+    walls_print(&s, out);
     lce_run_set_messages(err);
     cli_world.lbfgs = &cli_lbfgs;
     rc = lce_run_checkpointed(&s, force, ck_every, restart, &cli_world,

@@ -8,6 +8,7 @@
 #include "test_util.h"
 
 #include "lce/perturb.h"
+#include "lce/analysis.h"
 #include "lce/scene.h"
 
 #include <stdlib.h>
@@ -63,6 +64,7 @@ static void prng_uniform(void)
 #define BOX_W 225e-6
 static int st_box(lce_mesh *m)
 {
+    memset(m, 0, sizeof *m);   /* what lies beyond the counts, too */
     return lce_test_box(m, BOX_NX, BOX_NY, 1, BOX_L, BOX_W, 50e-6, 0.0);
 }
 
@@ -226,7 +228,87 @@ static void perturb_run_tiny(void)
     }
 }
 
+/* --- the wall-resolution check --- */
+
+/* The in-plane size of Kuhn-split boxes, against a count by hand: each of
+ * a cell's 6 tets is a path 0 -> a -> b -> 7 through the cube adding one
+ * axis at a time, so its edges are the three axis steps, two two-axis
+ * diagonals (the first two steps, the last two) and the body diagonal.
+ * Cubic cells of side c: the flat edges (within 30 degrees of xy) are the
+ * x and y steps (12 per cell, length c) and the x+y diagonals (4: the two
+ * paths with z first, the two with z last; projected c sqrt 2), so h =
+ * c (12 + 4 sqrt 2) / 16.  Cells c x c x c/2: every edge but the z step
+ * is flat, the x+z, y+z diagonals (8) projecting to c, the x+y (4) and
+ * the body diagonals (6) to c sqrt 2: h = c (20 + 10 sqrt 2) / 30. */
+static void walls_inplane_size_tiny(void)
+{
+    const double c = 50e-6, r2 = sqrt(2.0);
+    lce_params p;
+    lce_walls wl;
+    ENSURE(lce_test_box(&st_mesh, 3, 3, 2, 3 * c, 3 * c, 2 * c, 0.0) == 0);
+    ENSURE_REL(lce_analysis_inplane_h(&st_mesh), c * (12 + 4 * r2) / 16,
+               1e-12);
+    ENSURE(lce_test_box(&st_mesh, 3, 3, 2, 3 * c, 3 * c, c, 0.0) == 0);
+    ENSURE_REL(lce_analysis_inplane_h(&st_mesh), c * (20 + 10 * r2) / 30,
+               1e-12);
+    /* xi = sqrt(K / mu): K = 2.85e-4 N, mu = 5.7e5 Pa give 22.36 um;
+     * h = 56.9 um: h/xi = 2.55, unresolved */
+    lce_params_default(&p);
+    p.frank_K = 2.85e-4;
+    lce_analysis_walls(&st_mesh, &p, &wl);
+    ENSURE(wl.applies);
+    ENSURE_REL(wl.xi, sqrt(5e-10), 1e-12);
+    ENSURE_REL(wl.h, c * (20 + 10 * r2) / 30, 1e-12);
+    ENSURE_REL(wl.ratio, wl.h / wl.xi, 1e-12);
+    ENSURE(!wl.resolved);
+    /* K = mu (h / 1.5)^2 puts it just on the threshold */
+    p.frank_K = p.mu * (wl.h / 1.5) * (wl.h / 1.5) * (1 + 1e-9);
+    lce_analysis_walls(&st_mesh, &p, &wl);
+    ENSURE(wl.resolved && wl.ratio <= 1.5 && wl.ratio > 1.4999);
+    /* no mesh-independent wall width: nothing to say */
+    p.frank_mode = LCE_FRANK_PAIR;
+    lce_analysis_walls(&st_mesh, &p, &wl);
+    ENSURE(!wl.applies && wl.xi == 0 && wl.h == 0);
+    p.frank_mode = LCE_FRANK_AREA;
+    p.nematic = 0;
+    lce_analysis_walls(&st_mesh, &p, &wl);
+    ENSURE(!wl.applies);
+}
+
+/* lce run prints xi and h before the run, and the warning with the
+ * numbers when h > 1.5 xi; not with a large frank_K. */
+static void walls_run_tiny(void)
+{
+    char args[1024];
+    const char *scn;
+    ENSURE(lce_test_box(&st_mesh, 3, 3, 2, 150e-6, 150e-6, 50e-6, 0.0) ==
+           0);
+    scn = st_scene("walls", "");
+    ENSURE(scn != NULL);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s/walls "
+             "strain_end=0.01", scn, lce_test_tmp);
+    ENSURE(lce_test_cli(args, "st") == 0);
+    /* K = 1e-7 N: xi = 0.419 um; h = 56.9 um: 136; the K for 1.5:
+     * mu (h / 1.5)^2 = 8.2e-4 N */
+    ENSURE(strstr(lce_test_out, "walls: walls: xi = sqrt(frank_K/mu) = "
+                  "4.19e-07 m, in-plane element size h = 5.69e-05 m (mean "
+                  "in-plane edge), h/xi = 136\n") != NULL);
+    ENSURE(strstr(lce_test_out, "walls: warning: domain walls unresolved: "
+                  "h/xi = 136 > 1.5, so stripe widths and counts are set "
+                  "by the mesh") != NULL);
+    ENSURE(strstr(lce_test_out, "use elements of at most 6.28e-07 m in the "
+                  "film plane or frank_K >= 0.00082 N\n") != NULL);
+    ENSURE(strstr(lce_test_out, "walls: strain 0.01 in ") != NULL);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s/walls "
+             "strain_end=0.01 frank_K=1e-3", scn, lce_test_tmp);
+    ENSURE(lce_test_cli(args, "st") == 0);
+    ENSURE(strstr(lce_test_out, "h/xi = 1.36\n") != NULL);
+    ENSURE(strstr(lce_test_out, "warning") == NULL);
+}
+
 const lce_test_case lce_suite_stripes[] = {
+    {"walls_inplane_size_tiny", walls_inplane_size_tiny},
+    {"walls_run_tiny", walls_run_tiny},
     {"prng_uniform", prng_uniform},
     {"perturb_mesh_tiny", perturb_mesh_tiny},
     {"perturb_run_tiny", perturb_run_tiny},

@@ -87,6 +87,46 @@ int lce_analysis_sense(const double n[3], const double n0[3]);
  * tet near the line).  LCE_ERR_RANGE if the world has no tets. */
 int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d);
 
+/* --- the wall-resolution check (issue 20 item 7; lce run prints it) ---
+ *
+ * A domain wall between stripes of opposite sense is ~xi = sqrt(K / mu)
+ * wide (the nematic penetration length: the Frank energy K |grad n|^2
+ * against the shear energy mu of the rotation's strain).  When the
+ * elements across the film are much larger than xi the wall is one element
+ * wide whatever K is, and the stripe width is the mesh's: issue 20
+ * measured on the 2-layer extruded films (15% strain, fire) that the width
+ * converges where h <~ xi -- at frank_K = 1e-4 N (xi = 13 um) the 13.5 and
+ * 6.75 um meshes (h/xi = 1.0 and 0.5 by this measure) both gave 4 stripes,
+ * 103 um -- and moves by 12-13% between them at 1e-5 N (h/xi = 3.2 and
+ * 1.6) and at 1e-7 N (32 and 16).  The check warns above
+ * LCE_ANALYSIS_WALL_RATIO, between the converged pair's coarser ratio 1.0
+ * and the unconverged pair's finer 1.6. */
+#define LCE_ANALYSIS_WALL_RATIO 1.5
+
+typedef struct lce_walls {
+    double xi;          /* sqrt(frank_K / mu), m (0: no area Frank term) */
+    double h;           /* in-plane element size (lce_analysis_inplane_h), m */
+    double ratio;       /* h / xi (HUGE_VAL when xi = 0) */
+    int resolved;       /* ratio <= LCE_ANALYSIS_WALL_RATIO */
+    int applies;        /* 1 when p has a director and frank_mode = area
+                           with frank_K > 0 (else no wall width to speak
+                           of: the other fields are 0) */
+} lce_walls;
+
+/* The in-plane element size of m, m: the mean length, projected on the
+ * film plane (xy), of the tets' edges within 30 degrees of that plane
+ * (|dz| <= |edge| / 2), each edge counted once per tet that has it.  The
+ * steep edges are left out so that an extruded mesh (vertical edges of
+ * zero projection, diagonals across a layer) measures its in-plane
+ * triangles: the gmsh lc of the in-plane size (film_thin2: 13.5 um).
+ * With no such edge, the mean projected length of all of them; 0 for a
+ * mesh without tets. */
+double lce_analysis_inplane_h(const lce_mesh *m);
+
+/* xi, h and their ratio for the mesh m and parameters p. */
+void lce_analysis_walls(const lce_mesh *m, const lce_params *p,
+                        lce_walls *wl);
+
 /* The values of a row of analysis.csv after step and strain: the fields
  * of lce_analysis above in order, line_s omitted, n_stripes as a double
  * (exact).  The run driver keeps them per row (lce_run_result.ana) and a
