@@ -119,6 +119,182 @@ static double line_dft(const lce_analysis *a)
     return kbest > 0 ? 0.5 * a->line_width / kbest : 0.0;
 }
 
+/* --- the reference-frame lines (issue 20 item 10) --- */
+
+#define N_LINES LCE_ANALYSIS_LINES
+
+typedef struct ref_lines {
+    double X[N_LINES];          /* reference x of each line, m */
+    double Zc;                  /* reference mid-plane, m */
+    double band;                /* tets and nodes within this of a line, m */
+    double ylo[N_LINES], yhi[N_LINES];  /* reference y extent, m */
+    double dlo[N_LINES], dhi[N_LINES];  /* deformed y extent, m */
+    double best[N_LINES][N_LINE];       /* squared distance of the nearest
+                                           centroid so far, m^2 */
+    signed char s[N_LINES][N_LINE];     /* its sense */
+} ref_lines;
+
+/* Lines at X = Xc + (j - 2) L0 / 8 and their extents from the nodes. */
+static void ref_setup(ref_lines *L, const lce_world *w, double Xlo,
+                      double Xhi, double band)
+{
+    const lce_mesh *m = w->mesh;
+    double zlo, zhi;
+    int32_t i;
+    int j, k;
+    extent_d(m->z, m->n_nodes, &zlo, &zhi);
+    L->Zc = 0.5 * (zlo + zhi);
+    L->band = band;
+    for (j = 0; j < N_LINES; j++) {
+        L->X[j] = 0.5 * (Xlo + Xhi) + (j - 2) * (Xhi - Xlo) / 8.0;
+        L->ylo[j] = L->dlo[j] = HUGE_VAL;
+        L->yhi[j] = L->dhi[j] = -HUGE_VAL;
+        for (k = 0; k < N_LINE; k++) {
+            L->best[j][k] = HUGE_VAL;
+            L->s[j][k] = 0;
+        }
+    }
+    for (i = 0; i < m->n_nodes; i++)
+        for (j = 0; j < N_LINES; j++)
+            if (fabs(m->x[i] - L->X[j]) < band) {
+                const double Y = m->y[i], y = (double)w->y[i];
+                if (Y < L->ylo[j]) L->ylo[j] = Y;
+                if (Y > L->yhi[j]) L->yhi[j] = Y;
+                if (y < L->dlo[j]) L->dlo[j] = y;
+                if (y > L->dhi[j]) L->dhi[j] = y;
+            }
+}
+
+/* A tet with reference centroid (X, Y, Z) and sense s: the points of
+ * every line it is nearest to so far. */
+static void ref_tet(ref_lines *L, double X, double Y, double Z, int s)
+{
+    int j, k;
+    for (j = 0; j < N_LINES; j++) {
+        double dxz, dy;
+        if (!(fabs(X - L->X[j]) < L->band) || !(L->yhi[j] > L->ylo[j]))
+            continue;
+        dxz = (X - L->X[j]) * (X - L->X[j]) + (Z - L->Zc) * (Z - L->Zc);
+        dy = (L->yhi[j] - L->ylo[j]) / N_LINE;
+        for (k = 0; k < N_LINE; k++) {
+            const double yk = L->ylo[j] + (k + 0.5) * dy;
+            const double d2 = dxz + (Y - yk) * (Y - yk);
+            if (d2 < L->best[j][k]) {
+                L->best[j][k] = d2;
+                L->s[j][k] = (signed char)s;
+            }
+        }
+    }
+}
+
+/* The stripe width of a line of width W from its spectrum, m: W / k for
+ * the k >= 1 of largest |c_k|, c_k = sum_j s_j sin(pi k (j + 1/2) / N)
+ * (a sine transform, DST-II).  Its basis function k changes sign at
+ * Y = m W / k, m = 1 .. k-1: it is k equal stripes with those at the free
+ * edges whole, so k stripes of one width are the one function k (two
+ * domains: k = 2, three: k = 3, one sense everywhere: k = 1), where the
+ * DFT's whole periods make only even counts (3 stripes read W/2 or W/4
+ * there).  Nothing sensed: 0. */
+static double line_dst_ref(const signed char *s, double W)
+{
+    double sn[4 * N_LINE], best = 0;
+    int j, k, sensed = 0, kbest = 0;
+    for (j = 0; j < N_LINE; j++)
+        sensed += s[j] != 0;
+    if (sensed == 0)
+        return 0.0;
+    /* sin(pi m / (2N)), m = k (2j + 1) mod 4N */
+    for (j = 0; j < 4 * N_LINE; j++)
+        sn[j] = sin(LCE_PI * j / (2.0 * N_LINE));
+    for (k = 1; k < N_LINE; k++) {
+        double c = 0;
+        for (j = 0; j < N_LINE; j++)
+            c += s[j] * sn[(k * (2 * j + 1)) % (4 * N_LINE)];
+        if (c * c > best * (1.0 + 1e-12)) {
+            best = c * c;
+            kbest = k;
+        }
+    }
+    return kbest > 0 ? W / kbest : 0.0;
+}
+
+static void sort_d(double *v, int n)
+{
+    int i, j;
+    for (i = 1; i < n; i++)
+        for (j = i; j > 0 && v[j - 1] > v[j]; j--) {
+            double t = v[j];
+            v[j] = v[j - 1];
+            v[j - 1] = t;
+        }
+}
+
+/* The runs of every line into a's reference-frame fields. */
+static void ref_finish(const ref_lines *L, lce_analysis *a)
+{
+    double cnt[N_LINES], dft[N_LINES];
+    double sum = 0, sum_def = 0, sp = 0, sn = 0, wc = 0, oc = 0, we = 0,
+           oe = 0;
+    long runs = 0, np = 0, nn = 0;
+    int j, n_dft = 0;
+    for (j = 0; j < N_LINES; j++) {
+        const double W = L->yhi[j] - L->ylo[j], dy = W / N_LINE;
+        const double stretch = W > 0 ? (L->dhi[j] - L->dlo[j]) / W : 0.0;
+        int k, cur = 0, count = 0, inner = 0, n = 0;
+        cnt[j] = 0;
+        if (!(W > 0))
+            continue;
+        for (k = 0; k <= N_LINE; k++) {
+            const int s = k < N_LINE ? L->s[j][k] : 2;   /* 2 closes */
+            if (s == 0)
+                continue;
+            if (s != cur && cur != 0) {
+                const double wr = count * dy;
+                n++;
+                sum += wr;
+                sum_def += wr * stretch;
+                if (cur > 0) {
+                    sp += wr;
+                    np++;
+                } else {
+                    sn += wr;
+                    nn++;
+                }
+                /* weighted by its points in the central half / outside */
+                wc += inner * wr;
+                oc += inner;
+                we += (count - inner) * wr;
+                oe += count - inner;
+                count = inner = 0;
+            }
+            cur = s;
+            if (k < N_LINE) {
+                count++;
+                inner += fabs(k + 0.5 - 0.5 * N_LINE) < 0.25 * N_LINE;
+            }
+        }
+        cnt[j] = n;
+        runs += n;
+        if (n > 0)
+            dft[n_dft++] = line_dst_ref(L->s[j], W);
+    }
+    sort_d(cnt, N_LINES);
+    a->lines_min = (int32_t)cnt[0];
+    a->lines_med = (int32_t)cnt[N_LINES / 2];
+    a->lines_max = (int32_t)cnt[N_LINES - 1];
+    a->width_ref = runs > 0 ? sum / (double)runs : 0.0;
+    a->width_def = runs > 0 ? sum_def / (double)runs : 0.0;
+    a->width_pos_ref = np > 0 ? sp / (double)np : 0.0;
+    a->width_neg_ref = nn > 0 ? sn / (double)nn : 0.0;
+    a->width_centre_ref = oc > 0 ? wc / oc : 0.0;
+    a->width_edge_ref = oe > 0 ? we / oe : 0.0;
+    sort_d(dft, n_dft);
+    a->dft_width_ref = n_dft == 0 ? 0.0
+                       : n_dft % 2 ? dft[n_dft / 2]
+                                   : 0.5 * (dft[n_dft / 2 - 1] +
+                                            dft[n_dft / 2]);
+}
+
 int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d)
 {
     const lce_mesh *m = w->mesh;
@@ -127,6 +303,7 @@ int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d)
     double vsum = 0, vrot = 0, valn = 0, vs = 0, vsa = 0, ry = 0, rx = 0;
     double vcl = 0, scl = 0, vcr = 0, scr = 0, vce = 0, sce = 0, rad = 0;
     double h, band, zone, dy, ycl[N_LINE], best[N_LINE];
+    ref_lines L;          /* ~12 kB */
     int32_t i, t;
     int k;
     memset(a, 0, sizeof *a);
@@ -175,6 +352,7 @@ int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d)
         cy0 = 0.5 * (yl + yh);
     }
     zone = w->p.clamp_depth + LCE_ANALYSIS_CLAMP_ZONE;
+    ref_setup(&L, w, Xlo, Xhi, band);
 
     vsum = 0;
     for (t = 0; t < w->n_tets; t++) {
@@ -223,6 +401,8 @@ int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d)
                         rr;
             rad += V * nr * nr;
         }
+        ref_tet(&L, X, Y, 0.25 * (m->z[v[0]] + m->z[v[1]] + m->z[v[2]] +
+                                  m->z[v[3]]), s);
         if (fabs(cx - xc) < band) {
             double dxz = (cx - xc) * (cx - xc) + (cz - zc) * (cz - zc);
             for (k = 0; k < N_LINE; k++) {
@@ -245,6 +425,7 @@ int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d)
     a->radial_order = rad / vsum;
     line_runs(a, dy);
     a->dft_stripe_width = line_dft(a);
+    ref_finish(&L, a);
     return LCE_OK;
 }
 

@@ -12,7 +12,11 @@ static const char analysis_header[] =
     "step,strain,rot_frac,aligned_frac,sense_balance,rot_y,rot_x,"
     "line_x_m,line_width_m,line_sensed,n_stripes,stripe_width_m,"
     "stripe_width_centre_m,stripe_width_edge_m,dft_stripe_width_m,"
-    "sin2_clamp_left,sin2_clamp_right,sin2_centre,radial_order\n";
+    "sin2_clamp_left,sin2_clamp_right,sin2_centre,radial_order,"
+    "lines_stripes_min,lines_stripes_med,lines_stripes_max,"
+    "stripe_width_ref_m,stripe_width_pos_ref_m,stripe_width_neg_ref_m,"
+    "stripe_width_def_m,stripe_width_centre_ref_m,stripe_width_edge_ref_m,"
+    "dft_stripe_width_ref_m\n";
 
 int lce_analysis_csv_open(lce_analysis_csv *c, const char *path,
                           lce_diag *d)
@@ -47,6 +51,16 @@ void lce_analysis_pack(const lce_analysis *a, double v[LCE_ANALYSIS_VALUES])
     v[14] = a->sin2_clamp_right;
     v[15] = a->sin2_centre;
     v[16] = a->radial_order;
+    v[17] = (double)a->lines_min;
+    v[18] = (double)a->lines_med;
+    v[19] = (double)a->lines_max;
+    v[20] = a->width_ref;
+    v[21] = a->width_pos_ref;
+    v[22] = a->width_neg_ref;
+    v[23] = a->width_def;
+    v[24] = a->width_centre_ref;
+    v[25] = a->width_edge_ref;
+    v[26] = a->dft_width_ref;
 }
 
 int lce_analysis_csv_row(lce_analysis_csv *c, int64_t step, double strain,
@@ -54,14 +68,16 @@ int lce_analysis_csv_row(lce_analysis_csv *c, int64_t step, double strain,
 {
     if (c->out.f == NULL)
         return lce_diag_set(d, LCE_ERR_IO, "%s: not open", c->out.path);
-    /* n_stripes (v[8]) is a count of runs along the line: %.0f prints it
-     * as the integer it is */
+    /* n_stripes (v[8]) and the lines' counts (v[17..19]) are counts of
+     * runs: %.0f prints them as the integers they are */
     if (fprintf(c->out.f,
                 "%" PRId64 ",%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
-                "%.0f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                "%.0f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
+                "%.0f,%.0f,%.0f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
                 step, strain, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7],
                 v[8], v[9], v[10], v[11], v[12], v[13], v[14], v[15],
-                v[16]) < 0)
+                v[16], v[17], v[18], v[19], v[20], v[21], v[22], v[23],
+                v[24], v[25], v[26]) < 0)
         return lce_diag_set(d, LCE_ERR_IO, "%s: write failed (step %" PRId64
                             ")", c->out.tmp, step);
     return LCE_OK;

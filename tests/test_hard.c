@@ -236,7 +236,10 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(refused(n, LCE_ERR_FORMAT, "bad magic", h));
     memcpy(ck2, ck, n); put32(ck2 + 8, 1); fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_FORMAT, "checkpoint version 1; this build "
-                   "reads version 2", h));
+                   "reads version 3", h));
+    memcpy(ck2, ck, n); put32(ck2 + 8, 2); fix_crcs(ck2, n);
+    ENSURE(refused(n, LCE_ERR_FORMAT, "checkpoint version 2; this build "
+                   "reads version 3", h));
     memcpy(ck2, ck, n); ck2[17] ^= 1;
     ENSURE(refused(n, LCE_ERR_CORRUPT, "header checksum mismatch", h));
     memcpy(ck2, ck, n); ck2[n / 2] ^= 0x10;   /* inside the node arrays */

@@ -306,7 +306,149 @@ static void walls_run_tiny(void)
     ENSURE(strstr(lce_test_out, "warning") == NULL);
 }
 
+/* --- the stripe measure on hand-built director fields --- */
+
+/* The world on the heap (the test binary's static data is near the 2 GB
+ * limit of the default code model; tests/test_paper.c). */
+static lce_world *st_world;
+
+/* A 1.5 x 0.5 x 0.05 mm film of 6 x 24 x 1 cells (cells 20.8 um across
+ * the width) with the director turned +-30 degrees from y by band:
+ * band(X, Y) gives 0 (unturned), +1 or -1 for a tet's reference
+ * centroid. */
+static int st_film(int (*band)(double X, double Y))
+{
+    lce_params p;
+    lce_diag d;
+    int32_t t;
+    if (st_world == NULL)
+        st_world = (lce_world *)calloc(1, sizeof *st_world);
+    if (st_world == NULL ||
+        lce_test_box(&st_mesh, 6, 24, 1, 1.5e-3, 0.5e-3, 0.05e-3, 0.0) != 0)
+        return -1;
+    lce_params_default(&p);
+    p.load = LCE_LOAD_FILM;
+    p.angle_deg = 90;
+    if (lce_world_init(st_world, &st_mesh, &p, &d) != LCE_OK) {
+        fprintf(stderr, "  %s\n", d.msg);
+        return -1;
+    }
+    for (t = 0; t < st_world->n_tets; t++) {
+        double X = 0, Y = 0;
+        int q, b;
+        for (q = 0; q < 4; q++) {
+            X += 0.25 * st_mesh.x[st_mesh.tet[t][q]];
+            Y += 0.25 * st_mesh.y[st_mesh.tet[t][q]];
+        }
+        b = band(X, Y);
+        st_world->nx[t] = (lce_real)(b * 0.5);
+        st_world->ny[t] = (lce_real)(b != 0 ? 0.8660254037844386 : 1.0);
+        st_world->nz[t] = 0;
+    }
+    return 0;
+}
+
+#define ST_W 0.5e-3
+#define ST_CELL (ST_W / 24)
+static int two_domains(double X, double Y) { (void)X; return Y < ST_W / 2 ? 1 : -1; }
+static int three_bands(double X, double Y)
+{
+    (void)X;
+    return (int)floor(Y / (ST_W / 3)) % 2 ? -1 : 1;
+}
+static int six_bands(double X, double Y)
+{
+    (void)X;
+    return (int)floor(Y / (ST_W / 6)) % 2 ? -1 : 1;
+}
+static int one_sense(double X, double Y) { (void)X; (void)Y; return 1; }
+/* two domains up to X = 0.84 mm (the lines at 0.375, 0.5625, 0.75 mm),
+ * six bands beyond (the lines at 0.9375, 1.125 mm) */
+static int two_then_six(double X, double Y)
+{
+    return X < 0.84e-3 ? two_domains(X, Y) : six_bands(X, Y);
+}
+
+/* Each case: the count on every line, the widths of both senses, the
+ * centre and edge widths (never 0 while a run crosses them), the DFT
+ * width, all in the reference frame; the deformed-frame width follows a
+ * lateral stretch of 0.8.  A run's ends are decided by the nearest tet
+ * centroid, a quarter to three quarters of a cell from the cell's edge:
+ * widths within a cell. */
+static void stripe_lines_two_domains(void)
+{
+    lce_analysis a;
+    lce_diag d;
+    int32_t i;
+    ENSURE(st_film(two_domains) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.lines_min == 2 && a.lines_med == 2 && a.lines_max == 2);
+    ENSURE_NEAR(a.width_ref, ST_W / 2, 1e-12);
+    ENSURE_NEAR(a.width_pos_ref, ST_W / 2, ST_CELL);
+    ENSURE_NEAR(a.width_neg_ref, ST_W / 2, ST_CELL);
+    /* the deformed line's quirk, kept (its meaning does not change): both
+     * runs' middles are W/4 from the centre, so no run is central */
+    ENSURE(a.n_stripes == 2 && a.stripe_width_centre == 0.0);
+    ENSURE_NEAR(a.width_centre_ref, ST_W / 2, ST_CELL);
+    ENSURE_NEAR(a.width_edge_ref, ST_W / 2, ST_CELL);
+    ENSURE_REL(a.dft_width_ref, ST_W / 2, 0.05);
+    ENSURE_NEAR(a.width_def, a.width_ref, 1e-12);   /* undeformed */
+    /* a uniform lateral stretch of 0.8 about y = 0: R = I, the senses
+     * stay, the reference widths too, the deformed ones scale */
+    for (i = 0; i < st_world->n_nodes; i++)
+        st_world->y[i] = (lce_coord)(0.8 * st_mesh.y[i]);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.lines_med == 2);
+    ENSURE_NEAR(a.width_ref, ST_W / 2, 1e-12);
+    ENSURE_REL(a.width_def, 0.8 * ST_W / 2, 1e-9);
+    ENSURE_REL(a.stripe_width, 0.8 * ST_W / 2, 1e-9);
+}
+
+/* n equal bands: n runs on every line, each sense and region W/n within a
+ * cell, the sine-transform width within 5%; 1 if so. */
+static int bands_read(const lce_analysis *a, int n)
+{
+    const double w = ST_W / n;
+    return a->lines_min == n && a->lines_med == n && a->lines_max == n &&
+           fabs(a->width_ref - w) <= ST_CELL / 2 &&
+           fabs(a->width_pos_ref - w) <= ST_CELL &&
+           fabs(a->width_neg_ref - w) <= ST_CELL &&
+           fabs(a->width_centre_ref - w) <= ST_CELL &&
+           fabs(a->width_edge_ref - w) <= ST_CELL &&
+           fabs(a->dft_width_ref - w) <= 0.05 * w;
+}
+
+static void stripe_lines_three_six(void)
+{
+    lce_analysis a;
+    lce_diag d;
+    ENSURE(st_film(three_bands) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(bands_read(&a, 3));
+    /* the sine transform reads W/3, where the whole-period DFT of the
+     * deformed line cannot */
+    ENSURE(fabs(a.dft_stripe_width - ST_W / 3) > 0.2 * ST_W / 3);
+    ENSURE(st_film(six_bands) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(bands_read(&a, 6));
+    /* one sense everywhere: one run of the whole width */
+    ENSURE(st_film(one_sense) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.lines_min == 1 && a.lines_max == 1);
+    ENSURE_NEAR(a.width_ref, ST_W, 1e-12);
+    ENSURE(a.width_neg_ref == 0.0);
+    ENSURE_NEAR(a.dft_width_ref, ST_W, 1e-12);
+    /* the lines see different states: 2, 2, 2, 6, 6 */
+    ENSURE(st_film(two_then_six) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.lines_min == 2 && a.lines_med == 2 && a.lines_max == 6);
+    /* (3 x 2 runs of W/2 + 2 x 6 of W/6) / 18 runs */
+    ENSURE_NEAR(a.width_ref, (3 * ST_W + 2 * ST_W) / 18, ST_CELL / 2);
+}
+
 const lce_test_case lce_suite_stripes[] = {
+    {"stripe_lines_two_domains", stripe_lines_two_domains},
+    {"stripe_lines_three_six", stripe_lines_three_six},
     {"walls_inplane_size_tiny", walls_inplane_size_tiny},
     {"walls_run_tiny", walls_run_tiny},
     {"prng_uniform", prng_uniform},

@@ -30,6 +30,9 @@
 #define LCE_ANALYSIS_ROT 0.1
 #define LCE_ANALYSIS_SENSE_MIN 0.01
 #define LCE_ANALYSIS_SENSE_MAX 0.95
+/* Sampling lines of the reference-frame stripe measure. */
+#define LCE_ANALYSIS_LINES 5
+
 /* "Aligned with the pull": (n_lab . x)^2 > LCE_ANALYSIS_ALIGNED. */
 #define LCE_ANALYSIS_ALIGNED 0.9
 /* Depth of the clamp regions measured beyond clamp_depth, m. */
@@ -72,6 +75,38 @@ typedef struct lce_analysis {
      * direction of the deformed centroid from the disk centre (film: from
      * the body's centre): 1 radial, 0.5 uniform in-plane, 0 azimuthal */
     double radial_order;
+    /* --- issue 20 item 10: the stripes on LCE_ANALYSIS_LINES lines across
+     * the width in the reference frame, at X = Xc + (j - 2) L0/8, j = 0..4
+     * (the central half, clear of the clamps), each through the
+     * mid-plane, LCE_ANALYSIS_LINE points from the lowest to the highest
+     * reference Y of the nodes within two element sizes of the line; a
+     * point takes the sense of the tet whose reference centroid is
+     * nearest.  Runs as on the deformed line above.  These replace the
+     * deformed line's quirks: stripe_width_centre reads 0 for two domains
+     * (both runs' middles are W/4 from the centre), the whole-period DFT
+     * reads W/2 for 3 stripes, and the widths are deformed lengths while
+     * element sizes are reference ones (meshes/scenes/paper/README.md). */
+    int32_t lines_min, lines_med, lines_max; /* fewest, median and most
+                               runs of one sense over the lines */
+    double width_ref;       /* every run's reference width (its points x
+                               the spacing), mean over all lines, m (0: no
+                               run) */
+    double width_pos_ref;   /* the same over the runs of sense +1, m */
+    double width_neg_ref;   /* the same over the runs of sense -1, m */
+    double width_def;       /* width_ref times each line's lateral stretch
+                               (deformed over reference y extent of its
+                               nodes), m: the deformed-frame width */
+    double width_centre_ref;/* mean run width weighted by each run's
+                               overlap with the central half of its line
+                               (|Y - Yc| < W/4), m: 0 only with no run
+                               there */
+    double width_edge_ref;  /* the same over the outer quarters, m */
+    double dft_width_ref;   /* median over the lines of W / k, k >= 1 the
+                               largest sine-transform coefficient of s
+                               (basis k: k equal stripes, whole at the
+                               edges), so 2 domains read W/2 and 3
+                               stripes W/3 (the DFT's whole periods
+                               cannot); one sense everywhere W; m */
     /* the sense along the line: +1, -1, 0 (no sense: sin^2 phi outside
      * (LCE_ANALYSIS_SENSE_MIN, LCE_ANALYSIS_SENSE_MAX)) */
     signed char line_s[LCE_ANALYSIS_LINE];
@@ -128,11 +163,11 @@ void lce_analysis_walls(const lce_mesh *m, const lce_params *p,
                         lce_walls *wl);
 
 /* The values of a row of analysis.csv after step and strain: the fields
- * of lce_analysis above in order, line_s omitted, n_stripes as a double
+ * of lce_analysis above in order, line_s omitted, the counts as doubles
  * (exact).  The run driver keeps them per row (lce_run_result.ana) and a
  * checkpoint stores them, so a restarted run writes the rows before its
  * checkpoint byte for byte as the run it continues did. */
-#define LCE_ANALYSIS_VALUES 17
+#define LCE_ANALYSIS_VALUES 27
 void lce_analysis_pack(const lce_analysis *a, double v[LCE_ANALYSIS_VALUES]);
 
 /* --- DIR/analysis.csv: a header row with units, one row per call ---

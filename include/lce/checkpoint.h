@@ -3,13 +3,14 @@
  * optionally of the run driver) in a binary file, so a run killed part-way
  * can be resumed and finishes bitwise identical to an uninterrupted run.
  *
- * File format (.lcec), version 2; every field little-endian, written and
+ * File format (.lcec), version 3; every field little-endian, written and
  * read byte by byte (never a struct dump):
  *
  *   header, 64 bytes
  *     0  8  magic "LCECKPT" and a NUL
- *     8  4  u32 version (2; version 1 lacked the qs counters and the
- *                                analysis values, and is refused)
+ *     8  4  u32 version (3; version 2 held 17 analysis values a
+ *                                row, version 1 lacked the qs counters and
+ *                                the analysis values: both are refused)
  *    12  4  u32 header_bytes (64)
  *    16  4  u32 n_nodes          20  4  u32 n_tets
  *    24  4  u32 real_bytes       sizeof(lce_real) of the writing build (4 or 8)
@@ -35,7 +36,7 @@
  *     max_stress, strain_sin2phi (f64); next_img, next_vtk (i64); n_rows
  *     rows, each a row of lce_obs (step i64, then 13 f64 in the order of
  *     lce_obs, then relax_sweeps as i64) followed by its analysis.csv
- *     values (LCE_ANALYSIS_VALUES = 17 f64, lce_analysis_pack's order):
+ *     values (LCE_ANALYSIS_VALUES = 27 f64, lce_analysis_pack's order):
  *     what series.csv and analysis.csv held up to the checkpoint
  *   u32 CRC-32 of every byte before it
  *
@@ -53,7 +54,7 @@
 
 #include "lce/scene.h"
 
-#define LCE_CKPT_VERSION 2
+#define LCE_CKPT_VERSION 3
 
 /* Where the run driver is between chunks (saved with the run section). */
 typedef struct lce_ckpt_cursor {
