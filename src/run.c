@@ -19,6 +19,7 @@
 #include "lce/analysis.h"
 #include "lce/quasistatic.h"
 #include "lce/drive.h"
+#include "lce/perturb.h"
 
 #include <float.h>
 #include <math.h>
@@ -1122,7 +1123,9 @@ static int run_setup(const lce_scene *s, int force, double checkpoint_every,
         return mesh_missing(s, d);
     if (rc != LCE_OK)
         return rc;
-    rc = lce_world_init(w, m, &s->p, d);
+    rc = lce_perturb_mesh(m, s->perturb_amp, (uint64_t)s->perturb_seed, d);
+    if (rc == LCE_OK) /* ^ seeded symmetry breaking (perturb.h; 0: off) */
+        rc = lce_world_init(w, m, &s->p, d);
     if (rc != LCE_OK) {   /* the scene's physics on this mesh: name it */
         char why[sizeof d->msg];
         if (d == NULL)

@@ -147,18 +147,7 @@ static int cli(const char *args) { return lce_test_cli(args, "hard"); }
 /* Writes text to lce_test_tmp/name; returns the path (static, two slots). */
 static const char *scratch(const char *name, const char *text)
 {
-    static char path[2][512];
-    static int k;
-    FILE *f;
-    char *p = path[k];
-    k ^= 1;
-    snprintf(p, 512, "%s/%s", lce_test_tmp, name);
-    f = fopen(p, "wb");
-    if (f == NULL)
-        return NULL;
-    fputs(text, f);
-    fclose(f);
-    return p;
+    return lce_test_scratch(name, text);
 }
 
 /* --- checkpoint and restart --- */
@@ -247,7 +236,10 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(refused(n, LCE_ERR_FORMAT, "bad magic", h));
     memcpy(ck2, ck, n); put32(ck2 + 8, 1); fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_FORMAT, "checkpoint version 1; this build "
-                   "reads version 2", h));
+                   "reads version 3", h));
+    memcpy(ck2, ck, n); put32(ck2 + 8, 2); fix_crcs(ck2, n);
+    ENSURE(refused(n, LCE_ERR_FORMAT, "checkpoint version 2; this build "
+                   "reads version 3", h));
     memcpy(ck2, ck, n); ck2[17] ^= 1;
     ENSURE(refused(n, LCE_ERR_CORRUPT, "header checksum mismatch", h));
     memcpy(ck2, ck, n); ck2[n / 2] ^= 0x10;   /* inside the node arrays */

@@ -78,6 +78,10 @@ typedef struct lce_scene {
     double vtk_every;                /* applied-strain interval of the
                                         ParaView frames frame_NNNN.vtu and
                                         frames.pvd (no unit; 0 = none) */
+    double perturb_amp;              /* largest in-plane jitter of a
+                                        reference node, m (0 = off;
+                                        include/lce/perturb.h) */
+    int perturb_seed;                /* seed of the jitter */
     int progress;                    /* LCE_PROGRESS_* */
     unsigned char set_by[LCE_SCENE_MAX_KEYS]; /* LCE_SET_* per key */
     int set_line[LCE_SCENE_MAX_KEYS];  /* scene-file line that set it */

@@ -1,0 +1,457 @@
+/*
+ * test_stripes.c -- issue 20's tooling: the seeded mesh jitter
+ * (src/perturb.c), the wall-resolution check, the stripe measure across
+ * several lines (src/analysis.c) and the stripe-count ladder (`lce
+ * stripes`).
+ */
+#include "test.h"
+#include "test_util.h"
+
+#include "lce/perturb.h"
+#include "lce/analysis.h"
+#include "lce/scene.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static lce_mesh st_mesh, st_mesh2;
+
+/* --- the generator --- */
+
+/* The stream is uniform on [-1, 1) (mean 0, variance 1/3), its successive
+ * numbers uncorrelated, and the streams of two seeds independent; seed s
+ * and s + golden (splitmix64's increment) are not shifted copies. */
+static void prng_uniform(void)
+{
+    const int n = 200000;
+    double s1 = 0, s2 = 0, lag = 0, cross = 0, lo = 1, hi = -1, prev = 0;
+    int k;
+    for (k = 0; k < n; k++) {
+        double u = lce_perturb_uniform(7, (uint64_t)k);
+        double v = lce_perturb_uniform(8, (uint64_t)k);
+        s1 += u;
+        s2 += u * u;
+        lag += u * prev;
+        cross += u * v;
+        prev = u;
+        if (u < lo) lo = u;
+        if (u > hi) hi = u;
+    }
+    ENSURE(lo >= -1.0 && hi < 1.0);
+    ENSURE(lo < -0.9999 && hi > 0.9999);
+    /* 5 standard errors: sqrt(1/3 / n) = 1.3e-3 for the mean; the
+     * variance of u^2 is 4/45, of u v and u prev 1/9 */
+    ENSURE_NEAR(s1 / n, 0.0, 5 * sqrt(1.0 / 3 / n));
+    ENSURE_NEAR(s2 / n, 1.0 / 3, 5 * sqrt(4.0 / 45 / n));
+    ENSURE_NEAR(lag / n, 0.0, 5 * sqrt(1.0 / 9 / n));
+    ENSURE_NEAR(cross / n, 0.0, 5 * sqrt(1.0 / 9 / n));
+    for (k = 0; k < 100; k++)
+        ENSURE(lce_perturb_bits(5, (uint64_t)k + 1) !=
+               lce_perturb_bits(5 + UINT64_C(0x9E3779B97F4A7C15),
+                                (uint64_t)k));
+    /* a pure function of (seed, k) */
+    ENSURE(lce_perturb_bits(3, 12345) == lce_perturb_bits(3, 12345));
+    ENSURE(lce_perturb_bits(3, 12345) != lce_perturb_bits(4, 12345));
+}
+
+/* --- the jitter --- */
+
+/* A 4 x 3 x 1 box of 100 x 75 x 50 um cells (40 nodes, 72 tets: fits the
+ * tiny build), unjittered, so that its faces are exactly plane. */
+#define BOX_NX 4
+#define BOX_NY 3
+#define BOX_L 400e-6
+#define BOX_W 225e-6
+static int st_box(lce_mesh *m)
+{
+    memset(m, 0, sizeof *m);   /* what lies beyond the counts, too */
+    return lce_test_box(m, BOX_NX, BOX_NY, 1, BOX_L, BOX_W, 50e-6, 0.0);
+}
+
+/* perturb_amp = 0 leaves the mesh untouched to the bit; a seed gives the
+ * same mesh twice and another seed another one; every move is in the
+ * plane, within the amplitude, and only the nodes off the lateral faces
+ * (0 < X < L, 0 < Y < W, top and bottom alike) move. */
+static void perturb_mesh_tiny(void)
+{
+    const double amp = 10e-6;   /* a tenth of a cell */
+    lce_diag d;
+    int32_t i;
+    int moved = 0, differ = 0;
+    double mx = 0, my = 0, s2 = 0;
+    ENSURE(st_box(&st_mesh) == 0);
+    ENSURE(st_box(&st_mesh2) == 0);
+    ENSURE(lce_perturb_mesh(&st_mesh, 0.0, 99, &d) == LCE_OK);
+    ENSURE(memcmp(&st_mesh, &st_mesh2, sizeof st_mesh) == 0);
+    ENSURE(lce_perturb_mesh(&st_mesh, amp, 1, &d) == LCE_OK);
+    for (i = 0; i < st_mesh.n_nodes; i++) {
+        const double X = st_mesh2.x[i], Y = st_mesh2.y[i];
+        const double dx = st_mesh.x[i] - X, dy = st_mesh.y[i] - Y;
+        const int inner = X > 1e-9 && X < BOX_L - 1e-9 && Y > 1e-9 &&
+                          Y < BOX_W - 1e-9;
+        ENSURE(st_mesh.z[i] == st_mesh2.z[i]);
+        ENSURE(lce_perturb_pinned(i) == !inner);
+        if (!inner) {
+            ENSURE(dx == 0.0 && dy == 0.0);
+            continue;
+        }
+        ENSURE(fabs(dx) <= amp && fabs(dy) <= amp);
+        ENSURE(dx != 0.0 && dy != 0.0);
+        /* exactly amp times the documented number */
+        ENSURE_NEAR(dx, amp * lce_perturb_uniform(1, 2 * (uint64_t)i),
+                    1e-12 * amp);
+        ENSURE_NEAR(dy, amp * lce_perturb_uniform(1, 2 * (uint64_t)i + 1),
+                    1e-12 * amp);
+        if (fabs(dx) > mx) mx = fabs(dx);
+        if (fabs(dy) > my) my = fabs(dy);
+        s2 += dx * dx + dy * dy;
+        moved++;
+    }
+    /* (BOX_NX - 1)(BOX_NY - 1) columns of 2 nodes */
+    ENSURE(moved == (BOX_NX - 1) * (BOX_NY - 1) * 2);
+    /* the largest of 12 uniform moves on each axis is near amp (measured
+     * 0.90 and 0.97 amp), their RMS near amp / sqrt 3 (0.577 amp; 0.60
+     * measured) */
+    ENSURE(mx > 0.7 * amp && my > 0.7 * amp);
+    ENSURE_REL(sqrt(s2 / (2 * moved)), amp / sqrt(3.0), 0.35);
+    /* the same seed again: the same mesh to the bit; another: another */
+    ENSURE(st_box(&st_mesh2) == 0);
+    ENSURE(lce_perturb_mesh(&st_mesh2, amp, 1, &d) == LCE_OK);
+    ENSURE(memcmp(&st_mesh, &st_mesh2, sizeof st_mesh) == 0);
+    ENSURE(st_box(&st_mesh2) == 0);
+    ENSURE(lce_perturb_mesh(&st_mesh2, amp, 2, &d) == LCE_OK);
+    for (i = 0; i < st_mesh.n_nodes; i++)
+        differ += st_mesh.x[i] != st_mesh2.x[i];
+    ENSURE(differ == moved);
+    ENSURE(lce_mesh_validate(&st_mesh2, "jittered", &d) == LCE_OK);
+    /* refusals: a move of 60% of a cell flattens a tet; a negative or
+     * non-finite amplitude */
+    ENSURE(st_box(&st_mesh2) == 0);
+    ENSURE(lce_perturb_mesh(&st_mesh2, 60e-6, 1, &d) == LCE_ERR_GEOMETRY);
+    ENSURE(strncmp(d.msg, "perturb_amp 6e-05 m takes tet ", 30) == 0);
+    ENSURE(strstr(d.msg, "(to half or less): use a smaller amplitude") !=
+           NULL);
+    ENSURE(lce_perturb_mesh(&st_mesh2, -1e-6, 1, &d) == LCE_ERR_RANGE);
+    ENSURE(strcmp(d.msg, "perturb_amp -1e-06 m must be a finite length "
+                  ">= 0") == 0);
+    ENSURE(lce_perturb_mesh(&st_mesh2, HUGE_VAL, 1, &d) == LCE_ERR_RANGE);
+}
+
+/* Writes st_mesh as TAG.lcem with a scene TAG.scene pulling it
+ * quasi-statically to 3% (a few increments); returns the scene path. */
+static const char *st_scene(const char *tag, const char *extra)
+{
+    char path[600], text[1024], name[64];
+    lce_diag d;
+    snprintf(path, sizeof path, "%s/%s.lcem", lce_test_tmp, tag);
+    if (lce_mesh_write(&st_mesh, path, &d) != LCE_OK) {
+        fprintf(stderr, "  %s\n", d.msg);
+        return NULL;
+    }
+    snprintf(text, sizeof text, "mesh = %s.lcem\nload = film\n"
+             "solver = fire\nvol_mode = j\nstrain_end = 0.03\n"
+             "sample_every = 0.01\nqs_strain_step = 0.01\n"
+             "images_at = none\nvtk_at = none\n%s", tag, extra);
+    snprintf(name, sizeof name, "%s.scene", tag);
+    return lce_test_scratch(name, text);
+}
+
+/* Runs scene into lce_test_tmp/DIR with extra keys and reads its
+ * series.csv and analysis.csv into b (one after the other). */
+static int st_run(const char *scene, const char *dir, const char *extra,
+                  char *b, size_t cap)
+{
+    char args[1600], path[800];
+    long n;
+    int rc;
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s/%s %s",
+             scene, lce_test_tmp, dir, extra);
+    rc = lce_test_cli(args, "st");
+    if (rc != 0) {
+        fprintf(stderr, "  exit %d: %s", rc, lce_test_err);
+        return -1;
+    }
+    snprintf(path, sizeof path, "%s/%s/series.csv", lce_test_tmp, dir);
+    n = lce_test_read(path, b, cap / 2);
+    snprintf(path, sizeof path, "%s/%s/analysis.csv", lce_test_tmp, dir);
+    return n < 0 || lce_test_read(path, b + n, cap - (size_t)n) < 0 ? -1 : 0;
+}
+
+/* Through lce run: perturb_amp = 0 (with any seed) writes byte for byte
+ * the files of a run without the keys; a seed gives the same files twice,
+ * another seed others; a refused amplitude is one line, exit 2, naming
+ * the mesh. */
+static void perturb_run_tiny(void)
+{
+    static char a[2][16384], b[16384];
+    const char *scn;
+    ENSURE(st_box(&st_mesh) == 0);
+    scn = st_scene("pert", "");
+    ENSURE(scn != NULL);
+    ENSURE(st_run(scn, "pert0", "", a[0], sizeof a[0]) == 0);
+    ENSURE(st_run(scn, "pert0b", "perturb_amp=0 perturb_seed=12", b,
+                  sizeof b) == 0);
+    ENSURE(strcmp(a[0], b) == 0);
+    ENSURE(st_run(scn, "pert1", "perturb_amp=5e-6 perturb_seed=1", a[1],
+                  sizeof a[1]) == 0);
+    ENSURE(strcmp(a[0], a[1]) != 0);
+    ENSURE(st_run(scn, "pert1b", "perturb_amp=5e-6 perturb_seed=1", b,
+                  sizeof b) == 0);
+    ENSURE(strcmp(a[1], b) == 0);
+    ENSURE(st_run(scn, "pert2", "perturb_amp=5e-6 perturb_seed=2", b,
+                  sizeof b) == 0);
+    ENSURE(strcmp(a[1], b) != 0);
+    {
+        char args[1024];
+        snprintf(args, sizeof args, "run %s --quiet --force --out "
+                 "%s/pert3 perturb_amp=1e-4", scn, lce_test_tmp);
+        ENSURE(lce_test_cli(args, "st") == 2);
+        ENSURE(strstr(lce_test_err, "pert.lcem: perturb_amp 0.0001 m "
+                      "takes tet ") != NULL);
+        ENSURE(strchr(lce_test_err, '\n') ==
+               lce_test_err + strlen(lce_test_err) - 1);
+        snprintf(args, sizeof args, "run %s --quiet --force --out "
+                 "%s/pert3 perturb_amp=-1", scn, lce_test_tmp);
+        ENSURE(lce_test_cli(args, "st") == 2);
+        ENSURE(strstr(lce_test_err, "perturb_amp") != NULL);
+        snprintf(args, sizeof args, "run %s --quiet --force --out "
+                 "%s/pert3 perturb_seed=1.5", scn, lce_test_tmp);
+        ENSURE(lce_test_cli(args, "st") == 2);
+        ENSURE(strstr(lce_test_err, "perturb_seed") != NULL);
+        /* refused before the output directory is made */
+        ENSURE(!lce_test_exists(lce_test_tmp, "pert3"));
+        /* lce bench writes no run: the keys would be ignored there */
+        snprintf(args, sizeof args, "bench %s/pert.lcem perturb_amp=1e-6",
+                 lce_test_tmp);
+        ENSURE(lce_test_cli(args, "st") == 2);
+        ENSURE(strstr(lce_test_err, "key not used by lce bench") != NULL);
+    }
+}
+
+/* --- the wall-resolution check --- */
+
+/* The in-plane size of Kuhn-split boxes, against a count by hand: each of
+ * a cell's 6 tets is a path 0 -> a -> b -> 7 through the cube adding one
+ * axis at a time, so its edges are the three axis steps, two two-axis
+ * diagonals (the first two steps, the last two) and the body diagonal.
+ * Cubic cells of side c: the flat edges (within 30 degrees of xy) are the
+ * x and y steps (12 per cell, length c) and the x+y diagonals (4: the two
+ * paths with z first, the two with z last; projected c sqrt 2), so h =
+ * c (12 + 4 sqrt 2) / 16.  Cells c x c x c/2: every edge but the z step
+ * is flat, the x+z, y+z diagonals (8) projecting to c, the x+y (4) and
+ * the body diagonals (6) to c sqrt 2: h = c (20 + 10 sqrt 2) / 30. */
+static void walls_inplane_size_tiny(void)
+{
+    const double c = 50e-6, r2 = sqrt(2.0);
+    lce_params p;
+    lce_walls wl;
+    ENSURE(lce_test_box(&st_mesh, 3, 3, 2, 3 * c, 3 * c, 2 * c, 0.0) == 0);
+    ENSURE_REL(lce_analysis_inplane_h(&st_mesh), c * (12 + 4 * r2) / 16,
+               1e-12);
+    ENSURE(lce_test_box(&st_mesh, 3, 3, 2, 3 * c, 3 * c, c, 0.0) == 0);
+    ENSURE_REL(lce_analysis_inplane_h(&st_mesh), c * (20 + 10 * r2) / 30,
+               1e-12);
+    /* xi = sqrt(K / mu): K = 2.85e-4 N, mu = 5.7e5 Pa give 22.36 um;
+     * h = 56.9 um: h/xi = 2.55, unresolved */
+    lce_params_default(&p);
+    p.frank_K = 2.85e-4;
+    lce_analysis_walls(&st_mesh, &p, &wl);
+    ENSURE(wl.applies);
+    ENSURE_REL(wl.xi, sqrt(5e-10), 1e-12);
+    ENSURE_REL(wl.h, c * (20 + 10 * r2) / 30, 1e-12);
+    ENSURE_REL(wl.ratio, wl.h / wl.xi, 1e-12);
+    ENSURE(!wl.resolved);
+    /* K = mu (h / 1.5)^2 puts it just on the threshold */
+    p.frank_K = p.mu * (wl.h / 1.5) * (wl.h / 1.5) * (1 + 1e-9);
+    lce_analysis_walls(&st_mesh, &p, &wl);
+    ENSURE(wl.resolved && wl.ratio <= 1.5 && wl.ratio > 1.4999);
+    /* no mesh-independent wall width: nothing to say */
+    p.frank_mode = LCE_FRANK_PAIR;
+    lce_analysis_walls(&st_mesh, &p, &wl);
+    ENSURE(!wl.applies && wl.xi == 0 && wl.h == 0);
+    p.frank_mode = LCE_FRANK_AREA;
+    p.nematic = 0;
+    lce_analysis_walls(&st_mesh, &p, &wl);
+    ENSURE(!wl.applies);
+}
+
+/* lce run prints xi and h before the run, and the warning with the
+ * numbers when h > 1.5 xi; not with a large frank_K. */
+static void walls_run_tiny(void)
+{
+    char args[1024];
+    const char *scn;
+    ENSURE(lce_test_box(&st_mesh, 3, 3, 2, 150e-6, 150e-6, 50e-6, 0.0) ==
+           0);
+    scn = st_scene("walls", "");
+    ENSURE(scn != NULL);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s/walls "
+             "strain_end=0.01", scn, lce_test_tmp);
+    ENSURE(lce_test_cli(args, "st") == 0);
+    /* K = 1e-7 N: xi = 0.419 um; h = 56.9 um: 136; the K for 1.5:
+     * mu (h / 1.5)^2 = 8.2e-4 N */
+    ENSURE(strstr(lce_test_out, "walls: walls: xi = sqrt(frank_K/mu) = "
+                  "4.19e-07 m, in-plane element size h = 5.69e-05 m (mean "
+                  "in-plane edge), h/xi = 136\n") != NULL);
+    ENSURE(strstr(lce_test_out, "walls: warning: domain walls unresolved: "
+                  "h/xi = 136 > 1.5, so stripe widths and counts are set "
+                  "by the mesh") != NULL);
+    ENSURE(strstr(lce_test_out, "use elements of at most 6.28e-07 m in the "
+                  "film plane or frank_K >= 0.00082 N\n") != NULL);
+    ENSURE(strstr(lce_test_out, "walls: strain 0.01 in ") != NULL);
+    snprintf(args, sizeof args, "run %s --quiet --force --out %s/walls "
+             "strain_end=0.01 frank_K=1e-3", scn, lce_test_tmp);
+    ENSURE(lce_test_cli(args, "st") == 0);
+    ENSURE(strstr(lce_test_out, "h/xi = 1.36\n") != NULL);
+    ENSURE(strstr(lce_test_out, "warning") == NULL);
+}
+
+/* --- the stripe measure on hand-built director fields --- */
+
+/* The world on the heap (the test binary's static data is near the 2 GB
+ * limit of the default code model; tests/test_paper.c). */
+static lce_world *st_world;
+
+/* A 1.5 x 0.5 x 0.05 mm film of 6 x 24 x 1 cells (cells 20.8 um across
+ * the width) with the director turned +-30 degrees from y by band:
+ * band(X, Y) gives 0 (unturned), +1 or -1 for a tet's reference
+ * centroid. */
+static int st_film(int (*band)(double X, double Y))
+{
+    lce_params p;
+    lce_diag d;
+    int32_t t;
+    if (st_world == NULL)
+        st_world = (lce_world *)calloc(1, sizeof *st_world);
+    if (st_world == NULL ||
+        lce_test_box(&st_mesh, 6, 24, 1, 1.5e-3, 0.5e-3, 0.05e-3, 0.0) != 0)
+        return -1;
+    lce_params_default(&p);
+    p.load = LCE_LOAD_FILM;
+    p.angle_deg = 90;
+    if (lce_world_init(st_world, &st_mesh, &p, &d) != LCE_OK) {
+        fprintf(stderr, "  %s\n", d.msg);
+        return -1;
+    }
+    for (t = 0; t < st_world->n_tets; t++) {
+        double X = 0, Y = 0;
+        int q, b;
+        for (q = 0; q < 4; q++) {
+            X += 0.25 * st_mesh.x[st_mesh.tet[t][q]];
+            Y += 0.25 * st_mesh.y[st_mesh.tet[t][q]];
+        }
+        b = band(X, Y);
+        st_world->nx[t] = (lce_real)(b * 0.5);
+        st_world->ny[t] = (lce_real)(b != 0 ? 0.8660254037844386 : 1.0);
+        st_world->nz[t] = 0;
+    }
+    return 0;
+}
+
+#define ST_W 0.5e-3
+#define ST_CELL (ST_W / 24)
+static int two_domains(double X, double Y) { (void)X; return Y < ST_W / 2 ? 1 : -1; }
+static int three_bands(double X, double Y)
+{
+    (void)X;
+    return (int)floor(Y / (ST_W / 3)) % 2 ? -1 : 1;
+}
+static int six_bands(double X, double Y)
+{
+    (void)X;
+    return (int)floor(Y / (ST_W / 6)) % 2 ? -1 : 1;
+}
+static int one_sense(double X, double Y) { (void)X; (void)Y; return 1; }
+/* two domains up to X = 0.84 mm (the lines at 0.375, 0.5625, 0.75 mm),
+ * six bands beyond (the lines at 0.9375, 1.125 mm) */
+static int two_then_six(double X, double Y)
+{
+    return X < 0.84e-3 ? two_domains(X, Y) : six_bands(X, Y);
+}
+
+/* Each case: the count on every line, the widths of both senses, the
+ * centre and edge widths (never 0 while a run crosses them), the DFT
+ * width, all in the reference frame; the deformed-frame width follows a
+ * lateral stretch of 0.8.  A run's ends are decided by the nearest tet
+ * centroid, a quarter to three quarters of a cell from the cell's edge:
+ * widths within a cell. */
+static void stripe_lines_two_domains(void)
+{
+    lce_analysis a;
+    lce_diag d;
+    int32_t i;
+    ENSURE(st_film(two_domains) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.lines_min == 2 && a.lines_med == 2 && a.lines_max == 2);
+    ENSURE_NEAR(a.width_ref, ST_W / 2, 1e-12);
+    ENSURE_NEAR(a.width_pos_ref, ST_W / 2, ST_CELL);
+    ENSURE_NEAR(a.width_neg_ref, ST_W / 2, ST_CELL);
+    /* the deformed line's quirk, kept (its meaning does not change): both
+     * runs' middles are W/4 from the centre, so no run is central */
+    ENSURE(a.n_stripes == 2 && a.stripe_width_centre == 0.0);
+    ENSURE_NEAR(a.width_centre_ref, ST_W / 2, ST_CELL);
+    ENSURE_NEAR(a.width_edge_ref, ST_W / 2, ST_CELL);
+    ENSURE_REL(a.dft_width_ref, ST_W / 2, 0.05);
+    ENSURE_NEAR(a.width_def, a.width_ref, 1e-12);   /* undeformed */
+    /* a uniform lateral stretch of 0.8 about y = 0: R = I, the senses
+     * stay, the reference widths too, the deformed ones scale */
+    for (i = 0; i < st_world->n_nodes; i++)
+        st_world->y[i] = (lce_coord)(0.8 * st_mesh.y[i]);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.lines_med == 2);
+    ENSURE_NEAR(a.width_ref, ST_W / 2, 1e-12);
+    ENSURE_REL(a.width_def, 0.8 * ST_W / 2, 1e-9);
+    ENSURE_REL(a.stripe_width, 0.8 * ST_W / 2, 1e-9);
+}
+
+/* n equal bands: n runs on every line, each sense and region W/n within a
+ * cell, the sine-transform width within 5%; 1 if so. */
+static int bands_read(const lce_analysis *a, int n)
+{
+    const double w = ST_W / n;
+    return a->lines_min == n && a->lines_med == n && a->lines_max == n &&
+           fabs(a->width_ref - w) <= ST_CELL / 2 &&
+           fabs(a->width_pos_ref - w) <= ST_CELL &&
+           fabs(a->width_neg_ref - w) <= ST_CELL &&
+           fabs(a->width_centre_ref - w) <= ST_CELL &&
+           fabs(a->width_edge_ref - w) <= ST_CELL &&
+           fabs(a->dft_width_ref - w) <= 0.05 * w;
+}
+
+static void stripe_lines_three_six(void)
+{
+    lce_analysis a;
+    lce_diag d;
+    ENSURE(st_film(three_bands) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(bands_read(&a, 3));
+    /* the sine transform reads W/3, where the whole-period DFT of the
+     * deformed line cannot */
+    ENSURE(fabs(a.dft_stripe_width - ST_W / 3) > 0.2 * ST_W / 3);
+    ENSURE(st_film(six_bands) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(bands_read(&a, 6));
+    /* one sense everywhere: one run of the whole width */
+    ENSURE(st_film(one_sense) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.lines_min == 1 && a.lines_max == 1);
+    ENSURE_NEAR(a.width_ref, ST_W, 1e-12);
+    ENSURE(a.width_neg_ref == 0.0);
+    ENSURE_NEAR(a.dft_width_ref, ST_W, 1e-12);
+    /* the lines see different states: 2, 2, 2, 6, 6 */
+    ENSURE(st_film(two_then_six) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.lines_min == 2 && a.lines_med == 2 && a.lines_max == 6);
+    /* (3 x 2 runs of W/2 + 2 x 6 of W/6) / 18 runs */
+    ENSURE_NEAR(a.width_ref, (3 * ST_W + 2 * ST_W) / 18, ST_CELL / 2);
+}
+
+const lce_test_case lce_suite_stripes[] = {
+    {"stripe_lines_two_domains", stripe_lines_two_domains},
+    {"stripe_lines_three_six", stripe_lines_three_six},
+    {"walls_inplane_size_tiny", walls_inplane_size_tiny},
+    {"walls_run_tiny", walls_run_tiny},
+    {"prng_uniform", prng_uniform},
+    {"perturb_mesh_tiny", perturb_mesh_tiny},
+    {"perturb_run_tiny", perturb_run_tiny},
+    {NULL, NULL}};
