@@ -128,14 +128,7 @@ static int film_setup(lce_mesh *m, lce_params *p, double jitter)
 
 static int read_text(const char *path, char *buf, size_t cap)
 {
-    FILE *f = fopen(path, "rb");
-    size_t n;
-    if (f == NULL)
-        return -1;
-    n = fread(buf, 1, cap - 1, f);
-    fclose(f);
-    buf[n] = '\0';
-    return (int)n;
+    return (int)lce_test_read(path, buf, cap);
 }
 
 
