@@ -47,8 +47,15 @@ endif
 # x86-64's default code model reaches 2 GB of static data; the test
 # runner's four worlds and solver = lbfgs's work arrays (lbfgs.h) are more,
 # and the medium model places arrays that large beyond it.
+# MCMODEL= turns it off (make asan does: gcc 12's AddressSanitizer and the
+# medium model put a 64 KiB buffer and a world into sections of different
+# types, "section type conflict"; the asan build halves the capacities to
+# stay under 2 GB instead).
+MCMODEL ?= medium
+ifneq ($(MCMODEL),)
 ifneq ($(filter __x86_64__,$(shell $(CC) -dM -E -x c /dev/null 2>/dev/null)),)
-OPT    += -mcmodel=medium
+OPT    += -mcmodel=$(MCMODEL)
+endif
 endif
 DEFS    =
 ifeq ($(OMP),1)
@@ -232,7 +239,8 @@ ASAN_FLAGS  = -fsanitize=address,undefined -fno-sanitize-recover=undefined \
               -fno-omit-frame-pointer -g
 ASAN_FILTER ?=
 asan:
-	$(MAKE) --no-print-directory BUILD=$(BUILD)/asan \
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/asan MCMODEL= \
+	    MAX_NODES=131072 MAX_TETS=524288 \
 	    EXTRA_CFLAGS='$(ASAN_FLAGS)' $(BUILD)/asan/lce_test
 	@mkdir -p $(BUILD)/asan/test_tmp
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
