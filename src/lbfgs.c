@@ -109,34 +109,6 @@ static double gradient_load(const lce_world *w, double *g)
     return r;
 }
 
-/* The neighbour energy sum over faces (each once) of
- * w_pq (9 S^2 / 2) (1 - (n_p . n_q)^2) (src/README.md section 5), J: the
- * pass's energy leaves it out.  (The same sum as sim.c's frank_energy.) */
-static double frank_energy(const lce_world *w)
-{
-    const double c = 4.5 * w->p.S * w->p.S;
-    double e = 0.0;
-    int32_t t;
-    if (!w->p.nematic || w->p.frank_mode == LCE_FRANK_OFF)
-        return 0.0;
-    for (t = 0; t < w->n_tets; t++) {
-        const double ax = w->nx[t], ay = w->ny[t], az = w->nz[t];
-        const double na = ax * ax + ay * ay + az * az;
-        int k;
-        for (k = 0; k < 4; k++) {
-            const int32_t q = w->mesh->adj[t][k];
-            if (q > t) {
-                const double bx = w->nx[q], by = w->ny[q], bz = w->nz[q];
-                const double d = ax * bx + ay * by + az * bz;
-                /* the directors normalised: (n_p . n_q)^2 / |n_p|^2 |n_q|^2 */
-                e += (double)w->fw[t][k] * c *
-                     (1.0 - d * d / (na * (bx * bx + by * by + bz * bz)));
-            }
-        }
-    }
-    return e;
-}
-
 /* The gradients of a tet's four shape functions (rows of Dm^-1 for
  * N_1..3, N_0 = minus their sum), 1/m. */
 static void shape_gradients(const lce_world *w, int32_t t, double gr[4][3])
@@ -495,7 +467,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
     const int32_t n = 3 * w->n_nodes;
     const double ftol = lce_qs_force_tol(w);
     const double cap = LB_STEP_CAP * lce_qs_node_spacing(w);
-    double e0 = e_pot + frank_energy(w), res, gamma = 1.0;
+    double e0 = e_pot + lce_world_frank_energy(w), res, gamma = 1.0;
     int32_t it = 0, bad = -1, k;
     int np = 0, head = 0;
 
@@ -535,7 +507,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
                 a *= 0.25;
                 continue;
             }
-            e = e_pot + frank_energy(w);
+            e = e_pot + lce_world_frank_energy(w);
             rt = gradient_load(w, b->g);
             sa = dot(b->g, b->d, n);
             if ((rt < ftol && *dn < w->p.relax_tol) ||
@@ -564,7 +536,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
                 break;
             np = 0;
             gamma = 1.0;
-            e0 = e_pot + frank_energy(w);
+            e0 = e_pot + lce_world_frank_energy(w);
             res = gradient_load(w, b->g0);
             positions_save(w, b);
             info->converged = 0;

@@ -353,6 +353,8 @@ static double frank_energy(const lce_world *w)
     return e;
 }
 
+double lce_world_frank_energy(const lce_world *w) { return frank_energy(w); }
+
 /* ---------------------------------------------------------------------- */
 /* Set-up                                                                  */
 

@@ -229,6 +229,12 @@ double lce_world_drive_time_inverse(const lce_world *w, double s);
 /* Restores the last good state (lce_world_snapshot) and its forces. */
 void lce_world_restore(lce_world *w);
 
+/* The neighbour ("Frank-like") energy of the current director field, J:
+ * the sum over interior faces, each once, of w_pq (9 S^2 / 2)
+ * (1 - (n_p . n_q)^2) with the directors normalised (src/README.md
+ * section 5); the element pass's energy leaves it out. */
+double lce_world_frank_energy(const lce_world *w);
+
 /* Potential energy (elastic + nematic + Frank) of the current state, J.
  * With element = anp it recomputes w->anp_theta for the current positions
  * (hence not const). */
