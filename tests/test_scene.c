@@ -878,18 +878,11 @@ static int driven_line(const char *scene, const char *extra,
  * to 0.2%; returns the scene's path, NULL on failure. */
 static const char *grip_scene(const char *tag, const char *load)
 {
-    char path[600], text[512], name[64];
-    lce_diag d;
-    snprintf(path, sizeof path, "%s/%s.lcem", lce_test_tmp, tag);
-    if (lce_mesh_write(&e2e_mesh, path, &d) != LCE_OK) {
-        fprintf(stderr, "  %s\n", d.msg);
-        return NULL;
-    }
-    snprintf(text, sizeof text, "mesh = %s.lcem\nload = %s\nspeed = 1\n"
+    char keys[512];
+    snprintf(keys, sizeof keys, "load = %s\nspeed = 1\n"
              "strain_end = 0.002\nsample_every = 0.002\nimages_at = none\n"
-             "vtk_at = none\n", tag, load);
-    snprintf(name, sizeof name, "%s.scene", tag);
-    return scratch(name, text);
+             "vtk_at = none\n", load);
+    return lce_test_mesh_scene(&e2e_mesh, tag, keys);
 }
 
 static void run_partial_grip_tiny(void)

@@ -141,19 +141,12 @@ static void perturb_mesh_tiny(void)
  * quasi-statically to 3% (a few increments); returns the scene path. */
 static const char *st_scene(const char *tag, const char *extra)
 {
-    char path[600], text[1024], name[64];
-    lce_diag d;
-    snprintf(path, sizeof path, "%s/%s.lcem", lce_test_tmp, tag);
-    if (lce_mesh_write(&st_mesh, path, &d) != LCE_OK) {
-        fprintf(stderr, "  %s\n", d.msg);
-        return NULL;
-    }
-    snprintf(text, sizeof text, "mesh = %s.lcem\nload = film\n"
+    char keys[1024];
+    snprintf(keys, sizeof keys, "load = film\n"
              "solver = fire\nvol_mode = j\nstrain_end = 0.03\n"
              "sample_every = 0.01\nqs_strain_step = 0.01\n"
-             "images_at = none\nvtk_at = none\n%s", tag, extra);
-    snprintf(name, sizeof name, "%s.scene", tag);
-    return lce_test_scratch(name, text);
+             "images_at = none\nvtk_at = none\n%s", extra);
+    return lce_test_mesh_scene(&st_mesh, tag, keys);
 }
 
 /* Runs scene into lce_test_tmp/DIR with extra keys and reads its

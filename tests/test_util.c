@@ -62,6 +62,21 @@ const char *lce_test_scratch(const char *name, const char *text)
     return fclose(f) == 0 ? p : NULL;
 }
 
+const char *lce_test_mesh_scene(const lce_mesh *m, const char *tag,
+                                const char *keys)
+{
+    char path[600], text[1024], name[64];
+    lce_diag d;
+    snprintf(path, sizeof path, "%s/%s.lcem", lce_test_tmp, tag);
+    if (lce_mesh_write(m, path, &d) != LCE_OK) {
+        fprintf(stderr, "  %s\n", d.msg);
+        return NULL;
+    }
+    snprintf(text, sizeof text, "mesh = %s.lcem\n%s", tag, keys);
+    snprintf(name, sizeof name, "%s.scene", tag);
+    return lce_test_scratch(name, text);
+}
+
 long lce_test_read(const char *path, char *b, size_t cap)
 {
     FILE *f = fopen(path, "rb");

@@ -38,6 +38,13 @@ double lce_test_rand(unsigned *state);
  * alternate slots), NULL if it cannot be written. */
 const char *lce_test_scratch(const char *name, const char *text);
 
+/* Writes mesh m as lce_test_tmp/TAG.lcem and a scene TAG.scene beside it
+ * whose text is "mesh = TAG.lcem" and then keys (key = value lines);
+ * returns the scene's path (lce_test_scratch), NULL on failure (the
+ * mesh writer's message on stderr). */
+const char *lce_test_mesh_scene(const lce_mesh *m, const char *tag,
+                                const char *keys);
+
 /* Reads the file at path into b (cap bytes, NUL-terminated, the rest cut);
  * its length, or -1 if it cannot be opened. */
 long lce_test_read(const char *path, char *b, size_t cap);
