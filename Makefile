@@ -266,18 +266,28 @@ demo: all
 # ---- reproduce the paper's experiments: make -j2 paper (issue 5) ----
 # Each run is one target, so -j2 runs two side by side (nice'd); then
 # `lce report` writes $(PAPER_OUT)/report.md with the paper's numbers beside
-# ours.  FIDELITY=default (meshes/scenes/paper/: film_coarse at 200 x the
-# paper's speed, one check on film_medium; ~10 min of processor time, see
-# meshes/scenes/paper/README.md), FIDELITY=medium (the same scenes on
-# film_medium, the check on film_paper; estimated ~45 min of processor
-# time, not measured)
-# or FIDELITY=full (meshes/scenes/*.scene: the paper's ~78k-tet mesh at
-# 1 and 5 mm/s: days).  A run whose summary.txt exists is not redone
-# (make paper-clean).  A run that stops unstable (the SVK collapse, exit 1)
-# is a result, not a build failure: its summary says status: unstable.
+# ours.  FIDELITY=paper, the default (issue 23): the paper's own mesh
+# film_paper (77 835 tets) for every film run: the rate-independent
+# experiments (90/80/70/60 degrees, both volume terms) quasi-statically
+# (PAPER_QS), the rate experiment (paper Fig. 5) dynamically at 5, 1 and
+# 0.2 m/s (5:1 steps, 1000-5000 x the paper's speeds) whose limit is the
+# quasi-static film90_j, a mesh check (film_coarse, film_medium) and the
+# locking-free element (element=anp) beside it; the disks and the
+# sensitivity runs as at FIDELITY=quick (meshes/scenes/paper/README.md
+# gives the measured wall time).  FIDELITY=quick (meshes/scenes/paper/:
+# film_coarse at 200 x the paper's speed, one check on film_medium; ~10
+# min of processor time), FIDELITY=medium (the quick scenes on
+# film_medium, the check on film_paper; not measured) or FIDELITY=full
+# (meshes/scenes/*.scene at the paper's 1 and 5 mm/s, dynamically: days).
+# A run whose summary.txt exists is not redone (make paper-clean).  A run
+# that stops unstable (the SVK collapse, exit 1) is a result, not a build
+# failure: its summary says status: unstable.
 PAPER_OUT ?= report
-FIDELITY  ?= default
+FIDELITY  ?= paper
 PAPER_MESH =
+PAPER_MAIN = film90_fine film90_j disk_j film90_fast_j film60 film70 \
+             film80 film90 film90_half film90_fast disk \
+             disk_grip4 disk_grip8 disk_grip16
 ifeq ($(FIDELITY),full)
 PAPER_DIR  = meshes/scenes
 PAPER_HALF = speed=5e-4
@@ -287,18 +297,49 @@ PAPER_DIR  = meshes/scenes/paper
 PAPER_MESH = mesh=meshes/film_medium.lcem
 PAPER_HALF = speed=0.1 strain_end=0.25
 PAPER_FINE = mesh=meshes/film_paper.lcem strain_end=0.2
-else
+else ifeq ($(FIDELITY),quick)
 PAPER_DIR  = meshes/scenes/paper
 PAPER_HALF = speed=0.1 strain_end=0.25
 PAPER_FINE = mesh=meshes/film_medium.lcem strain_end=0.2
-endif
-PAPER_MAIN = film90_fine film90_j disk_j film90_fast_j film60 film70 \
-             film80 film90 film90_half film90_fast disk \
+else ifeq ($(FIDELITY),paper)
+PAPER_DIR  = meshes/scenes
+# the longest runs first, so that -j2 does not end on one of them alone
+PAPER_MAIN = film90_v02 film90_j film90 film80_j film80 film70_j film70 \
+             film60_j film60 film90_v1 film90_v5 film90_anp \
+             film90_medium film90_coarse disk_j disk \
              disk_grip4 disk_grip8 disk_grip16
+PAPER_QS   = solver=fire qs_strain_step=0.005
+PAPER_RATE = vol_mode=j strain_end=0.25 images_at=0.085,0.1,0.15 vtk_at=none
+PAPER_OVR_film90   = $(PAPER_QS)
+PAPER_OVR_film80   = $(PAPER_QS)
+PAPER_OVR_film70   = $(PAPER_QS)
+PAPER_OVR_film60   = $(PAPER_QS)
+PAPER_OVR_film90_j = $(PAPER_QS) vol_mode=j
+PAPER_SCN_film80_j = $(PAPER_DIR)/film80.scene
+PAPER_OVR_film80_j = $(PAPER_QS) vol_mode=j
+PAPER_SCN_film70_j = $(PAPER_DIR)/film70.scene
+PAPER_OVR_film70_j = $(PAPER_QS) vol_mode=j
+PAPER_SCN_film60_j = $(PAPER_DIR)/film60.scene
+PAPER_OVR_film60_j = $(PAPER_QS) vol_mode=j
+PAPER_SCN_film90_v02 = $(PAPER_DIR)/film90.scene
+PAPER_OVR_film90_v02 = speed=0.2 $(PAPER_RATE)
+PAPER_SCN_film90_v1  = $(PAPER_DIR)/film90.scene
+PAPER_OVR_film90_v1  = speed=1 $(PAPER_RATE)
+PAPER_SCN_film90_v5  = $(PAPER_DIR)/film90.scene
+PAPER_OVR_film90_v5  = speed=5 $(PAPER_RATE)
+PAPER_SCN_film90_anp = $(PAPER_DIR)/film90.scene
+PAPER_OVR_film90_anp = $(PAPER_QS) vol_mode=j element=anp
+PAPER_SCN_film90_medium = $(PAPER_DIR)/film90.scene
+PAPER_OVR_film90_medium = $(PAPER_QS) vol_mode=j mesh=meshes/film_medium.lcem
+PAPER_SCN_film90_coarse = $(PAPER_DIR)/film90.scene
+PAPER_OVR_film90_coarse = $(PAPER_QS) vol_mode=j mesh=meshes/film_coarse.lcem
+else
+$(error FIDELITY=$(FIDELITY): use paper (the default), quick, medium or full)
+endif
 PAPER_SENS = sens_base sens_S08 sens_eta025 sens_eta2 sens_clamp100 \
              sens_pair sens_off sens_rho4 sens_speed01
 PAPER_SCN_film90_j      = $(PAPER_DIR)/film90.scene
-PAPER_OVR_film90_j      = vol_mode=j
+PAPER_OVR_film90_j      ?= vol_mode=j
 PAPER_SCN_film90_fast_j = $(PAPER_DIR)/film90_fast.scene
 PAPER_OVR_film90_fast_j = vol_mode=j
 PAPER_SCN_disk_j        = $(PAPER_DIR)/disk.scene

@@ -215,7 +215,11 @@ typedef struct run_info {
 } run_info;
 
 enum { R_90, R_80, R_70, R_60, R_FAST, R_DISK, R_90J, R_FASTJ, R_HALF,
-       R_FINE, R_DISKJ, R_GRIP4, R_GRIP8, R_GRIP16, R_NMAIN };
+       R_FINE, R_DISKJ, R_GRIP4, R_GRIP8, R_GRIP16,
+       /* FIDELITY=paper (issue 23): the other angles with vol_mode=j, the
+        * rate series, the locking-free element, the mesh check */
+       R_80J, R_70J, R_60J, R_V5, R_V1, R_V02, R_ANP, R_MED, R_COARSE,
+       R_NMAIN };
 
 static const run_info main_runs[R_NMAIN] = {
     {"film90", "90 deg, paper's SVK model"},
@@ -232,7 +236,21 @@ static const run_info main_runs[R_NMAIN] = {
     {"disk_grip4", "disk pulled by 4 grips, quasi-static"},
     {"disk_grip8", "disk pulled by 8 grips, quasi-static"},
     {"disk_grip16", "disk pulled by 16 grips, quasi-static"},
+    {"film80_j", "80 deg, vol_mode=j"},
+    {"film70_j", "70 deg, vol_mode=j"},
+    {"film60_j", "60 deg, vol_mode=j"},
+    {"film90_v5", "90 deg, vol_mode=j, dynamic at 5 m/s"},
+    {"film90_v1", "90 deg, vol_mode=j, dynamic at 1 m/s"},
+    {"film90_v02", "90 deg, vol_mode=j, dynamic at 0.2 m/s"},
+    {"film90_anp", "90 deg, vol_mode=j, element=anp (locking-free)"},
+    {"film90_medium", "90 deg, vol_mode=j, film_medium (mesh check)"},
+    {"film90_coarse", "90 deg, vol_mode=j, film_coarse (mesh check)"},
 };
+
+/* The rate series (FIDELITY=paper), fastest first; its limit v -> 0 is
+ * the quasi-static film90_j. */
+static const int rate_runs[] = {R_V5, R_V1, R_V02};
+#define N_RATE ((int)(sizeof rate_runs / sizeof rate_runs[0]))
 
 /* The disk runs (no paper speed; the radial-order table). */
 static const int disk_runs[] = {R_DISK, R_DISKJ, R_GRIP4, R_GRIP8, R_GRIP16};
@@ -268,6 +286,12 @@ typedef struct metrics {
                                 "failed (exit N)" from DIR/<run>/exit_code */
     char status[32], mesh[160], title[160];
     char why[24];            /* the stop's cause in brief, from stop_reason */
+    char solver[16];         /* summary.txt's solver (optional key):
+                                dynamic, fire, lbfgs; "" = dynamic */
+    char element[16];        /* summary.txt's element (optional): plain,
+                                anp; "" = plain */
+    long qs_unconverged;     /* quasi-static increments left unbalanced
+                                (optional key; 0 for a dynamic run) */
     long tets;
     double speed, mass_scale, cpu_s, wall_s, final_strain, dt;
     double onset_sin2;       /* <sin^2 phi> > 0.05 */
@@ -353,6 +377,12 @@ static int read_summary(const char *path, metrics *m, long *rows,
                          : strstr(v, "non-finite") != NULL
                              ? "non-finite state"
                              : "");
+            if (strcmp(line, "solver") == 0)
+                snprintf(m->solver, sizeof m->solver, "%s", v);
+            if (strcmp(line, "element") == 0)
+                snprintf(m->element, sizeof m->element, "%s", v);
+            if (strcmp(line, "qs_increments_unconverged") == 0)
+                m->qs_unconverged = strtol(v, NULL, 10);
             continue;
         }
         if (seen[k]) {
@@ -768,36 +798,65 @@ static void row(FILE *f, const char *q, const char *paper, const char *a,
     fprintf(f, "| %s | %s | %s | %s |\n", q, paper, a, b);
 }
 
+/* 1 if the run was quasi-static (solver fire or lbfgs). */
+static int is_qs(const metrics *m)
+{
+    return m->solver[0] != '\0' && strcmp(m->solver, "dynamic") != 0;
+}
+
+/* 1 if a run is to be listed: it has results, or make paper recorded a
+ * failure for it.  The runs of another fidelity ("not run") are named
+ * once, below the table, not given a row each. */
+static int listed(const metrics *m)
+{
+    return m->present || strcmp(m->absent, "not run") != 0;
+}
+
 /* Writes the fidelity table of the main runs. */
 static void fidelity_table(FILE *f, const metrics *mm, double *cpu_total)
 {
-    int i;
-    fprintf(f, "| run | what | mesh (tets) | speed (x paper) | mass scale | "
-               "dt | status | CPU s | wall s |\n");
-    fprintf(f, "|---|---|---|---|---|---|---|---|---|\n");
+    int i, n_not = 0;
+    fprintf(f, "| run | what | mesh (tets) | element | speed (x paper) | "
+               "mass scale | dt | status | CPU s | wall s |\n");
+    fprintf(f, "|---|---|---|---|---|---|---|---|---|---|\n");
     for (i = 0; i < R_NMAIN; i++) {
         const metrics *m = &mm[i];
-        char st[96];
+        char st[96], sp[96], dts[32];
         double paper = i == R_FAST || i == R_FASTJ ? 5e-3 : 1e-3;
+        if (!listed(m))
+            continue;
         if (!m->present) {
-            fprintf(f, "| %s | %s | - | - | - | - | %s | - | - |\n",
+            fprintf(f, "| %s | %s | - | - | - | - | - | %s | - | - |\n",
                     main_runs[i].name, main_runs[i].label, m->absent);
             continue;
         }
         *cpu_total += m->cpu_s;
-        if (is_disk(i))
-            fprintf(f, "| %s | %s | %s (%ld) | %g m/s (paper: not given) |"
-                       " %g | %.3g s | %s | %.0f | %.0f |\n",
-                    main_runs[i].name, main_runs[i].label, m->mesh, m->tets,
-                    m->speed, m->mass_scale, m->dt,
-                    status(st, sizeof st, m), m->cpu_s, m->wall_s);
+        if (is_qs(m))
+            snprintf(dts, sizeof dts, "-");
         else
-            fprintf(f, "| %s | %s | %s (%ld) | %g m/s (%.0f x) | %g | %.3g s"
-                       " | %s | %.0f | %.0f |\n",
-                    main_runs[i].name, main_runs[i].label, m->mesh, m->tets,
-                    m->speed, m->speed / paper, m->mass_scale, m->dt,
-                    status(st, sizeof st, m), m->cpu_s, m->wall_s);
+            snprintf(dts, sizeof dts, "%.3g s", m->dt);
+        if (is_qs(m))
+            snprintf(sp, sizeof sp, "quasi-static (%s%s)", m->solver,
+                     m->qs_unconverged > 0 ? ", some increments "
+                                             "unbalanced" : "");
+        else if (is_disk(i))
+            snprintf(sp, sizeof sp, "%g m/s (paper: not given)", m->speed);
+        else
+            snprintf(sp, sizeof sp, "%g m/s (%.0f x)", m->speed,
+                     m->speed / paper);
+        fprintf(f, "| %s | %s | %s (%ld) | %s | %s | %g | %s | %s | %.0f | "
+                   "%.0f |\n", main_runs[i].name, main_runs[i].label,
+                m->mesh, m->tets, m->element[0] ? m->element : "plain", sp,
+                m->mass_scale, dts, status(st, sizeof st, m), m->cpu_s,
+                m->wall_s);
     }
+    for (i = 0; i < R_NMAIN; i++)
+        if (!listed(&mm[i]))
+            fprintf(f, "%s%s", n_not++ ? ", " : "\nNot run (another "
+                                                "FIDELITY's runs): ",
+                    main_runs[i].name);
+    if (n_not)
+        fprintf(f, ".\n");
 }
 
 /* A short line of key numbers of a 90-degree run for the comparisons. */
@@ -868,6 +927,107 @@ static void images(FILE *f, const char *dir, const char *name)
         fprintf(f, "(none)");
 }
 
+/* Least-squares fit of log d = log c + p log v over the n speeds v[]
+ * whose excess d[] over the quasi-static value is positive; returns how
+ * many were used (the fit needs 2), *c and *p the law d = c v^p. */
+static int power_fit(const double *v, const double *d, int n, double *c,
+                     double *p)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int k, m = 0;
+    for (k = 0; k < n; k++) {
+        double x, y;
+        if (!(d[k] > 0) || !(v[k] > 0) || !isfinite(d[k]))
+            continue;
+        x = log(v[k]);
+        y = log(d[k]);
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
+        m++;
+    }
+    if (m < 2 || !(m * sxx - sx * sx > 0))
+        return m < 2 ? m : 0;
+    *p = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+    *c = exp((sy - *p * sx) / m);
+    return m;
+}
+
+/* The rate series (FIDELITY=paper): each speed's onset and overshoot,
+ * the quasi-static run as its v -> 0 limit, and each quantity's excess
+ * over that limit fitted by c v^p and carried to the paper's 1 and
+ * 5 mm/s. */
+static void rate_series(FILE *f, const metrics *mm)
+{
+    static const char *const qname[3] = {
+        "rotation onset (rot > 1%), strain", "<sin^2 phi> > 0.05, strain",
+        "overshoot, Pa"};
+    const metrics *q0 = &mm[R_90J];
+    double v[N_RATE], d[N_RATE];
+    char b[96], sp[32], c1[32], c2[32], c3[32], c4[32];
+    int k, j;
+    fprintf(f, "The rate series: the 90 degree film with vol_mode=j on the "
+               "same mesh, dynamically at 5, 1 and 0.2 m/s (5:1 steps, as "
+               "the paper's 5 and 1 mm/s), and its limit of zero speed, "
+               "the quasi-static film90_j.\n\n");
+    fprintf(f, "| run | speed m/s | rotation onset | <sin^2> > 0.05 | "
+               "stripes from | peak stress kPa (at) | dip after it kPa | "
+               "overshoot kPa | status |\n|---|---|---|---|---|---|---|---|"
+               "---|\n");
+    for (k = 0; k <= N_RATE; k++) {
+        const int r = k < N_RATE ? rate_runs[k] : R_90J;
+        const metrics *m = &mm[r];
+        if (!m->present) {
+            fprintf(f, "| %s | | %s | | | | | | |\n", main_runs[r].name,
+                    m->absent);
+            continue;
+        }
+        if (is_qs(m))
+            snprintf(sp, sizeof sp, "0 (quasi-static)");
+        else
+            snprintf(sp, sizeof sp, "%g", m->speed);
+        fprintf(f, "| %s | %s | %s | %s | %s | %.1f (%s) | %.1f | %.1f | %s "
+                   "|\n", main_runs[r].name,
+                sp, pct(c1, sizeof c1, m->onset_rot),
+                pct(c2, sizeof c2, m->onset_sin2),
+                pct(c3, sizeof c3, m->first_stripes), m->peak / 1e3,
+                pct(c4, sizeof c4, m->peak_strain), m->dip / 1e3,
+                m->overshoot / 1e3, status(b, sizeof b, m));
+    }
+    if (!q0->present || !is_qs(q0)) {
+        fprintf(f, "\nNo quasi-static film90_j: no extrapolation.\n");
+        return;
+    }
+    fprintf(f, "\nExtrapolated to the paper's speeds: each quantity's "
+               "excess over its quasi-static value, fitted by c v^p over "
+               "the speeds where it is positive.\n\n| quantity | "
+               "quasi-static | fit | at 5 mm/s | at 1 mm/s |\n"
+               "|---|---|---|---|---|\n");
+    for (j = 0; j < 3; j++) {
+        double base = j == 0 ? q0->onset_rot : j == 1 ? q0->onset_sin2
+                                                        : q0->overshoot;
+        double c = 0, p = 0;
+        int n = 0;
+        for (k = 0; k < N_RATE; k++) {
+            const metrics *m = &mm[rate_runs[k]];
+            double x = j == 0 ? m->onset_rot : j == 1 ? m->onset_sin2
+                                                        : m->overshoot;
+            v[n] = m->speed;
+            d[n] = m->present && x >= 0 && base >= 0 ? x - base : NAN;
+            n++;
+        }
+        n = power_fit(v, d, n, &c, &p);
+        if (n < 2)
+            fprintf(f, "| %s | %.4g | fewer than 2 speeds above the "
+                       "quasi-static value | - | - |\n", qname[j], base);
+        else
+            fprintf(f, "| %s | %.4g | excess %.3g v^%.2f (%d speeds) | "
+                       "%.4g | %.4g |\n", qname[j], base, c, p, n,
+                    base + c * pow(5e-3, p), base + c * pow(1e-3, p));
+    }
+}
+
 /* The body of report.md. */
 static void write_body(FILE *f, const char *dir, const metrics *mm,
                        const metrics *ms)
@@ -875,7 +1035,7 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
     char b1[160], b2[160], t1[32], t2[32];
     const metrics *m90 = &mm[R_90], *mj = &mm[R_90J];
     double cpu = 0;
-    int i;
+    int i, k;
     char date[64];
     time_t now = time(NULL);
     struct tm *tm = gmtime(&now);
@@ -977,8 +1137,13 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
                "<sin^2>(e) at e = <sin^2> > 0.05) | stripes? (most runs of "
                "one sense on the line) | <sin^2 phi> at the end | status |\n"
                "|---|---|---|---|---|---|\n");
-    for (i = R_90; i <= R_60; i++) {
-        const metrics *m = &mm[i];
+    for (k = 0; k < 8; k++) {
+        static const int ang[8] = {R_90, R_80, R_70, R_60,
+                                   R_90J, R_80J, R_70J, R_60J};
+        const metrics *m = &mm[ang[k]];
+        i = ang[k];
+        if (k >= 4 && !listed(m))
+            continue;
         if (!m->present) {
             fprintf(f, "| %s | %s | | | | |\n", main_runs[i].label,
                     m->absent);
@@ -996,12 +1161,13 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
 
     fprintf(f, "\n## Strain rate (paper Fig. 5: at 5 mm/s a significant "
                "stress overshoot, stripes at 15%%)\n\n");
-    fprintf(f, "| run | rotation onset | stripes from | peak stress kPa (at) "
-               "| dip after it kPa | overshoot kPa | status |\n"
-               "|---|---|---|---|---|---|---|\n");
-    {
+    if (listed(&mm[R_V5]) || listed(&mm[R_V1]) || listed(&mm[R_V02]))
+        rate_series(f, mm);
+    if (listed(&mm[R_FAST]) || listed(&mm[R_FASTJ])) {
         static const int rr[4] = {R_90, R_FAST, R_90J, R_FASTJ};
-        int k;
+        fprintf(f, "| run | rotation onset | stripes from | peak stress kPa "
+                   "(at) | dip after it kPa | overshoot kPa | status |\n"
+                   "|---|---|---|---|---|---|---|\n");
         for (k = 0; k < 4; k++) {
             const metrics *m = &mm[rr[k]];
             char c1[32], c2[32], c3[32];
@@ -1017,14 +1183,14 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
                     m->overshoot / 1e3, status(b1, sizeof b1, m));
         }
     }
-    fprintf(f, "\n![stress and rotation at the two speeds](rate.svg)\n");
+    fprintf(f, "\n![stress and rotation against strain at each pull "
+               "speed](rate.svg)\n");
 
     fprintf(f, "\n## Disk (paper Fig. 6: the director becomes radial)\n\n");
     fprintf(f, "Radial order <(n . r_hat)^2>: 1 radial, 0.5 the uniform "
                "initial state.\n\n| run | at the start | at the end | "
                "status |\n|---|---|---|---|\n");
     {
-        int k;
         for (k = 0; k < N_DISK; k++) {
             const metrics *m = &mm[disk_runs[k]];
             const char *name = main_runs[disk_runs[k]].name;
@@ -1041,18 +1207,39 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
                "run of higher fidelity (percentage points of strain, um, "
                "kPa).\n\n");
     fprintf(f, "%s", key_head);
-    fprintf(f, "| film90 (%s, %g m/s) |", m90->mesh, m90->speed);
-    key_cols(f, m90);
-    fprintf(f, "| film90_half (%s, %g m/s) |", mm[R_HALF].mesh,
-            mm[R_HALF].speed);
-    key_cols(f, &mm[R_HALF]);
-    fprintf(f, "| film90_fine (%s, %g m/s) |", mm[R_FINE].mesh,
-            mm[R_FINE].speed);
-    key_cols(f, &mm[R_FINE]);
-    fprintf(f, "| effect of 2 x the speed (film90 - film90_half) |");
-    diff_cols(f, &mm[R_HALF], m90);
-    fprintf(f, "| effect of the coarser mesh (film90 - film90_fine) |");
-    diff_cols(f, &mm[R_FINE], m90);
+    if (listed(&mm[R_HALF]) || listed(&mm[R_FINE])) {
+        fprintf(f, "| film90 (%s, %g m/s) |", m90->mesh, m90->speed);
+        key_cols(f, m90);
+        fprintf(f, "| film90_half (%s, %g m/s) |", mm[R_HALF].mesh,
+                mm[R_HALF].speed);
+        key_cols(f, &mm[R_HALF]);
+        fprintf(f, "| film90_fine (%s, %g m/s) |", mm[R_FINE].mesh,
+                mm[R_FINE].speed);
+        key_cols(f, &mm[R_FINE]);
+        fprintf(f, "| effect of 2 x the speed (film90 - film90_half) |");
+        diff_cols(f, &mm[R_HALF], m90);
+        fprintf(f, "| effect of the coarser mesh (film90 - film90_fine) |");
+        diff_cols(f, &mm[R_FINE], m90);
+    }
+    if (listed(&mm[R_MED]) || listed(&mm[R_COARSE]) || listed(&mm[R_ANP])) {
+        static const int mr[4] = {R_COARSE, R_MED, R_90J, R_ANP};
+        for (k = 0; k < 4; k++) {
+            const metrics *m = &mm[mr[k]];
+            fprintf(f, "| %s (%s, %s) |", main_runs[mr[k]].name,
+                    m->present ? m->mesh : "-",
+                    m->element[0] ? m->element : "plain");
+            key_cols(f, m);
+        }
+        fprintf(f, "| effect of the coarse mesh (film90_coarse - film90_j) "
+                   "|");
+        diff_cols(f, mj, &mm[R_COARSE]);
+        fprintf(f, "| effect of the medium mesh (film90_medium - film90_j) "
+                   "|");
+        diff_cols(f, mj, &mm[R_MED]);
+        fprintf(f, "| effect of the element: locking-free anp - the paper's "
+                   "plain tet (film90_anp - film90_j) |");
+        diff_cols(f, mj, &mm[R_ANP]);
+    }
 
     fprintf(f, "\n## Sensitivity (%s, 0.2 m/s, the paper's SVK model; "
                "one key changed per run)\n\n", ms[0].mesh);
@@ -1104,11 +1291,16 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
                "section 2); its numbers are those up to that strain.\n");
 }
 
-/* Writes DIR/rate.svg: the 90-degree runs at the two speeds. */
+/* The runs drawn in rate.svg, in wk->plot's slots: the rate series and
+ * its quasi-static limit when the series was run (FIDELITY=paper), else
+ * the 90-degree runs at the two speeds. */
+static const int rate_plot_series[4] = {R_V5, R_V1, R_V02, R_90J};
+static const int rate_plot_pair[4] = {R_90, R_FAST, R_90J, R_FASTJ};
+
+/* Writes DIR/rate.svg from the runs of rr[] (wk->plot slot k = rr[k]). */
 static int write_rate_svg(const char *dir, lce_report_work *wk,
-                          const metrics *mm, lce_diag *d)
+                          const metrics *mm, const int *rr, lce_diag *d)
 {
-    static const int rr[4] = {R_90, R_FAST, R_90J, R_FASTJ};
     const lce_obs *series[4];
     const char *labels[4];
     int n[4], k, c = 0;
@@ -1123,14 +1315,32 @@ static int write_rate_svg(const char *dir, lce_report_work *wk,
     if (c == 0)
         return LCE_OK;
     snprintf(path, sizeof path, "%s/rate.svg", dir);
-    return lce_svg_write_curves(path, "Strain rate: 90 deg film at two "
-                                "pull speeds (paper Fig. 5)", series, n,
+    return lce_svg_write_curves(path, "Strain rate: 90 deg film at each "
+                                "pull speed (paper Fig. 5)", series, n,
                                 labels, c, d);
+}
+
+/* The slots of rate.svg: the series if any of its runs has results or
+ * left an exit code in DIR, else the pair. */
+static const int *rate_plot_runs(const char *dir)
+{
+    static const char *const f[2] = {"summary.txt", "exit_code"};
+    char path[600];
+    int k, j;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < 2; j++) {
+            snprintf(path, sizeof path, "%s/%s/%s", dir,
+                     main_runs[rate_plot_series[k]].name, f[j]);
+            if (file_exists(path))
+                return rate_plot_series;
+        }
+    return rate_plot_pair;
 }
 
 int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d)
 {
     static metrics mm[R_NMAIN], ms[N_SENS];
+    const int *rr;
     char path[600];
     lce_outfile o;
     int i, any = 0, rc;
@@ -1147,9 +1357,11 @@ int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d)
                             "than 400 bytes");
     for (i = 0; i < 4; i++)
         wk->plot_n[i] = 0;
+    rr = rate_plot_runs(dir);
     for (i = 0; i < R_NMAIN; i++) {
-        int k = i == R_90 ? 0 : i == R_FAST ? 1 : i == R_90J ? 2 :
-                i == R_FASTJ ? 3 : -1;
+        int k;
+        for (k = 3; k >= 0 && rr[k] != i; k--)
+            ;
         rc = measure_run(dir, main_runs[i].name, wk, &mm[i],
                          k >= 0 ? wk->plot[k] : NULL,
                          k >= 0 ? &wk->plot_n[k] : NULL, d);
@@ -1167,7 +1379,7 @@ int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d)
         return lce_diag_set(d, LCE_ERR_IO, "%s: no run results found (expected "
                             "%s/film90/series.csv etc.; run make paper)", dir,
                             dir);
-    rc = write_rate_svg(dir, wk, mm, d);
+    rc = write_rate_svg(dir, wk, mm, rr, d);
     if (rc != LCE_OK)
         return rc;
     snprintf(path, sizeof path, "%s/report.md", dir);

@@ -336,6 +336,22 @@ static const char rep_summary_rest[] =
     "final_strain: 0.02\nsteps: 40\ncpu_time_s: 1.5\nwall_time_s: 2\n"
     "dt_s: 4e-08\nspeed_m_per_s: 0.2\nmass_scale: 1\nrows: 5\n";
 
+/* 1 if report.md (in buf) names run `name` on its line of runs not run
+ * (the runs of another fidelity get no row of the fidelity table). */
+static int rep_not_run(const char *buf, const char *name)
+{
+    const char *p = strstr(buf, "Not run (another FIDELITY's runs): ");
+    const char *e = p != NULL ? strchr(p, '\n') : NULL;
+    size_t n = strlen(name);
+    if (e == NULL)
+        return 0;
+    for (p = strchr(p, ':') + 2; p < e; p++)
+        if (strncmp(p, name, n) == 0 && (p[n] == ',' || p[n] == '.') &&
+            (p[-1] == ' '))
+            return 1;
+    return 0;
+}
+
 /* A whole run directory rep_dir/name; the three files as given (NULL: the
  * good one). */
 static int rep_run(const char *name, const char *series,
@@ -384,7 +400,9 @@ static int rep_fails(const char *want)
  * earlier run of it left). */
 static void rep_clean(void)
 {
-    static const char *const runs[] = {"film90", "film60", "film80"};
+    static const char *const runs[] = {"film90", "film60", "film80",
+                                       "film90_j", "film90_v5", "film90_v1",
+                                       "film90_v02"};
     static const char *const files[] = {"series.csv/x", "series.csv",
                                         "analysis.csv", "summary.txt",
                                         "exit_code", "polariser_e0.15.png",
@@ -425,8 +443,7 @@ static void report_refuses_bad_results(void)
     ENSURE(strstr(buf, "| film90 | 90 deg, paper's SVK model | "
                        "meshes/film_coarse.lcem (20) |") != NULL);
     ENSURE(strstr(buf, "ok to 2.0%") != NULL);
-    ENSURE(strstr(buf, "| film80 | 80 deg | - | - | - | - | not run |") !=
-           NULL);
+    ENSURE(rep_not_run(buf, "film80"));
     ENSURE(strstr(buf, "polariser_e") == NULL);
     /* the images a run wrote are linked, each rotation image (the two
      * senses of the stripes) beside its polariser image (the files need
@@ -586,8 +603,7 @@ static void report_refuses_bad_results(void)
     rep_remove("film90");
     ENSURE(lce_test_cli(args, "report") == 0);
     ENSURE(rep_read_report(buf, sizeof buf) == 0);
-    ENSURE(strstr(buf, "| film90 | 90 deg, paper's SVK model | - | - | - | - "
-                       "| not run |") != NULL);
+    ENSURE(rep_not_run(buf, "film90"));
     ENSURE(strstr(buf, "| film60 | 60 deg | meshes/film_coarse.lcem (20) |")
            != NULL);
     rep_clean();
@@ -618,11 +634,10 @@ static void report_marks_failed(void)
     /* only a failed run: still a report (it is a result of make paper) */
     ENSURE(rep_write("film80/exit_code", "3\n") == 0);
     ENSURE(rep_ok(buf, sizeof buf));
-    ENSURE(strstr(buf, "| film80 | 80 deg | - | - | - | - | failed (exit 3) "
-                       "| - | - |") != NULL);
+    ENSURE(strstr(buf, "| film80 | 80 deg | - | - | - | - | - | failed (exit "
+                       "3) | - | - |") != NULL);
     ENSURE(strstr(buf, "| 80 deg | failed (exit 3) | | | | |") != NULL);
-    ENSURE(strstr(buf, "| film60 | 60 deg | - | - | - | - | not run |") !=
-           NULL);
+    ENSURE(rep_not_run(buf, "film60") && !rep_not_run(buf, "film80"));
     /* exit 0 without results (removed by hand): not run; exit 1 with
      * results: the summary's status */
     ENSURE(rep_write("film60/exit_code", "0\n") == 0);
@@ -630,10 +645,9 @@ static void report_marks_failed(void)
     ENSURE(rep_write("film90/exit_code", "1\n") == 0);
     ENSURE(rep_write("film80/exit_code", "2\n") == 0);
     ENSURE(rep_ok(buf, sizeof buf));
-    ENSURE(strstr(buf, "| film60 | 60 deg | - | - | - | - | not run |") !=
-           NULL);
-    ENSURE(strstr(buf, "| film80 | 80 deg | - | - | - | - | failed (exit 2) "
-                       "|") != NULL);
+    ENSURE(rep_not_run(buf, "film60"));
+    ENSURE(strstr(buf, "| film80 | 80 deg | - | - | - | - | - | failed (exit "
+                       "2) |") != NULL);
     ENSURE(strstr(buf, "| film90 | 90 deg, paper's SVK model | "
                        "meshes/film_coarse.lcem (20) |") != NULL);
     ENSURE(strstr(buf, "ok to 2.0%") != NULL);
@@ -647,6 +661,67 @@ static void report_marks_failed(void)
     ENSURE(rep_fails("D/film80/exit_code:1: bad exit code '-1'") == 2);
     ENSURE(rep_write("film80/exit_code", "3") == 0);
     ENSURE(rep_fails("D/film80/exit_code:1: last line has no newline") == 2);
+    rep_clean();
+}
+
+/* The rate series of FIDELITY=paper (issue 23): made-up runs at 5, 1 and
+ * 0.2 m/s whose overshoot exceeds the quasi-static run's 2 kPa by
+ * 1e4 Pa x sqrt(v / (m/s)) exactly.  The report's fit must find c = 1e4,
+ * p = 0.5 and carry them to the paper's speeds: 2000 + 1e4 sqrt(0.005) =
+ * 2707.1 Pa at 5 mm/s, 2000 + 1e4 sqrt(0.001) = 2316.2 Pa at 1 mm/s.  The
+ * series: 0, 10, 20 + X, 18, 18.5 kPa at 0, 1, 2, 3, 4% strain (no
+ * plateau by the report's rule: too few rows per +-0.5%), so the peak is
+ * 20 + X at 2% and the dip 18: overshoot 2 + X kPa. */
+static void report_rate_series(void)
+{
+    static const double v[3] = {5, 1, 0.2};
+    static const char *const name[3] = {"film90_v5", "film90_v1",
+                                        "film90_v02"};
+    char buf[16384], ser[512], sum[1024], rel[64];
+    int k;
+    snprintf(rep_dir, sizeof rep_dir, "%s/rep", lce_test_tmp);
+    rep_clean();
+    for (k = 0; k <= 3; k++) {
+        const double x = k < 3 ? 1e4 * sqrt(v[k]) : 0;
+        snprintf(ser, sizeof ser, "step,t_s,strain,stress_Pa,sin2phi\n"
+                 "0,0,0,0,0\n1,1,0.01,10000,0\n2,2,0.02,%.6f,0\n"
+                 "3,3,0.03,18000,0\n4,4,0.04,18500,0\n", 20000 + x);
+        snprintf(sum, sizeof sum, "%sfinal_strain: 0.04\nsteps: 4\n"
+                 "cpu_time_s: 1\nwall_time_s: 1\ndt_s: 4e-08\n"
+                 "speed_m_per_s: %g\nmass_scale: 1\nrows: 5\nsolver: %s\n",
+                 rep_summary_top, k < 3 ? v[k] : 1e-3,
+                 k < 3 ? "dynamic" : "fire");
+        ENSURE(rep_run(k < 3 ? name[k] : "film90_j", ser, NULL, sum) == 0);
+    }
+    ENSURE(rep_ok(buf, sizeof buf));
+    ENSURE(strstr(buf, "| film90_v5 | 5 | none | none | none | 42.4 (2.00%) "
+                       "| 18.0 | 24.4 |") != NULL);
+    ENSURE(strstr(buf, "| film90_j | 0 (quasi-static) | none | none | none "
+                       "| 20.0 (2.00%) | 18.0 | 2.0 |") != NULL);
+    ENSURE(strstr(buf, "| overshoot, Pa | 2000 | excess 1e+04 v^0.50 (3 "
+                       "speeds) | 2707 | 2316 |") != NULL);
+    ENSURE(strstr(buf, "quasi-static (fire)") != NULL);
+    /* rate.svg draws the series and its limit */
+    {
+        char path[512];
+        FILE *f;
+        size_t n;
+        snprintf(path, sizeof path, "%s/rate.svg", rep_dir);
+        f = fopen(path, "rb");
+        ENSURE(f != NULL);
+        if (f != NULL) {
+            n = fread(buf, 1, sizeof buf - 1, f);
+            buf[n] = '\0';
+            fclose(f);
+            for (k = 0; k < 3; k++)
+                ENSURE(strstr(buf, name[k]) != NULL);
+            ENSURE(strstr(buf, "film90_j") != NULL);
+        }
+    }
+    for (k = 0; k < 3; k++) {
+        snprintf(rel, sizeof rel, "%s/exit_code", name[k]);
+        rep_remove(rel);
+    }
     rep_clean();
 }
 
@@ -776,6 +851,7 @@ const lce_test_case lce_suite_paper[] = {
     {"report_csv_plateau", report_csv_plateau},
     {"report_refuses_bad_results", report_refuses_bad_results},
     {"report_marks_failed", report_marks_failed},
+    {"report_rate_series", report_rate_series},
     {"report_cli_usage", report_cli_usage},
     {"signatures_90_60", signatures_90_60},
     {NULL, NULL},
