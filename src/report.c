@@ -7,6 +7,7 @@
 #include "lce/report.h"
 #include "lce/analysis.h"
 #include "lce/output.h"
+#include "lce/figure.h"
 
 #include <errno.h>
 #include <math.h>
@@ -761,11 +762,145 @@ static int has_threshold(const metrics *m)
     return m->onset_sin2 > 0 && m->thr_ratio < 0.05;
 }
 
-/* One row of the main table: quantity, paper, two columns, definition. */
-static void row(FILE *f, const char *q, const char *paper, const char *a,
-                const char *b)
+/* The cells of the paper's table (paper_table), one function a row: the
+ * row's number of one run in words. */
+typedef const char *(*cell_fn)(char *b, size_t n, const metrics *m);
+
+static const char *cell_sin2(char *b, size_t n, const metrics *m)
 {
-    fprintf(f, "| %s | %s | %s | %s |\n", q, paper, a, b);
+    return pct(b, n, m->onset_sin2);
+}
+
+static const char *cell_striped(char *b, size_t n, const metrics *m)
+{
+    return pct(b, n, m->striped);
+}
+
+static const char *cell_count(char *b, size_t n, const metrics *m)
+{
+    char t[32];
+    snprintf(b, n, "%d (at %s)", m->n_at, pct(t, sizeof t, m->at_strain));
+    return b;
+}
+
+static const char *cell_width(char *b, size_t n, const metrics *m)
+{
+    char t1[32], t2[32], t3[32];
+    snprintf(b, n, "%s (mean %s, DFT %s)", um(t1, sizeof t1, m->w_centre),
+             um(t2, sizeof t2, m->w_mean), um(t3, sizeof t3, m->w_dft));
+    return b;
+}
+
+static const char *cell_edges(char *b, size_t n, const metrics *m)
+{
+    char t1[32], t2[32];
+    snprintf(b, n, "%s (edge %s / centre %s)",
+             m->w_edge > 1.1 * m->w_centre && m->w_centre > 0 ? "yes" : "no",
+             um(t1, sizeof t1, m->w_edge), um(t2, sizeof t2, m->w_centre));
+    return b;
+}
+
+static const char *cell_plat_start(char *b, size_t n, const metrics *m)
+{
+    return pct(b, n, m->plat_start);
+}
+
+static const char *cell_plat_end(char *b, size_t n, const metrics *m)
+{
+    if (m->plat_start >= 0 && m->plat_end < 0)
+        snprintf(b, n, "not before the run's end (%.1f%%)",
+                 100 * m->final_strain);
+    else
+        pct(b, n, m->plat_end);
+    return b;
+}
+
+static const char *cell_mono(char *b, size_t n, const metrics *m)
+{
+    return pct(b, n, m->mono);
+}
+
+/* The basename of a mesh path without ".lcem" ("film_paper"), into b. */
+static const char *mesh_name(char *b, size_t n, const char *mesh)
+{
+    const char *s = strrchr(mesh, '/');
+    size_t k;
+    s = s != NULL ? s + 1 : mesh;
+    k = strlen(s);
+    if (k > 5 && strcmp(s + k - 5, ".lcem") == 0)
+        k -= 5;
+    snprintf(b, n, "%.*s", (int)k, s);
+    return b;
+}
+
+/* The paper's 90-degree numbers beside film90's, film90_j's and, when a
+ * 90-degree SVK run other than film90 ran on the paper's mesh (index pm,
+ * else -1), that run's. */
+static void paper_table(FILE *f, const metrics *mm, int pm)
+{
+    static const struct {
+        const char *q, *paper;
+        cell_fn fn;
+    } rows[] = {
+        {"run", "-", status},
+        {"rotation begins (rotated volume > 1%), where",
+         "8.5%, at the free edges", onset},
+        {"<sin^2 phi> > 0.05", "(Fig. 2: at the plateau's start)",
+         cell_sin2},
+        {"whole film striped (>= 2 stripes covering >= 90% of the "
+         "mid-length line, rotated volume >= 50%)", "9%", cell_striped},
+        {"stripes across the width at mid-length",
+         "(~20 in Fig. 1: 0.5 mm / 25 um)", cell_count},
+        {"stripe width near the centre", "~25 um", cell_width},
+        {"stripes wider near the free edges", "yes, slightly", cell_edges},
+        {"plateau starts (slope < 25% of the initial slope)", "~8.5%",
+         cell_plat_start},
+        {"plateau ends (slope back above 50%)", "over 30%", cell_plat_end},
+        {"monodomain again (>= 75% of the volume within 18 deg of x)", "35%",
+         cell_mono},
+        {"clamp regions stay unrotated (mean sin^2 phi within 0.1 mm of "
+         "each clamp vs the central half, at the run's end)",
+         "yes (near the clamps the director does not fully realign)",
+         clamps},
+    };
+    const metrics *col[3];
+    char b[160], mn[64];
+    size_t r;
+    int k, nc = 2;
+    col[0] = &mm[R_90];
+    col[1] = &mm[R_90J];
+    if (pm >= 0 && pm != R_90)
+        col[nc++] = &mm[pm];
+    fprintf(f, "## The paper's numbers beside ours (90 degrees)\n\n");
+    fprintf(f, "| quantity | paper | this code: SVK (the paper's model%s) | "
+               "this code: vol_mode=j |", pm == R_90 ? "; on the paper's "
+               "mesh" : "");
+    if (nc == 3)
+        fprintf(f, " this code: SVK on the paper's mesh (%s, %s) |",
+                main_runs[pm].name, mesh_name(mn, sizeof mn, mm[pm].mesh));
+    fprintf(f, "\n|---|---|---|---|%s\n", nc == 3 ? "---|" : "");
+    for (r = 0; r < sizeof rows / sizeof rows[0]; r++) {
+        fprintf(f, "| %s | %s |", rows[r].q, rows[r].paper);
+        for (k = 0; k < nc; k++)
+            fprintf(f, " %s |", rows[r].fn(b, sizeof b, col[k]));
+        fprintf(f, "\n");
+    }
+}
+
+/* The 90-degree SVK run on the paper's mesh (film_paper): film90,
+ * film90_fine or film90_half, whichever ran on it first in that order;
+ * -1 if none did (which runs exist depends on make paper's FIDELITY). */
+static int paper_mesh_run(const metrics *mm)
+{
+    static const int cand[3] = {R_90, R_FINE, R_HALF};
+    char mn[64];
+    int k;
+    for (k = 0; k < 3; k++)
+        if (mm[cand[k]].present &&
+            strcmp(mesh_name(mn, sizeof mn, mm[cand[k]].mesh),
+                   "film_paper") == 0)
+            return cand[k];
+    return -1;
 }
 
 /* Writes the fidelity table of the main runs. */
@@ -868,12 +1003,146 @@ static void images(FILE *f, const char *dir, const char *name)
         fprintf(f, "(none)");
 }
 
+/* ---- figures like the paper's ---- */
+
+/* Strains of one figure. */
+#define FIG_MAX_AT 8
+
+/* A figure of the paper made from one run's polariser images
+ * (polariser_e<strain>.png, the name src/run.c gives them with "%g"): the
+ * strains the paper shows or names (Fig. 1: 8.5% onset, 9% striped, 35%
+ * monodomain again, and the coarsening between; Figs 4 and 6 name none,
+ * so an even spread over the run). */
+typedef struct fig_spec {
+    int fig, run, n, cols;
+    double at[FIG_MAX_AT];
+} fig_spec;
+
+static const fig_spec fig_specs[] = {
+    {1, R_90, 6, 2, {0.05, 0.085, 0.09, 0.15, 0.25, 0.35}},
+    {4, R_60, 6, 2, {0.05, 0.1, 0.15, 0.2, 0.25, 0.3}},
+    {6, R_DISK, 4, 4, {0.05, 0.1, 0.2, 0.3}},
+    {6, R_GRIP4, 4, 4, {0.05, 0.1, 0.2, 0.3}},
+    {6, R_GRIP8, 4, 4, {0.05, 0.1, 0.2, 0.3}},
+    {6, R_GRIP16, 4, 4, {0.05, 0.1, 0.2, 0.3}},
+};
+#define N_FIGS ((int)(sizeof fig_specs / sizeof fig_specs[0]))
+
+/* What write_figures did for one (figure, run): written, or the run wrote
+ * none of the images; which panels were blank. */
+typedef struct fig_done {
+    const fig_spec *spec;
+    int run, written;
+    int missing[FIG_MAX_AT];
+} fig_done;
+
+/* A strain as the figures label it: "8.5%". */
+static const char *fig_label(char *b, size_t n, double e)
+{
+    snprintf(b, n, "%g%%", 100 * e);
+    return b;
+}
+
+/* One figure of spec from run r into DIR/fig<N>_<run>.png (*fd: what was
+ * done).  No image of the run at any of the strains: no figure. */
+static int write_figure(const char *dir, const fig_spec *spec, int r,
+                        const metrics *mm, fig_done *fd, lce_diag *d)
+{
+    char paths[FIG_MAX_AT][600], labels[FIG_MAX_AT][16], title[160];
+    char file[600], mn[64];
+    lce_figure_panel p[FIG_MAX_AT];
+    lce_figure_info info;
+    int k, any = 0, rc;
+    fd->spec = spec;
+    fd->run = r;
+    fd->written = 0;
+    for (k = 0; k < spec->n; k++) {
+        snprintf(paths[k], sizeof paths[k], "%s/%s/polariser_e%g.png", dir,
+                 main_runs[r].name, spec->at[k]);
+        p[k].path = paths[k];
+        p[k].label = fig_label(labels[k], sizeof labels[k], spec->at[k]);
+        fd->missing[k] = !file_exists(paths[k]);
+        any |= !fd->missing[k];
+    }
+    if (!any)
+        return LCE_OK;
+    snprintf(title, sizeof title, "Fig. %d: %s, %s (%s), crossed "
+             "polarisers", spec->fig, main_runs[r].name, main_runs[r].label,
+             mesh_name(mn, sizeof mn, mm[r].mesh));
+    snprintf(file, sizeof file, "%s/fig%d_%s.png", dir, spec->fig,
+             main_runs[r].name);
+    rc = lce_figure_write(file, title, p, spec->n, spec->cols, &info, d);
+    if (rc != LCE_OK)
+        return rc;
+    for (k = 0; k < spec->n; k++)
+        fd->missing[k] = info.missing[k];
+    fd->written = 1;
+    return LCE_OK;
+}
+
+/* Every figure whose run is there (and Fig. 1 again for the paper-mesh
+ * run pm when that is not film90); *n entries of done[]. */
+static int write_figures(const char *dir, const metrics *mm, int pm,
+                         fig_done *done, int *n, lce_diag *d)
+{
+    int i, rc;
+    *n = 0;
+    for (i = 0; i <= N_FIGS; i++) {
+        const fig_spec *spec = &fig_specs[i < N_FIGS ? i : 0];
+        int r = i < N_FIGS ? spec->run : pm;
+        if (r < 0 || (i == N_FIGS && r == R_90) || !mm[r].present)
+            continue;
+        rc = write_figure(dir, spec, r, mm, &done[*n], d);
+        if (rc != LCE_OK)
+            return rc;
+        (*n)++;
+    }
+    return LCE_OK;
+}
+
+/* The figures' section of report.md. */
+static void figures_section(FILE *f, const fig_done *done, int n)
+{
+    char b[16];
+    int i, k, miss;
+    fprintf(f, "\n## Figures like the paper's (crossed polarisers at the "
+               "paper's strains)\n\n");
+    if (n == 0)
+        fprintf(f, "(no run of a figure is here)\n");
+    for (i = 0; i < n; i++) {
+        const fig_spec *s = done[i].spec;
+        const char *name = main_runs[done[i].run].name;
+        if (!done[i].written) {
+            fprintf(f, "* Fig. %d (%s): the run wrote none of its images at "
+                       "the figure's strains (", s->fig, name);
+            for (k = 0; k < s->n; k++)
+                fprintf(f, "%s%s", k ? ", " : "", fig_label(b, sizeof b,
+                                                            s->at[k]));
+            fprintf(f, "; images_at)\n");
+            continue;
+        }
+        fprintf(f, "* Fig. %d (%s, %s): [fig%d_%s.png](fig%d_%s.png)", s->fig,
+                name, main_runs[done[i].run].label, s->fig, name, s->fig,
+                name);
+        for (k = miss = 0; k < s->n; k++)
+            if (done[i].missing[k])
+                fprintf(f, "%s%s", miss++ ? ", " : "; no image at ",
+                        fig_label(b, sizeof b, s->at[k]));
+        fprintf(f, "%s\n", miss ? " (blank panels: not in the run's "
+                                   "images_at, or the run stopped before)"
+                                 : "");
+        fprintf(f, "\n  ![Fig. %d, %s](fig%d_%s.png)\n\n", s->fig, name,
+                s->fig, name);
+    }
+}
+
 /* The body of report.md. */
 static void write_body(FILE *f, const char *dir, const metrics *mm,
-                       const metrics *ms)
+                       const metrics *ms, int pm, const fig_done *figs,
+                       int n_figs)
 {
-    char b1[160], b2[160], t1[32], t2[32];
-    const metrics *m90 = &mm[R_90], *mj = &mm[R_90J];
+    char b1[160], t1[32], t2[32];
+    const metrics *m90 = &mm[R_90];
     double cpu = 0;
     int i;
     char date[64];
@@ -900,76 +1169,7 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
                "its own (make -j2 runs two at a time; a shared machine "
                "stretches them).\n\n", cpu, cpu / 60);
 
-    fprintf(f, "## The paper's numbers beside ours (90 degrees)\n\n");
-    fprintf(f, "| quantity | paper | this code: SVK (the paper's model) | "
-               "this code: vol_mode=j |\n|---|---|---|---|\n");
-    row(f, "run", "-", status(b1, sizeof b1, m90), status(b2, sizeof b2, mj));
-    row(f, "rotation begins (rotated volume > 1%), where", "8.5%, at the "
-        "free edges", onset(b1, sizeof b1, m90), onset(b2, sizeof b2, mj));
-    row(f, "<sin^2 phi> > 0.05", "(Fig. 2: at the plateau's start)",
-        pct(b1, sizeof b1, m90->onset_sin2), pct(b2, sizeof b2,
-                                                  mj->onset_sin2));
-    row(f, "whole film striped (>= 2 stripes covering >= 90% of the "
-        "mid-length line, rotated volume >= 50%)",
-        "9%", pct(b1, sizeof b1, m90->striped), pct(b2, sizeof b2,
-                                                     mj->striped));
-    snprintf(b1, sizeof b1, "%d (at %s)", m90->n_at,
-             pct(t1, sizeof t1, m90->at_strain));
-    snprintf(b2, sizeof b2, "%d (at %s)", mj->n_at,
-             pct(t2, sizeof t2, mj->at_strain));
-    row(f, "stripes across the width at mid-length", "(~20 in Fig. 1: 0.5 mm "
-        "/ 25 um)", b1, b2);
-    {
-        char c1[32];
-        snprintf(b1, sizeof b1, "%s (mean %s, DFT %s)",
-                 um(t1, sizeof t1, m90->w_centre),
-                 um(t2, sizeof t2, m90->w_mean),
-                 um(c1, sizeof c1, m90->w_dft));
-    }
-    {
-        char c1[32], c2[32], c3[32], out[160];
-        snprintf(out, sizeof out, "%s (mean %s, DFT %s)",
-                 um(c1, sizeof c1, mj->w_centre),
-                 um(c2, sizeof c2, mj->w_mean), um(c3, sizeof c3, mj->w_dft));
-        row(f, "stripe width near the centre", "~25 um", b1, out);
-    }
-    snprintf(b1, sizeof b1, "%s (edge %s / centre %s)",
-             m90->w_edge > 1.1 * m90->w_centre && m90->w_centre > 0 ? "yes"
-                                                                    : "no",
-             um(t1, sizeof t1, m90->w_edge), um(t2, sizeof t2,
-                                                 m90->w_centre));
-    {
-        char c1[32], c2[32], out[160];
-        snprintf(out, sizeof out, "%s (edge %s / centre %s)",
-                 mj->w_edge > 1.1 * mj->w_centre && mj->w_centre > 0 ? "yes"
-                                                                   : "no",
-                 um(c1, sizeof c1, mj->w_edge), um(c2, sizeof c2,
-                                                    mj->w_centre));
-        row(f, "stripes wider near the free edges", "yes, slightly", b1,
-            out);
-    }
-    row(f, "plateau starts (slope < 25% of the initial slope)", "~8.5%",
-        pct(b1, sizeof b1, m90->plat_start), pct(b2, sizeof b2,
-                                                  mj->plat_start));
-    if (m90->plat_start >= 0 && m90->plat_end < 0)
-        snprintf(b1, sizeof b1, "not before the run's end (%.1f%%)",
-                 100 * m90->final_strain);
-    else
-        pct(b1, sizeof b1, m90->plat_end);
-    if (mj->plat_start >= 0 && mj->plat_end < 0)
-        snprintf(b2, sizeof b2, "not before the run's end (%.1f%%)",
-                 100 * mj->final_strain);
-    else
-        pct(b2, sizeof b2, mj->plat_end);
-    row(f, "plateau ends (slope back above 50%)", "over 30%", b1, b2);
-    row(f, "monodomain again (>= 75% of the volume within 18 deg of x)",
-        "35%", pct(b1, sizeof b1, m90->mono), pct(b2, sizeof b2, mj->mono));
-    clamps(b1, sizeof b1, m90);
-    clamps(b2, sizeof b2, mj);
-    row(f, "clamp regions stay unrotated (mean sin^2 phi within 0.1 mm of "
-        "each clamp vs the central half, at the run's end)",
-        "yes (near the clamps the director does not fully realign)", b1, b2);
-
+    paper_table(f, mm, pm);
     fprintf(f, "\n## Other angles (paper: 60, 70, 80 degrees show no "
                "plateau, no threshold, no stripes; the director rotates "
                "smoothly)\n\n");
@@ -1062,6 +1262,8 @@ static void write_body(FILE *f, const char *dir, const metrics *mm,
         key_cols(f, &ms[i]);
     }
 
+    figures_section(f, figs, n_figs);
+
     fprintf(f, "\n## Images (crossed polarisers; blue: director along a "
                "polariser, red: at 45 degrees)\n\n");
     for (i = 0; i < R_NMAIN; i++) {
@@ -1131,9 +1333,10 @@ static int write_rate_svg(const char *dir, lce_report_work *wk,
 int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d)
 {
     static metrics mm[R_NMAIN], ms[N_SENS];
+    static fig_done figs[N_FIGS + 1];
     char path[600];
     lce_outfile o;
-    int i, any = 0, rc;
+    int i, any = 0, rc, pm, n_figs = 0;
     /* `lce report --bogus`: no results directory begins with '-' (lce run
      * refuses such an --out), so this is an option the CLI does not know */
     if (dir[0] == '-')
@@ -1167,6 +1370,10 @@ int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d)
         return lce_diag_set(d, LCE_ERR_IO, "%s: no run results found (expected "
                             "%s/film90/series.csv etc.; run make paper)", dir,
                             dir);
+    pm = paper_mesh_run(mm);
+    rc = write_figures(dir, mm, pm, figs, &n_figs, d);
+    if (rc != LCE_OK)
+        return rc;
     rc = write_rate_svg(dir, wk, mm, d);
     if (rc != LCE_OK)
         return rc;
@@ -1174,6 +1381,6 @@ int lce_report_write(const char *dir, lce_report_work *wk, lce_diag *d)
     rc = lce_outfile_open(&o, path, "w", d);
     if (rc != LCE_OK)
         return rc;
-    write_body(o.f, dir, mm, ms);
+    write_body(o.f, dir, mm, ms, pm, figs, n_figs);
     return lce_outfile_commit(&o, d);
 }

@@ -10,6 +10,7 @@
 #include "lce/output.h"
 #include "lce/gif.h"
 #include "lce/font.h"
+#include "lce/figure.h"
 #include "lce/scene.h"
 #include "test_util.h"
 
@@ -594,8 +595,8 @@ static void test_svg_legend_clear(void)
 /* ---------------------------------------------------------------------- */
 /* PNG: an independent decoder of what the writer promises */
 
-static unsigned char png_raw[1 << 20];
-static unsigned char png_img[1 << 20];
+static unsigned char png_raw[4 << 20];
+static unsigned char png_img[4 << 20];
 
 /* Decodes file_buf[0..n): checks signature, chunk CRCs, IHDR, the zlib
  * header, stored blocks, Adler-32 and filter bytes; fills png_img (RGB) and
@@ -607,7 +608,7 @@ static int png_decode(long n, int *w, int *h)
     long pos = 8, zn = 0, rn = 0, i, zp;
     int seen_ihdr = 0, seen_iend = 0, bfinal = 0;
     uint32_t s1 = 1, s2 = 0, ad;
-    static unsigned char zbuf_static[1 << 20];
+    static unsigned char zbuf_static[4 << 20];
     if (n < 8 || memcmp(b, sig, 8) != 0)
         return 1;
     while (pos + 12 <= n && !seen_iend) {
@@ -726,6 +727,269 @@ static void test_png_errors(void)
     tmp_path(path, sizeof path, "no_such_dir/a.png");
     ENSURE(lce_png_write_rgb(path, test_rgb, 2, 2, &d) == LCE_ERR_IO);
     ENSURE(strstr(d.msg, "no_such_dir/a.png") != NULL);
+}
+
+/* ---------------------------------------------------------------------- */
+/* Figures (include/lce/figure.h): the layout recomputed here from the
+ * header's rules, the pixels checked through the independent decoder */
+
+static unsigned char fig_src[3 * 1000 * 1001];
+
+/* A made-up image w x h (pattern seed) written to tmp/name. */
+static int fig_source(const char *name, int w, int h, int seed, char *path,
+                      size_t n)
+{
+    lce_diag d;
+    long i;
+    for (i = 0; i < 3L * w * h; i++)
+        fig_src[i] = (unsigned char)((i * 7 + (i / 3) / w * 13 + seed * 101 +
+                                      (i % 97)) & 255);
+    tmp_path(path, n, name);
+    return lce_png_write_rgb(path, fig_src, w, h, &d);
+}
+
+/* Source pixel (x, y) channel c of fig_source's pattern. */
+static unsigned char fig_pix(int w, int seed, int x, int y, int c)
+{
+    long i = 3L * ((long)y * w + x) + c;
+    return (unsigned char)((i * 7 + (long)y * 13 + seed * 101 + (i % 97)) &
+                           255);
+}
+
+/* 1 if png_img (width W) holds colour (r, g, b) somewhere in the
+ * rectangle x0..x0+w-1, y0..y0+h-1. */
+static int fig_has(int W, int x0, int y0, int w, int h, int r, int g, int b)
+{
+    int x, y;
+    for (y = y0; y < y0 + h; y++)
+        for (x = x0; x < x0 + w; x++) {
+            const unsigned char *q = png_img + 3 * ((long)y * W + x);
+            if (q[0] == r && q[1] == g && q[2] == b)
+                return 1;
+        }
+    return 0;
+}
+
+/* Three panels in rows of 2, the third without a file: the figure's size
+ * from figure.h's formulas, each image pixel for pixel at its centred
+ * place, the blank panel grey with "no image", the labels drawn (ink in
+ * their bands, white where a figure without labels has none). */
+static void test_figure_layout(void)
+{
+    const int s = LCE_FIGURE_FONT, G = LCE_FIGURE_GAP;
+    char pa[512], pb[512], pc[512], out[512];
+    lce_figure_panel p[3];
+    lce_figure_info fi;
+    lce_diag d;
+    int w = 0, h = 0, cw, ch, W, H, i, x, y, c, ok;
+    long n;
+    ENSURE(fig_source("fa.png", 40, 20, 1, pa, sizeof pa) == LCE_OK);
+    ENSURE(fig_source("fb.png", 40, 30, 2, pb, sizeof pb) == LCE_OK);
+    tmp_path(pc, sizeof pc, "fc_not_there.png");
+    remove(pc);
+    tmp_path(out, sizeof out, "fig.png");
+    p[0].path = pa; p[0].label = "5%";
+    p[1].path = pb; p[1].label = "8.5%";
+    p[2].path = pc; p[2].label = "35%";
+    ENSURE(lce_figure_write(out, "Fig. 1", p, 3, 2, &fi, &d) == LCE_OK);
+    /* the image area: the widest of 40 px, the labels (4 characters:
+     * (4 * 6 - 1) * 2 = 46 px) and "no image" ((8 * 6 - 1) * 2 + 2 = 96);
+     * the tallest of 30 and the text (7 * 2 + 2) */
+    cw = 96;
+    ch = 30;
+    W = G + 2 * (cw + G);
+    H = (7 * s + 2 * G) + 2 * ((7 * s + G) + ch + G);
+    ENSURE(fi.k == 1 && fi.cell_w == cw && fi.cell_h == ch);
+    ENSURE(fi.w == W && fi.h == H && W == 216 && H == 150);
+    ENSURE(fi.n_missing == 1 && !fi.missing[0] && !fi.missing[1] &&
+           fi.missing[2]);
+    n = read_file(out);
+    ENSURE(n > 0 && png_decode(n, &w, &h) == 0);
+    ENSURE(w == W && h == H);
+    /* panel 0 at column 0, row 0; panel 1 at column 1: centred */
+    ENSURE(fi.img_x[0] == G + (cw - 40) / 2 && fi.img_y[0] == 30 + 22 + 5);
+    ENSURE(fi.img_x[1] == G + cw + G + (cw - 40) / 2 &&
+           fi.img_y[1] == 30 + 22);
+    for (i = 0, ok = 1; i < 2; i++) {
+        int ih = i == 0 ? 20 : 30;
+        for (y = 0; y < ih; y++)
+            for (x = 0; x < 40; x++)
+                for (c = 0; c < 3; c++)
+                    ok &= png_img[3 * ((long)(fi.img_y[i] + y) * W +
+                                       fi.img_x[i] + x) + c] ==
+                          fig_pix(40, i + 1, x, y, c);
+    }
+    ENSURE(ok);
+    /* around panel 0's image: white (its area is taller than it) */
+    ENSURE(!fig_has(W, fi.img_x[0], fi.img_y[0] - 5, 40, 5, 0, 0, 0) &&
+           fig_has(W, fi.img_x[0], fi.img_y[0] - 5, 40, 5, 255, 255, 255));
+    /* the blank panel: row 1, column 0, grey with black text, no white */
+    ENSURE(fi.img_x[2] == G && fi.img_y[2] == 30 + 60 + 22);
+    ENSURE(fig_has(W, fi.img_x[2], fi.img_y[2], cw, ch, LCE_FIGURE_BLANK,
+                   LCE_FIGURE_BLANK, LCE_FIGURE_BLANK));
+    ENSURE(fig_has(W, fi.img_x[2], fi.img_y[2], cw, ch, 0, 0, 0));
+    ENSURE(!fig_has(W, fi.img_x[2], fi.img_y[2], cw, ch, 255, 255, 255));
+    /* labels: ink in each label's band ... */
+    for (i = 0; i < 3; i++)
+        ENSURE(fig_has(W, fi.label_x[i], fi.label_y[i], 46, 7 * s, 0, 0, 0));
+    ENSURE(fig_has(W, G, G, lce_font_width("Fig. 1", s), 7 * s, 0, 0, 0));
+    /* ... and none there without labels */
+    p[0].label = p[1].label = p[2].label = "";
+    ENSURE(lce_figure_write(out, "", p, 3, 2, &fi, &d) == LCE_OK);
+    n = read_file(out);
+    ENSURE(n > 0 && png_decode(n, &w, &h) == 0 && w == W && h == H);
+    for (i = 0; i < 3; i++)
+        ENSURE(!fig_has(W, fi.label_x[i], fi.label_y[i], 46, 7 * s, 0, 0,
+                        0));
+    ENSURE(!fig_has(W, 0, 0, W, 7 * s + 2 * G, 0, 0, 0));
+    remove(out);
+}
+
+/* Two large panels that do not fit LCE_MAX_IMAGE_PIXELS side by side at
+ * full size: subsampled by 2, panel pixel (i, j) = source (2 i, 2 j),
+ * sizes rounded up (999 x 1001 -> 500 x 501). */
+static void test_figure_subsampled(void)
+{
+    char pa[512], pb[512], out[512];
+    lce_figure_panel p[2];
+    lce_figure_info fi;
+    lce_diag d;
+    int w = 0, h = 0, x, y, c, ok = 1, i;
+    long n;
+    ENSURE(fig_source("fbig_a.png", 999, 1001, 3, pa, sizeof pa) == LCE_OK);
+    ENSURE(fig_source("fbig_b.png", 1000, 1000, 4, pb, sizeof pb) == LCE_OK);
+    tmp_path(out, sizeof out, "figbig.png");
+    p[0].path = pa; p[0].label = "10%";
+    p[1].path = pb; p[1].label = "20%";
+    ENSURE(lce_figure_write(out, "big", p, 2, 1, &fi, &d) == LCE_OK);
+    /* k = 1 would be 1016 x 2092 > 2048 * 1024 pixels */
+    ENSURE((long)(8 + 1000 + 8) * (30 + 2 * (22 + 1001 + 8)) >
+           (long)LCE_MAX_IMAGE_PIXELS);
+    ENSURE(fi.k == 2 && fi.cell_w == 500 && fi.cell_h == 501);
+    ENSURE(fi.img_w[0] == 500 && fi.img_h[0] == 501 && fi.img_w[1] == 500 &&
+           fi.img_h[1] == 500);
+    ENSURE(fi.w == 516 && fi.h == 30 + 2 * (22 + 501 + 8));
+    n = read_file(out);
+    ENSURE(n > 0 && png_decode(n, &w, &h) == 0 && w == fi.w && h == fi.h);
+    for (i = 0; i < 2; i++) {
+        int sw = i == 0 ? 999 : 1000;
+        for (y = 0; y < fi.img_h[i]; y++)
+            for (x = 0; x < fi.img_w[i]; x++)
+                for (c = 0; c < 3; c++)
+                    ok &= png_img[3 * ((long)(fi.img_y[i] + y) * fi.w +
+                                       fi.img_x[i] + x) + c] ==
+                          fig_pix(sw, i + 3, 2 * x, 2 * y, c);
+    }
+    ENSURE(ok);
+    remove(out);
+    remove(pa);
+    remove(pb);
+}
+
+/* Writes file_buf[0..n) to path after setting byte at to v and fixing the
+ * CRC of the chunk it lies in (chunk data starting at ds, length len). */
+static void fig_patch(const char *path, long n, long at, unsigned char v,
+                      long ds, uint32_t len)
+{
+    FILE *f;
+    uint32_t crc;
+    file_buf[at] = v;
+    crc = crc_bitwise(file_buf + ds - 4, 4 + (size_t)len);
+    file_buf[ds + len] = (unsigned char)(crc >> 24);
+    file_buf[ds + len + 1] = (unsigned char)(crc >> 16);
+    file_buf[ds + len + 2] = (unsigned char)(crc >> 8);
+    file_buf[ds + len + 3] = (unsigned char)crc;
+    f = fopen(path, "wb");
+    if (f != NULL) {
+        fwrite(file_buf, 1, (size_t)n, f);
+        fclose(f);
+    }
+}
+
+/* The reader: lce's PNGs back bit for bit; a figure refuses a damaged or
+ * foreign panel file with its name and what is wrong, and a figure with
+ * no panel file at all. */
+static void test_figure_reader_errors(void)
+{
+    static unsigned char back[3 * 300 * 250];
+    char pa[512], out[512];
+    lce_figure_panel p[1];
+    lce_diag d;
+    int w = 0, h = 0;
+    long n, i;
+    uint32_t idat_len;
+    for (i = 0; i < 3L * 300 * 250; i++)
+        test_rgb[i] = (unsigned char)((i * 11 + i / 777) & 255);
+    tmp_path(pa, sizeof pa, "rd.png");
+    ENSURE(lce_png_write_rgb(pa, test_rgb, 300, 250, &d) == LCE_OK);
+    ENSURE(lce_png_read_rgb(pa, back, sizeof back, &w, &h, &d) == LCE_OK);
+    ENSURE(w == 300 && h == 250 && memcmp(back, test_rgb, sizeof back) == 0);
+    ENSURE(lce_png_read_rgb(pa, back, 100, &w, &h, &d) == LCE_ERR_CAPACITY);
+    ENSURE(lce_png_read_size(pa, &w, &h, &d) == 1 && w == 300 && h == 250);
+    tmp_path(out, sizeof out, "fig_err.png");
+    p[0].path = pa;
+    p[0].label = "x";
+    n = read_file(pa);
+    idat_len = be32(file_buf + 33);
+    /* a flipped byte of the IDAT's CRC, of the IHDR's; a flipped pixel
+     * byte (its chunk's CRC fixed): the Adler-32 (checked first, at the end
+     * of the zlib stream) */
+    for (i = 0; i < 2; i++) {
+        long at = i == 0 ? 41 + (long)idat_len : 29;
+        FILE *f;
+        file_buf[at] ^= 1;
+        f = fopen(pa, "wb");
+        ENSURE(f != NULL);
+        if (f != NULL) {
+            fwrite(file_buf, 1, (size_t)n, f);
+            fclose(f);
+        }
+        file_buf[at] ^= 1;
+        ENSURE(lce_figure_write(out, "t", p, 1, 1, NULL, &d) ==
+               LCE_ERR_CORRUPT);
+        ENSURE(strstr(d.msg, i == 0 ? "rd.png: chunk IDAT: CRC mismatch"
+                                    : "rd.png: chunk IHDR: CRC mismatch")
+               != NULL);
+    }
+    fig_patch(pa, n, 1000, file_buf[1000] ^ 1, 41, idat_len);
+    ENSURE(lce_figure_write(out, "t", p, 1, 1, NULL, &d) == LCE_ERR_CORRUPT);
+    ENSURE(strstr(d.msg, "Adler-32 mismatch") != NULL);
+    file_buf[1000] ^= 1;
+    /* a compressed block (BTYPE 01), a row filter other than 0 */
+    fig_patch(pa, n, 43, 0x02, 41, idat_len);
+    ENSURE(lce_figure_write(out, "t", p, 1, 1, NULL, &d) == LCE_ERR_FORMAT);
+    ENSURE(strstr(d.msg, "compressed deflate block") != NULL);
+    fig_patch(pa, n, 43, 0x00, 41, idat_len);
+    fig_patch(pa, n, 48, 0x01, 41, idat_len);
+    ENSURE(lce_figure_write(out, "t", p, 1, 1, NULL, &d) == LCE_ERR_FORMAT);
+    ENSURE(strstr(d.msg, "row 0 has filter type 1") != NULL);
+    /* cut short, not a PNG, a palette PNG */
+    fig_patch(pa, n / 2, 48, 0x00, 41, idat_len);
+    ENSURE(lce_figure_write(out, "t", p, 1, 1, NULL, &d) == LCE_ERR_CORRUPT);
+    ENSURE(strstr(d.msg, "rd.png: cut short (ends inside chunk IDAT)") !=
+           NULL);
+    fig_patch(pa, n, 25, 3, 16, 13);
+    ENSURE(lce_figure_write(out, "t", p, 1, 1, NULL, &d) == LCE_ERR_FORMAT);
+    ENSURE(strstr(d.msg, "colour type 3") != NULL);
+    {
+        FILE *f = fopen(pa, "wb");
+        ENSURE(f != NULL);
+        if (f != NULL) {
+            fputs("x", f);
+            fclose(f);
+        }
+    }
+    ENSURE(lce_figure_write(out, "t", p, 1, 1, NULL, &d) == LCE_ERR_FORMAT);
+    ENSURE(strstr(d.msg, "rd.png: not a PNG") != NULL);
+    ENSURE(!file_exists(out));
+    /* no panel there, bad counts */
+    remove(pa);
+    ENSURE(lce_figure_write(out, "t", p, 1, 1, NULL, &d) == LCE_ERR_RANGE);
+    ENSURE(strstr(d.msg, "none of the 1 panels") != NULL);
+    ENSURE(lce_figure_write(out, "t", p, 1, 2, NULL, &d) == LCE_ERR_RANGE);
+    ENSURE(lce_figure_write(out, "t", p, LCE_FIGURE_MAX_PANELS + 1, 1, NULL,
+                            &d) == LCE_ERR_CAPACITY);
+    ENSURE(!file_exists(out));
 }
 
 static void test_polariser_colours(void)
@@ -1971,6 +2235,9 @@ const lce_test_case lce_suite_output[] = {
     {"svg_legend_clear", test_svg_legend_clear},
     {"png_rgb_roundtrip", test_png_rgb_roundtrip},
     {"png_errors", test_png_errors},
+    {"figure_layout", test_figure_layout},
+    {"figure_subsampled", test_figure_subsampled},
+    {"figure_reader_errors", test_figure_reader_errors},
     {"polariser_colours", test_polariser_colours},
     {"render_known_director_field", test_render_known_director_field},
     {"vtk_hand_world", test_vtk_hand_world},

@@ -12,6 +12,7 @@
 
 #include "lce/analysis.h"
 #include "lce/report.h"
+#include "lce/output.h"
 #include "lce/scene.h"
 #include "lce/sim.h"
 
@@ -282,6 +283,20 @@ static int rep_write(const char *rel, const char *text)
     return fclose(f) == 0 ? 0 : -1;
 }
 
+/* A small polariser image at rep_dir/rel (a real PNG: the report's
+ * figures read it); 0 or -1. */
+static int rep_png(const char *rel)
+{
+    static unsigned char rgb[3 * 20 * 10];
+    char path[512];
+    lce_diag d;
+    size_t i;
+    for (i = 0; i < sizeof rgb; i++)
+        rgb[i] = (unsigned char)(i * 5);
+    snprintf(path, sizeof path, "%s/%s", rep_dir, rel);
+    return lce_png_write_rgb(path, rgb, 20, 10, &d) == LCE_OK ? 0 : -1;
+}
+
 static int rep_exists(const char *rel)
 {
     return lce_test_exists(rep_dir, rel);
@@ -384,7 +399,8 @@ static int rep_fails(const char *want)
  * earlier run of it left). */
 static void rep_clean(void)
 {
-    static const char *const runs[] = {"film90", "film60", "film80"};
+    static const char *const runs[] = {"film90", "film60", "film80",
+                                       "film90_fine"};
     static const char *const files[] = {"series.csv/x", "series.csv",
                                         "analysis.csv", "summary.txt",
                                         "exit_code", "polariser_e0.15.png",
@@ -401,6 +417,8 @@ static void rep_clean(void)
     }
     rep_remove("report.md");
     rep_remove("rate.svg");
+    rep_remove("fig1_film90.png");
+    rep_remove("fig1_film90_fine.png");
     rep_remove("");
 }
 
@@ -431,15 +449,66 @@ static void report_refuses_bad_results(void)
     /* the images a run wrote are linked, each rotation image (the two
      * senses of the stripes) beside its polariser image (the files need
      * only exist) */
-    ENSURE(rep_write("film90/polariser_e0.15.png", "x") == 0);
+    ENSURE(!rep_exists("fig1_film90.png"));
+    ENSURE(strstr(buf, "| quantity | paper | this code: SVK (the paper's "
+                       "model) | this code: vol_mode=j |\n|---|---|---|---|"
+                       "\n") != NULL);
+    ENSURE(rep_png("film90/polariser_e0.15.png") == 0);
     ENSURE(rep_write("film90/rotation_e0.15.png", "x") == 0);
-    ENSURE(rep_write("film90/polariser_e0.1.png", "x") == 0);
+    ENSURE(rep_png("film90/polariser_e0.1.png") == 0);
     ENSURE(lce_test_cli(args, "report") == 0);
     ENSURE(rep_read_report(buf, sizeof buf) == 0);
     ENSURE(strstr(buf, "[10%](film90/polariser_e0.1.png), [15%](film90/"
                        "polariser_e0.15.png) ([senses](film90/"
                        "rotation_e0.15.png))") != NULL);
     ENSURE(strstr(buf, "rotation_e0.1.png") == NULL);
+    /* Fig. 1 from film90's images at the paper's strains: 15% there, the
+     * others blank and listed (10% is not one of them) */
+    ENSURE(rep_exists("fig1_film90.png"));
+    ENSURE(strstr(buf, "* Fig. 1 (film90, 90 deg, paper's SVK model): "
+                       "[fig1_film90.png](fig1_film90.png); no image at 5%, "
+                       "8.5%, 9%, 25%, 35% (blank panels") != NULL);
+    ENSURE(strstr(buf, "![Fig. 1, film90](fig1_film90.png)") != NULL);
+    /* a damaged image stops the report, naming it */
+    ENSURE(rep_write("film90/polariser_e0.15.png", "x") == 0);
+    ENSURE(rep_fails("D/film90/polariser_e0.15.png: not a PNG") == 2);
+    rep_remove("film90/polariser_e0.15.png");
+    rep_remove("fig1_film90.png");
+    ENSURE(lce_test_cli(args, "report") == 0);
+    ENSURE(!rep_exists("fig1_film90.png"));
+    /* a 90-degree run on the paper's mesh: its own column, and its Fig. 1
+     * (no image: "wrote none") */
+    {
+        char sm[1024];
+        const char *q = strstr(rep_summary_top, "film_coarse");
+        ENSURE(q != NULL);
+        if (q == NULL)
+            return;
+        snprintf(sm, sizeof sm, "%.*sfilm_paper%s%s",
+                 (int)(q - rep_summary_top), rep_summary_top,
+                 q + strlen("film_coarse"), rep_summary_rest);
+        ENSURE(rep_run("film90_fine", NULL, NULL, sm) == 0);
+        ENSURE(lce_test_cli(args, "report") == 0);
+        ENSURE(rep_read_report(buf, sizeof buf) == 0);
+        ENSURE(strstr(buf, "| this code: vol_mode=j | this code: SVK on the "
+                           "paper's mesh (film90_fine, film_paper) |\n"
+                           "|---|---|---|---|---|\n| run | - | ok to 2.0% | "
+                           "not run | ok to 2.0% |") != NULL);
+        ENSURE(strstr(buf, "* Fig. 1 (film90_fine): the run wrote none of "
+                           "its images at the figure's strains (5%, 8.5%, "
+                           "9%, 15%, 25%, 35%; images_at)") != NULL);
+        /* film90 itself on it: no third column, its header says so */
+        ENSURE(rep_run("film90", NULL, NULL, sm) == 0);
+        ENSURE(lce_test_cli(args, "report") == 0);
+        ENSURE(rep_read_report(buf, sizeof buf) == 0);
+        ENSURE(strstr(buf, "| this code: SVK (the paper's model; on the "
+                           "paper's mesh) | this code: vol_mode=j |\n"
+                           "|---|---|---|---|\n") != NULL);
+        rep_remove("film90_fine/series.csv");
+        rep_remove("film90_fine/analysis.csv");
+        rep_remove("film90_fine/summary.txt");
+        rep_remove("film90_fine");
+    }
     /* a stopped run: its status with the cause given in stop_reason, and
      * no cause where that names none (it said "det F -> 0" for all) */
     {
