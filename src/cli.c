@@ -57,7 +57,8 @@ static const char help_main[] =
     "  lce bench MESH [key=value ...] [steps=N]\n"
     "        time the step loop on a mesh\n"
     "  lce report DIR          the paper's numbers beside ours, from the\n"
-    "        runs of make paper in DIR: DIR/report.md, DIR/rate.svg\n"
+    "        runs of make paper in DIR: DIR/report.md, DIR/rate.svg,\n"
+    "        DIR/figN_RUN.png\n"
     "  lce SUBCOMMAND --help   help for one subcommand\n"
     "\n"
     "Scene keys (units, defaults): meshes/scenes/README.md\n"
@@ -657,11 +658,14 @@ static const char help_report[] =
     "of `make paper` (film90, film80, film70, film60, film90_fast, disk,\n"
     "film90_j, film90_fast_j, film90_half, film90_fine, disk_j, sens_*)\n"
     "and writes DIR/report.md (the paper's numbers beside ours, fidelity,\n"
-    "date, definitions) and DIR/rate.svg (the two pull speeds).  A run\n"
-    "with none of its files is reported as not run; a bad or missing file\n"
-    "is an error naming it.\n"
-    "exit codes: 0 ok, 2 bad CSV/summary.txt or unknown option, 3 no runs,\n"
-    "a run's file missing or unreadable, or cannot write\n";
+    "date, definitions), DIR/rate.svg (the two pull speeds) and the\n"
+    "figures like the paper's, DIR/figN_RUN.png (Fig. 1 film90, Fig. 4\n"
+    "film60, Fig. 6 disk and disk_grip*: the run's polariser images at\n"
+    "the paper's strains, each labelled; a missing one a grey panel).  A\n"
+    "run with none of its files is reported as not run; a bad or missing\n"
+    "file is an error naming it.\n"
+    "exit codes: 0 ok, 2 bad CSV/summary.txt/PNG or unknown option, 3 no\n"
+    "runs, a run's file missing or unreadable, or cannot write\n";
 
 /* --- report --- */
 
@@ -683,8 +687,8 @@ static int cmd_report(int argc, char **argv, FILE *out, FILE *err)
     rc = lce_report_write(argv[0], &cli_report, &d);
     if (rc != LCE_OK)
         return fail(err, "report", rc, &d);
-    fprintf(out, "lce report: wrote %s/report.md and %s/rate.svg\n",
-            argv[0], argv[0]);
+    fprintf(out, "lce report: wrote %s/report.md, %s/rate.svg and the "
+            "figures\n", argv[0], argv[0]);
     return LCE_EXIT_OK;
 }
 

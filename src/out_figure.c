@@ -326,6 +326,16 @@ int lce_png_read_size(const char *path, int *w, int *h, lce_diag *d)
     return 1;
 }
 
+int lce_png_check(const char *path, lce_diag *d)
+{
+    png_in s;
+    int r = png_open(&s, path, 1, d);
+    if (r != 1)
+        return r;
+    r = png_pixels(&s, d);   /* s.dst = NULL: checked, kept nowhere */
+    return r == LCE_OK ? 1 : r;
+}
+
 int lce_png_read_rgb(const char *path, unsigned char *rgb, size_t cap,
                      int *w, int *h, lce_diag *d)
 {

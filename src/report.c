@@ -1085,8 +1085,27 @@ static int write_figure(const char *dir, const fig_spec *spec, int r,
 static int write_figures(const char *dir, const metrics *mm, int pm,
                          fig_done *done, int *n, lce_diag *d)
 {
-    int i, rc;
+    int i, k, rc;
     *n = 0;
+    /* every image read through first: a bad one refuses the report before
+     * any figure is written */
+    for (i = 0; i < N_FIGS; i++) {
+        const fig_spec *spec = &fig_specs[i];
+        const int runs[2] = {spec->run, spec->fig == 1 ? pm : -1};
+        int j;
+        for (j = 0; j < 2; j++) {
+            char path[600];
+            if (runs[j] < 0 || !mm[runs[j]].present)
+                continue;
+            for (k = 0; k < spec->n; k++) {
+                snprintf(path, sizeof path, "%s/%s/polariser_e%g.png", dir,
+                         main_runs[runs[j]].name, spec->at[k]);
+                rc = lce_png_check(path, d);
+                if (rc < 0)
+                    return rc;
+            }
+        }
+    }
     for (i = 0; i <= N_FIGS; i++) {
         const fig_spec *spec = &fig_specs[i < N_FIGS ? i : 0];
         int r = i < N_FIGS ? spec->run : pm;

@@ -469,9 +469,19 @@ static void report_refuses_bad_results(void)
                        "[fig1_film90.png](fig1_film90.png); no image at 5%, "
                        "8.5%, 9%, 25%, 35% (blank panels") != NULL);
     ENSURE(strstr(buf, "![Fig. 1, film90](fig1_film90.png)") != NULL);
-    /* a damaged image stops the report, naming it */
-    ENSURE(rep_write("film90/polariser_e0.15.png", "x") == 0);
-    ENSURE(rep_fails("D/film90/polariser_e0.15.png: not a PNG") == 2);
+    /* a damaged image stops the report, naming it, before any figure is
+     * written (film60's Fig. 4 comes after film90's Fig. 1) */
+    ENSURE(rep_run("film60", NULL, NULL, NULL) == 0);
+    ENSURE(rep_write("film60/polariser_e0.1.png", "x") == 0);
+    rep_remove("fig1_film90.png");
+    ENSURE(rep_fails("D/film60/polariser_e0.1.png: not a PNG (no PNG "
+                     "signature)\n") == 2);
+    ENSURE(!rep_exists("fig1_film90.png") && !rep_exists("fig4_film60.png"));
+    rep_remove("film60/polariser_e0.1.png");
+    rep_remove("film60/series.csv");
+    rep_remove("film60/analysis.csv");
+    rep_remove("film60/summary.txt");
+    rep_remove("film60");
     rep_remove("film90/polariser_e0.15.png");
     rep_remove("fig1_film90.png");
     ENSURE(lce_test_cli(args, "report") == 0);

@@ -68,6 +68,11 @@ typedef struct lce_figure_info {
  * LCE_ERR_CORRUPT bad CRC, LCE_ERR_CAPACITY over LCE_MAX_IMAGE_PIXELS). */
 int lce_png_read_size(const char *path, int *w, int *h, lce_diag *d);
 
+/* Reads the whole PNG at path, checking it as the reader does, and keeps
+ * nothing: 1 if it is good, 0 if there is no such file, else the error
+ * (so a caller can refuse a bad file before writing anything). */
+int lce_png_check(const char *path, lce_diag *d);
+
 /* Reads the PNG at path into rgb (3 w h bytes, row-major, top row first;
  * cap bytes available).  Errors as lce_png_read_size, and LCE_ERR_IO when
  * there is no file, LCE_ERR_CAPACITY when 3 w h > cap. */

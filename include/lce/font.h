@@ -2,7 +2,7 @@
  * font.h -- a 5 x 7 pixel bitmap font for the labels the image writers put
  * inside their images (the strain on each movie frame, the legend of the
  * rotation image).  Glyphs: digits, lower-case letters (upper case is drawn
- * as lower case), space and + - . , % ( ) = : / _ ; any other character is
+ * as lower case), space and + - . , ' % ( ) = : / _ ; any other character is
  * drawn as a hollow box.  Each glyph advances LCE_FONT_ADVANCE columns
  * (5 of ink, 1 of space) times the scale.
  */
