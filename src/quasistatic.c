@@ -55,6 +55,21 @@
 #define FIRE_ALPHA0 0.1     /* initial steering weight */
 #define FIRE_F_ALPHA 0.99   /* steering decay */
 #define FIRE_DT_MIN 0.02    /* dt_min as a fraction of the start dt */
+/* The step cap.  FIRE may grow dt up to the stability limit dt_limit of
+ * the explicit step (stability.c), but the limit is an estimate at the
+ * reference state: where it is too long for the state at hand, the
+ * fastest mode grows at the cap until the power F.v turns negative, FIRE
+ * restarts, dt regrows to the cap (~13 iterations) and the cycle repeats.
+ * Measured on disk_coarse (vol_mode=j, to 10%): a restart every ~12
+ * iterations, 645 iterations per 0.25% increment; with the cap at 0.5
+ * dt_limit, 6 restarts and 138 iterations.  A fixed lower cap costs the
+ * films, whose restarts are rare (film_medium 1.8x more iterations at
+ * 0.5), so the cap is lowered only when that cycle is seen: a restart at
+ * the cap within FIRE_CAP_WINDOW iterations of the previous one cuts the
+ * cap by FIRE_CAP_DEC, down to FIRE_CAP_MIN dt_limit. */
+#define FIRE_CAP_WINDOW 40
+#define FIRE_CAP_DEC 0.7
+#define FIRE_CAP_MIN 0.25
 /* Halvings of an increment after an element inverted in it. */
 #define QS_MAX_CUTS 6
 
@@ -214,8 +229,8 @@ int32_t lce_qs_fire(lce_world *w, int32_t max_it, double *e_pot, double *dn,
     const double dt0 = w->dt, dt_max = w->dt_limit,
                  dt_min = FIRE_DT_MIN * w->dt;
     const double ftol = lce_qs_force_tol(w);
-    double dt = dt0, alpha = FIRE_ALPHA0;
-    int32_t n_pos = 0, it, bad = -1, i;
+    double dt = dt0, alpha = FIRE_ALPHA0, cap = dt_max;
+    int32_t n_pos = 0, it, bad = -1, i, last_reset = -2 * FIRE_CAP_WINDOW;
 
     for (it = 0; bad < 0; it++) {
         double P, fn, vn, mix;
@@ -228,11 +243,14 @@ int32_t lce_qs_fire(lce_world *w, int32_t max_it, double *e_pot, double *dn,
             break;
         if (P > 0.0) {
             if (++n_pos > FIRE_N_DELAY) {
-                dt = fmin(dt * FIRE_F_INC, dt_max);
+                dt = fmin(dt * FIRE_F_INC, cap);
                 alpha *= FIRE_F_ALPHA;
             }
         } else {
             n_pos = 0;
+            if (dt >= 0.999 * cap && it - last_reset <= FIRE_CAP_WINDOW)
+                cap = fmax(FIRE_CAP_DEC * cap, FIRE_CAP_MIN * dt_max);
+            last_reset = it;
             if (it >= FIRE_N_DELAY) { /* FIRE 2.0: no cuts at the start */
                 if (dt * FIRE_F_DEC >= dt_min)
                     dt *= FIRE_F_DEC;
