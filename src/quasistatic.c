@@ -64,10 +64,13 @@
  * iterations, 645 iterations per 0.25% increment; with the cap at 0.5
  * dt_limit, 6 restarts and 138 iterations.  A fixed lower cap costs the
  * films, whose restarts are rare (film_medium 1.8x more iterations at
- * 0.5), so the cap is lowered only when that cycle is seen: a restart at
- * the cap within FIRE_CAP_WINDOW iterations of the previous one cuts the
- * cap by FIRE_CAP_DEC, down to FIRE_CAP_MIN dt_limit. */
+ * 0.5), so the cap is lowered only when that cycle is seen: the
+ * FIRE_CAP_RUN-th restart at the cap in a row, each within
+ * FIRE_CAP_WINDOW iterations of the one before, cuts the cap by
+ * FIRE_CAP_DEC (and starts the count again), down to FIRE_CAP_MIN
+ * dt_limit. */
 #define FIRE_CAP_WINDOW 40
+#define FIRE_CAP_RUN 3
 #define FIRE_CAP_DEC 0.7
 #define FIRE_CAP_MIN 0.25
 /* Halvings of an increment after an element inverted in it. */
@@ -230,7 +233,9 @@ int32_t lce_qs_fire(lce_world *w, int32_t max_it, double *e_pot, double *dn,
                  dt_min = FIRE_DT_MIN * w->dt;
     const double ftol = lce_qs_force_tol(w);
     double dt = dt0, alpha = FIRE_ALPHA0, cap = dt_max;
-    int32_t n_pos = 0, it, bad = -1, i, last_reset = -2 * FIRE_CAP_WINDOW;
+    int32_t n_pos = 0, it, bad = -1, i, last_cap = -2 * FIRE_CAP_WINDOW;
+    int quick = 0; /* restarts at the cap in a row, each soon after the
+                      last (last_cap: the iteration of the last) */
 
     for (it = 0; bad < 0; it++) {
         double P, fn, vn, mix;
@@ -248,9 +253,14 @@ int32_t lce_qs_fire(lce_world *w, int32_t max_it, double *e_pot, double *dn,
             }
         } else {
             n_pos = 0;
-            if (dt >= 0.999 * cap && it - last_reset <= FIRE_CAP_WINDOW)
-                cap = fmax(FIRE_CAP_DEC * cap, FIRE_CAP_MIN * dt_max);
-            last_reset = it;
+            if (dt >= 0.999 * cap) {
+                quick = it - last_cap <= FIRE_CAP_WINDOW ? quick + 1 : 1;
+                last_cap = it;
+                if (quick >= FIRE_CAP_RUN) {
+                    cap = fmax(FIRE_CAP_DEC * cap, FIRE_CAP_MIN * dt_max);
+                    quick = 0;
+                }
+            }
             if (it >= FIRE_N_DELAY) { /* FIRE 2.0: no cuts at the start */
                 if (dt * FIRE_F_DEC >= dt_min)
                     dt *= FIRE_F_DEC;
