@@ -70,7 +70,7 @@ endif
 # capacities and tuning thresholds (include/lce/config.h): make KNOB=N
 # passes -DLCE_KNOB=N
 KNOBS   = MAX_GHOSTS MAX_THREADS MAX_NODES MAX_TETS MAX_GROUPS \
-          MAX_MSH_ENTRIES MAX_SAMPLES GATHER_PREFETCH_BYTES \
+          MAX_MSH_ENTRIES MAX_SAMPLES STRIPES_MAX GATHER_PREFETCH_BYTES \
           DIRECTOR_PREFETCH_BYTES LBFGS_M LBFGS_PROFILE
 DEFS   += $(strip $(foreach k,$(KNOBS),$(if $($(k)),-DLCE_$(k)=$($(k)))))
 CFLAGS_ALL = $(WARN) $(OPT) $(DEFS) -Iinclude $(CFLAGS) $(EXTRA_CFLAGS)

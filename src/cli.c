@@ -11,6 +11,8 @@
 #include "lce/hotloop.h"
 #include "lce/drive.h"
 #include "lce/analysis.h"
+#include "lce/perturb.h"
+#include "lce/stripes.h"
 
 #include <errno.h>
 #include <math.h>
@@ -56,6 +58,8 @@ static const char help_main[] =
     "        homogeneous single-point stress-strain table (the oracle)\n"
     "  lce bench MESH [key=value ...] [steps=N]\n"
     "        time the step loop on a mesh\n"
+    "  lce stripes SCENE [key=value ...] [strain=S] [nmax=N]\n"
+    "        the energy ladder: seeded states of 0..N stripes, relaxed\n"
     "  lce report DIR          the paper's numbers beside ours, from the\n"
     "        runs of make paper in DIR: DIR/report.md, DIR/rate.svg\n"
     "  lce SUBCOMMAND --help   help for one subcommand\n"
@@ -650,6 +654,213 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     return ferror(out) ? LCE_EXIT_IO : LCE_EXIT_OK;
 }
 
+/* --- stripes --- */
+
+static const char help_stripes[] =
+    "usage: lce stripes SCENE [key=value ...] [strain=S] [nmax=N]\n"
+    "                   [phi0=DEG] [shear=G]\n"
+    "\n"
+    "The energy ladder of stripe states (issue 20): on the scene's mesh\n"
+    "(load = film) and for N = 0, 1, ..., nmax, seeds a state of N stripe\n"
+    "domains at the engineering strain S (the director turned by +phi0 and\n"
+    "-phi0 about z in N equal bands across the reference width, y, and the\n"
+    "matching alternating shear dx/dY of amplitude G in the displacement;\n"
+    "N = 0: unturned, no shear), relaxes it to balance with the scene's\n"
+    "quasi-static solver (fire, or lbfgs; one increment from rest to S)\n"
+    "and measures it with the stripe measure of analysis.csv.  Prints '# '\n"
+    "lines, then one line per N:\n"
+    "  stripes N energy_J E stable yes|no count_after M width_m W\n"
+    "      width_def_m W' stress_Pa P balanced yes|no iterations I\n"
+    "(E elastic + nematic + Frank energy; M the median stripe count of the\n"
+    "five reference-frame lines; stable: M = N; W, W' the mean width in\n"
+    "the reference and the deformed frame; balanced: the minimiser's\n"
+    "balance test was met within qs_max_iter), and last 'lowest: N', the\n"
+    "stable N of least energy ('lowest: none' if none is stable).\n"
+    "  strain=S   applied strain, in (0, 1] (default 0.15)\n"
+    "  nmax=N     largest count, integer in [0, "
+    LCE_STRIPES_STR(LCE_STRIPES_MAX)
+    "] (default 8;\n"
+    "             LCE_STRIPES_MAX, make STRIPES_MAX=...)\n"
+    "  phi0=DEG   director turn of the seed, degrees in (0, 90) (default "
+    "30)\n"
+    "  shear=G    shear of the seed, in [0, 2] (default 0.3)\n"
+    "Any scene key may be set (meshes/scenes/README.md); solver defaults to\n"
+    "fire here, and the keys of lce run's outputs are refused.\n"
+    "exit codes: 0 ok, 1 a rung failed (unstable), 2 usage or bad input,\n"
+    "3 cannot read the scene or mesh\n";
+
+/* One of stripes' own keys: NAME=value into *x, within [lo, hi] (open at
+ * lo when lo_open); 1 if a matched its name, -1 on a bad value or a
+ * repeat (message printed), 0 if not its name. */
+static int stripes_key(const char *a, const char *name, double lo,
+                       double hi, int lo_open, int integer, double *x,
+                       int *seen, FILE *err, int *rc)
+{
+    const size_t n = strlen(name);
+    char *end;
+    double t;
+    if (strncmp(a, name, n) != 0 || a[n] != '=')
+        return 0;
+    if ((*seen)++) {
+        *rc = usage_error(err, "stripes", "duplicate key", a);
+        return -1;
+    }
+    errno = 0;
+    t = strtod(a + n + 1, &end);
+    if (end == a + n + 1 || *end != '\0' || errno != 0 || !isfinite(t) ||
+        strpbrk(a + n + 1, "xX") != NULL ||
+        (lo_open ? !(t > lo) : !(t >= lo)) ||
+        !(t <= hi) || (integer && t != floor(t))) {
+        char what[160];
+        snprintf(what, sizeof what, "%s must be %s in %s%g, %g], got", name,
+                 integer ? "an integer" : "a decimal number",
+                 lo_open ? "(" : "[", lo, hi);
+        *rc = usage_error(err, "stripes", what, a);
+        return -1;
+    }
+    *x = t;
+    return 1;
+}
+
+static lce_stripes_rung stripes_rungs[LCE_STRIPES_MAX + 1];
+
+static int cmd_stripes(int argc, char **argv, FILE *out, FILE *err)
+{
+    static lce_scene s;
+    /* lce run's outputs: stripes writes no files */
+    static const char *const out_keys[] = {
+        "out", "title", "strain_end", "sample_every", "images_at", "vtk_at",
+        "png_width", "movie_frames", "vtk_every", "progress", NULL};
+    lce_diag d;
+    const char *scene = NULL;
+    double strain = 0.15, nmax_d = 8, phi0 = 30, shear = 0.3;
+    int seen[4] = {0, 0, 0, 0}, i, rc, nmax, n, lowest = -1;
+    lce_walls wl;
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (is_help(a)) {
+            fputs(help_stripes, out);
+            return LCE_EXIT_OK;
+        }
+        if (a[0] == '-')
+            return usage_error(err, "stripes", "unknown option", a);
+        if (strchr(a, '=') == NULL) {
+            if (scene != NULL)
+                return usage_error(err, "stripes", "more than one scene "
+                                   "file; second is", a);
+            scene = a;
+        }
+    }
+    if (scene == NULL)
+        return usage_error(err, "stripes", "no scene file given", NULL);
+    lce_scene_default(&s);
+    rc = lce_scene_read(&s, scene, &d);
+    if (rc != LCE_OK)
+        return fail(err, "stripes", rc, &d);
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        int k, r;
+        if (strchr(a, '=') == NULL)
+            continue;
+        if ((r = stripes_key(a, "strain", 0, 1, 1, 0, &strain, &seen[0],
+                             err, &rc)) != 0 ||
+            (r = stripes_key(a, "nmax", 0, LCE_STRIPES_MAX, 0, 1, &nmax_d,
+                             &seen[1], err, &rc)) != 0 ||
+            (r = stripes_key(a, "phi0", 0, 90, 1, 0, &phi0, &seen[2], err,
+                             &rc)) != 0 ||
+            (r = stripes_key(a, "shear", 0, 2, 0, 0, &shear, &seen[3], err,
+                             &rc)) != 0) {
+            if (r < 0)
+                return rc;
+            continue;
+        }
+        for (k = 0; out_keys[k] != NULL; k++) {
+            const size_t l = strlen(out_keys[k]);
+            if (strncmp(a, out_keys[k], l) == 0 && a[l] == '=')
+                return usage_error(err, "stripes", "key not used by lce "
+                                   "stripes (it writes no files; the strain "
+                                   "is strain=):", a);
+        }
+        rc = lce_scene_override(&s, a, &d);
+        if (rc != LCE_OK)
+            return fail(err, "stripes", rc, &d);
+    }
+    if (phi0 >= 90)
+        return usage_error(err, "stripes", "phi0 must be below 90 degrees",
+                           NULL);
+    if (!lce_scene_is_set(&s, "solver"))
+        s.p.solver = LCE_SOLVER_FIRE;
+    rc = lce_scene_finish(&s, &d);
+    if (rc != LCE_OK)
+        return fail(err, "stripes", rc, &d);
+    if (s.p.solver == LCE_SOLVER_DYNAMIC)
+        return usage_error(err, "stripes", "needs a quasi-static solver "
+                           "(solver = fire or lbfgs), got solver = dynamic",
+                           NULL);
+    if (s.p.load != LCE_LOAD_FILM)
+        return usage_error(err, "stripes", "needs load = film (stripes "
+                           "across a film's width); the scene has", s.path);
+    if (s.mesh[0] == '\0')
+        return usage_error(err, "stripes", "the scene names no mesh:",
+                           s.path);
+    nmax = (int)nmax_d;
+    rc = lce_mesh_read(&cli_mesh, s.mesh, &d);
+    if (rc == LCE_OK)
+        rc = lce_perturb_mesh(&cli_mesh, s.perturb_amp,
+                              (uint64_t)s.perturb_seed, &d);
+    if (rc != LCE_OK) {
+        fprintf(err, "lce stripes: %s: %s\n", s.mesh, d.msg);
+        return lce_cli_exit_code(rc);
+    }
+    lce_analysis_walls(&cli_mesh, &s.p, &wl);
+    fprintf(out, "# lce stripes: %s, mesh %s, strain %g, solver %s, "
+            "element %s, vol_mode %s, frank_K %g N\n", s.path, s.mesh,
+            strain, s.p.solver == LCE_SOLVER_LBFGS ? "lbfgs" : "fire",
+            s.p.element == LCE_ELEMENT_ANP ? "anp" : "plain",
+            s.p.vol_mode == LCE_VOL_J ? "j" : "svk", s.p.frank_K);
+    fprintf(out, "# seed: director turned +-%g deg in N bands across y, "
+            "shear dx/dY %g; one increment from rest to the strain\n", phi0,
+            shear);
+    if (wl.applies)
+        fprintf(out, "# walls: xi = %.3g m, in-plane h = %.3g m, h/xi = "
+                "%.3g%s\n", wl.xi, wl.h, wl.ratio,
+                wl.resolved ? "" : " (unresolved: counts set by the mesh)");
+    fflush(out);
+    for (n = 0; n <= nmax; n++) {
+        lce_stripes_seed sd;
+        lce_stripes_rung *r = &stripes_rungs[n];
+        sd.n = n;
+        sd.phi0 = phi0 * LCE_PI / 180.0;
+        sd.shear = shear;
+        sd.strain = strain;
+        rc = lce_world_init(&cli_world, &cli_mesh, &s.p, &d);
+        if (rc != LCE_OK) {
+            fprintf(err, "lce stripes: %s: %s\n", s.mesh, d.msg);
+            return lce_cli_exit_code(rc);
+        }
+        cli_world.lbfgs = &cli_lbfgs;
+        rc = lce_stripes_rung_relax(&cli_world, &sd, r, &d);
+        if (rc != LCE_OK) {
+            fprintf(err, "lce stripes: N = %d: %s\n", n, d.msg);
+            return lce_cli_exit_code(rc);
+        }
+        fprintf(out, "stripes %d energy_J %.6e stable %s count_after %d "
+                "width_m %.4g width_def_m %.4g stress_Pa %.6g balanced %s "
+                "iterations %ld\n", n, r->energy, r->stable ? "yes" : "no",
+                r->count, r->width_ref, r->width_def, r->stress,
+                r->balanced ? "yes" : "no", (long)r->iters);
+        fflush(out);
+        if (r->stable &&
+            (lowest < 0 || r->energy < stripes_rungs[lowest].energy))
+            lowest = n;
+    }
+    if (lowest >= 0)
+        fprintf(out, "lowest: %d\n", lowest);
+    else
+        fprintf(out, "lowest: none\n");
+    return ferror(out) ? LCE_EXIT_IO : LCE_EXIT_OK;
+}
+
 static const char help_report[] =
     "usage: lce report DIR\n"
     "\n"
@@ -701,6 +912,8 @@ static const char *help_for(const char *cmd)
         return help_bench;
     if (strcmp(cmd, "report") == 0)
         return help_report;
+    if (strcmp(cmd, "stripes") == 0)
+        return help_stripes;
     return NULL;
 }
 
@@ -750,6 +963,8 @@ static int cli_dispatch(int argc, char **argv, FILE *out, FILE *err)
         return cmd_bench(argc - 2, argv + 2, out, err);
     if (strcmp(cmd, "report") == 0)
         return cmd_report(argc - 2, argv + 2, out, err);
+    if (strcmp(cmd, "stripes") == 0)
+        return cmd_stripes(argc - 2, argv + 2, out, err);
     return usage_error(err, "", "unknown subcommand", cmd);
 }
 

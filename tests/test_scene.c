@@ -1301,7 +1301,7 @@ static void man_pages_match_help(void)
 {
     static char man[32768];
     static const char *const sub[] = {"run", "info", "homog", "bench",
-                                      "report"};
+                                      "report", "stripes"};
     char missing[64], args[64], entry[48];
     const char *p;
     int k, listed = 0;
@@ -1321,9 +1321,9 @@ static void man_pages_match_help(void)
         ENSURE(strstr(man, entry) != NULL);
         listed++;
     }
-    ENSURE(listed == 5);
+    ENSURE(listed == 6);
     ENSURE(lce_test_man_covers(out_text, man, missing, sizeof missing) > 0);
-    for (k = 0; k < 5; k++) {
+    for (k = 0; k < 6; k++) {
         int c;
         snprintf(args, sizeof args, "%s --help", sub[k]);
         ENSURE(cli(args) == 0);

@@ -10,6 +10,7 @@
 #include "lce/perturb.h"
 #include "lce/analysis.h"
 #include "lce/scene.h"
+#include "lce/stripes.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -439,6 +440,191 @@ static void stripe_lines_three_six(void)
     ENSURE_NEAR(a.width_ref, (3 * ST_W + 2 * ST_W) / 18, ST_CELL / 2);
 }
 
+/* --- the energy ladder (lce stripes; src/stripes.c) --- */
+
+/* The stripe count of w straight from its director field, independent of
+ * analysis.c: the tets of the central half (|X - Xc| < L0/4, reference
+ * centroids) binned by reference Y into 40 bins, each bin the sign of
+ * sum V sign(n_x n_y) over its tets whose lab director is turned by more
+ * than 5.7 degrees from y (for n0 = y, n_x n_y > 0 is a turn towards +x);
+ * the count is the number of runs of one sign over the bins with a sign. */
+static int ladder_count_direct(const lce_world *w)
+{
+    enum { NB = 40 };
+    const lce_mesh *m = w->mesh;
+    double sum[NB], Xlo = HUGE_VAL, Xhi = -HUGE_VAL, Ylo = HUGE_VAL,
+                    Yhi = -HUGE_VAL;
+    int32_t i, t;
+    int b, runs = 0, cur = 0;
+    for (b = 0; b < NB; b++)
+        sum[b] = 0;
+    for (i = 0; i < m->n_nodes; i++) {
+        if (m->x[i] < Xlo) Xlo = m->x[i];
+        if (m->x[i] > Xhi) Xhi = m->x[i];
+        if (m->y[i] < Ylo) Ylo = m->y[i];
+        if (m->y[i] > Yhi) Yhi = m->y[i];
+    }
+    for (t = 0; t < w->n_tets; t++) {
+        lce_tet_fields f;
+        double X = 0, Y = 0, nn;
+        int q;
+        for (q = 0; q < 4; q++) {
+            X += 0.25 * m->x[m->tet[t][q]];
+            Y += 0.25 * m->y[m->tet[t][q]];
+        }
+        if (fabs(X - 0.5 * (Xlo + Xhi)) >= 0.25 * (Xhi - Xlo))
+            continue;
+        lce_world_tet_fields(w, t, &f);
+        nn = f.n_lab[0] * f.n_lab[0] + f.n_lab[1] * f.n_lab[1] +
+             f.n_lab[2] * f.n_lab[2];
+        if (!(f.n_lab[0] * f.n_lab[0] > 0.01 * nn))
+            continue;
+        b = (int)floor(NB * (Y - Ylo) / (Yhi - Ylo));
+        b = b < 0 ? 0 : b >= NB ? NB - 1 : b;
+        sum[b] += (double)w->vol0[t] *
+                  (f.n_lab[0] * f.n_lab[1] > 0 ? 1.0 : -1.0);
+    }
+    for (b = 0; b < NB; b++) {
+        const int s = sum[b] > 0 ? 1 : sum[b] < 0 ? -1 : 0;
+        if (s != 0 && s != cur) {
+            runs++;
+            cur = s;
+        }
+    }
+    return runs;
+}
+
+/* film_coarse at 90 degrees, vol_mode = j, frank_K = 1e-5 N, 15% strain
+ * (tests/README.md): the seeded states of 2, 3 and 4 stripes relax,
+ * balanced, to states of 2, 3 and 4 stripes by analysis.c's measure and
+ * by a count straight from the director field, with widths W0 / N in the
+ * reference frame, and their energies fall with N: E2 > E3 > E4, each gap
+ * more than 1e-3 of E (the same state reached from five different seeds
+ * agreed to 3e-6 of E; the gaps were 2.4% and 0.7%).  The unturned seed
+ * (N = 0) does not stay a monodomain: past the threshold (~10%) it breaks
+ * into stripes. */
+static void ladder_film_coarse(void)
+{
+    static lce_scene s;
+    lce_stripes_rung r;
+    lce_stripes_seed sd;
+    lce_diag d;
+    double e[5];
+    int n;
+    if (st_world == NULL)
+        st_world = (lce_world *)calloc(1, sizeof *st_world);
+    ENSURE(st_world != NULL);
+    if (st_world == NULL)
+        return;
+    lce_scene_default(&s);
+    ENSURE(lce_scene_read(&s, "meshes/scenes/film90_default.scene", &d) ==
+           LCE_OK);
+    ENSURE(lce_scene_override(&s, "vol_mode=j", &d) == LCE_OK);
+    ENSURE(lce_scene_override(&s, "frank_K=1e-5", &d) == LCE_OK);
+    ENSURE(lce_scene_override(&s, "solver=fire", &d) == LCE_OK);
+    ENSURE(lce_scene_finish(&s, &d) == LCE_OK);
+    ENSURE(lce_mesh_read(&st_mesh, s.mesh, &d) == LCE_OK);
+    sd.phi0 = 30 * LCE_PI / 180;
+    sd.shear = 0.3;
+    sd.strain = 0.15;
+    for (n = 0; n <= 4; n++) {
+        if (n == 1)
+            continue;   /* one sense across the width: not a minimum */
+        sd.n = n;
+        ENSURE(lce_world_init(st_world, &st_mesh, &s.p, &d) == LCE_OK);
+        ENSURE(lce_stripes_rung_relax(st_world, &sd, &r, &d) == LCE_OK);
+        ENSURE_NEAR(lce_world_strain(st_world), 0.15, 1e-9);
+        ENSURE(r.balanced);
+        e[n] = r.energy;
+        if (n == 0) {
+            ENSURE(r.count > 0 && !r.stable);
+            continue;
+        }
+        ENSURE(r.stable && r.count == n);
+        ENSURE(ladder_count_direct(st_world) == n);
+        ENSURE(r.ana.lines_min == n && r.ana.lines_max == n);
+        ENSURE_REL(r.width_ref, 0.5e-3 / n, 0.1);
+        /* the stress of the stripe state: below the 0.15 homogeneous
+         * response's 4-5x higher stiffness, in the plateau (150-165 kPa
+         * on this mesh, tools/BENCH.md) */
+        ENSURE(r.stress > 1.4e5 && r.stress < 1.7e5);
+    }
+    ENSURE(e[2] > e[3] * (1 + 1e-3));
+    ENSURE(e[3] > e[4] * (1 + 1e-3));
+    /* the same through the command: the same numbers, and the lowest */
+    {
+        char want[160];
+        ENSURE(lce_test_cli("stripes meshes/scenes/film90_default.scene "
+                            "vol_mode=j frank_K=1e-5 nmax=4", "st") == 0);
+        snprintf(want, sizeof want, "\nstripes 4 energy_J %.6e stable yes "
+                 "count_after 4 width_m ", e[4]);
+        ENSURE(strstr(lce_test_out, want) != NULL);
+        snprintf(want, sizeof want, "\nstripes 2 energy_J %.6e stable yes "
+                 "count_after 2 width_m ", e[2]);
+        ENSURE(strstr(lce_test_out, want) != NULL);
+        ENSURE(strstr(lce_test_out, "\nstripes 0 energy_J ") != NULL);
+        ENSURE(strstr(lce_test_out, "\nstripes 1 energy_J ") != NULL);
+        ENSURE(strstr(lce_test_out, "\nlowest: 4\n") != NULL);
+        ENSURE(lce_test_err[0] == '\0');
+    }
+}
+
+/* Bad input of lce stripes: one line, exit 2, before any mesh is read
+ * (so the tiny build runs it). */
+static void ladder_errors_tiny(void)
+{
+    static const struct {
+        const char *args, *msg;
+    } bad[] = {
+        {"stripes", "lce stripes: no scene file given"},
+        {"stripes S --out x", "lce stripes: unknown option '--out'"},
+        {"stripes S nmax=33", "lce stripes: nmax must be an integer in "
+                              "[0, 32], got 'nmax=33'"},
+        {"stripes S nmax=2.5", "nmax must be an integer"},
+        {"stripes S nmax=3 nmax=4", "lce stripes: duplicate key 'nmax=4'"},
+        {"stripes S strain=0", "lce stripes: strain must be a decimal "
+                               "number in (0, 1], got 'strain=0'"},
+        {"stripes S strain=abc", "strain must be a decimal number"},
+        {"stripes S phi0=90", "lce stripes: phi0 must be below 90 "
+                              "degrees"},
+        {"stripes S shear=-1", "shear must be a decimal number in [0, 2]"},
+        {"stripes S no_such_key=1", "no_such_key"},
+        {"stripes S frank_K=x", "frank_K"},
+        {"stripes S images_at=0.1", "lce stripes: key not used by lce "
+                                    "stripes"},
+        {"stripes S solver=dynamic", "lce stripes: needs a quasi-static "
+                                     "solver"},
+        {"stripes D", "lce stripes: needs load = film"},
+        {"stripes S S", "more than one scene file"},
+    };
+    size_t k;
+    for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        char args[256], *p;
+        const char *a = bad[k].args;
+        size_t j = 0;
+        for (; *a != '\0' && j + 48 < sizeof args; a++) {
+            if (*a == 'S' && (a[1] == ' ' || a[1] == '\0') && a[-1] == ' ')
+                j += (size_t)sprintf(args + j,
+                                     "meshes/scenes/film90_default.scene");
+            else if (*a == 'D' && a[1] == '\0' && a[-1] == ' ')
+                j += (size_t)sprintf(args + j, "meshes/scenes/disk.scene");
+            else
+                args[j++] = *a;
+        }
+        args[j] = '\0';
+        ENSURE(lce_test_cli(args, "st") == 2);
+        p = strstr(lce_test_err, bad[k].msg);
+        if (p == NULL)
+            fprintf(stderr, "  %s: got %s", args, lce_test_err);
+        ENSURE(p != NULL);
+        ENSURE(strchr(lce_test_err, '\n') ==
+               lce_test_err + strlen(lce_test_err) - 1);
+        ENSURE(strstr(lce_test_out, "stripes 0") == NULL);
+    }
+    ENSURE(lce_test_cli("stripes --help", "st") == 0);
+    ENSURE(strstr(lce_test_out, "lowest: N") != NULL);
+}
+
 const lce_test_case lce_suite_stripes[] = {
     {"stripe_lines_two_domains", stripe_lines_two_domains},
     {"stripe_lines_three_six", stripe_lines_three_six},
@@ -447,4 +633,6 @@ const lce_test_case lce_suite_stripes[] = {
     {"prng_uniform", prng_uniform},
     {"perturb_mesh_tiny", perturb_mesh_tiny},
     {"perturb_run_tiny", perturb_run_tiny},
+    {"ladder_film_coarse", ladder_film_coarse},
+    {"ladder_errors_tiny", ladder_errors_tiny},
     {NULL, NULL}};

@@ -30,6 +30,12 @@
 #define LCE_MAX_MSH_ENTRIES 4194304
 #endif
 
+/* Rungs of `lce stripes` (largest nmax: stripe counts 0..N; each rung
+ * keeps its measure, ~0.6 kB). */
+#ifndef LCE_STRIPES_MAX
+#define LCE_STRIPES_MAX 32
+#endif
+
 /* Rows of the observable time series kept in memory for the plots. */
 #ifndef LCE_MAX_SAMPLES
 #define LCE_MAX_SAMPLES 4096
