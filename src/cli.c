@@ -658,10 +658,10 @@ static int cmd_bench(int argc, char **argv, FILE *out, FILE *err)
 
 static const char help_stripes[] =
     "usage: lce stripes SCENE [key=value ...] [strain=S] [nmax=N]\n"
-    "                   [phi0=DEG] [shear=G]\n"
+    "                   [nmin=N] [phi0=DEG] [shear=G]\n"
     "\n"
     "The energy ladder of stripe states (issue 20): on the scene's mesh\n"
-    "(load = film) and for N = 0, 1, ..., nmax, seeds a state of N stripe\n"
+    "(load = film) and for N = nmin, ..., nmax, seeds a state of N stripe\n"
     "domains at the engineering strain S (the director turned by +phi0 and\n"
     "-phi0 about z in N equal bands across the reference width, y, and the\n"
     "matching alternating shear dx/dY of amplitude G in the displacement;\n"
@@ -675,12 +675,15 @@ static const char help_stripes[] =
     "five reference-frame lines; stable: M = N; W, W' the mean width in\n"
     "the reference and the deformed frame; balanced: the minimiser's\n"
     "balance test was met within qs_max_iter), and last 'lowest: N', the\n"
-    "stable N of least energy ('lowest: none' if none is stable).\n"
+    "stable N of least energy ('lowest: none' if none is stable) among\n"
+    "those printed.\n"
     "  strain=S   applied strain, in (0, 1] (default 0.15)\n"
     "  nmax=N     largest count, integer in [0, "
     LCE_STRIPES_STR(LCE_STRIPES_MAX)
     "] (default 8;\n"
     "             LCE_STRIPES_MAX, make STRIPES_MAX=...)\n"
+    "  nmin=N     smallest count, integer in [0, nmax] (default 0; a\n"
+    "             ladder split into jobs, one rung each)\n"
     "  phi0=DEG   director turn of the seed, degrees in (0, 90) (default "
     "30)\n"
     "  shear=G    shear of the seed, in [0, 2] (default 0.3)\n"
@@ -733,8 +736,8 @@ static int cmd_stripes(int argc, char **argv, FILE *out, FILE *err)
         "png_width", "movie_frames", "vtk_every", "progress", NULL};
     lce_diag d;
     const char *scene = NULL;
-    double strain = 0.15, nmax_d = 8, phi0 = 30, shear = 0.3;
-    int seen[4] = {0, 0, 0, 0}, i, rc, nmax, n, lowest = -1;
+    double strain = 0.15, nmax_d = 8, nmin_d = 0, phi0 = 30, shear = 0.3;
+    int seen[5] = {0, 0, 0, 0, 0}, i, rc, nmax, n, lowest = -1;
     lce_walls wl;
     for (i = 0; i < argc; i++) {
         const char *a = argv[i];
@@ -766,6 +769,8 @@ static int cmd_stripes(int argc, char **argv, FILE *out, FILE *err)
                              err, &rc)) != 0 ||
             (r = stripes_key(a, "nmax", 0, LCE_STRIPES_MAX, 0, 1, &nmax_d,
                              &seen[1], err, &rc)) != 0 ||
+            (r = stripes_key(a, "nmin", 0, LCE_STRIPES_MAX, 0, 1, &nmin_d,
+                             &seen[4], err, &rc)) != 0 ||
             (r = stripes_key(a, "phi0", 0, 90, 1, 0, &phi0, &seen[2], err,
                              &rc)) != 0 ||
             (r = stripes_key(a, "shear", 0, 2, 0, 0, &shear, &seen[3], err,
@@ -788,6 +793,9 @@ static int cmd_stripes(int argc, char **argv, FILE *out, FILE *err)
     if (phi0 >= 90)
         return usage_error(err, "stripes", "phi0 must be below 90 degrees",
                            NULL);
+    if (nmin_d > nmax_d)
+        return usage_error(err, "stripes", "nmin must not exceed nmax",
+                           NULL);
     if (!lce_scene_is_set(&s, "solver"))
         s.p.solver = LCE_SOLVER_FIRE;
     rc = lce_scene_finish(&s, &d);
@@ -799,7 +807,7 @@ static int cmd_stripes(int argc, char **argv, FILE *out, FILE *err)
                            NULL);
     if (s.p.load != LCE_LOAD_FILM)
         return usage_error(err, "stripes", "needs load = film (stripes "
-                           "across a film's width); the scene has", s.path);
+                           "across a film's width), not that of", s.path);
     if (s.mesh[0] == '\0')
         return usage_error(err, "stripes", "the scene names no mesh:",
                            s.path);
@@ -826,7 +834,7 @@ static int cmd_stripes(int argc, char **argv, FILE *out, FILE *err)
                 "%.3g%s\n", wl.xi, wl.h, wl.ratio,
                 wl.resolved ? "" : " (unresolved: counts set by the mesh)");
     fflush(out);
-    for (n = 0; n <= nmax; n++) {
+    for (n = (int)nmin_d; n <= nmax; n++) {
         lce_stripes_seed sd;
         lce_stripes_rung *r = &stripes_rungs[n];
         sd.n = n;

@@ -596,6 +596,8 @@ static void ladder_errors_tiny(void)
                                      "solver"},
         {"stripes D", "lce stripes: needs load = film"},
         {"stripes S S", "more than one scene file"},
+        {"stripes S nmin=5 nmax=4", "lce stripes: nmin must not exceed "
+                                    "nmax"},
     };
     size_t k;
     for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
