@@ -366,3 +366,17 @@ $(PAPER_OUT)/%/summary.txt: $$(call paper_scene,$$*) | all
 paper-clean:
 	rm -rf $(PAPER_OUT)
 .PHONY: paper paper-runs paper-clean
+
+# Issue 20's stripe study as a job list (tools/stripes_jobs.sh: one
+# self-contained command per line, each in its own directory under
+# STRIPES_OUT, skipped when its result exists): make stripes runs it one
+# job at a time and writes STRIPES_OUT/stripes.md (tools/stripes_table.sh);
+# GNU parallel or a Slurm array can run the same list.  make stripes-jobs
+# regenerates the committed list.
+STRIPES_OUT ?= out/stripes
+stripes: all
+	OUT=$(STRIPES_OUT) LCE=$(BUILD)/lce sh tools/stripes_run.sh tools/stripes_jobs.txt
+stripes-jobs:
+	sh tools/stripes_jobs.sh > tools/stripes_jobs.txt.tmp && \
+	    mv tools/stripes_jobs.txt.tmp tools/stripes_jobs.txt
+.PHONY: stripes stripes-jobs

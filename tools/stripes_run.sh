@@ -1,0 +1,20 @@
+#!/bin/sh
+# stripes_run.sh [LIST] -- runs a job list (default tools/stripes_jobs.txt)
+# one job at a time, niced, from the repository root; a job whose result
+# exists skips itself (tools/stripes_jobs.sh), so a stopped study resumes
+# where it was.  Then writes the tables (tools/stripes_table.sh).  A failed
+# job is reported and the list goes on; the exit status is 1 if any failed.
+set -u
+list=${1:-tools/stripes_jobs.txt}
+fails=0
+n=0
+while IFS= read -r job; do
+    case $job in ''|'#'*) continue ;; esac
+    n=$((n + 1))
+    if ! nice -n 10 sh -c "$job"; then
+        echo "stripes_run: job $n failed: $job" >&2
+        fails=$((fails + 1))
+    fi
+done < "$list"
+sh tools/stripes_table.sh
+[ "$fails" -eq 0 ]
