@@ -676,7 +676,8 @@ static const char help_stripes[] =
     "the reference and the deformed frame; balanced: the minimiser's\n"
     "balance test was met within qs_max_iter), and last 'lowest: N', the\n"
     "stable N of least energy ('lowest: none' if none is stable) among\n"
-    "those printed.\n"
+    "those printed, after a '# ' line with the least energy of any rung\n"
+    "and the count it relaxed to.\n"
     "  strain=S   applied strain, in (0, 1] (default 0.15)\n"
     "  nmax=N     largest count, integer in [0, "
     LCE_STRIPES_STR(LCE_STRIPES_MAX)
@@ -861,6 +862,16 @@ static int cmd_stripes(int argc, char **argv, FILE *out, FILE *err)
         if (r->stable &&
             (lowest < 0 || r->energy < stripes_rungs[lowest].energy))
             lowest = n;
+    }
+    {   /* the least energy of any rung, stable or not: a seed that
+         * relaxed to another count may have found a lower state */
+        int m = (int)nmin_d, k;
+        for (k = m + 1; k <= nmax; k++)
+            if (stripes_rungs[k].energy < stripes_rungs[m].energy)
+                m = k;
+        fprintf(out, "# least energy of all rungs: N = %d, relaxed to %d "
+                "stripes, %.6e J\n", m, stripes_rungs[m].count,
+                stripes_rungs[m].energy);
     }
     if (lowest >= 0)
         fprintf(out, "lowest: %d\n", lowest);

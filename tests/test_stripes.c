@@ -564,6 +564,8 @@ static void ladder_film_coarse(void)
         ENSURE(strstr(lce_test_out, want) != NULL);
         ENSURE(strstr(lce_test_out, "\nstripes 0 energy_J ") != NULL);
         ENSURE(strstr(lce_test_out, "\nstripes 1 energy_J ") != NULL);
+        ENSURE(strstr(lce_test_out, "\n# least energy of all rungs: N = 4, "
+                      "relaxed to 4 stripes, ") != NULL);
         ENSURE(strstr(lce_test_out, "\nlowest: 4\n") != NULL);
         ENSURE(lce_test_err[0] == '\0');
     }
