@@ -629,6 +629,37 @@ static void ladder_errors_tiny(void)
     ENSURE(strstr(lce_test_out, "lowest: N") != NULL);
 }
 
+/* The committed job list of the stripe study is what its generator
+ * writes (tools/stripes_jobs.sh; make stripes-jobs), and every job line
+ * names its own directory and skips itself when its result exists. */
+static void jobs_list_in_step_tiny(void)
+{
+    static char want[65536], got[65536];
+    char cmd[600], path[512];
+    const char *p;
+    int lines = 0;
+    if (system(NULL) == 0) {
+        fprintf(stderr, "  (no shell: job list check skipped)\n");
+        return;
+    }
+    snprintf(path, sizeof path, "%s/stripes_jobs.txt", lce_test_tmp);
+    snprintf(cmd, sizeof cmd, "sh tools/stripes_jobs.sh > %s", path);
+    ENSURE(system(cmd) == 0);
+    ENSURE(lce_test_read(path, got, sizeof got) > 1000);
+    ENSURE(lce_test_read("tools/stripes_jobs.txt", want, sizeof want) > 1000);
+    ENSURE(strcmp(got, want) == 0);
+    for (p = want; *p != '\0'; p = strchr(p, '\n') + 1) {
+        if (*p != '#') {
+            lines++;
+            ENSURE(strncmp(p, "d=${OUT:-out/stripes}/", 22) == 0);
+            ENSURE(strstr(p, "[ -s $d/") != NULL);
+        }
+        if (strchr(p, '\n') == NULL)
+            break;
+    }
+    ENSURE(lines == 80);
+}
+
 const lce_test_case lce_suite_stripes[] = {
     {"stripe_lines_two_domains", stripe_lines_two_domains},
     {"stripe_lines_three_six", stripe_lines_three_six},
@@ -639,4 +670,5 @@ const lce_test_case lce_suite_stripes[] = {
     {"perturb_run_tiny", perturb_run_tiny},
     {"ladder_film_coarse", ladder_film_coarse},
     {"ladder_errors_tiny", ladder_errors_tiny},
+    {"jobs_list_in_step_tiny", jobs_list_in_step_tiny},
     {NULL, NULL}};
