@@ -70,7 +70,7 @@ endif
 # capacities and tuning thresholds (include/lce/config.h): make KNOB=N
 # passes -DLCE_KNOB=N
 KNOBS   = MAX_GHOSTS MAX_THREADS MAX_NODES MAX_TETS MAX_GROUPS \
-          MAX_MSH_ENTRIES MAX_SAMPLES GATHER_PREFETCH_BYTES \
+          MAX_MSH_ENTRIES MAX_SAMPLES STRIPES_MAX GATHER_PREFETCH_BYTES \
           DIRECTOR_PREFETCH_BYTES LBFGS_M LBFGS_PROFILE
 DEFS   += $(strip $(foreach k,$(KNOBS),$(if $($(k)),-DLCE_$(k)=$($(k)))))
 CFLAGS_ALL = $(WARN) $(OPT) $(DEFS) -Iinclude $(CFLAGS) $(EXTRA_CFLAGS)
@@ -407,3 +407,17 @@ $(PAPER_OUT)/%/summary.txt: $$(call paper_scene,$$*) | all
 paper-clean:
 	rm -rf $(PAPER_OUT)
 .PHONY: paper paper-runs paper-clean
+
+# Issue 20's stripe study as a job list (tools/stripes_jobs.sh: one
+# self-contained command per line, each in its own directory under
+# STRIPES_OUT, skipped when its result exists): make stripes runs it one
+# job at a time and writes STRIPES_OUT/stripes.md (tools/stripes_table.sh);
+# GNU parallel or a Slurm array can run the same list.  make stripes-jobs
+# regenerates the committed list.
+STRIPES_OUT ?= out/stripes
+stripes: all
+	OUT=$(STRIPES_OUT) LCE=$(BUILD)/lce sh tools/stripes_run.sh tools/stripes_jobs.txt
+stripes-jobs:
+	sh tools/stripes_jobs.sh > tools/stripes_jobs.txt.tmp && \
+	    mv tools/stripes_jobs.txt.tmp tools/stripes_jobs.txt
+.PHONY: stripes stripes-jobs
