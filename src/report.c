@@ -1180,6 +1180,11 @@ typedef struct fig_spec {
 
 static const fig_spec fig_specs[] = {
     {1, R_90, 6, 2, {0.05, 0.085, 0.09, 0.15, 0.25, 0.35}},
+    /* FIDELITY=paper: the SVK film collapses near 21% on film_paper, so
+     * Fig. 1's last strains come from the J variant, and from the
+     * locking-free element beside it */
+    {1, R_90J, 6, 2, {0.05, 0.085, 0.09, 0.15, 0.25, 0.35}},
+    {1, R_ANP, 6, 2, {0.05, 0.085, 0.09, 0.15, 0.25, 0.35}},
     {4, R_60, 6, 2, {0.05, 0.1, 0.15, 0.2, 0.25, 0.3}},
     {6, R_DISK, 4, 4, {0.05, 0.1, 0.2, 0.3}},
     {6, R_GRIP4, 4, 4, {0.05, 0.1, 0.2, 0.3}},
