@@ -71,7 +71,7 @@ endif
 # passes -DLCE_KNOB=N
 KNOBS   = MAX_GHOSTS MAX_THREADS MAX_NODES MAX_TETS MAX_GROUPS \
           MAX_MSH_ENTRIES MAX_SAMPLES GATHER_PREFETCH_BYTES \
-          DIRECTOR_PREFETCH_BYTES LBFGS_M LBFGS_PROFILE
+          DIRECTOR_PREFETCH_BYTES LBFGS_M CHOL_BLOCKS
 DEFS   += $(strip $(foreach k,$(KNOBS),$(if $($(k)),-DLCE_$(k)=$($(k)))))
 CFLAGS_ALL = $(WARN) $(OPT) $(DEFS) -Iinclude $(CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS  = -lm
@@ -127,7 +127,7 @@ $(BUILD)/lce_test: $(TEST_OBJ) $(LIB_OBJ)
 test: all $(BUILD)/lce_test
 	@mkdir -p $(BUILD)/test_tmp
 	$(BUILD)/lce_test
-	$(MAKE) --no-print-directory BUILD=$(BUILD)/tiny CLONES=0 MAX_NODES=64 MAX_TETS=128 MAX_GHOSTS=4 \
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/tiny CLONES=0 MAX_NODES=64 MAX_TETS=128 MAX_GHOSTS=4 CHOL_BLOCKS=512 \
 	    MAX_MSH_ENTRIES=512 MAX_SAMPLES=16 GATHER_PREFETCH_BYTES=0 $(BUILD)/tiny/lce_test
 	@mkdir -p $(BUILD)/tiny/test_tmp
 	LCE_TEST_TMP=$(BUILD)/tiny/test_tmp $(BUILD)/tiny/lce_test tiny

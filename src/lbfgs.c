@@ -66,27 +66,20 @@ static int dof_free(const lce_world *w, int32_t i, int c)
 
 /* a . b in 8 interleaved partial sums (the compiler may not reorder a
  * floating-point sum, and one chain of dependent adds runs at a quarter
- * of the machine's rate: the factor's rows are hundreds long), summed in
- * double; for double vectors, float rows of the factor against floats
- * (the factorisation) or doubles (the solve). */
-#define LB_DOT(name, TA, TB)                                               \
-    static double name(const TA *a, const TB *b, int32_t n)               \
-    {                                                                      \
-        double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0}, s;                       \
-        int32_t k = 0;                                                     \
-        int l;                                                             \
-        for (; k + 8 <= n; k += 8)                                         \
-            for (l = 0; l < 8; l++)                                        \
-                acc[l] += (double)a[k + l] * (double)b[k + l];             \
-        s = ((acc[0] + acc[1]) + (acc[2] + acc[3])) +                      \
-            ((acc[4] + acc[5]) + (acc[6] + acc[7]));                       \
-        for (; k < n; k++)                                                 \
-            s += (double)a[k] * (double)b[k];                              \
-        return s;                                                          \
-    }
-LB_DOT(dot, double, double)
-LB_DOT(dot_ff, float, float)
-LB_DOT(dot_fd, float, double)
+ * of the machine's rate). */
+static double dot(const double *a, const double *b, int32_t n)
+{
+    double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    int32_t k = 0;
+    int l;
+    for (; k + 8 <= n; k += 8)
+        for (l = 0; l < 8; l++)
+            acc[l] += a[k + l] * b[k + l];
+    for (; k < n; k++)
+        acc[0] += a[k] * b[k];
+    return ((acc[0] + acc[1]) + (acc[2] + acc[3])) +
+           ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+}
 
 /* g <- minus the free nodal forces (0 on fixed DOFs); returns max |g|. */
 static double gradient_load(const lce_world *w, double *g)
@@ -182,148 +175,31 @@ static void jacobi_build(const lce_world *w, lce_lbfgs_work *b)
     }
 }
 
-/* Heap sort's sift-down on perm[lo..n) by the key k (ties by index). */
-static void sift(int32_t *perm, const double *k, int32_t i, int32_t n)
+/* The tet blocks of K0 for lce_chol_factor: row a of tet t's rest-state
+ * stiffness (ctx: the world). */
+static void k0_rows(const void *ctx, int32_t t, int a, double blk[4][9])
 {
-    for (;;) {
-        int32_t c = 2 * i + 1, top = i;
-        if (c < n && (k[perm[c]] > k[perm[top]] ||
-                      (k[perm[c]] == k[perm[top]] && perm[c] > perm[top])))
-            top = c;
-        c++;
-        if (c < n && (k[perm[c]] > k[perm[top]] ||
-                      (k[perm[c]] == k[perm[top]] && perm[c] > perm[top])))
-            top = c;
-        if (top == i)
-            return;
-        c = perm[i];
-        perm[i] = perm[top];
-        perm[top] = c;
-        i = top;
-    }
-}
-
-/* The nodes ordered along the mesh's longest axis (a thin film pulled
- * along x: the envelope is then one cross-section wide, the profile
- * measured smallest of the three axes on every committed mesh), and the
- * envelope of K0 in that order; b->need its entries. */
-static void envelope_build(const lce_world *w, lce_lbfgs_work *b)
-{
-    const lce_mesh *m = w->mesh;
-    const double *ax[3];
-    const int32_t n = w->n_nodes;
-    double ext = -1.0;
-    const double *k = m->x;
-    int32_t i, t, r;
-    int c;
-    ax[0] = m->x, ax[1] = m->y, ax[2] = m->z;
-    for (c = 0; c < 3; c++) {
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
-        for (i = 0; i < n; i++) {
-            lo = fmin(lo, ax[c][i]);
-            hi = fmax(hi, ax[c][i]);
-        }
-        if (hi - lo > ext) {
-            ext = hi - lo;
-            k = ax[c];
-        }
-    }
-    for (i = 0; i < n; i++)
-        b->perm[i] = i;
-    for (i = n / 2 - 1; i >= 0; i--)
-        sift(b->perm, k, i, n);
-    for (i = n - 1; i > 0; i--) {
-        int32_t tmp = b->perm[0];
-        b->perm[0] = b->perm[i];
-        b->perm[i] = tmp;
-        sift(b->perm, k, 0, i);
-    }
-    for (i = 0; i < n; i++)
-        b->pos[b->perm[i]] = i;
-    for (r = 0; r < 3 * n; r++)
-        b->fcol[r] = 3 * (r / 3);
-    for (t = 0; t < w->n_tets; t++) {
-        int32_t lo = n;
-        int a;
-        for (a = 0; a < 4; a++)
-            if (b->pos[m->tet[t][a]] < lo)
-                lo = b->pos[m->tet[t][a]];
-        for (a = 0; a < 4; a++)
-            for (c = 0; c < 3; c++) {
-                int32_t *f = &b->fcol[3 * b->pos[m->tet[t][a]] + c];
-                if (3 * lo < *f)
-                    *f = 3 * lo;
-            }
-    }
-    b->row0[0] = 0;
-    for (r = 0; r < 3 * n; r++)
-        b->row0[r + 1] = b->row0[r] + (long)(r - b->fcol[r] + 1);
-    b->need = b->row0[3 * n];
-}
-
-/* K0 assembled into the envelope (fixed DOFs: identity rows), then
- * factored in place, row by row (the envelope of L is that of K0: the
- * profile method, Jennings 1966; George & Liu, Computer Solution of Large
- * Sparse Positive Definite Systems, ch. 4).  Returns 0, or -1 if a pivot
- * is not positive to 1e-10 of its diagonal (K0 singular: rollers leave
- * rigid motions free). */
-static int factor_build(const lce_world *w, lce_lbfgs_work *b)
-{
+    const lce_world *w = ctx;
     const double mu = w->p.mu, lam = lce_params_lambda(&w->p);
-    const int32_t n3 = 3 * w->n_nodes;
-    int32_t t, r, j;
-    long q;
-    for (q = 0; q < b->need; q++)
-        b->L[q] = 0.0;
-    for (t = 0; t < w->n_tets; t++) {
-        double gr[4][3];
-        int a, e, i, c;
-        shape_gradients(w, t, gr);
-        for (a = 0; a < 4; a++)
-            for (e = 0; e < 4; e++) {
-                const int32_t na = w->mesh->tet[t][a], nb = w->mesh->tet[t][e];
-                for (i = 0; i < 3; i++)
-                    for (c = 0; c < 3; c++) {
-                        const int32_t ra = 3 * b->pos[na] + i,
-                                      cb = 3 * b->pos[nb] + c;
-                        if (cb > ra || !dof_free(w, na, i) || !dof_free(w, nb, c))
-                            continue;
-                        b->L[b->row0[ra] + cb - b->fcol[ra]] += (float)
-                            stiffness_entry((double)w->vol0[t], lam, mu, gr[a],
-                                            gr[e], i, c);
-                    }
-            }
-    }
-    for (r = 0; r < n3; r++) {
-        const int32_t fr = b->fcol[r];
-        const long orr = b->row0[r] - fr; /* L(r, k) = L[orr + k] */
-        double sum, d0;
-        if (!dof_free(w, b->perm[r / 3], r % 3))
-            b->L[orr + r] = 1.0f;
-        d0 = (double)b->L[orr + r];
-        for (j = fr; j < r; j++) {
-            const int32_t fj = b->fcol[j], k0 = fr > fj ? fr : fj;
-            const long oj = b->row0[j] - fj;
-            sum = (double)b->L[orr + j] -
-                  dot_ff(b->L + orr + k0, b->L + oj + k0, j - k0);
-            b->L[orr + j] = (float)(sum / (double)b->L[oj + j]);
-        }
-        sum = d0 - dot_ff(b->L + orr + fr, b->L + orr + fr, r - fr);
-        if (!(sum > 1e-10 * d0))
-            return -1;
-        b->L[orr + r] = (float)sqrt(sum);
-    }
-    return 0;
+    double gr[4][3];
+    int b, i, j;
+    shape_gradients(w, t, gr);
+    for (b = 0; b < 4; b++)
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                blk[b][3 * i + j] = stiffness_entry((double)w->vol0[t], lam, mu,
+                                                    gr[a], gr[b], i, j);
 }
 
-/* The preconditioner for this world: K0's factor, rebuilt only when the
- * mesh, mu, lambda or the drive pattern changed; block-Jacobi when the
- * envelope exceeds LCE_LBFGS_PROFILE or K0 is singular. */
-static void precond_build(const lce_world *w, lce_lbfgs_work *b)
+/* The preconditioner for this world: K0's sparse factor (chol.h), rebuilt
+ * only when the mesh, mu, lambda or the drive pattern changed;
+ * block-Jacobi when K0 is singular.  Returns 0, or LCE_ERR_CAPACITY when
+ * the factor does not fit (d says how to rebuild). */
+static int precond_build(const lce_world *w, lce_lbfgs_work *b, lce_diag *d)
 {
     double key[7], c1 = 0.0, c2 = 0.0;
     int32_t i;
-    int same = b->factored != 0, k;
+    int same = b->factored != 0, k, rc;
     for (i = 0; i < w->n_nodes; i++)
         c1 += (double)(2 * w->drive[i] + (w->minv[i] > 0)) * (double)(i + 1);
     for (i = 0; i < w->n_tets; i++)
@@ -338,73 +214,84 @@ static void precond_build(const lce_world *w, lce_lbfgs_work *b)
     for (k = 0; k < 7; k++)
         same &= key[k] == b->key[k];
     if (same)
-        return;
+        return 0;
+    b->factored = 0;
+    rc = lce_chol_analyse(&b->chol, w->mesh, d);
+    if (rc != 0) { /* lce_qs_increment refuses it; a direct caller of
+                      lce_qs_lbfgs gets the nodal blocks */
+        b->factored = -1;
+        jacobi_build(w, b);
+        return rc;
+    }
     for (k = 0; k < 7; k++)
         b->key[k] = key[k];
-    envelope_build(w, b);
-    b->factored = b->need <= LCE_LBFGS_PROFILE && factor_build(w, b) == 0 ? 1 : -1;
+    for (i = 0; i < w->n_nodes; i++) {
+        int c;
+        b->chol.fixed[i] = 0;
+        for (c = 0; c < 3; c++)
+            if (!dof_free(w, i, c))
+                b->chol.fixed[i] |= (unsigned char)(1u << c);
+    }
+    b->factored = lce_chol_factor(&b->chol, w->mesh, k0_rows, w) == 0 ? 1 : -1;
     if (b->factored < 0)
         jacobi_build(w, b);
+    return 0;
 }
 
-/* v <- g P^-1 v: K0^-1 by the factor (forward and back substitution in
- * the envelope order), or the nodal blocks. */
-static void precond_apply(const lce_world *w, lce_lbfgs_work *b, double g,
-                          double *v)
+int lce_qs_lbfgs_prepare(lce_world *w, lce_diag *d)
 {
-    const int32_t n = w->n_nodes;
-    int32_t i, r, k;
-    if (b->factored < 0) {
-        for (i = 0; i < n; i++) {
-            const double *P = b->pinv[i];
-            double *u = v + 3 * i;
-            const double a = u[0], c = u[1], e = u[2];
-            u[0] = g * (P[0] * a + P[3] * c + P[4] * e);
-            u[1] = g * (P[3] * a + P[1] * c + P[5] * e);
-            u[2] = g * (P[4] * a + P[5] * c + P[2] * e);
-        }
+    lce_diag why;
+    const int rc = precond_build(w, w->lbfgs, &why);
+    return rc == 0 ? 0 : lce_diag_set(d, rc, "solver = lbfgs: %s", why.msg);
+}
+
+/* v <- P^-1 v: K0^-1 by the factor, or the nodal blocks. */
+static void precond_apply(const lce_world *w, lce_lbfgs_work *b, double *v)
+{
+    int32_t i;
+    if (b->factored > 0) {
+        lce_chol_solve(&b->chol, v);
         return;
     }
-    for (i = 0; i < n; i++)
-        for (k = 0; k < 3; k++)
-            b->z[3 * b->pos[i] + k] = v[3 * i + k];
-    for (r = 0; r < 3 * n; r++) { /* L z' = z */
-        const int32_t f = b->fcol[r];
-        const long o = b->row0[r] - f;
-        b->z[r] = (b->z[r] - dot_fd(b->L + o + f, b->z + f, r - f)) /
-                  (double)b->L[o + r];
+    for (i = 0; i < w->n_nodes; i++) {
+        const double *P = b->pinv[i];
+        double *u = v + 3 * i;
+        const double a = u[0], c = u[1], e = u[2];
+        u[0] = P[0] * a + P[3] * c + P[4] * e;
+        u[1] = P[3] * a + P[1] * c + P[5] * e;
+        u[2] = P[4] * a + P[5] * c + P[2] * e;
     }
-    for (r = 3 * n - 1; r >= 0; r--) { /* L^T z'' = z' */
-        const long o = b->row0[r] - b->fcol[r];
-        const double zr = b->z[r] / (double)b->L[o + r];
-        b->z[r] = zr;
-        for (k = b->fcol[r]; k < r; k++)
-            b->z[k] -= (double)b->L[o + k] * zr;
-    }
-    for (i = 0; i < n; i++)
-        for (k = 0; k < 3; k++)
-            v[3 * i + k] = g * b->z[3 * b->pos[i] + k];
 }
 
 /* d <- -H g0 by the two-loop recursion over the np newest pairs (newest
- * at slot head - 1, cyclic), H0 = gamma P^-1 (N&W Algorithm 7.4). */
+ * at slot head - 1, cyclic), H0 = gamma P^-1 (N&W Algorithm 7.4), without
+ * a solve: the first loop's q = g0 - sum a_i y_i is only dotted with the
+ * s_i, and P^-1 q = P^-1 g0 - sum a_i P^-1 y_i from the stored pg and py
+ * (P^-1 is linear; py_i = P^-1 g_i+1 - P^-1 g_i, so each step's one
+ * solve, P^-1 g at the new point, serves both the next direction and
+ * gamma).  g is the scratch for q. */
 static void direction(const lce_world *w, lce_lbfgs_work *b, int np, int head,
                       double gamma)
 {
     const int32_t n = 3 * w->n_nodes;
     int32_t k;
     int j;
-    for (k = 0; k < n; k++)
-        b->d[k] = b->g0[k];
+    for (k = 0; k < n; k++) {
+        b->g[k] = b->g0[k];
+        b->d[k] = b->pg[k];
+    }
     for (j = 0; j < np; j++) {
         const int s = (head - 1 - j + 2 * LCE_LBFGS_M) % LCE_LBFGS_M;
-        const double a = b->rho[s] * dot(b->s[s], b->d, n);
-        const double *y = b->y[s];
+        const double a = b->rho[s] * dot(b->s[s], b->g, n);
+        const double *y = b->y[s], *py = b->py[s];
         b->a[s] = a;
-        for (k = 0; k < n; k++)
-            b->d[k] -= a * y[k];
+        for (k = 0; k < n; k++) {
+            b->g[k] -= a * y[k];
+            b->d[k] -= a * py[k];
+        }
     }
-    precond_apply(w, b, gamma, b->d);
+    for (k = 0; k < n; k++)
+        b->d[k] *= gamma;
     for (j = np - 1; j >= 0; j--) {
         const int s = (head - 1 - j + 2 * LCE_LBFGS_M) % LCE_LBFGS_M;
         const double c = b->a[s] - b->rho[s] * dot(b->y[s], b->d, n);
@@ -414,6 +301,16 @@ static void direction(const lce_world *w, lce_lbfgs_work *b, int np, int head,
     }
     for (k = 0; k < n; k++)
         b->d[k] = -b->d[k];
+}
+
+/* pg <- P^-1 g0 (the one solve of a step). */
+static void pg_load(const lce_world *w, lce_lbfgs_work *b)
+{
+    const int32_t n = 3 * w->n_nodes;
+    int32_t k;
+    for (k = 0; k < n; k++)
+        b->pg[k] = b->g0[k];
+    precond_apply(w, b, b->pg);
 }
 
 /* The free DOFs moved to x0 + a d. */
@@ -471,8 +368,9 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
     int32_t it = 0, bad = -1, k;
     int np = 0, head = 0;
 
-    precond_build(w, b);
+    (void)precond_build(w, b, NULL);
     res = gradient_load(w, b->g0);
+    pg_load(w, b);
     positions_save(w, b);
     for (;;) {
         double slope, dmax = 0.0, a = 1.0, e = e0, sa = 0.0, rt = res;
@@ -538,38 +436,40 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
             gamma = 1.0;
             e0 = e_pot + lce_world_frank_energy(w);
             res = gradient_load(w, b->g0);
+            pg_load(w, b);
             positions_save(w, b);
             info->converged = 0;
             continue;
         }
-        { /* the pair: s = a d, y = g - g0; kept if s.y > 0 */
-            double *s = b->s[head], *y = b->y[head];
+        { /* the pair: s = a d, y = g - g0, py = P^-1 y; kept if s.y > 0
+             and y.P^-1.y > 0 */
+            double *sv = b->s[head], *y = b->y[head], *py = b->py[head];
             double sy = 0.0, yy;
             for (k = 0; k < n; k++) {
-                s[k] = a * b->d[k];
+                sv[k] = a * b->d[k];
                 y[k] = b->g[k] - b->g0[k];
-                sy += s[k] * y[k];
-            }
-            if (sy > 0.0) {
-                /* gamma = s.y / y.P^-1.y (d is scratch here).  It costs a
-                 * second solve per step; gamma = 1 or s.y / s.K0.s
-                 * instead took 1.9x and 2.4x the evaluations on
-                 * film_medium (tools/BENCH.md): past the threshold the
-                 * unit step of either was ~5x too long. */
-                for (k = 0; k < n; k++)
-                    b->d[k] = y[k];
-                precond_apply(w, b, 1.0, b->d);
-                yy = dot(y, b->d, n);
-                if (yy > 0.0) {
-                    b->rho[head] = 1.0 / sy;
-                    gamma = sy / yy;
-                    head = (head + 1) % LCE_LBFGS_M;
-                    if (np < LCE_LBFGS_M)
-                        np++;
-                }
-            }
-            for (k = 0; k < n; k++) /* g0 <- g */
+                sy += sv[k] * y[k];
                 b->g0[k] = b->g[k];
+            }
+            /* gamma = s.y / y.P^-1.y (gamma = 1 or s.y / s.K0.s instead
+             * took 1.9x and 2.4x the evaluations on film_medium,
+             * tools/BENCH.md: past the threshold the unit step of either
+             * was ~5x too long). */
+            for (k = 0; k < n; k++) /* d is scratch here */
+                b->d[k] = b->g0[k];
+            precond_apply(w, b, b->d);
+            for (k = 0; k < n; k++) {
+                py[k] = b->d[k] - b->pg[k];
+                b->pg[k] = b->d[k];
+            }
+            yy = dot(y, py, n);
+            if (sy > 0.0 && yy > 0.0) {
+                b->rho[head] = 1.0 / sy;
+                gamma = sy / yy;
+                head = (head + 1) % LCE_LBFGS_M;
+                if (np < LCE_LBFGS_M)
+                    np++;
+            }
         }
         positions_save(w, b);
         e0 = e;

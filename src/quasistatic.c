@@ -335,6 +335,11 @@ int lce_qs_increment(lce_world *w, double de, lce_qs_info *info,
         return lce_diag_set(d, LCE_ERR_RANGE,
                             "solver = lbfgs needs work arrays: set "
                             "lce_world.lbfgs (sim.h)");
+    if (w->p.solver == LCE_SOLVER_LBFGS) {
+        int rc = lce_qs_lbfgs_prepare(w, d);
+        if (rc != 0)
+            return rc;
+    }
     /* Load-step cutback: an inverted element sends the increment back to
      * its start, and it is redone in halves (a quarter, ...) from rest
      * (the affine guess), at most QS_MAX_CUTS times.  Each part is

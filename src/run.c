@@ -352,12 +352,8 @@ static int write_summary(const char *dir, const lce_scene *s,
     if (s->p.solver == LCE_SOLVER_LBFGS && w->lbfgs != NULL &&
         w->lbfgs->factored < 0)
         fprintf(msgs(), "lce run: warning: solver = lbfgs used the nodal "
-                        "block-Jacobi preconditioner (slow): %s\n",
-                w->lbfgs->need > LCE_LBFGS_PROFILE
-                    ? "the stiffness factor's envelope exceeds "
-                      "LCE_LBFGS_PROFILE (rebuild with make "
-                      "LBFGS_PROFILE=N, N in include/lce/config.h)"
-                    : "the rest-state stiffness is singular (rollers)");
+                        "block-Jacobi preconditioner (slow): the rest-state "
+                        "stiffness is singular (rollers)\n");
     if (w->qs_unconverged > 0)
         fprintf(msgs(), "lce run: warning: %ld increments were not balanced "
                         "within qs_max_iter = %d %s\n",

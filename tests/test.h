@@ -66,6 +66,7 @@ extern const lce_test_case lce_suite_hard[];
 extern const lce_test_case lce_suite_paper[];
 extern const lce_test_case lce_suite_anp[];
 extern const lce_test_case lce_suite_stripes[];
+extern const lce_test_case lce_suite_chol[];
 
 /* Directory holding the committed fixtures (set by test_main from argv). */
 extern const char *lce_test_dir;

@@ -25,6 +25,7 @@ static const suite suites[] = {
     {"output", lce_suite_output}, {"scene", lce_suite_scene},
     {"hard", lce_suite_hard},     {"paper", lce_suite_paper},
     {"anp", lce_suite_anp},       {"stripes", lce_suite_stripes},
+    {"chol", lce_suite_chol},
 };
 
 int main(int argc, char **argv)

@@ -1494,7 +1494,8 @@ static void test_qs_lbfgs_bounds(void)
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
     ENSURE_OK(lce_qs_increment(&world, 0.002, &info, &d));
     ENSURE(info.converged && free_force_max(&world) < info.force_tol);
-    ENSURE(world.lbfgs->factored == 1 && world.lbfgs->need <= LCE_LBFGS_PROFILE);
+    ENSURE(world.lbfgs->factored == 1 &&
+           world.lbfgs->chol.n_blocks <= LCE_CHOL_BLOCKS);
     ENSURE(info.iters <= 6 && info.fallbacks == 0);
     p.roller = 1;
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));

@@ -51,19 +51,20 @@
 /* Correction pairs (s, y) kept by the L-BFGS quasi-static solver (scene
  * key solver = lbfgs, src/lbfgs.c): two vectors of 3 doubles per node
  * each, i.e. LCE_MAX_NODES x 48 bytes per pair in the world, plus 13
- * doubles per node of other work arrays (tools/BENCH.md). */
+ * doubles per node of other work arrays and the factor below
+ * (tools/BENCH.md). */
 #ifndef LCE_LBFGS_M
 #define LCE_LBFGS_M 8
 #endif
 
-/* Entries (floats, 4 bytes each) of the envelope of the rest-state
- * stiffness's Cholesky factor, solver = lbfgs's preconditioner
- * (src/lbfgs.c): film_paper needs 2.93e7, disk_fine 3.30e7, film_big
- * 5.17e8 (make LBFGS_PROFILE=520000000: 2.1 GB).  A mesh whose envelope
- * does not fit runs with the nodal block-Jacobi preconditioner instead,
- * and lce run says so. */
-#ifndef LCE_LBFGS_PROFILE
-#define LCE_LBFGS_PROFILE ((long)LCE_MAX_NODES * 144L)
+/* Off-diagonal 3x3 blocks (40 bytes each: 9 floats and a row index) of
+ * the sparse Cholesky factor of the rest-state stiffness, solver =
+ * lbfgs's preconditioner (include/lce/chol.h, src/chol.c; nested
+ * dissection order).  Measured needs: tools/BENCH.md "The sparse
+ * factor".  A mesh whose factor does not fit is refused with the make
+ * command that fits it. */
+#ifndef LCE_CHOL_BLOCKS
+#define LCE_CHOL_BLOCKS ((long)LCE_MAX_NODES * 32L)
 #endif
 
 /* Not capacities: tuning thresholds of the fast loop (src/hotloop.c,

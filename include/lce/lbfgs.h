@@ -8,16 +8,21 @@
 #ifndef LCE_LBFGS_H
 #define LCE_LBFGS_H
 
-#include "lce/lce.h"
+#include "lce/chol.h"
 
 /* Vectors run over 3 degrees of freedom per node (x y z of node i at
  * 3i, 3i+1, 3i+2); the fixed ones (driven nodes, a roller's x) are 0 in
  * every vector, so plain dot products are over the free ones.  Memory:
- * (2 LCE_LBFGS_M + 4) x 3 + 6 doubles per node of LCE_MAX_NODES. */
+ * (3 LCE_LBFGS_M + 5) x 3 + 6 doubles per node of LCE_MAX_NODES, and the
+ * factor (chol.h). */
 typedef struct lce_lbfgs_work {
     double s[LCE_LBFGS_M][3 * LCE_MAX_NODES]; /* steps x_k+1 - x_k, m */
     double y[LCE_LBFGS_M][3 * LCE_MAX_NODES]; /* gradient changes
                                                  g_k+1 - g_k, N */
+    double py[LCE_LBFGS_M][3 * LCE_MAX_NODES]; /* P^-1 y of each pair
+                                                  (P the preconditioner),
+                                                  m */
+    double pg[3 * LCE_MAX_NODES]; /* P^-1 g0, m */
     double rho[LCE_LBFGS_M];      /* 1 / (s . y) of each pair, 1/J */
     double a[LCE_LBFGS_M];        /* the two-loop recursion's
                                      coefficients, 1/m (scratch) */
@@ -34,25 +39,15 @@ typedef struct lce_lbfgs_work {
                                      does not fit or does not exist */
 
     /* The rest-state stiffness K0 (free DOFs; a fixed DOF's row and
-     * column replaced by the identity's) in the nodes' order along the
-     * mesh's longest axis, and its Cholesky factor L (K0 = L L^T) in
-     * envelope storage: row r holds columns fcol[r]..r at
-     * L[row0[r]..row0[r+1]-1].  Built once per mesh, parameters and drive
-     * pattern (the key below), kept from one increment to the next. */
-    float L[LCE_LBFGS_PROFILE];   /* factor entries, sqrt(N/m) (float:
-                                     half the memory and the solve's
-                                     traffic; formed and applied in
-                                     double) */
-    long row0[3 * LCE_MAX_NODES + 1];
-    int32_t fcol[3 * LCE_MAX_NODES];
-    int32_t perm[LCE_MAX_NODES];  /* node at each position of the order */
-    int32_t pos[LCE_MAX_NODES];   /* position of each node */
-    double z[3 * LCE_MAX_NODES];  /* a vector in that order (scratch) */
-    int factored;   /* 1: L is K0's factor for key; -1: K0 has no factor
-                       here (envelope over capacity, or not positive
-                       definite: a film on rollers), block-Jacobi used */
-    long need;      /* envelope entries K0 needs (its capacity:
-                       LCE_LBFGS_PROFILE) */
+     * column replaced by the identity's) and its sparse Cholesky factor
+     * (chol.h: nested-dissection order, 3x3 node blocks, float).  Built
+     * once per mesh, parameters and drive pattern (the key below), kept
+     * from one increment to the next. */
+    lce_chol chol;
+    int factored;   /* 1: chol holds K0's factor for key; -1: K0 has no
+                       factor here (not positive definite: a film on
+                       rollers; or over LCE_CHOL_BLOCKS), block-Jacobi
+                       used */
     double key[7];  /* what the factor was built from: mesh address, n
                        nodes, n tets, mu, lambda, a checksum of the drive
                        flags, a checksum of the reference volumes */

@@ -67,6 +67,11 @@ int32_t lce_qs_fire(lce_world *w, int32_t max_it, double *e_pot, double *dn,
 int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
                      lce_qs_info *info, int32_t *used);
 
+/* solver = lbfgs's preconditioner for w built (or found current): 0, or
+ * LCE_ERR_CAPACITY when K0's factor exceeds LCE_CHOL_BLOCKS (d says how
+ * to rebuild).  lce_qs_increment calls it before each increment. */
+int lce_qs_lbfgs_prepare(lce_world *w, lce_diag *d);
+
 /* The mean node spacing a, a^3 the mean reference volume per node, m. */
 double lce_qs_node_spacing(const lce_world *w);
 

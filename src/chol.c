@@ -1,0 +1,450 @@
+/*
+ * chol.c -- sparse Cholesky factorisation of a tet-assembled stiffness in
+ * 3x3 node blocks (include/lce/chol.h; src/README.md section 13).
+ *
+ * Ordering: nested dissection (George, SIAM J. Numer. Anal. 10, 345
+ * (1973)) by recursive coordinate bisection: a part of the mesh's nodes is
+ * split at the median of its longest extent; the nodes of one half that
+ * touch the other (through a tet) form a vertex separator (the half with
+ * fewer such nodes gives it); the order is left, right, separator, each
+ * half dissected the same way down to LCE_CHOL_LEAF nodes.  Eliminating a
+ * separator last confines the fill of each half to itself and the
+ * separator (George & Liu, Computer Solution of Large Sparse Positive
+ * Definite Systems, 1981, ch. 8).  The geometry is enough here: the
+ * meshes are quasi-uniform, so equal node counts are equal volumes and
+ * a plane cut crosses ~(n)^(2/3) nodes (a thin film: its cross-section).
+ *
+ * Symbolic factorisation: the elimination tree (Liu, SIAM J. Matrix Anal.
+ * Appl. 11, 134 (1990); Davis, Direct Methods for Sparse Linear Systems,
+ * SIAM 2006, section 4.1, cs_etree with path compression), and the
+ * pattern of each row k of L as the row subtree of k: the union of the
+ * tree paths from the nodes of K's row k up to k (Davis 4.2, cs_ereach),
+ * counted into column counts (Davis 4.4's first method: cost |L|).
+ *
+ * Numeric factorisation: the up-looking method (Davis 4.8, cs_chol), a
+ * block row at a time: row k of L solves L(0:k-1, 0:k-1) L(k, 0:k-1)^T =
+ * K(0:k-1, k) over the row subtree in topological order, then the
+ * diagonal block is the 3x3 Cholesky factor of what is left.  Everything
+ * is per node (one row index per 3x3 block: 9x less index traffic than
+ * scalars); K's row k is assembled on the fly from the tets of node k
+ * (the callback), so K itself is never stored.
+ *
+ * Static memory only: the arrays are the caller's (lce_chol); recursion
+ * is an explicit stack bounded by the depth of the bisection.
+ */
+#include "lce/chol.h"
+
+#include <math.h>
+
+/* Ranges waiting on the dissection stack: each split halves a part, so
+ * the depth is at most log2(LCE_MAX_NODES) + 1 < 64 and the stack holds
+ * at most one pending sibling per level. */
+#define ND_STACK 128
+
+/* Heap sort's sift-down on idx[0..n) by the key k[idx] (ties by index). */
+static void sift(int32_t *idx, const double *k, int32_t i, int32_t n)
+{
+    for (;;) {
+        int32_t c = 2 * i + 1, top = i;
+        if (c < n && (k[idx[c]] > k[idx[top]] ||
+                      (k[idx[c]] == k[idx[top]] && idx[c] > idx[top])))
+            top = c;
+        c++;
+        if (c < n && (k[idx[c]] > k[idx[top]] ||
+                      (k[idx[c]] == k[idx[top]] && idx[c] > idx[top])))
+            top = c;
+        if (top == i)
+            return;
+        c = idx[i];
+        idx[i] = idx[top];
+        idx[top] = c;
+        i = top;
+    }
+}
+
+static void nodes_sort(int32_t *idx, const double *k, int32_t n)
+{
+    int32_t i;
+    for (i = n / 2 - 1; i >= 0; i--)
+        sift(idx, k, i, n);
+    for (i = n - 1; i > 0; i--) {
+        const int32_t t = idx[0];
+        idx[0] = idx[i];
+        idx[i] = t;
+        sift(idx, k, 0, i);
+    }
+}
+
+/* The node-to-tet incidence table. */
+static void incidence_build(lce_chol *c, const lce_mesh *m)
+{
+    const int32_t n = m->n_nodes;
+    int32_t i, t;
+    int a;
+    for (i = 0; i <= n; i++)
+        c->tstart[i] = 0;
+    for (t = 0; t < m->n_tets; t++)
+        for (a = 0; a < 4; a++)
+            c->tstart[m->tet[t][a] + 1]++;
+    for (i = 0; i < n; i++) {
+        c->tstart[i + 1] += c->tstart[i];
+        c->tmp[i] = c->tstart[i];
+    }
+    for (t = 0; t < m->n_tets; t++)
+        for (a = 0; a < 4; a++)
+            c->tinc[c->tmp[m->tet[t][a]]++] = t;
+}
+
+/* 1 if node v shares a tet with a node tagged tag. */
+static int touches(const lce_chol *c, const lce_mesh *m, int32_t v,
+                   int32_t tag)
+{
+    int32_t p;
+    for (p = c->tstart[v]; p < c->tstart[v + 1]; p++) {
+        const int32_t *q = m->tet[c->tinc[p]];
+        if (c->flag[q[0]] == tag || c->flag[q[1]] == tag ||
+            c->flag[q[2]] == tag || c->flag[q[3]] == tag)
+            return 1;
+    }
+    return 0;
+}
+
+/* Splits perm[lo..hi) (see the file comment) into left, right and the
+ * separator, in that order; *nl, *nr the two halves left after the
+ * separator is taken out. */
+static void part_split(lce_chol *c, const lce_mesh *m, int32_t lo,
+                       int32_t hi, int32_t stamp, int32_t *nl, int32_t *nr)
+{
+    const double *ax[3];
+    const double *key;
+    double best = -1.0;
+    const int32_t mid = lo + (hi - lo) / 2;
+    int32_t i, cnt[2] = {0, 0}, fill[3], base[3];
+    int s, side;
+    ax[0] = m->x, ax[1] = m->y, ax[2] = m->z;
+    key = ax[0];
+    for (s = 0; s < 3; s++) {
+        double a = HUGE_VAL, b = -HUGE_VAL;
+        for (i = lo; i < hi; i++) {
+            a = fmin(a, ax[s][c->perm[i]]);
+            b = fmax(b, ax[s][c->perm[i]]);
+        }
+        if (b - a > best) {
+            best = b - a;
+            key = ax[s];
+        }
+    }
+    nodes_sort(c->perm + lo, key, hi - lo);
+    for (i = lo; i < hi; i++)
+        c->flag[c->perm[i]] = stamp + (i >= mid);
+    for (i = lo; i < hi; i++) {
+        const int h = i >= mid;
+        cnt[h] += touches(c, m, c->perm[i], stamp + 1 - h);
+    }
+    side = cnt[1] < cnt[0]; /* the half whose boundary is the separator */
+    for (i = side ? mid : lo; i < (side ? hi : mid); i++)
+        if (touches(c, m, c->perm[i], stamp + 1 - side))
+            c->flag[c->perm[i]] = stamp + 2;
+    /* stable partition by tag: left, right, separator */
+    fill[0] = mid - lo - (side ? 0 : cnt[0]);
+    fill[1] = hi - mid - (side ? cnt[1] : 0);
+    base[0] = 0, base[1] = fill[0], base[2] = fill[0] + fill[1];
+    fill[0] = base[0], fill[1] = base[1], fill[2] = base[2];
+    for (i = lo; i < hi; i++) {
+        const int32_t v = c->perm[i];
+        c->tmp[fill[c->flag[v] - stamp]++] = v;
+    }
+    for (i = lo; i < hi; i++)
+        c->perm[i] = c->tmp[i - lo];
+    *nl = base[1];
+    *nr = base[2] - base[1];
+    c->n_seps += hi - lo - base[2];
+}
+
+/* perm, pos: the nested-dissection order (explicit stack: parts pending
+ * a split). */
+static void order_build(lce_chol *c, const lce_mesh *m)
+{
+    int32_t lo_s[ND_STACK], hi_s[ND_STACK], i, stamp = 0;
+    int top = 0;
+    for (i = 0; i < m->n_nodes; i++) {
+        c->perm[i] = i;
+        c->flag[i] = -1;
+    }
+    c->n_seps = 0;
+    lo_s[top] = 0, hi_s[top] = m->n_nodes, top++;
+    while (top > 0) {
+        int32_t lo, hi, nl, nr;
+        top--;
+        lo = lo_s[top], hi = hi_s[top];
+        if (hi - lo <= LCE_CHOL_LEAF || top + 2 > ND_STACK)
+            continue; /* a leaf: any order */
+        part_split(c, m, lo, hi, stamp, &nl, &nr);
+        stamp += 3;
+        lo_s[top] = lo, hi_s[top] = lo + nl, top++;
+        lo_s[top] = lo + nl, hi_s[top] = lo + nl + nr, top++;
+    }
+    for (i = 0; i < m->n_nodes; i++)
+        c->pos[c->perm[i]] = i;
+}
+
+/* The pattern of row k of L (positions < k) into stack[top..n), in
+ * topological order (each before its ancestors): the row subtree, the
+ * union of the tree paths from K's row k up to k (Davis, cs_ereach).
+ * flag[] marks the visited nodes with k. */
+static int32_t row_pattern(lce_chol *c, const lce_mesh *m, int32_t k)
+{
+    const int32_t v = c->perm[k];
+    int32_t top = c->n, p;
+    c->flag[k] = k;
+    for (p = c->tstart[v]; p < c->tstart[v + 1]; p++) {
+        const int32_t *q = m->tet[c->tinc[p]];
+        int a;
+        for (a = 0; a < 4; a++) {
+            int32_t i = c->pos[q[a]], len = 0;
+            if (i > k)
+                continue;
+            for (; i >= 0 && c->flag[i] != k; i = c->parent[i]) {
+                c->tmp[len++] = i;
+                c->flag[i] = k;
+            }
+            while (len > 0)
+                c->stack[--top] = c->tmp[--len];
+        }
+    }
+    return top;
+}
+
+/* The elimination tree (Davis, cs_etree: ancestors with path compression,
+ * tmp[] the ancestor links) and the count of K's off-diagonal blocks
+ * (stack[] marks the neighbours already counted). */
+static void etree_build(lce_chol *c, const lce_mesh *m)
+{
+    int32_t k, p;
+    c->k_blocks = 0;
+    for (k = 0; k < c->n; k++)
+        c->stack[k] = -1;
+    for (k = 0; k < c->n; k++) {
+        const int32_t v = c->perm[k];
+        c->parent[k] = -1;
+        c->tmp[k] = -1;
+        for (p = c->tstart[v]; p < c->tstart[v + 1]; p++) {
+            const int32_t *q = m->tet[c->tinc[p]];
+            int a;
+            for (a = 0; a < 4; a++) {
+                int32_t i = c->pos[q[a]], inext;
+                if (i >= k)
+                    continue;
+                if (c->stack[i] != k) {
+                    c->stack[i] = k;
+                    c->k_blocks++;
+                }
+                for (; i != -1 && i < k; i = inext) {
+                    inext = c->tmp[i];
+                    c->tmp[i] = k;
+                    if (inext == -1)
+                        c->parent[i] = k;
+                }
+            }
+        }
+    }
+}
+
+int lce_chol_analyse(lce_chol *c, const lce_mesh *m, lce_diag *d)
+{
+    int32_t k, j;
+    c->n = m->n_nodes;
+    c->n_blocks = 0;
+    incidence_build(c, m);
+    order_build(c, m);
+    etree_build(c, m);
+    for (j = 0; j < c->n; j++) {
+        c->next[j] = 0;
+        c->flag[j] = -1;
+    }
+    for (k = 0; k < c->n; k++) {
+        int32_t p;
+        for (p = row_pattern(c, m, k); p < c->n; p++)
+            c->next[c->stack[p]]++;
+    }
+    c->colp[0] = 0;
+    for (j = 0; j < c->n; j++)
+        c->colp[j + 1] = c->colp[j] + c->next[j];
+    c->n_blocks = c->colp[c->n];
+    if (c->n_blocks > (long)LCE_CHOL_BLOCKS)
+        return lce_diag_set(d, LCE_ERR_CAPACITY,
+                            "the stiffness factor of %ld nodes needs %ld "
+                            "3x3 blocks, over LCE_CHOL_BLOCKS=%ld (rebuild "
+                            "with make CHOL_BLOCKS=%ld; 40 bytes each)",
+                            (long)c->n, c->n_blocks, (long)LCE_CHOL_BLOCKS,
+                            c->n_blocks + c->n_blocks / 8);
+    return 0;
+}
+
+/* D <- its 3x3 Cholesky factor's inverse (lower triangular, row-major),
+ * from D's lower triangle.  Returns -1 if a squared pivot is not above
+ * 1e-10 of its diagonal entry (d0, before the updates). */
+static int diag_invert(double *D, const double *d0)
+{
+    double l00, l10, l20, l11, l21, l22, i00, i11, i22, i10;
+    double p0 = D[0], p1, p2;
+    if (!(p0 > 1e-10 * d0[0]))
+        return -1;
+    l00 = sqrt(p0);
+    l10 = D[3] / l00;
+    l20 = D[6] / l00;
+    p1 = D[4] - l10 * l10;
+    if (!(p1 > 1e-10 * d0[1]))
+        return -1;
+    l11 = sqrt(p1);
+    l21 = (D[7] - l20 * l10) / l11;
+    p2 = D[8] - l20 * l20 - l21 * l21;
+    if (!(p2 > 1e-10 * d0[2]))
+        return -1;
+    l22 = sqrt(p2);
+    i00 = 1.0 / l00, i11 = 1.0 / l11, i22 = 1.0 / l22;
+    i10 = -l10 * i00 * i11;
+    D[0] = i00, D[1] = 0.0, D[2] = 0.0;
+    D[3] = i10, D[4] = i11, D[5] = 0.0;
+    D[6] = -(l20 * i00 + l21 * i10) * i22, D[7] = -l21 * i11 * i22;
+    D[8] = i22;
+    return 0;
+}
+
+/* Block row k of K (positions <= k) into work[] and D: each tet of node
+ * v = perm[k] gives its blocks K_e(v, u); fixed directions' rows and
+ * columns are left out, and D gets their identity. */
+static void row_assemble(lce_chol *c, const lce_mesh *m, int32_t k,
+                         lce_chol_rows_fn fn, const void *ctx, double *D)
+{
+    const int32_t v = c->perm[k];
+    const unsigned fv = c->fixed[v];
+    int32_t p;
+    int r, s;
+    for (r = 0; r < 9; r++)
+        D[r] = 0.0;
+    for (p = c->tstart[v]; p < c->tstart[v + 1]; p++) {
+        const int32_t t = c->tinc[p];
+        double blk[4][9];
+        int a = 0, b;
+        while (a < 3 && m->tet[t][a] != v)
+            a++;
+        fn(ctx, t, a, blk);
+        for (b = 0; b < 4; b++) {
+            const int32_t u = m->tet[t][b], i = c->pos[u];
+            const unsigned fu = c->fixed[u];
+            double *dst = i == k ? D : c->work[i];
+            if (i > k)
+                continue;
+            for (r = 0; r < 3; r++)
+                for (s = 0; s < 3; s++)
+                    if (!((fv >> r) & 1u) && !((fu >> s) & 1u))
+                        dst[3 * r + s] += blk[b][3 * r + s];
+        }
+    }
+    for (r = 0; r < 3; r++)
+        if ((fv >> r) & 1u)
+            D[4 * r] = 1.0;
+}
+
+int lce_chol_factor(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
+                    const void *ctx)
+{
+    const int32_t n = c->n;
+    int32_t k, j;
+    int r, s;
+    for (j = 0; j < n; j++) {
+        c->next[j] = c->colp[j];
+        c->flag[j] = -1;
+        for (r = 0; r < 9; r++)
+            c->work[j][r] = 0.0;
+    }
+    for (k = 0; k < n; k++) {
+        double *D = c->dinv[k], d0[3];
+        int32_t top = row_pattern(c, m, k);
+        row_assemble(c, m, k, fn, ctx, D);
+        d0[0] = D[0], d0[1] = D[4], d0[2] = D[8];
+        for (; top < n; top++) {
+            const int32_t i = c->stack[top];
+            const double *Di = c->dinv[i];
+            double *X = c->work[i], Lk[9];
+            float *dst = c->val[c->next[i]];
+            long p;
+            /* L(k, i) = X L(i, i)^-T, rounded to the stored float */
+            for (r = 0; r < 3; r++)
+                for (s = 0; s < 3; s++) {
+                    const double *xr = X + 3 * r, *ds = Di + 3 * s;
+                    dst[3 * r + s] =
+                        (float)(xr[0] * ds[0] + xr[1] * ds[1] + xr[2] * ds[2]);
+                    Lk[3 * r + s] = (double)dst[3 * r + s];
+                }
+            for (r = 0; r < 9; r++)
+                X[r] = 0.0;
+            /* the rows below i of column i: X(r) -= L(k, i) L(r, i)^T */
+            for (p = c->colp[i]; p < c->next[i]; p++) {
+                const float *Lr = c->val[p];
+                double *W = c->work[c->row[p]];
+                int a;
+                for (a = 0; a < 3; a++)
+                    for (s = 0; s < 3; s++)
+                        W[3 * a + s] -= Lk[3 * a] * (double)Lr[3 * s] +
+                                        Lk[3 * a + 1] * (double)Lr[3 * s + 1] +
+                                        Lk[3 * a + 2] * (double)Lr[3 * s + 2];
+            }
+            for (r = 0; r < 3; r++) /* D -= L(k, i) L(k, i)^T (lower) */
+                for (s = 0; s <= r; s++)
+                    D[3 * r + s] -= Lk[3 * r] * Lk[3 * s] +
+                                    Lk[3 * r + 1] * Lk[3 * s + 1] +
+                                    Lk[3 * r + 2] * Lk[3 * s + 2];
+            c->row[c->next[i]++] = k;
+        }
+        if (diag_invert(D, d0) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+void lce_chol_solve(lce_chol *c, double *v)
+{
+    const int32_t n = c->n;
+    double *z = c->z;
+    int32_t j;
+    for (j = 0; j < n; j++) {
+        const double *s = v + 3 * c->perm[j];
+        z[3 * j] = s[0], z[3 * j + 1] = s[1], z[3 * j + 2] = s[2];
+    }
+    for (j = 0; j < n; j++) { /* L y = b, by columns */
+        const double *Di = c->dinv[j];
+        const double z0 = z[3 * j], z1 = z[3 * j + 1], z2 = z[3 * j + 2];
+        const double y0 = Di[0] * z0, y1 = Di[3] * z0 + Di[4] * z1,
+                     y2 = Di[6] * z0 + Di[7] * z1 + Di[8] * z2;
+        long p;
+        z[3 * j] = y0, z[3 * j + 1] = y1, z[3 * j + 2] = y2;
+        for (p = c->colp[j]; p < c->colp[j + 1]; p++) {
+            const float *L = c->val[p];
+            double *zr = z + 3 * c->row[p];
+            zr[0] -= (double)L[0] * y0 + (double)L[1] * y1 + (double)L[2] * y2;
+            zr[1] -= (double)L[3] * y0 + (double)L[4] * y1 + (double)L[5] * y2;
+            zr[2] -= (double)L[6] * y0 + (double)L[7] * y1 + (double)L[8] * y2;
+        }
+    }
+    for (j = n - 1; j >= 0; j--) { /* L^T x = y: x_j from the rows below */
+        const double *Di = c->dinv[j];
+        double t0 = z[3 * j], t1 = z[3 * j + 1], t2 = z[3 * j + 2];
+        long p;
+        for (p = c->colp[j]; p < c->colp[j + 1]; p++) {
+            const float *L = c->val[p];
+            const double *xr = z + 3 * c->row[p];
+            t0 -= (double)L[0] * xr[0] + (double)L[3] * xr[1] + (double)L[6] * xr[2];
+            t1 -= (double)L[1] * xr[0] + (double)L[4] * xr[1] + (double)L[7] * xr[2];
+            t2 -= (double)L[2] * xr[0] + (double)L[5] * xr[1] + (double)L[8] * xr[2];
+        }
+        z[3 * j] = Di[0] * t0 + Di[3] * t1 + Di[6] * t2;
+        z[3 * j + 1] = Di[4] * t1 + Di[7] * t2;
+        z[3 * j + 2] = Di[8] * t2;
+    }
+    for (j = 0; j < n; j++) {
+        double *s = v + 3 * c->perm[j];
+        s[0] = z[3 * j], s[1] = z[3 * j + 1], s[2] = z[3 * j + 2];
+    }
+}
