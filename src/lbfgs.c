@@ -20,11 +20,11 @@
  * The method: limited-memory BFGS (Nocedal, Math. Comp. 35, 773 (1980);
  * Nocedal & Wright, Numerical Optimization, 2nd ed., Algorithm 7.4, the
  * two-loop recursion) with LCE_LBFGS_M pairs, the initial inverse Hessian
- * H0 = gamma P^-1 with P the 3x3 nodal blocks of the rest-state linear
- * elastic stiffness (a block-Jacobi preconditioner: it carries the element
- * size, which varies 3x over film_paper's elements, and B/mu's coupling of
- * a node's three directions) and gamma = s.y / y.P^-1.y of the newest pair
- * (N&W eq. 7.20 in P's metric).  The line search starts at the unit step,
+ * H0 = gamma P^-1 with P the rest-state linear elastic stiffness K0 (its
+ * shear modulus raised, k0_rows), applied by its sparse Cholesky factor
+ * (chol.h; the nodal 3x3 blocks, block-Jacobi, when K0 is singular), and
+ * gamma = s.y / y.P^-1.y of the newest pair (N&W eq. 7.20 in P's metric);
+ * one solve per step (direction).  The line search starts at the unit step,
  * capped so that no coordinate moves more than LB_STEP_CAP node spacings,
  * and backtracks by cubic interpolation (N&W eq. 3.59) until the Armijo
  * condition holds, or, where energy differences are at round-off, the
@@ -57,6 +57,8 @@
 #define LB_STEP_CAP 0.25    /* largest coordinate move per step, in node
                                spacings (an element inverts at ~1) */
 #define LB_FIRE_ITERS 100   /* FIRE iterations after a failed search */
+#define LB_BULK_SHEAR 6.0   /* largest B / mu of the factored stiffness
+                               (k0_rows) */
 
 /* 1 if DOF c of node i is free: not driven, and not a roller's x. */
 static int dof_free(const lce_world *w, int32_t i, int c)
@@ -175,12 +177,25 @@ static void jacobi_build(const lce_world *w, lce_lbfgs_work *b)
     }
 }
 
-/* The tet blocks of K0 for lce_chol_factor: row a of tet t's rest-state
- * stiffness (ctx: the world). */
+/* The tet blocks of the factored matrix for lce_chol_factor: row a of
+ * tet t's rest-state stiffness (ctx: the world) with the bulk modulus B
+ * and the shear modulus raised to at least B / LB_BULK_SHEAR (lambda =
+ * B - 2 mu / 3 as in K0; SPD for any B, mu > 0).  On film_medium (B/mu =
+ * 49) to 30%, the evaluations with mu x 1, 2, 4, 8, 16 were 5001, 4041,
+ * 3674, 3540, 3841 (tools/BENCH.md "The sparse factor"): the film's
+ * own near-incompressibility, taken exactly, makes a worse metric for the
+ * soft, director-rotating modes past the threshold than a milder one.
+ * Without the nematic terms K0 is the energy's Hessian at rest and is
+ * kept as it is (the first step is then Newton's). */
+static double factored_mu(const lce_world *w)
+{
+    return w->p.nematic ? fmax(w->p.mu, w->p.bulk / LB_BULK_SHEAR) : w->p.mu;
+}
+
 static void k0_rows(const void *ctx, int32_t t, int a, double blk[4][9])
 {
     const lce_world *w = ctx;
-    const double mu = w->p.mu, lam = lce_params_lambda(&w->p);
+    const double mu = factored_mu(w), lam = w->p.bulk - 2.0 * mu / 3.0;
     double gr[4][3];
     int b, i, j;
     shape_gradients(w, t, gr);
@@ -207,8 +222,8 @@ static int precond_build(const lce_world *w, lce_lbfgs_work *b, lce_diag *d)
     key[0] = (double)(uintptr_t)w->mesh;
     key[1] = w->n_nodes;
     key[2] = w->n_tets;
-    key[3] = w->p.mu;
-    key[4] = lce_params_lambda(&w->p);
+    key[3] = factored_mu(w);
+    key[4] = w->p.bulk;
     key[5] = c1;
     key[6] = c2;
     for (k = 0; k < 7; k++)
@@ -219,7 +234,7 @@ static int precond_build(const lce_world *w, lce_lbfgs_work *b, lce_diag *d)
     rc = lce_chol_analyse(&b->chol, w->mesh, d);
     if (rc != 0) { /* lce_qs_increment refuses it; a direct caller of
                       lce_qs_lbfgs gets the nodal blocks */
-        b->factored = -1;
+        b->factored = -2;
         jacobi_build(w, b);
         return rc;
     }

@@ -350,7 +350,7 @@ static int write_summary(const char *dir, const lce_scene *s,
                 budget != 0.0 ? (total - budget) / budget : 0.0);
     }
     if (s->p.solver == LCE_SOLVER_LBFGS && w->lbfgs != NULL &&
-        w->lbfgs->factored < 0)
+        w->lbfgs->factored == -1)
         fprintf(msgs(), "lce run: warning: solver = lbfgs used the nodal "
                         "block-Jacobi preconditioner (slow): the rest-state "
                         "stiffness is singular (rollers)\n");
@@ -1144,6 +1144,13 @@ static int run_setup(const lce_scene *s, int force, double checkpoint_every,
         return lce_diag_set(d, LCE_ERR_RANGE,
                             "solver = lbfgs needs load = film or disk (the "
                             "strain is imposed by the driven nodes)");
+    if (s->p.solver == LCE_SOLVER_LBFGS && w->lbfgs != NULL) {
+        /* the stiffness factor (built here, reused by the increments):
+         * over capacity is refused before anything is written */
+        rc = lce_qs_lbfgs_prepare(w, d);
+        if (rc != LCE_OK)
+            return rc;
+    }
     if (s->p.solver != LCE_SOLVER_DYNAMIC) {
         /* no time steps: the speed only maps strain to the time column */
         if (!isfinite((s->p.strain_end + s->p.ramp_strain) * w->gauge0 /

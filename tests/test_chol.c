@@ -263,7 +263,7 @@ static void test_factor_matches_dense(void)
  * first: eliminating a node joins only nodes already joined, so L has
  * K's 9 blocks); and structured boxes (no jitter), where the count must
  * be the dense elimination's, and nested dissection must beat the
- * natural order (x fastest: the envelope's order along the longest axis)
+ * box's natural order (x fastest, z slowest: a band one x-y layer wide)
  * on a plate, by a margin measured here (2-D nested dissection's fill
  * grows as n log n, a band's as n^1.5: George 1973). */
 static void test_fill_known(void)
@@ -299,9 +299,10 @@ static void test_fill_known(void)
     ENSURE(nd * 2 < nat); /* measured 11,231 against 31,758 */
 }
 
-/* A factor over LCE_CHOL_BLOCKS is refused, by lce_chol_analyse and by
- * lce_qs_increment with solver = lbfgs, with the count and the make
- * command (the tiny build's CHOL_BLOCKS is below this mesh's fill). */
+/* A factor over LCE_CHOL_BLOCKS is refused, by lce_chol_analyse, by
+ * lce_qs_increment with solver = lbfgs and by lce run before it writes
+ * anything, with the count and the make command (the tiny build's
+ * CHOL_BLOCKS = 512 is below this mesh's fill). */
 static void test_capacity_tiny(void)
 {
     static lce_world *cw;
@@ -333,6 +334,20 @@ static void test_capacity_tiny(void)
     ENSURE(strncmp(d.msg, "solver = lbfgs: the stiffness factor of 54 nodes needs", 54) == 0);
     ENSURE(strstr(d.msg, "over LCE_CHOL_BLOCKS=") != NULL);
     ENSURE(cw->step == 0);
+    { /* lce run: refused before the output directory is made */
+        char args[1400], dir[600];
+        const char *sc = lce_test_mesh_scene(&cm, "chol_cap",
+                                             "load = film\nsolver = lbfgs\n"
+                                             "strain_end = 0.01\n");
+        ENSURE(sc != NULL);
+        snprintf(dir, sizeof dir, "%s/chol_cap_out", lce_test_tmp);
+        snprintf(args, sizeof args, "run %s --quiet --out %s", sc, dir);
+        ENSURE(lce_test_cli(args, "chol") == 2);
+        ENSURE(strstr(lce_test_err, "lce run: solver = lbfgs: the stiffness "
+                                    "factor of 54 nodes needs") != NULL);
+        ENSURE(strstr(lce_test_err, "block-Jacobi") == NULL);
+        ENSURE(!lce_test_exists(dir, "series.csv"));
+    }
 }
 
 const lce_test_case lce_suite_chol[] = {

@@ -1464,7 +1464,7 @@ static void test_qs_lbfgs_matches_fire(void)
 
 /* solver = lbfgs's bounds and preconditioners on a small clamped box:
  * the pure elastomer at 0.2% strain is nearly linear, and with the
- * rest-state stiffness factored (its envelope fits) L-BFGS balances it in
+ * rest-state stiffness factored (its factor fits) L-BFGS balances it in
  * a handful of evaluations (the first step is nearly Newton's); on
  * rollers K0 is singular (rigid slides free), the nodal block-Jacobi
  * preconditioner takes over, and the balance is still reached; a bound of

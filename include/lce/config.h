@@ -49,10 +49,10 @@
 #endif
 
 /* Correction pairs (s, y) kept by the L-BFGS quasi-static solver (scene
- * key solver = lbfgs, src/lbfgs.c): two vectors of 3 doubles per node
- * each, i.e. LCE_MAX_NODES x 48 bytes per pair in the world, plus 13
- * doubles per node of other work arrays and the factor below
- * (tools/BENCH.md). */
+ * key solver = lbfgs, src/lbfgs.c): three vectors of 3 doubles per node
+ * each (s, y and P^-1 y), i.e. LCE_MAX_NODES x 72 bytes per pair in the
+ * world, plus 15 doubles per node of other work arrays and the factor
+ * below (tools/BENCH.md). */
 #ifndef LCE_LBFGS_M
 #define LCE_LBFGS_M 8
 #endif
@@ -60,9 +60,11 @@
 /* Off-diagonal 3x3 blocks (40 bytes each: 9 floats and a row index) of
  * the sparse Cholesky factor of the rest-state stiffness, solver =
  * lbfgs's preconditioner (include/lce/chol.h, src/chol.c; nested
- * dissection order).  Measured needs: tools/BENCH.md "The sparse
- * factor".  A mesh whose factor does not fit is refused with the make
- * command that fits it. */
+ * dissection order): film_paper needs 1.71e6, film_big 2.07e7 (make
+ * CHOL_BLOCKS=24000000: 960 MB); the default, 8.4e6 blocks, is 335 MB
+ * (tools/BENCH.md "The sparse factor").  A mesh whose factor does not
+ * fit is refused, before a run writes anything, with the make command
+ * that fits it. */
 #ifndef LCE_CHOL_BLOCKS
 #define LCE_CHOL_BLOCKS ((long)LCE_MAX_NODES * 32L)
 #endif

@@ -45,12 +45,15 @@ typedef struct lce_lbfgs_work {
      * from one increment to the next. */
     lce_chol chol;
     int factored;   /* 1: chol holds K0's factor for key; -1: K0 has no
-                       factor here (not positive definite: a film on
-                       rollers; or over LCE_CHOL_BLOCKS), block-Jacobi
-                       used */
+                       factor (not positive definite: a film on rollers),
+                       block-Jacobi used; -2: the factor is over
+                       LCE_CHOL_BLOCKS (lce_qs_increment refuses the
+                       increment; lce_qs_lbfgs alone uses block-Jacobi);
+                       0: not built */
     double key[7];  /* what the factor was built from: mesh address, n
-                       nodes, n tets, mu, lambda, a checksum of the drive
-                       flags, a checksum of the reference volumes */
+                       nodes, n tets, the factored shear modulus and B
+                       (lbfgs.c k0_rows), a checksum of the drive flags, a
+                       checksum of the reference volumes */
 } lce_lbfgs_work;
 
 #endif
