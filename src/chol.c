@@ -353,6 +353,8 @@ int lce_chol_factor(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
     const int32_t n = c->n;
     int32_t k, j;
     int r, s;
+    if (c->n_blocks > (long)LCE_CHOL_BLOCKS) /* analysis refused it */
+        return -1;
     for (j = 0; j < n; j++) {
         c->next[j] = c->colp[j];
         c->flag[j] = -1;

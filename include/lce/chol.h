@@ -78,8 +78,9 @@ int lce_chol_analyse(lce_chol *c, const lce_mesh *m, lce_diag *d);
 
 /* The numeric factorisation of K = sum over tets of fn's blocks (rows
  * and columns of fixed directions replaced by the identity's), by the
- * up-looking method.  Returns 0, or -1 if a pivot is not positive to
- * 1e-10 of its diagonal (K not positive definite). */
+ * up-looking method, after lce_chol_analyse of the same mesh.  Returns 0,
+ * or -1 if a pivot is not positive to 1e-10 of its diagonal (K not
+ * positive definite) or the analysis found the factor over capacity. */
 int lce_chol_factor(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
                     const void *ctx);
 
