@@ -1464,7 +1464,7 @@ static void test_qs_lbfgs_matches_fire(void)
 
 /* solver = lbfgs's bounds and preconditioners on a small clamped box:
  * the pure elastomer at 0.2% strain is nearly linear, and with the
- * rest-state stiffness factored (its envelope fits) L-BFGS balances it in
+ * rest-state stiffness factored (its factor fits) L-BFGS balances it in
  * a handful of evaluations (the first step is nearly Newton's); on
  * rollers K0 is singular (rigid slides free), the nodal block-Jacobi
  * preconditioner takes over, and the balance is still reached; a bound of
@@ -1494,7 +1494,8 @@ static void test_qs_lbfgs_bounds(void)
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
     ENSURE_OK(lce_qs_increment(&world, 0.002, &info, &d));
     ENSURE(info.converged && free_force_max(&world) < info.force_tol);
-    ENSURE(world.lbfgs->factored == 1 && world.lbfgs->need <= LCE_LBFGS_PROFILE);
+    ENSURE(world.lbfgs->factored == 1 &&
+           world.lbfgs->chol.n_blocks <= LCE_CHOL_BLOCKS);
     ENSURE(info.iters <= 6 && info.fallbacks == 0);
     p.roller = 1;
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
