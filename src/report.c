@@ -1089,6 +1089,13 @@ static int power_fit(const double *v, const double *d, int n, double *c,
     return m;
 }
 
+/* Quantity j of the rate series' extrapolation: 0 the rotation onset,
+ * 1 the <sin^2 phi> > 0.05 strain, 2 the overshoot (Pa). */
+static double rate_quantity(const metrics *m, int j)
+{
+    return j == 0 ? m->onset_rot : j == 1 ? m->onset_sin2 : m->overshoot;
+}
+
 /* The rate series (FIDELITY=paper): each speed's onset and overshoot,
  * the quasi-static run as its v -> 0 limit, and each quantity's excess
  * over that limit fitted by c v^p and carried to the paper's 1 and
@@ -1140,19 +1147,16 @@ static void rate_series(FILE *f, const metrics *mm)
                "quasi-static | fit | at 5 mm/s | at 1 mm/s |\n"
                "|---|---|---|---|---|\n");
     for (j = 0; j < 3; j++) {
-        double base = j == 0 ? q0->onset_rot : j == 1 ? q0->onset_sin2
-                                                        : q0->overshoot;
+        double base = rate_quantity(q0, j);
         double c = 0, p = 0;
-        int n = 0;
+        int n;
         for (k = 0; k < N_RATE; k++) {
             const metrics *m = &mm[rate_runs[k]];
-            double x = j == 0 ? m->onset_rot : j == 1 ? m->onset_sin2
-                                                        : m->overshoot;
-            v[n] = m->speed;
-            d[n] = m->present && x >= 0 && base >= 0 ? x - base : NAN;
-            n++;
+            double x = rate_quantity(m, j);
+            v[k] = m->speed;
+            d[k] = m->present && x >= 0 && base >= 0 ? x - base : NAN;
         }
-        n = power_fit(v, d, n, &c, &p);
+        n = power_fit(v, d, N_RATE, &c, &p);
         if (n < 2)
             fprintf(f, "| %s | %.4g | fewer than 2 speeds above the "
                        "quasi-static value | - | - |\n", qname[j], base);
@@ -1553,10 +1557,10 @@ static const int *rate_plot_runs(const char *dir)
     static const char *const f[2] = {"summary.txt", "exit_code"};
     char path[600];
     int k, j;
-    for (k = 0; k < 3; k++)
+    for (k = 0; k < N_RATE; k++)
         for (j = 0; j < 2; j++) {
             snprintf(path, sizeof path, "%s/%s/%s", dir,
-                     main_runs[rate_plot_series[k]].name, f[j]);
+                     main_runs[rate_runs[k]].name, f[j]);
             if (file_exists(path))
                 return rate_plot_series;
         }
