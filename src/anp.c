@@ -56,18 +56,9 @@ double lce_anp_update(lce_world *w)
     for (i = 0; i < w->n_nodes; i++)
         w->anp_theta[i] = 0.0;
     for (t = 0; t < w->n_tets; t++) {
-        double xa[4][3], dm[9], F[9], E[9], q, sh[4];
-        int a, k;
-        for (a = 0; a < 4; a++) {
-            int32_t n = w->mesh->tet[t][a];
-            xa[a][0] = (double)w->x[n];
-            xa[a][1] = (double)w->y[n];
-            xa[a][2] = (double)w->z[n];
-        }
-        for (k = 0; k < 9; k++)
-            dm[k] = (double)w->dminv[t][k];
-        lce_tet_deformation(xa, dm, F);
-        lce_tet_green(F, E);
+        double F[9], E[9], q, sh[4];
+        int a;
+        lce_world_tet_strain(w, t, F, E);
         lce_anp_shares(w, t, sh);
         q = (double)w->vol0[t] * lce_tet_theta(&m, F, E);
         for (a = 0; a < 4; a++)

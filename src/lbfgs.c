@@ -48,6 +48,8 @@
  */
 #include "lce/quasistatic.h"
 
+#include "lce/tet.h"
+
 #include <math.h>
 
 #define LB_C1 1e-4          /* Armijo: sufficient decrease (N&W 3.4) */
@@ -276,13 +278,282 @@ static void k0_rows(const void *ctx, int32_t t, int a, double blk[4][9])
                                                     gr[a], gr[b], i, j);
 }
 
+/* A <- its positive part (symmetric 3x3, row-major): the eigenvalues
+ * below 0 set to 0, by cyclic Jacobi rotations (Golub & Van Loan, Matrix
+ * Computations, 4th ed., section 8.5). */
+static void sym3_positive_part(double A[9])
+{
+    double a[3][3], v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    int i, j, k, sweep;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            a[i][j] = 0.5 * (A[3 * i + j] + A[3 * j + i]);
+    for (sweep = 0; sweep < 8; sweep++) {
+        const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+        const double dia = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
+        int p, q;
+        if (off <= 1e-30 * dia || off == 0.0)
+            break;
+        for (p = 0; p < 2; p++)
+            for (q = p + 1; q < 3; q++) {
+                double th, t, c, sn;
+                if (a[p][q] == 0.0)
+                    continue;
+                th = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                t = (th >= 0.0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
+                c = 1.0 / sqrt(t * t + 1.0);
+                sn = t * c;
+                for (k = 0; k < 3; k++) { /* a <- a G (columns p, q) */
+                    const double kp = a[k][p], kq = a[k][q];
+                    a[k][p] = c * kp - sn * kq;
+                    a[k][q] = sn * kp + c * kq;
+                }
+                for (k = 0; k < 3; k++) { /* a <- G^T a (rows p, q) */
+                    const double pk = a[p][k], qk = a[q][k];
+                    a[p][k] = c * pk - sn * qk;
+                    a[q][k] = sn * pk + c * qk;
+                }
+                for (k = 0; k < 3; k++) {
+                    const double kp = v[k][p], kq = v[k][q];
+                    v[k][p] = c * kp - sn * kq;
+                    v[k][q] = sn * kp + c * kq;
+                }
+            }
+    }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            double e = 0.0;
+            for (k = 0; k < 3; k++)
+                if (a[k][k] > 0.0)
+                    e += a[k][k] * v[i][k] * v[j][k];
+            A[3 * i + j] = e;
+        }
+}
+
+/* The tangent of the relaxed energy at the current state: tet t's blocks
+ * for lce_chol_factor (ctx: the world), the preconditioner of
+ * lbfgs_tangent > 0 (src/README.md section 13).  With the director at
+ * its minimum the element's energy per reference volume is
+ *     w*(E) = min_n [w_el(E) - n.M(E).n / V]
+ * (section 4: M = V [(3 S alpha / 2) E + (9 S^2 beta / 2) n0 n0]
+ * + (9 S^2 / 2) sum_q w_pq n_q n_q, the neighbours held), and its second
+ * derivative in E is the elastic one less the director's response (the
+ * Schur complement of the director block):
+ *     C* = C - sum_k c_k P_k (x) P_k,   P_k = sym(e_k (x) n),
+ *     c_k = 9 S^2 alpha^2 V / (2 (lam_1 - lam_k)),
+ * lam_1 = n.M.n and lam_k, e_k (k = 2, 3) the eigenpairs of M on n's
+ * orthogonal plane (turning towards e_k costs 2 (lam_1 - lam_k) per
+ * rad^2, and the shear couples to it by -3 S alpha V e_k.dE.n).  At rest
+ * c = alpha^2 / beta: the monodomain's shear stiffness 2 mu -
+ * alpha^2 / (2 beta) of section 3.  The elastic part, written in dF (dE
+ * = sym(F^T dF), dF = du_b (x) grad N_b):
+ *   vol_mode = j: B (cof F : dF)^2 + 2 mu (dE:dE - (tr dE)^2 / 3), the
+ *     exact second derivative but for B (J - 1) d^2J, whose share goes
+ *     into the geometric term through the stress below;
+ *   svk: lambda (tr dE)^2 + 2 mu dE:dE, exact;
+ * and the geometric (initial-stress) term S+ : (dF^T dF), S+ the positive
+ * part of the second Piola-Kirchhoff stress (eq. 1's and the coupling's
+ * -alpha (Q - Q0)).  Each part is positive semi-definite: P_k / |P_k| is
+ * a shear eigenvector of the deviatoric 2 mu (eigenvalue 2 mu, |P_k|^2 =
+ * 1/2), so C* stays so while c_k < 4 mu, and past the threshold, where an
+ * element's gap can close, c_k is capped at 4 mu (1 - LB_TANGENT_FLOOR);
+ * the stress's negative eigenvalues are dropped.  The sum is the exact
+ * Hessian of a homogeneous SVK state under tension (tested:
+ * model/qs_tangent_exact), and on film_paper it took the evaluations to
+ * 30% from 3,842 to ~900 (tools/BENCH.md "The tangent preconditioner").
+ * Block (a, b), row i (direction i of node a), column j, N/m:
+ *   V [B c_a,i c_b,j - (2 mu / 3)(f_i.g_a)(f_j.g_b)
+ *      + mu ((f_i.f_j)(g_a.g_b) + (f_i.g_b)(g_a.f_j))
+ *      - sum_k c_k p_k(i, a) p_k(j, b) + (g_a.S+.g_b) delta_ij],
+ * f_i = F^T e_i (row i of F), g_a = grad N_a, c_a = cof F g_a,
+ * p_k(i, a) = P_k : sym(f_i (x) g_a) = ((e_k.f_i)(n.g_a) +
+ * (n.f_i)(e_k.g_a)) / 2 (svk: lambda (f_i.g_a)(f_j.g_b) in place of the
+ * first two terms). */
+#define LB_TANGENT_FLOOR 0.05
+
+static double dot3(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* c[k], e[k] (k = 0, 1): the director's softening coefficients c_k, Pa,
+ * and directions e_k of the tangent above for tet t with strain E and
+ * unit director n. */
+static void director_softening(const lce_world *w, int32_t t, const double E[9],
+                               const double n[3], double c[2], double e[2][3])
+{
+    const double S = w->p.S, V = (double)w->vol0[t], mu = w->p.mu;
+    const double ca = 1.5 * S * w->p.alpha, cb = 4.5 * S * S * w->p.beta;
+    const double cmax = 4.0 * mu * (1.0 - LB_TANGENT_FLOOR);
+    double M[9], u[3], v[3], Mu[3], Mv[3], Mn[3], l1, auu, auv, avv, h, r, th;
+    int i, j, k;
+    for (i = 0; i < 3; i++) /* M / V */
+        for (j = 0; j < 3; j++)
+            M[3 * i + j] = ca * E[3 * i + j] + cb * w->n0[i] * w->n0[j];
+    for (k = 0; k < 4; k++) {
+        const int32_t q = w->mesh->adj[t][k];
+        const double wq = (double)w->fw[t][k];
+        if (q >= 0 && wq != 0.0) {
+            double nq[3] = {(double)w->nx[q], (double)w->ny[q], (double)w->nz[q]};
+            const double f = 4.5 * S * S * wq / (V * dot3(nq, nq));
+            for (i = 0; i < 3; i++)
+                for (j = 0; j < 3; j++)
+                    M[3 * i + j] += f * nq[i] * nq[j];
+        }
+    }
+    /* u, v: an orthonormal basis of n's plane (u from the axis least
+     * along n) */
+    k = fabs(n[0]) < fabs(n[1]) ? (fabs(n[0]) < fabs(n[2]) ? 0 : 2)
+                                : (fabs(n[1]) < fabs(n[2]) ? 1 : 2);
+    u[0] = u[1] = u[2] = 0.0;
+    u[k] = 1.0;
+    h = u[k] * n[k];
+    for (i = 0; i < 3; i++)
+        u[i] -= h * n[i];
+    h = sqrt(dot3(u, u));
+    for (i = 0; i < 3; i++)
+        u[i] /= h;
+    v[0] = n[1] * u[2] - n[2] * u[1];
+    v[1] = n[2] * u[0] - n[0] * u[2];
+    v[2] = n[0] * u[1] - n[1] * u[0];
+    for (i = 0; i < 3; i++) {
+        Mu[i] = dot3(M + 3 * i, u);
+        Mv[i] = dot3(M + 3 * i, v);
+        Mn[i] = dot3(M + 3 * i, n);
+    }
+    l1 = dot3(n, Mn);
+    auu = dot3(u, Mu);
+    auv = dot3(u, Mv);
+    avv = dot3(v, Mv);
+    /* the plane's block [auu auv; auv avv]: eigenvalues h +- r, vectors
+     * (cos th, sin th) and (-sin th, cos th) in (u, v) */
+    h = 0.5 * (auu + avv);
+    r = hypot(0.5 * (auu - avv), auv);
+    th = 0.5 * atan2(2.0 * auv, auu - avv);
+    for (i = 0; i < 3; i++) {
+        e[0][i] = cos(th) * u[i] + sin(th) * v[i];
+        e[1][i] = -sin(th) * u[i] + cos(th) * v[i];
+    }
+    for (k = 0; k < 2; k++) {
+        const double gap = l1 - (k == 0 ? h + r : h - r);
+        const double ck = 4.5 * S * S * w->p.alpha * w->p.alpha / gap;
+        c[k] = gap > 0.0 && ck < cmax ? ck : cmax;
+    }
+}
+
+static void tangent_rows(const void *ctx, int32_t t, int a, double blk[4][9])
+{
+    const lce_world *w = ctx;
+    const double mu = w->p.mu, B = w->p.bulk, lam = B - 2.0 * mu / 3.0;
+    const double V = (double)w->vol0[t];
+    const int jmode = w->p.vol_mode == LCE_VOL_J;
+    double gr[4][3], F[9], E[9], n[3] = {0, 0, 0};
+    double c[2] = {0.0, 0.0}, ek[2][3], pk[2][4][3], Sg[9], cof[9], cg[4][3], J;
+    int b, i, j, k;
+    shape_gradients(w, t, gr);
+    lce_world_tet_strain(w, t, F, E);
+    /* cof F = J F^-T (row i: dJ / dF_i.) */
+    cof[0] = F[4] * F[8] - F[5] * F[7];
+    cof[1] = F[5] * F[6] - F[3] * F[8];
+    cof[2] = F[3] * F[7] - F[4] * F[6];
+    cof[3] = F[2] * F[7] - F[1] * F[8];
+    cof[4] = F[0] * F[8] - F[2] * F[6];
+    cof[5] = F[1] * F[6] - F[0] * F[7];
+    cof[6] = F[1] * F[5] - F[2] * F[4];
+    cof[7] = F[2] * F[3] - F[0] * F[5];
+    cof[8] = F[0] * F[4] - F[1] * F[3];
+    J = dot3(F, cof);
+    { /* S+ */
+        const double tr = E[0] + E[4] + E[8];
+        for (i = 0; i < 9; i++)
+            Sg[i] = 2.0 * mu * E[i] + (i % 4 == 0 ? (jmode ? -2.0 * mu / 3.0 : lam) * tr : 0.0);
+        if (jmode) { /* + B (J - 1) J C^-1, J C^-1 = cof F^T cof F / J */
+            const double pj = B * (J - 1.0) / J;
+            for (i = 0; i < 3; i++)
+                for (j = 0; j < 3; j++)
+                    Sg[3 * i + j] += pj * (cof[i] * cof[j] + cof[3 + i] * cof[3 + j] +
+                                           cof[6 + i] * cof[6 + j]);
+        }
+        if (w->p.nematic) {
+            double Q[9], Q0[9], nn;
+            n[0] = (double)w->nx[t], n[1] = (double)w->ny[t], n[2] = (double)w->nz[t];
+            nn = sqrt(dot3(n, n));
+            for (i = 0; i < 3; i++)
+                n[i] /= nn;
+            lce_q_tensor(w->p.S, n, Q);
+            lce_q_tensor(w->p.S, w->n0, Q0);
+            for (i = 0; i < 9; i++)
+                Sg[i] -= w->p.alpha * (Q[i] - Q0[i]);
+            director_softening(w, t, E, n, c, ek);
+        }
+        sym3_positive_part(Sg);
+    }
+    for (b = 0; b < 4; b++)
+        for (i = 0; i < 3; i++) {
+            const double *f = F + 3 * i;
+            cg[b][i] = dot3(cof + 3 * i, gr[b]);
+            for (k = 0; k < 2; k++)
+                pk[k][b][i] = w->p.nematic
+                                  ? 0.5 * (dot3(ek[k], f) * dot3(n, gr[b]) +
+                                           dot3(n, f) * dot3(ek[k], gr[b]))
+                                  : 0.0;
+        }
+    for (b = 0; b < 4; b++) {
+        const double gab = dot3(gr[a], gr[b]);
+        double gsg = 0.0;
+        for (i = 0; i < 3; i++)
+            gsg += gr[a][i] * dot3(Sg + 3 * i, gr[b]);
+        for (i = 0; i < 3; i++) {
+            const double *fi = F + 3 * i;
+            const double fia = dot3(fi, gr[a]), fib = dot3(fi, gr[b]);
+            for (j = 0; j < 3; j++) {
+                const double *fj = F + 3 * j;
+                const double fjb = dot3(fj, gr[b]), fja = dot3(fj, gr[a]);
+                double e = mu * (dot3(fi, fj) * gab + fib * fja) +
+                           (jmode ? B * cg[a][i] * cg[b][j] - 2.0 * mu / 3.0 * fia * fjb
+                                  : lam * fia * fjb);
+                for (k = 0; k < 2; k++)
+                    e -= c[k] * pk[k][a][i] * pk[k][b][j];
+                blk[b][3 * i + j] = V * (e + (i == j ? gsg : 0.0));
+            }
+        }
+    }
+}
+
+/* The tangent's blocks, for tests (quasistatic.h). */
+void lce_qs_tangent_rows(const lce_world *w, int32_t t, int a, double blk[4][9])
+{
+    tangent_rows(w, t, a, blk);
+}
+
 /* The preconditioner for this world: K0's sparse factor (chol.h), rebuilt
  * only when the mesh, mu, lambda or the drive pattern changed;
  * block-Jacobi when K0 is singular.  Returns 0, or LCE_ERR_CAPACITY when
  * the factor does not fit (d says how to rebuild). */
-static int precond_build(const lce_world *w, lce_lbfgs_work *b, lce_diag *d)
+/* b's factor: the tangent at the current state (b->factored = 2), or,
+ * if that is not positive definite, K0 (1), or the nodal blocks (-1). */
+static void precond_factor(lce_world *w, lce_lbfgs_work *b, int tangent)
 {
-    double key[7], c1 = 0.0, c2 = 0.0;
+    /* on rollers the rigid slides are free: K0 is singular (the nodal
+     * blocks below), and the tangent, whose geometric term stiffens a
+     * rigid turn of the stretched film, nearly so (in float it can pass
+     * the pivot test) */
+    if (tangent && !w->p.roller && lce_chol_factor(&b->chol, w->mesh, tangent_rows, w) == 0) {
+        b->factored = 2;
+        w->qs_tangents++;
+        return;
+    }
+    b->factored = lce_chol_factor(&b->chol, w->mesh, k0_rows, w) == 0 ? 1 : -1;
+    if (b->factored < 0)
+        jacobi_build(w, b);
+}
+
+/* The preconditioner's analysis and first factor, when the mesh, the
+ * parameters or the drive pattern changed (*built = 1 then). */
+static int precond_build(lce_world *w, lce_lbfgs_work *b, lce_diag *d,
+                         int *built)
+{
+    double key[8], c1 = 0.0, c2 = 0.0;
     int32_t i;
     int same = b->factored != 0, k, rc;
     for (i = 0; i < w->n_nodes; i++)
@@ -296,10 +567,13 @@ static int precond_build(const lce_world *w, lce_lbfgs_work *b, lce_diag *d)
     key[4] = w->p.bulk;
     key[5] = c1;
     key[6] = c2;
-    for (k = 0; k < 7; k++)
+    key[7] = w->p.lbfgs_tangent > 0;
+    *built = 0;
+    for (k = 0; k < 8; k++)
         same &= key[k] == b->key[k];
     if (same)
         return 0;
+    *built = 1;
     b->factored = 0;
     b->parts = 1; /* lce_chol_analyse: the sequential solve */
     rc = lce_chol_analyse(&b->chol, w->mesh, d);
@@ -309,7 +583,7 @@ static int precond_build(const lce_world *w, lce_lbfgs_work *b, lce_diag *d)
         jacobi_build(w, b);
         return rc;
     }
-    for (k = 0; k < 7; k++)
+    for (k = 0; k < 8; k++)
         b->key[k] = key[k];
     for (i = 0; i < w->n_nodes; i++) {
         int c;
@@ -318,17 +592,32 @@ static int precond_build(const lce_world *w, lce_lbfgs_work *b, lce_diag *d)
             if (!dof_free(w, i, c))
                 b->chol.fixed[i] |= (unsigned char)(1u << c);
     }
-    b->factored = lce_chol_factor(&b->chol, w->mesh, k0_rows, w) == 0 ? 1 : -1;
-    if (b->factored < 0)
-        jacobi_build(w, b);
+    precond_factor(w, b, w->p.lbfgs_tangent > 0);
     return 0;
 }
 
+/* Once per increment: the factor built or found current, and with
+ * lbfgs_tangent = N > 0 the tangent refactored at a run's first
+ * increment and after an increment of more than N evaluations (the rule
+ * depends on the run's own history only, so a run is reproducible; a
+ * restart from a checkpoint refactors at its first increment, so it
+ * follows the uninterrupted run to the balance tolerance, not bitwise).
+ * On film_paper a factorisation costs ~70 evaluations' time; N = 40 took
+ * 5 factorisations to 30% at 1% increments, N = 1 29 (fewer evaluations,
+ * more time: tools/BENCH.md). */
 int lce_qs_lbfgs_prepare(lce_world *w, lce_diag *d)
 {
+    lce_lbfgs_work *b = w->lbfgs;
     lce_diag why;
-    const int rc = precond_build(w, w->lbfgs, &why);
-    return rc == 0 ? 0 : lce_diag_set(d, rc, "solver = lbfgs: %s", why.msg);
+    int built;
+    const int rc = precond_build(w, b, &why, &built);
+    if (rc != 0)
+        return lce_diag_set(d, rc, "solver = lbfgs: %s", why.msg);
+    if (!built && w->p.lbfgs_tangent > 0 && b->factored > 0 &&
+        (w->step == 0 || b->inc_evals > w->p.lbfgs_tangent))
+        precond_factor(w, b, 1);
+    b->inc_evals = 0;
+    return 0;
 }
 
 /* v <- P^-1 v: K0^-1 by the factor, or the nodal blocks. */
@@ -475,7 +764,10 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
     int32_t it = 0, bad = -1, k;
     int np = 0, head = 0;
 
-    (void)precond_build(w, b, NULL);
+    {
+        int built;
+        (void)precond_build(w, b, NULL, &built);
+    }
     res = gradient_load(w, b->g0);
     pg_load(w, b);
     positions_save(w, b);
@@ -585,5 +877,6 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
         info->steps++;
     }
     *used = it;
+    b->inc_evals += it;
     return bad;
 }

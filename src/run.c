@@ -321,9 +321,14 @@ static int write_summary(const char *dir, const lce_scene *s,
         fprintf(f, "qs_increments_unconverged: %ld\n",
                 (long)w->qs_unconverged);
         fprintf(f, "qs_cutbacks: %ld\n", (long)w->qs_cuts);
-        if (s->p.solver == LCE_SOLVER_LBFGS && w->lbfgs != NULL)
+        if (s->p.solver == LCE_SOLVER_LBFGS && w->lbfgs != NULL) {
             fprintf(f, "lbfgs_preconditioner: %s\n",
-                    w->lbfgs->factored > 0 ? "cholesky" : "block-jacobi");
+                    w->lbfgs->factored == 2   ? "tangent"
+                    : w->lbfgs->factored > 0 ? "cholesky"
+                                             : "block-jacobi");
+            fprintf(f, "lbfgs_tangent_factorisations: %ld\n",
+                    (long)w->qs_tangents);
+        }
     }
     fprintf(f, "dt_limit_s: %.6g\n", w->dt_limit);
     fprintf(f, "speed_m_per_s: %.6g\n", s->p.speed);

@@ -83,6 +83,16 @@ static void tet_dminv(const lce_world *w, int32_t t, double dm[9])
         dm[k] = (double)w->dminv[t][k];
 }
 
+void lce_world_tet_strain(const lce_world *w, int32_t t, double F[9],
+                          double E[9])
+{
+    double xa[4][3], dm[9];
+    gather(w, t, xa, NULL);
+    tet_dminv(w, t, dm);
+    lce_tet_deformation(xa, dm, F);
+    lce_tet_green(F, E);
+}
+
 static void tet_n(const lce_world *w, int32_t t, double n[3])
 {
     /* normalised here: a stored director is a unit vector only to its
@@ -593,6 +603,7 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     w->qs_iters = 0;
     w->qs_unconverged = 0;
     w->qs_cuts = 0;
+    w->qs_tangents = 0;
     w->area0 = 0.0;
     w->gauge0 = 0.0;
     a = p->angle_deg * LCE_PI / 180.0;

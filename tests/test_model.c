@@ -1496,9 +1496,130 @@ static void test_qs_lbfgs_matches_fire(void)
     ENSURE(world.qs_iters * 5 < it_fire);
 }
 
+/* The tangent preconditioner (lbfgs_tangent, lbfgs.c tangent_rows) on a
+ * jittered box (free, every node) at the homogeneous deformation F, the
+ * director relaxed exactly (no neighbour term): |K v - K_fd v| / |K_fd v|
+ * for a pseudo-random v, K_fd v = -(f(x + h v) - f(x - h v)) / (2 h) with
+ * the director relaxed at both points (so the director's response is in
+ * it); *vkv_min: the least v.K.v / |v|^2 over 8 random v, N/m. */
+static double tangent_fd_error(lce_params *p, const double F[9], double *vkv_min)
+{
+    static double x0[3 * LCE_MAX_NODES], v[3 * LCE_MAX_NODES], kv[3 * LCE_MAX_NODES],
+        fp[3 * LCE_MAX_NODES];
+    const double h = 1e-9; /* m */
+    unsigned seed = 7;
+    double num = 0.0, den = 0.0;
+    lce_diag d;
+    int32_t i, t;
+    int a, b, r, c, k, sgn;
+    if (lce_test_box(&mesh, 3, 2, 2, 200e-6, 100e-6, 50e-6, 0.25) != 0)
+        return -1.0;
+    if (lce_world_init(&world, &mesh, p, &d) != LCE_OK)
+        return -1.0;
+    for (i = 0; i < world.n_nodes; i++) {
+        const double X[3] = {mesh.x[i], mesh.y[i], mesh.z[i]};
+        for (c = 0; c < 3; c++)
+            x0[3 * i + c] = F[3 * c] * X[0] + F[3 * c + 1] * X[1] + F[3 * c + 2] * X[2];
+    }
+    *vkv_min = HUGE_VAL;
+    for (k = 0; k < 9; k++) {
+        double vv = 0.0, vkv = 0.0;
+        for (i = 0; i < 3 * world.n_nodes; i++) {
+            v[i] = lce_test_rand(&seed);
+            kv[i] = 0.0;
+            vv += v[i] * v[i];
+        }
+        for (i = 0; i < world.n_nodes; i++) {
+            world.x[i] = (lce_coord)x0[3 * i];
+            world.y[i] = (lce_coord)x0[3 * i + 1];
+            world.z[i] = (lce_coord)x0[3 * i + 2];
+        }
+        if (lce_world_relax(&world, 100, 1e-14, &d) != LCE_OK)
+            return -1.0;
+        for (t = 0; t < world.n_tets; t++)
+            for (a = 0; a < 4; a++) {
+                double blk[4][9];
+                const int32_t na = mesh.tet[t][a];
+                lce_qs_tangent_rows(&world, t, a, blk);
+                for (b = 0; b < 4; b++)
+                    for (r = 0; r < 3; r++)
+                        for (c = 0; c < 3; c++)
+                            kv[3 * na + r] += blk[b][3 * r + c] * v[3 * mesh.tet[t][b] + c];
+            }
+        for (i = 0; i < 3 * world.n_nodes; i++)
+            vkv += v[i] * kv[i];
+        if (vkv / vv < *vkv_min)
+            *vkv_min = vkv / vv;
+        if (k > 0)
+            continue;
+        for (sgn = 1; sgn >= -1; sgn -= 2) { /* the difference, k = 0 */
+            double e_pot, dn;
+            for (i = 0; i < world.n_nodes; i++) {
+                world.x[i] = (lce_coord)(x0[3 * i] + sgn * h * v[3 * i]);
+                world.y[i] = (lce_coord)(x0[3 * i + 1] + sgn * h * v[3 * i + 1]);
+                world.z[i] = (lce_coord)(x0[3 * i + 2] + sgn * h * v[3 * i + 2]);
+            }
+            if (lce_world_relax(&world, 100, 1e-14, &d) != LCE_OK)
+            return -1.0;
+            (void)lce_world_static_forces(&world, &e_pot, &dn);
+            for (i = 0; i < world.n_nodes; i++) {
+                const double f[3] = {world.fx[i], world.fy[i], world.fz[i]};
+                for (c = 0; c < 3; c++)
+                    fp[3 * i + c] = sgn > 0 ? f[c] : -(fp[3 * i + c] - f[c]) / (2.0 * h);
+            }
+        }
+        for (i = 0; i < 3 * world.n_nodes; i++) {
+            num += (kv[i] - fp[i]) * (kv[i] - fp[i]);
+            den += fp[i] * fp[i];
+        }
+    }
+    return sqrt(num / den);
+}
+
+/* The tangent of the relaxed energy (lbfgs_tangent's preconditioner)
+ * against differences of the forces.  SVK under tension (the stress
+ * positive definite) it is the exact Hessian: the pure elastomer, and
+ * with the director's response (the Schur complement; a sheared state)
+ * to 1e-6 (measured 1.2e-8 and 1.1e-8, the difference's own error).
+ * vol_mode = j takes B (J - 1) d^2J as the volume stress's geometric
+ * term, and the neighbour term holds the neighbours: ~0.5% at J - 1 =
+ * 0.004 (a film's: the stress over B), bounded by 2%.  And v.K.v > 0 for
+ * every random v, at 25% stretch too. */
+static void test_qs_tangent_exact(void)
+{
+    const double Fs[9] = {1.04, 0.012, 0.0, 0.004, 1.02, 0.0, 0.0, 0.0, 1.015};
+    const double Fj[9] = {1.04, 0.012, 0.0, 0.004, 0.985, 0.0, 0.0, 0.0, 0.98};
+    const double Fb[9] = {1.25, 0.0, 0.0, 0.0, 0.895, 0.0, 0.0, 0.0, 0.895};
+    lce_params p;
+    double err, vkv;
+    if (sizeof(lce_real) != 8)
+        return;
+    params_free(&p); /* SVK, the pure elastomer: exact */
+    p.nematic = 0;
+    err = tangent_fd_error(&p, Fs, &vkv);
+    ENSURE(err >= 0.0 && err < 1e-6 && vkv > 0.0);
+    params_free(&p); /* SVK with the director's response: exact */
+    p.frank_mode = LCE_FRANK_OFF;
+    p.angle_deg = 90.0;
+    err = tangent_fd_error(&p, Fs, &vkv);
+    ENSURE(err >= 0.0 && err < 1e-6 && vkv > 0.0);
+    p.vol_mode = LCE_VOL_J; /* J - 1 = 0.004: measured 4.9e-3 */
+    err = tangent_fd_error(&p, Fj, &vkv);
+    ENSURE(err >= 0.0 && err < 2e-2 && vkv > 0.0);
+    p.frank_mode = LCE_FRANK_AREA; /* the neighbours held: 5.8e-3 */
+    p.frank_K = 1e-4;
+    err = tangent_fd_error(&p, Fj, &vkv);
+    ENSURE(err >= 0.0 && err < 2e-2 && vkv > 0.0);
+    params_free(&p); /* past the threshold: 6.3e-3 */
+    p.vol_mode = LCE_VOL_J;
+    err = tangent_fd_error(&p, Fb, &vkv);
+    ENSURE(err >= 0.0 && err < 2e-2 && vkv > 0.0);
+}
+
 /* solver = lbfgs's bounds and preconditioners on a small clamped box:
  * the pure elastomer at 0.2% strain is nearly linear, and with the
- * rest-state stiffness factored (its factor fits) L-BFGS balances it in
+ * tangent (there: the rest-state stiffness) factored (its factor fits),
+ * or the rest-state stiffness itself (lbfgs_tangent = 0), L-BFGS balances it in
  * a handful of evaluations (the first step is nearly Newton's); on
  * rollers K0 is singular (rigid slides free), the nodal block-Jacobi
  * preconditioner takes over, and the balance is still reached; a bound of
@@ -1528,9 +1649,16 @@ static void test_qs_lbfgs_bounds(void)
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
     ENSURE_OK(lce_qs_increment(&world, 0.002, &info, &d));
     ENSURE(info.converged && free_force_max(&world) < info.force_tol);
-    ENSURE(world.lbfgs->factored == 1 &&
+    ENSURE(world.lbfgs->factored == 2 && world.qs_tangents == 1 &&
            world.lbfgs->chol.n_blocks <= LCE_CHOL_BLOCKS);
     ENSURE(info.iters <= 6 && info.fallbacks == 0);
+    p.lbfgs_tangent = 0; /* the rest-state stiffness: the same here */
+    ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
+    ENSURE_OK(lce_qs_increment(&world, 0.002, &info, &d));
+    ENSURE(info.converged && free_force_max(&world) < info.force_tol);
+    ENSURE(world.lbfgs->factored == 1 && world.qs_tangents == 0);
+    ENSURE(info.iters <= 6 && info.fallbacks == 0);
+    p.lbfgs_tangent = 40;
     p.roller = 1;
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
     ENSURE_OK(lce_qs_increment(&world, 0.002, &info, &d));
@@ -1589,6 +1717,7 @@ const lce_test_case lce_suite_model[] = {
     {"qs_refuses", test_qs_refuses},
     {"qs_lbfgs_matches_fire", test_qs_lbfgs_matches_fire},
     {"qs_lbfgs_bounds_tiny", test_qs_lbfgs_bounds},
+    {"qs_tangent_exact", test_qs_tangent_exact},
     {"patch_anp", test_patch_anp},
     {"rigid_rotation_anp", test_rigid_rotation_anp},
     {"forces_gradient_anp", test_forces_gradient_anp},

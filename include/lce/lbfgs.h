@@ -44,18 +44,22 @@ typedef struct lce_lbfgs_work {
      * once per mesh, parameters and drive pattern (the key below), kept
      * from one increment to the next. */
     lce_chol chol;
-    int factored;   /* 1: chol holds K0's factor for key; -1: K0 has no
+    int factored;   /* 2: chol holds the tangent's factor (lbfgs.c
+                       tangent_rows, scene key lbfgs_tangent);
+                       1: chol holds K0's factor for key; -1: K0 has no
                        factor (not positive definite: a film on rollers),
                        block-Jacobi used; -2: the factor is over
                        LCE_CHOL_BLOCKS (lce_qs_increment refuses the
                        increment; lce_qs_lbfgs alone uses block-Jacobi);
                        0: not built */
+    int32_t inc_evals; /* evaluations since the last
+                          lce_qs_lbfgs_prepare (this increment's) */
     int parts;      /* the factor's solve parts (lce_chol_partition), for
                        w->hot_parts threads */
-    double key[7];  /* what the factor was built from: mesh address, n
+    double key[8];  /* what the factor was built from: mesh address, n
                        nodes, n tets, the factored shear modulus and B
                        (lbfgs.c k0_rows), a checksum of the drive flags, a
-                       checksum of the reference volumes */
+                       checksum of the reference volumes, tangent or not */
 } lce_lbfgs_work;
 
 #endif

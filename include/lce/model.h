@@ -139,6 +139,12 @@ typedef struct lce_params {
     int qs_max_iter;    /* FIRE iterations allowed per increment (20000);
                            an increment that uses them all is counted as
                            unconverged, and the run goes on */
+    int lbfgs_tangent;  /* solver = lbfgs: 0 = precondition with the
+                           rest-state stiffness throughout; N > 0 = with
+                           the tangent of the relaxed energy, factored at
+                           a run's first increment and again before every
+                           increment that follows one of more than N force
+                           evaluations (40; src/lbfgs.c) */
 
     /* --- execution --- */
     int threads;        /* partitions of the element pass (1): the tets are

@@ -72,6 +72,12 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
  * to rebuild).  lce_qs_increment calls it before each increment. */
 int lce_qs_lbfgs_prepare(lce_world *w, lce_diag *d);
 
+/* Tet t's blocks (a, b = 0..3, as chol.h's lce_chol_rows_fn) of the
+ * tangent stiffness of the relaxed energy at the current positions and
+ * directors, the preconditioner of lbfgs_tangent (src/lbfgs.c), N/m. */
+void lce_qs_tangent_rows(const lce_world *w, int32_t t, int a,
+                         double blk[4][9]);
+
 /* The mean node spacing a, a^3 the mean reference volume per node, m. */
 double lce_qs_node_spacing(const lce_world *w);
 

@@ -108,6 +108,8 @@ typedef struct lce_world {
                                the start or the restart) */
     int32_t qs_unconverged; /* increments that used all qs_max_iter */
     int32_t qs_cuts;        /* halvings of increments (element inverted) */
+    int32_t qs_tangents;    /* solver = lbfgs: factorisations of the
+                               tangent preconditioner (p.lbfgs_tangent) */
     double clamp_power;     /* power of the clamps at the last pass, W */
     double e_start;         /* total energy at t = 0, J */
     double e_floor;         /* energy scale for the blow-up guard, J */
@@ -237,6 +239,11 @@ void lce_world_restore(lce_world *w);
  * (1 - (n_p . n_q)^2) with the directors normalised (src/README.md
  * section 5); the element pass's energy leaves it out. */
 double lce_world_frank_energy(const lce_world *w);
+
+/* Tet t's deformation gradient F and Green-Lagrange strain E at the
+ * current positions (row-major). */
+void lce_world_tet_strain(const lce_world *w, int32_t t, double F[9],
+                          double E[9]);
 
 /* Potential energy (elastic + nematic + Frank) of the current state, J.
  * With element = anp it recomputes w->anp_theta for the current positions
