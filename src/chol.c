@@ -208,10 +208,11 @@ static void order_build(lce_chol *c, const lce_mesh *m)
  * topological order (each before its ancestors): the row subtree, the
  * union of the tree paths from K's row k up to k (Davis, cs_ereach).
  * flag[] marks the visited nodes with k. */
-static int32_t row_pattern(lce_chol *c, const lce_mesh *m, int32_t k)
+static int32_t row_pattern(lce_chol *c, const lce_mesh *m, int32_t k,
+                           int32_t top, int32_t *tmp)
 {
     const int32_t v = c->perm[k];
-    int32_t top = c->n, p;
+    int32_t p;
     c->flag[k] = k;
     for (p = c->tstart[v]; p < c->tstart[v + 1]; p++) {
         const int32_t *q = m->tet[c->tinc[p]];
@@ -221,11 +222,11 @@ static int32_t row_pattern(lce_chol *c, const lce_mesh *m, int32_t k)
             if (i > k)
                 continue;
             for (; i >= 0 && c->flag[i] != k; i = c->parent[i]) {
-                c->tmp[len++] = i;
+                tmp[len++] = i;
                 c->flag[i] = k;
             }
             while (len > 0)
-                c->stack[--top] = c->tmp[--len];
+                c->stack[--top] = tmp[--len];
         }
     }
     return top;
@@ -281,7 +282,7 @@ int lce_chol_analyse(lce_chol *c, const lce_mesh *m, lce_diag *d)
     }
     for (k = 0; k < c->n; k++) {
         int32_t p;
-        for (p = row_pattern(c, m, k); p < c->n; p++)
+        for (p = row_pattern(c, m, k, c->n, c->tmp); p < c->n; p++)
             c->next[c->stack[p]]++;
     }
     c->colp[0] = 0;
@@ -364,12 +365,69 @@ static void row_assemble(lce_chol *c, const lce_mesh *m, int32_t k,
             D[4 * r] = 1.0;
 }
 
+/* Row k of the factor: its pattern (the stack from hi down, tmp the
+ * scratch of its paths), K's row k, then L(k, i) for the pattern's
+ * columns i in order and L(k, k).  Returns 0, or -1 if the pivot is not
+ * positive. */
+static int factor_row(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
+                      const void *ctx, int32_t k, int32_t hi, int32_t *tmp)
+{
+    double *D = c->dinv[k], d0[3];
+    int32_t top = row_pattern(c, m, k, hi, tmp);
+    int r, s;
+    row_assemble(c, m, k, fn, ctx, D);
+    d0[0] = D[0], d0[1] = D[4], d0[2] = D[8];
+    for (; top < hi; top++) {
+        const int32_t i = c->stack[top];
+        const double *Di = c->dinv[i];
+        double *X = c->work[i], Lk[9];
+        float *dst = c->val[c->next[i]];
+        long p;
+        /* L(k, i) = X L(i, i)^-T, rounded to the stored float */
+        for (r = 0; r < 3; r++)
+            for (s = 0; s < 3; s++) {
+                const double *xr = X + 3 * r, *ds = Di + 3 * s;
+                dst[3 * r + s] =
+                    (float)(xr[0] * ds[0] + xr[1] * ds[1] + xr[2] * ds[2]);
+                Lk[3 * r + s] = (double)dst[3 * r + s];
+            }
+        for (r = 0; r < 9; r++)
+            X[r] = 0.0;
+        /* the rows below i of column i: X(r) -= L(k, i) L(r, i)^T */
+        for (p = c->colp[i]; p < c->next[i]; p++) {
+            const float *Lr = c->val[p];
+            double *W = c->work[c->row[p]];
+            int a;
+            for (a = 0; a < 3; a++)
+                for (s = 0; s < 3; s++)
+                    W[3 * a + s] -= Lk[3 * a] * (double)Lr[3 * s] +
+                                    Lk[3 * a + 1] * (double)Lr[3 * s + 1] +
+                                    Lk[3 * a + 2] * (double)Lr[3 * s + 2];
+        }
+        for (r = 0; r < 3; r++) /* D -= L(k, i) L(k, i)^T (lower) */
+            for (s = 0; s <= r; s++)
+                D[3 * r + s] -= Lk[3 * r] * Lk[3 * s] +
+                                Lk[3 * r + 1] * Lk[3 * s + 1] +
+                                Lk[3 * r + 2] * Lk[3 * s + 2];
+        c->row[c->next[i]++] = k;
+    }
+    return diag_invert(D, d0);
+}
+
+#if defined(_OPENMP)
+#define PARTS_PARALLEL \
+    _Pragma("omp parallel for num_threads(np) if (np > 1) schedule(static, 1)")
+#else
+#define PARTS_PARALLEL
+#endif
+
 int lce_chol_factor(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
                     const void *ctx)
 {
     const int32_t n = c->n;
+    const int np = c->n_parts;
     int32_t k, j;
-    int r, s;
+    int r, bad[LCE_CHOL_MAX_PARTS] = {0};
     if (c->n_blocks > (long)LCE_CHOL_BLOCKS) /* analysis refused it */
         return -1;
     for (j = 0; j < n; j++) {
@@ -378,48 +436,32 @@ int lce_chol_factor(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
         for (r = 0; r < 9; r++)
             c->work[j][r] = 0.0;
     }
-    for (k = 0; k < n; k++) {
-        double *D = c->dinv[k], d0[3];
-        int32_t top = row_pattern(c, m, k);
-        row_assemble(c, m, k, fn, ctx, D);
-        d0[0] = D[0], d0[1] = D[4], d0[2] = D[8];
-        for (; top < n; top++) {
-            const int32_t i = c->stack[top];
-            const double *Di = c->dinv[i];
-            double *X = c->work[i], Lk[9];
-            float *dst = c->val[c->next[i]];
-            long p;
-            /* L(k, i) = X L(i, i)^-T, rounded to the stored float */
-            for (r = 0; r < 3; r++)
-                for (s = 0; s < 3; s++) {
-                    const double *xr = X + 3 * r, *ds = Di + 3 * s;
-                    dst[3 * r + s] =
-                        (float)(xr[0] * ds[0] + xr[1] * ds[1] + xr[2] * ds[2]);
-                    Lk[3 * r + s] = (double)dst[3 * r + s];
-                }
-            for (r = 0; r < 9; r++)
-                X[r] = 0.0;
-            /* the rows below i of column i: X(r) -= L(k, i) L(r, i)^T */
-            for (p = c->colp[i]; p < c->next[i]; p++) {
-                const float *Lr = c->val[p];
-                double *W = c->work[c->row[p]];
-                int a;
-                for (a = 0; a < 3; a++)
-                    for (s = 0; s < 3; s++)
-                        W[3 * a + s] -= Lk[3 * a] * (double)Lr[3 * s] +
-                                        Lk[3 * a + 1] * (double)Lr[3 * s + 1] +
-                                        Lk[3 * a + 2] * (double)Lr[3 * s + 2];
-            }
-            for (r = 0; r < 3; r++) /* D -= L(k, i) L(k, i)^T (lower) */
-                for (s = 0; s <= r; s++)
-                    D[3 * r + s] -= Lk[3 * r] * Lk[3 * s] +
-                                    Lk[3 * r + 1] * Lk[3 * s + 1] +
-                                    Lk[3 * r + 2] * Lk[3 * s + 2];
-            c->row[c->next[i]++] = k;
-        }
-        if (diag_invert(D, d0) != 0)
-            return -1;
+    if (np <= 1) {
+        for (k = 0; k < n; k++)
+            if (factor_row(c, m, fn, ctx, k, n, c->tmp) != 0)
+                return -1;
+        return 0;
     }
+    /* The parts' rows at once: a row's pattern, its columns, the rows of
+     * those columns and K's row lie in its own subtree (its neighbours
+     * of lower position are in its part; the separators come after), so
+     * each part's rows touch only its own entries of work, flag, next and
+     * the factor, and its stack and path scratch are its own position
+     * range: the same operations in the same order as one after another.
+     * Then the separators' rows, in order. */
+    PARTS_PARALLEL
+    for (r = 0; r < np; r++) {
+        int32_t q;
+        for (q = c->part_lo[r]; q < c->part_hi[r] && !bad[r]; q++)
+            bad[r] = factor_row(c, m, fn, ctx, q, c->part_hi[r],
+                                c->tmp + c->part_lo[r]) != 0;
+    }
+    for (r = 0; r < np; r++)
+        if (bad[r])
+            return -1;
+    for (j = 0; j < c->n_top; j++)
+        if (factor_row(c, m, fn, ctx, c->top[j], n, c->tmp) != 0)
+            return -1;
     return 0;
 }
 
@@ -496,13 +538,6 @@ static void back_column(lce_chol *c, double *z, int32_t j)
     z[3 * j + 1] = Di[4] * t1 + Di[7] * t2;
     z[3 * j + 2] = Di[8] * t2;
 }
-
-#if defined(_OPENMP)
-#define PARTS_PARALLEL \
-    _Pragma("omp parallel for num_threads(np) if (np > 1) schedule(static, 1)")
-#else
-#define PARTS_PARALLEL
-#endif
 
 void lce_chol_solve(lce_chol *c, double *v)
 {

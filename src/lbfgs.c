@@ -534,6 +534,11 @@ void lce_qs_tangent_rows(const lce_world *w, int32_t t, int a, double blk[4][9])
  * if that is not positive definite, K0 (1), or the nodal blocks (-1). */
 static void precond_factor(lce_world *w, lce_lbfgs_work *b, int tangent)
 {
+    if (b->parts != lce_qs_threads(w)) { /* the parts of the factorisation
+                                            and the solve (chol.h) */
+        b->parts = lce_qs_threads(w);
+        (void)lce_chol_partition(&b->chol, b->parts);
+    }
     /* on rollers the rigid slides are free: K0 is singular (the nodal
      * blocks below), and the tangent, whose geometric term stiffens a
      * rigid turn of the stretched film, nearly so (in float it can pass

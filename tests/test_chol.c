@@ -150,6 +150,23 @@ static long dense_fill(const lce_chol *c)
  * to float rounding; a solve leaves a residual at the float factor's
  * level, and one step of iterative refinement in double contracts it by
  * that level again (to 1e-8: the solve is K^-1 to ~1e-5). */
+/* FNV-1a of the factor's bytes (its blocks and inverted diagonals). */
+static unsigned factor_hash(const lce_chol *c)
+{
+    const unsigned char *b = (const unsigned char *)c->val;
+    unsigned h = 2166136261u;
+    size_t k;
+    int32_t j;
+    for (k = 0; k < (size_t)c->n_blocks * sizeof c->val[0]; k++)
+        h = (h ^ b[k]) * 16777619u;
+    for (j = 0; j < c->n; j++) {
+        b = (const unsigned char *)c->dinv[j];
+        for (k = 0; k < sizeof c->dinv[0]; k++)
+            h = (h ^ b[k]) * 16777619u;
+    }
+    return h;
+}
+
 static void test_factor_matches_dense(void)
 {
     lce_chol *c = &lce_cli_lbfgs()->chol;
@@ -157,7 +174,7 @@ static void test_factor_matches_dense(void)
     int32_t n, n3, i, j, k;
     long p;
     double err = 0.0, scale = 0.0, rb, rx;
-    unsigned seed = 7u;
+    unsigned seed = 7u, h1;
     int it;
     lce_cli_lbfgs()->factored = 0; /* the preconditioner's key goes stale */
     ENSURE(box(c, LCE_MAX_NODES >= DN ? 6 : 3, LCE_MAX_NODES >= DN ? 4 : 2, 2, 0.25) == 0);
@@ -257,14 +274,19 @@ static void test_factor_matches_dense(void)
                 ENSURE(vx[3 * i + r] == 0.0);
     }
     /* The parallel solve's parts (2 and 4): disjoint, increasing, each
-     * column's rows inside its part or in the top; the solve the same as
-     * the one-part solve to round-off (only the order of the top rows'
-     * updates differs), and the same bits on a second call. */
+     * column's rows inside its part or in the top; the factorisation by
+     * parts bitwise the one-part factor (the same operations per row);
+     * the solve the same as the one-part solve to round-off (only the
+     * order of the top rows' updates differs), and the same bits on a
+     * second call. */
+    h1 = factor_hash(c);
     for (it = 2; it <= 4; it += 2) {
         int r, np = lce_chol_partition(c, it);
         int32_t covered = c->n_top;
         double dmax = 0.0, vmax = 0.0;
         ENSURE(np == it);
+        ENSURE(lce_chol_factor(c, &cm, rows, &cm) == 0);
+        ENSURE(factor_hash(c) == h1);
         for (r = 0; r < np; r++) {
             ENSURE(c->part_lo[r] < c->part_hi[r]);
             ENSURE(r == 0 || c->part_lo[r] >= c->part_hi[r - 1]);
