@@ -286,9 +286,13 @@ int lce_chol_analyse(lce_chol *c, const lce_mesh *m, lce_diag *d)
             c->next[c->stack[p]]++;
     }
     c->colp[0] = 0;
-    for (j = 0; j < c->n; j++)
+    c->factor_cost = 0.0;
+    for (j = 0; j < c->n; j++) {
         c->colp[j + 1] = c->colp[j] + c->next[j];
+        c->factor_cost += (double)c->next[j] * (double)c->next[j];
+    }
     c->n_blocks = c->colp[c->n];
+    c->factor_cost /= c->n_blocks > 0 ? (double)c->n_blocks : 1.0;
     if (c->n_blocks > (long)LCE_CHOL_BLOCKS)
         return lce_diag_set(d, LCE_ERR_CAPACITY,
                             "the stiffness factor of %ld nodes needs %ld "

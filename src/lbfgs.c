@@ -619,7 +619,8 @@ int lce_qs_lbfgs_prepare(lce_world *w, lce_diag *d)
     if (rc != 0)
         return lce_diag_set(d, rc, "solver = lbfgs: %s", why.msg);
     if (!built && w->p.lbfgs_tangent > 0 && b->factored > 0 &&
-        (w->step == 0 || b->inc_evals > w->p.lbfgs_tangent))
+        (w->step == 0 ||
+         (double)b->inc_evals > w->p.lbfgs_tangent * b->chol.factor_cost))
         precond_factor(w, b, 1);
     b->inc_evals = 0;
     return 0;

@@ -46,7 +46,7 @@ void lce_params_default(lce_params *p)
     p->qs_strain_step = 0.0025;
     p->qs_tol = 1e-4;
     p->qs_max_iter = 20000;
-    p->lbfgs_tangent = 40;
+    p->lbfgs_tangent = 0.22;
 }
 
 const char *lce_params_element_name(const lce_params *p)

@@ -85,7 +85,7 @@ static const key_def keys[] = {
     REAL("qs_strain_step", qs_strain_step, 0, 0.1, LO_OPEN),
     REAL("qs_tol", qs_tol, 0, 0, LO_OPEN | NO_HI),
     INT("qs_max_iter", qs_max_iter, 1, 100000000),
-    INT("lbfgs_tangent", lbfgs_tangent, 0, 100000000),
+    REAL("lbfgs_tangent", lbfgs_tangent, 0, 1e6, 0),
     {"mesh", K_MESH, S(mesh), 0, 0, 0, NULL, LCE_SCENE_PATH, 0},
     {"title", K_STRING, S(title), 0, 0, 0, NULL, LCE_SCENE_TITLE, 0},
     {"out", K_STRING, S(out), 0, 0, 0, NULL, LCE_SCENE_PATH, 0},

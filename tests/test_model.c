@@ -1658,7 +1658,7 @@ static void test_qs_lbfgs_bounds(void)
     ENSURE(info.converged && free_force_max(&world) < info.force_tol);
     ENSURE(world.lbfgs->factored == 1 && world.qs_tangents == 0);
     ENSURE(info.iters <= 6 && info.fallbacks == 0);
-    p.lbfgs_tangent = 40;
+    p.lbfgs_tangent = 0.22;
     p.roller = 1;
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
     ENSURE_OK(lce_qs_increment(&world, 0.002, &info, &d));

@@ -81,7 +81,7 @@ static const char good_scene[] =
     "qs_strain_step = 0.005\n"
     "qs_tol = 3e-5\n"
     "qs_max_iter = 5000\n"
-    "lbfgs_tangent = 7\n"
+    "lbfgs_tangent = 0.5\n"
     "ramp_strain = 0.004\n"
     "roller = 1\n"
     "relax_order = paper\n"
@@ -137,7 +137,7 @@ static void parse_every_key(void)
     ENSURE(sc.p.qs_strain_step == 0.005);
     ENSURE(sc.p.qs_tol == 3e-5);
     ENSURE(sc.p.qs_max_iter == 5000);
-    ENSURE(sc.p.lbfgs_tangent == 7);
+    ENSURE(sc.p.lbfgs_tangent == 0.5);
     ENSURE(sc.p.ramp_strain == 0.004);
     ENSURE(sc.p.roller == 1);
     ENSURE(sc.p.relax_order == LCE_RELAX_PAPER);

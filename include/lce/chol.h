@@ -38,6 +38,11 @@ typedef struct lce_chol {
     long k_blocks;      /* off-diagonal blocks of K's lower triangle
                            (for the fill ratio) */
     int32_t n_seps;     /* nodes in separators of the dissection */
+    double factor_cost; /* sum c_j^2 / sum c_j over the factor's column
+                           counts c_j: the factorisation's block
+                           operations (~c_j^2 / 2 per column) per block
+                           the solve reads twice; film_paper 183,
+                           film_big 522 */
 
     /* Input to lce_chol_factor: bit c set = direction c of the node is
      * fixed: its row and column of K are replaced by the identity's. */

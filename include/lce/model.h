@@ -139,12 +139,14 @@ typedef struct lce_params {
     int qs_max_iter;    /* FIRE iterations allowed per increment (20000);
                            an increment that uses them all is counted as
                            unconverged, and the run goes on */
-    int lbfgs_tangent;  /* solver = lbfgs: 0 = precondition with the
-                           rest-state stiffness throughout; N > 0 = with
+    double lbfgs_tangent; /* solver = lbfgs: 0 = precondition with the
+                           rest-state stiffness throughout; r > 0 = with
                            the tangent of the relaxed energy, factored at
                            a run's first increment and again before every
-                           increment that follows one of more than N force
-                           evaluations (40; src/lbfgs.c) */
+                           increment that follows one of more than r
+                           factor_cost force evaluations (chol.h; 0.22:
+                           40 on film_paper, 115 on film_big; src/lbfgs.c),
+                           no unit */
 
     /* --- execution --- */
     int threads;        /* partitions of the element pass (1): the tets are
