@@ -532,6 +532,21 @@ void lce_qs_tangent_rows(const lce_world *w, int32_t t, int a, double blk[4][9])
  * the factor does not fit (d says how to rebuild). */
 /* b's factor: the tangent at the current state (b->factored = 2), or,
  * if that is not positive definite, K0 (1), or the nodal blocks (-1). */
+/* A checksum of the positions, directors and nematic constants (what
+ * the tangent depends on beyond precond_build's key). */
+static double state_sum(const lce_world *w)
+{
+    double s = w->p.alpha + 2.0 * w->p.beta + 3.0 * w->p.S + 4.0 * w->p.frank_K;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++)
+        s += ((double)w->x[i] + 2.0 * (double)w->y[i] + 3.0 * (double)w->z[i]) *
+             (double)(i + 1);
+    for (i = 0; i < w->n_tets; i++)
+        s += ((double)w->nx[i] + 2.0 * (double)w->ny[i] + 3.0 * (double)w->nz[i]) *
+             (double)(i + 1);
+    return s;
+}
+
 static void precond_factor(lce_world *w, lce_lbfgs_work *b, int tangent)
 {
     if (b->parts != lce_qs_threads(w)) { /* the parts of the factorisation
@@ -545,6 +560,7 @@ static void precond_factor(lce_world *w, lce_lbfgs_work *b, int tangent)
      * the pivot test) */
     if (tangent && !w->p.roller && lce_chol_factor(&b->chol, w->mesh, tangent_rows, w) == 0) {
         b->factored = 2;
+        b->state = state_sum(w);
         w->qs_tangents++;
         return;
     }
@@ -602,14 +618,17 @@ static int precond_build(lce_world *w, lce_lbfgs_work *b, lce_diag *d,
 }
 
 /* Once per increment: the factor built or found current, and with
- * lbfgs_tangent = N > 0 the tangent refactored at a run's first
- * increment and after an increment of more than N evaluations (the rule
+ * lbfgs_tangent = r > 0 the tangent refactored at a run's first
+ * increment (unless the factor is the tangent of this very state: lce run
+ * prepares once before its first increment) and after an increment of
+ * more than r factor_cost evaluations (the rule
  * depends on the run's own history only, so a run is reproducible; a
  * restart from a checkpoint refactors at its first increment, so it
  * follows the uninterrupted run to the balance tolerance, not bitwise).
- * On film_paper a factorisation costs ~70 evaluations' time; N = 40 took
- * 5 factorisations to 30% at 1% increments, N = 1 29 (fewer evaluations,
- * more time: tools/BENCH.md). */
+ * On film_paper (factor_cost 183) a factorisation costs ~70 evaluations'
+ * time; r = 0.22 (40 evaluations) took 8 factorisations to 30% at 1%
+ * increments, a refactorisation at every increment 30 (fewer
+ * evaluations, more time: tools/BENCH.md "The tangent preconditioner"). */
 int lce_qs_lbfgs_prepare(lce_world *w, lce_diag *d)
 {
     lce_lbfgs_work *b = w->lbfgs;
@@ -619,7 +638,7 @@ int lce_qs_lbfgs_prepare(lce_world *w, lce_diag *d)
     if (rc != 0)
         return lce_diag_set(d, rc, "solver = lbfgs: %s", why.msg);
     if (!built && w->p.lbfgs_tangent > 0 && b->factored > 0 &&
-        (w->step == 0 ||
+        ((w->step == 0 && !(b->factored == 2 && b->state == state_sum(w))) ||
          (double)b->inc_evals > w->p.lbfgs_tangent * b->chol.factor_cost))
         precond_factor(w, b, 1);
     b->inc_evals = 0;

@@ -52,6 +52,7 @@ typedef struct lce_lbfgs_work {
                        LCE_CHOL_BLOCKS (lce_qs_increment refuses the
                        increment; lce_qs_lbfgs alone uses block-Jacobi);
                        0: not built */
+    double state;      /* lbfgs.c state_sum of the tangent's state */
     int32_t inc_evals; /* evaluations since the last
                           lce_qs_lbfgs_prepare (this increment's) */
     int parts;      /* the factor's solve parts (lce_chol_partition), for
