@@ -217,7 +217,7 @@ bench:
 # build/msh2lce orients, reorders (Hilbert) and writes the .lcem.  The
 # converter is an order-only prerequisite: `make -B meshes` forces a redo.
 MESHES     = box_small film_coarse film_medium film_paper film_big film_thin2 \
-             disk_coarse disk_fine disk_grip4 disk_grip8 disk_grip16
+             film_thin2c film_thin2f disk_coarse disk_fine disk_grip4 disk_grip8 disk_grip16
 MSH_FORMAT = msh41
 meshes: $(MESHES:%=meshes/%.lcem)
 meshes/%.lcem: meshes/%.geo | $(BUILD)/msh2lce
@@ -229,6 +229,7 @@ meshes/%.lcem: meshes/%.geo | $(BUILD)/msh2lce
 # nothing)
 mesh_of = $(patsubst %,meshes/%.lcem,$(1))
 $(call mesh_of,$(filter film_%,$(MESHES))): meshes/film_base.geo
+$(call mesh_of,film_thin2c film_thin2f): meshes/film_x2.geo
 $(call mesh_of,$(filter disk_grip%,$(MESHES))): meshes/disk_grip_base.geo
 $(call mesh_of,$(filter-out disk_grip%,$(filter disk_%,$(MESHES)))): meshes/disk_base.geo
 .PHONY: meshes
@@ -431,7 +432,7 @@ paper-clean:
 # regenerates the committed list.
 STRIPES_OUT ?= out/stripes
 stripes: all
-	OUT=$(STRIPES_OUT) LCE=$(BUILD)/lce sh tools/stripes_run.sh tools/stripes_jobs.txt
+	OUT=$(STRIPES_OUT) LCE=$(BUILD)/lce MSH2LCE=$(BUILD)/msh2lce sh tools/stripes_run.sh tools/stripes_jobs.txt
 stripes-jobs:
 	sh tools/stripes_jobs.sh > tools/stripes_jobs.txt.tmp && \
 	    mv tools/stripes_jobs.txt.tmp tools/stripes_jobs.txt

@@ -634,9 +634,10 @@ static void ladder_errors_tiny(void)
  * names its own directory and skips itself when its result exists. */
 static void jobs_list_in_step_tiny(void)
 {
-    static char want[65536], got[65536];
+    static char want[131072], got[131072];
     char cmd[600], path[512];
     const char *p;
+    long n_got, n_want;
     int lines = 0;
     if (system(NULL) == 0) {
         fprintf(stderr, "  (no shell: job list check skipped)\n");
@@ -645,8 +646,11 @@ static void jobs_list_in_step_tiny(void)
     snprintf(path, sizeof path, "%s/stripes_jobs.txt", lce_test_tmp);
     snprintf(cmd, sizeof cmd, "sh tools/stripes_jobs.sh > %s", path);
     ENSURE(system(cmd) == 0);
-    ENSURE(lce_test_read(path, got, sizeof got) > 1000);
-    ENSURE(lce_test_read("tools/stripes_jobs.txt", want, sizeof want) > 1000);
+    n_got = lce_test_read(path, got, sizeof got);
+    n_want = lce_test_read("tools/stripes_jobs.txt", want, sizeof want);
+    /* read whole (lce_test_read truncates at the buffer) */
+    ENSURE(n_got > 1000 && n_got < (long)sizeof got - 1);
+    ENSURE(n_want > 1000 && n_want < (long)sizeof want - 1);
     ENSURE(strcmp(got, want) == 0);
     for (p = want; *p != '\0'; p = strchr(p, '\n') + 1) {
         if (*p != '#') {
@@ -658,8 +662,9 @@ static void jobs_list_in_step_tiny(void)
             break;
     }
     /* 40 ladders, 80 ensemble runs, 8 unjittered, 20 of the jitter's
-     * size, 10 angles (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 158);
+     * size, 10 angles, 36 convergence ladders (2 families x 3 sizes x 3 K
+     * x 2 elements; tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 194);
 }
 
 const lce_test_case lce_suite_stripes[] = {

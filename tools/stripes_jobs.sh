@@ -26,6 +26,10 @@
 #    ensembles again at 1.5 um (ensamp_*: the jitter's size)
 #  * the critical angle (issue 20 item 8): `lce run` on film_thin2 at
 #    frank_K 1e-4 N to 20%, no jitter, angle_deg 80 .. 90 -> the same files
+#  * converged widths (issue 20 items 4-5): L-BFGS ladders on two mesh
+#    sequences of 3 sizes (extruded 2-layer film_thin2c/film_thin2/
+#    film_thin2f; structured film_s r = 2, 3, 4, made by the job with gmsh)
+#    x frank_K 1e-3, 1e-4, 1e-5 N x element plain, anpf -> conv_*/ladder.txt
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
 # (film_paper); an ensemble run 1 s (film_coarse) to ~1-2 min (film_thin2,
@@ -79,4 +83,33 @@ ANG="solver=lbfgs vol_mode=j strain_end=0.2 qs_strain_step=0.005 images_at=none 
 for a in 80 82 84 86 87 88 89 89.5 89.9 90; do
     d='${OUT:-out/stripes}'/angle_film_thin2_K1e-4_a$a
     echo "d=$d; [ -s \$d/summary.txt ] || \${LCE:-build/lce} run $SCENE mesh=meshes/film_thin2.lcem $ANG element=plain frank_K=1e-4 angle_deg=$a --quiet --force --out \$d"
+done
+# Converged widths (issue 20 items 4-5; tools/BENCH.md "Converged widths"):
+# ladders with solver=lbfgs, nmin=1 (the unturned rung is never the
+# stable lowest), on two mesh sequences of 3 sizes each: the extruded
+# 2-layer film_thin2c / film_thin2 / film_thin2f (in-plane 27, 13.5,
+# 6.75 um; committed .lcem) and the structured film_s r = 2, 3, 4 (25,
+# 16.7, 12.5 um, r layers; made by the job from meshes/film_s.geo with
+# gmsh into ${OUT}/mesh, converter ${MSH2LCE:-build/msh2lce}), at frank_K
+# 1e-3, 1e-4, 1e-5 N, nmax 4, 5, 6 (the rungs past the least-energy count
+# that matter), element plain and anpf.  Each line makes its own mesh if
+# it is missing (a temporary name, then mv: concurrent jobs do not clash).
+CONV="vol_mode=j strain=0.15 solver=lbfgs nmin=1"
+for el in plain anpf; do
+    for K in 1e-4 1e-3 1e-5; do
+        case $K in 1e-3) nmax=4 ;; 1e-4) nmax=5 ;; *) nmax=6 ;; esac
+        for mesh in film_thin2c film_thin2 film_thin2f film_s2 film_s3 film_s4; do
+            d='${OUT:-out/stripes}'/conv_${mesh}_K${K}_${el}
+            case $mesh in
+            film_s*)
+                r=${mesh#film_s}
+                m='${OUT:-out/stripes}'/mesh/$mesh.lcem
+                mk="[ -s $m ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 -setnumber r $r -format msh41 -v 2 -o $m.\$\$.msh meshes/film_s.geo > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $m.\$\$.msh $m.\$\$ > /dev/null \&\& rm -f $m.\$\$.msh \&\& mv $m.\$\$ $m; } \&\& " ;;
+            *)
+                m=meshes/$mesh.lcem
+                mk= ;;
+            esac
+            echo "d=$d; [ -s \$d/ladder.txt ] || { ${mk}mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m $CONV nmax=$nmax frank_K=$K element=$el > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" | sed 's/\\&/\&/g'
+        done
+    done
 done

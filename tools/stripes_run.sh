@@ -3,7 +3,8 @@
 # one job at a time, niced, from the repository root; a job whose result
 # exists skips itself (tools/stripes_jobs.sh), so a stopped study resumes
 # where it was.  Then writes the tables (tools/stripes_table.sh) and, when
-# there are angle runs, their plot (tools/angle_svg.sh).  A failed
+# there are angle runs or convergence ladders, their plots
+# (tools/angle_svg.sh, tools/width_svg.sh).  A failed
 # job is reported and the list goes on; the exit status is 1 if any failed.
 set -u
 list=${1:-tools/stripes_jobs.txt}
@@ -20,5 +21,8 @@ done < "$list"
 sh tools/stripes_table.sh
 if [ "$(wc -l < "${OUT:-out/stripes}/angles.csv")" -gt 1 ]; then
     sh tools/angle_svg.sh
+fi
+if [ "$(wc -l < "${OUT:-out/stripes}/conv.csv")" -gt 1 ]; then
+    sh tools/width_svg.sh
 fi
 [ "$fails" -eq 0 ]

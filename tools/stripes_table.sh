@@ -58,7 +58,7 @@ for f in "$OUT"/ladder_*/ladder.txt; do
     [ -s "$f" ] || continue
     name=$(basename "$(dirname "$f")")
     awk -v name="$name" '
-        /^stripes / { n[$2] = $2; e[$2] = $4; st[$2] = $6; b[$2] = $18; k++ }
+        /^stripes / { n[$2] = $2; e[$2] = $4; st[$2] = $6; b[$2] = $16; k++ }
         /^lowest: / { low = $2 }
         END {
             split(name, p, "_");   # ladder film_X KY element
@@ -135,6 +135,116 @@ for d in $(ls -d "$OUT"/angle_*_a* 2>/dev/null | awk -F_a '{ print $NF " " $0 }'
     echo "$a $r15 $rend" | awk '{ print $1 "," $3 "," $7 "," $13 "," $17 "," $18 "," $21 "," $19 "," $20 }' >> "$OUT/angles.csv.tmp"
 done
 mv "$OUT/angles.csv.tmp" "$OUT/angles.csv"
+echo
+echo "## Converged widths (lce stripes, solver = lbfgs, nmin = 1, 15% strain; conv_* runs)"
+echo
+echo "Per mesh, frank_K and element: the lowest stable count, its width (reference frame, the mean over the five lines), energy and stress; the gaps to the rungs N-1 and N+1 ((E - E_lowest) / E_lowest, permille; (x): that rung relaxed to x stripes; *: not balanced within qs_max_iter); the rung of least energy of any rung and its count.  h: the in-plane element size lce prints; xi = sqrt(K/mu)."
+echo
+echo "| family | mesh | h (um) | frank_K (N) | xi (um) | element | lowest | width ref (um) | energy (1e-7 J) | stress (kPa) | balanced | gap N-1 | gap N+1 | least of any rung: count (seed) | all rungs N: count, permille |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "family,mesh,h_m,xi_m,frank_K_N,element,lowest,width_ref_m,width_def_m,energy_J,stress_Pa,balanced,gap_below_pm,gap_above_pm,least_count,least_seed" > "$OUT/conv.csv.tmp"
+for f in "$OUT"/conv_*/ladder.txt; do
+    [ -s "$f" ] || continue
+    name=$(basename "$(dirname "$f")")
+    awk -v name="$name" -v csv="$OUT/conv.csv.tmp" '
+        /^# walls:/ { for (i = 1; i <= NF; i++) { if ($i == "xi") xi = $(i + 2); if ($i == "h") h = $(i + 2) } }
+        /^stripes / { k++; n[k] = $2; e[k] = $4; st[k] = $6; ca[k] = $8; w[k] = $10; wd[k] = $12; s[k] = $14; b[k] = $16
+                      if (k == 1 || $4 < emin) { emin = $4; kmin = k } }
+        /^lowest: / { low = $2 }
+        function gap(N,   i) {
+            for (i = 1; i <= k; i++) if (n[i] == N)
+                return sprintf("%+.1f%s%s", 1000 * (e[i] - e[L]) / e[L], (ca[i] != N ? " (" ca[i] ")" : ""), (b[i] == "no" ? "*" : ""))
+            return "-"
+        }
+        END {
+            split(name, p, "_"); mesh = p[2] "_" p[3]; K = substr(p[4], 2); el = p[5]
+            fam = (mesh ~ /^film_thin2/) ? "extruded" : "structured"
+            L = 0; for (i = 1; i <= k; i++) if (n[i] == low) L = i
+            r = ""
+            for (i = 1; i <= k; i++)
+                r = r (r == "" ? "" : " / ") n[i] ": " (ca[i] != n[i] ? "(" ca[i] ")" : ca[i]) (L ? sprintf(" %+.1f", 1000 * (e[i] - e[L]) / e[L]) : "") (b[i] == "no" ? "*" : "")
+            if (L == 0) {
+                printf "| %s | %s | %.1f | %s | %.1f | %s | none | - | - | - | - | - | - | - | %s (%s) | %s |\n", fam, mesh, 1e6 * h, K, 1e6 * xi, el, ca[kmin], n[kmin], r
+                printf "%s,%s,%s,%s,%s,%s,none,,,,,,,,%s,%s\n", fam, mesh, h, xi, K, el, ca[kmin], n[kmin] >> csv
+                exit
+            }
+            gb = gap(low - 1); ga = gap(low + 1)
+            printf "| %s | %s | %.1f | %s | %.1f | %s | %s | %.0f | %.4f | %.1f | %s | %s | %s | %s (%s) | %s |\n",
+                fam, mesh, 1e6 * h, K, 1e6 * xi, el, low, 1e6 * w[L], 1e7 * e[L], 1e-3 * s[L], b[L], gb, ga, ca[kmin], n[kmin], r
+            g1 = gb; g2 = ga; sub(/ .*/, "", g1); sub(/ .*/, "", g2); sub(/\*/, "", g1); sub(/\*/, "", g2)
+            printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", fam, mesh, h, xi, K, el, low, w[L], wd[L], e[L], s[L], b[L], g1, g2, ca[kmin], n[kmin] >> csv
+        }' "$f"
+done
+mv "$OUT/conv.csv.tmp" "$OUT/conv.csv"
+echo
+echo "Converged (per frank_K and element): the lowest count equal on the two finest meshes of a family, and between the families' finest meshes; the width the mean over those four meshes, its interval their range."
+echo
+echo "| frank_K (N) | element | extruded (coarse to fine) | structured (coarse to fine) | converged | width ref (um) | interval (um) | w / sqrt(xi L) |"
+echo "|---|---|---|---|---|---|---|---|"
+echo "frank_K_N,element,xi_m,converged,width_ref_m,width_lo_m,width_hi_m" > "$OUT/conv_points.csv.tmp"
+awk -F, -v pts="$OUT/conv_points.csv.tmp" '
+    NR == 1 { next }
+    {
+        key = $5 SUBSEP $6; if (!(key in seenk)) { seenk[key] = 1; keys[++nk] = key }
+        m = ++cnt[key, $1]; H[key, $1, m] = $3; C[key, $1, m] = $7; Wd[key, $1, m] = $8; xi[key] = $4
+    }
+    END {
+        Lc = 1.5e-3
+        for (q = 1; q <= nk; q++) {
+            key = keys[q]; split(key, kk, SUBSEP)
+            line = ""; ok = 1; fin = ""; nfam = 0
+            for (f = 1; f <= 2; f++) {
+                fam = (f == 1) ? "extruded" : "structured"; m = cnt[key, fam]
+                # sort by h, coarse first
+                for (i = 1; i <= m; i++) for (j = i + 1; j <= m; j++) if (H[key, fam, j] > H[key, fam, i]) {
+                    t = H[key, fam, i]; H[key, fam, i] = H[key, fam, j]; H[key, fam, j] = t
+                    t = C[key, fam, i]; C[key, fam, i] = C[key, fam, j]; C[key, fam, j] = t
+                    t = Wd[key, fam, i]; Wd[key, fam, i] = Wd[key, fam, j]; Wd[key, fam, j] = t }
+                s = ""
+                for (i = 1; i <= m; i++) s = s (s == "" ? "" : ", ") C[key, fam, i] (C[key, fam, i] == "none" ? "" : sprintf(" (%.0f)", 1e6 * Wd[key, fam, i]))
+                col[f] = (s == "" ? "-" : s)
+                if (m < 2 || C[key, fam, m] != C[key, fam, m - 1] || C[key, fam, m] == "none") ok = 0
+                else { nfam++; if (fin == "") fin = C[key, fam, m]; else if (fin != C[key, fam, m]) ok = 0 }
+            }
+            if (nfam < 2) ok = 0
+            if (ok) {
+                sw = 0; nw = 0; lo = 1; hi = 0
+                for (f = 1; f <= 2; f++) { fam = (f == 1) ? "extruded" : "structured"; m = cnt[key, fam]
+                    for (i = m - 1; i <= m; i++) { w = Wd[key, fam, i]; sw += w; nw++; if (w < lo) lo = w; if (w > hi) hi = w } }
+                w = sw / nw
+                printf "| %s | %s | %s | %s | yes (%s) | %.0f | %.0f-%.0f | %.2f |\n", kk[1], kk[2], col[1], col[2], fin, 1e6 * w, 1e6 * lo, 1e6 * hi, w / sqrt(xi[key] * Lc)
+                printf "%s,%s,%s,yes,%s,%s,%s\n", kk[1], kk[2], xi[key], w, lo, hi >> pts
+            } else {
+                printf "| %s | %s | %s | %s | no | - | - | - |\n", kk[1], kk[2], col[1], col[2]
+                printf "%s,%s,%s,no,,,\n", kk[1], kk[2], xi[key] >> pts
+            }
+        }
+    }' "$OUT/conv.csv"
+mv "$OUT/conv_points.csv.tmp" "$OUT/conv_points.csv"
+echo
+echo "The law w = c K^p, least squares in log-log over the converged points, per element (p_lo, p_hi: the same fit through the interval ends that flatten and steepen it most); Warner-Terentjev w ~ sqrt(xi L) has p = 1/4."
+echo
+awk -F, '
+    NR == 1 || $4 != "yes" { next }
+    { el = $2; m = ++n[el]; if (m == 1) els[++ne] = el
+      x[el, m] = log($1); y[el, m] = log($5); ylo[el, m] = log($6); yhi[el, m] = log($7) }
+    function fit(el, which,   i, sx, sy, sxx, sxy, m, yy) {
+        m = n[el]; sx = sy = sxx = sxy = 0
+        for (i = 1; i <= m; i++) {
+            yy = (which == 0) ? y[el, i] : (which * (x[el, i] - xm) < 0 ? ylo[el, i] : yhi[el, i])
+            sx += x[el, i]; sy += yy; sxx += x[el, i] * x[el, i]; sxy += x[el, i] * yy }
+        P = (m * sxy - sx * sy) / (m * sxx - sx * sx); Cc = exp((sy - P * sx) / m)
+        return P
+    }
+    END {
+        for (q = 1; q <= ne; q++) {
+            el = els[q]
+            if (n[el] < 2) { printf "* %s: %d converged point(s), no fit\n", el, n[el]; continue }
+            xm = 0; for (i = 1; i <= n[el]; i++) xm += x[el, i] / n[el]
+            p = fit(el, 0); c = Cc; ph = fit(el, 1); pl = fit(el, -1)
+            printf "* %s: %d points, p = %.3f (%.3f to %.3f), c = %.3g m N^-p\n", el, n[el], p, pl, ph, c
+        }
+    }' "$OUT/conv_points.csv"
 } > "$md.tmp"
 mv "$md.tmp" "$md"
 echo "stripes_table: wrote $md"
