@@ -10,8 +10,18 @@
 If (!Exists(r))
   r = 1;
 EndIf
-Lx = 1.5e-3; Ly = 0.5e-3; Lz = 50e-6;
-nx = 30 * r; ny = 10 * r; nz = r;
+// Lx (between the clamps) and Ly (the width) may be set too (default the
+// paper's 1.5 mm x 0.5 mm; squares of 50/r um as long as both are
+// multiples of 50 um): the width-against-film-size check of tools/BENCH.md
+// "Converged widths", e.g. -setnumber r 2 -setnumber Lx 3e-3
+If (!Exists(Lx))
+  Lx = 1.5e-3;
+EndIf
+If (!Exists(Ly))
+  Ly = 0.5e-3;
+EndIf
+Lz = 50e-6;
+nx = Round(Lx / 50e-6) * r; ny = Round(Ly / 50e-6) * r; nz = r;
 Point(1) = {-Lx/2, -Ly/2, -Lz/2};
 Point(2) = { Lx/2, -Ly/2, -Lz/2};
 Point(3) = { Lx/2,  Ly/2, -Lz/2};

@@ -10,7 +10,16 @@
 If (!Exists(lc))
   lc = 13.5e-6;
 EndIf
-Lx = 1.5e-3; Ly = 0.5e-3; Lz = 50e-6;
+// Lx (between the clamps) and Ly (the width) are parameters too, for the
+// width-against-film-size check (default the paper's 1.5 mm x 0.5 mm):
+//     gmsh -3 -setnumber lc 27e-6 -setnumber Lx 3e-3 ... meshes/film_x2.geo
+If (!Exists(Lx))
+  Lx = 1.5e-3;
+EndIf
+If (!Exists(Ly))
+  Ly = 0.5e-3;
+EndIf
+Lz = 50e-6;
 Point(1) = {-Lx/2, -Ly/2, -Lz/2, lc};
 Point(2) = { Lx/2, -Ly/2, -Lz/2, lc};
 Point(3) = { Lx/2,  Ly/2, -Lz/2, lc};

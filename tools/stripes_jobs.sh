@@ -29,7 +29,9 @@
 #  * converged widths (issue 20 items 4-5): L-BFGS ladders on two mesh
 #    sequences of 3 sizes (extruded 2-layer film_thin2c/film_thin2/
 #    film_thin2f; structured film_s r = 2, 3, 4, made by the job with gmsh)
-#    x frank_K 1e-3, 1e-4, 1e-5 N x element plain, anpf -> conv_*/ladder.txt
+#    x frank_K 1e-3, 1e-4, 1e-5 N x element plain, anpf -> conv_*/ladder.txt;
+#    the width against the film size on film_s r = 2 (size_*), two 2-stripe
+#    rungs rerun to qs_max_iter 100,000 (long_*)
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
 # (film_paper); an ensemble run 1 s (film_coarse) to ~1-2 min (film_thin2,
@@ -112,4 +114,26 @@ for el in plain anpf; do
             echo "d=$d; [ -s \$d/ladder.txt ] || { ${mk}mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m $CONV nmax=$nmax frank_K=$K element=$el > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" | sed 's/\\&/\&/g'
         done
     done
+done
+# The width against the film's size (issue 20 item 5) at frank_K 1e-4 N,
+# where film_s r = 2, 3, 4 agree (2 stripes, 215-217 um: tools/BENCH.md
+# "Converged widths"), on film_s r = 2 (the coarsest of them; 5 s a
+# ladder): the length between the clamps Lx = 0.75 ... 3 mm at the width
+# 0.5 mm, and the width Ly = 0.25 ... 1 mm at Lx = 1.5 mm (the base size is
+# conv_film_s2_K1e-4_plain).  Meshes made by the job (film_s.geo's Lx, Ly).
+for size in 0.75:0.5 1.0:0.5 2.25:0.5 3.0:0.5 1.5:0.25 1.5:0.35 1.5:0.75 1.5:1.0; do
+    Lx=${size%%:*}
+    Ly=${size#*:}
+    case $Ly in 0.75|1.0) nmax=7 ;; *) nmax=5 ;; esac
+    mesh=film_s2_Lx${Lx}_Ly${Ly}
+    d='${OUT:-out/stripes}'/size_${mesh}_K1e-4_plain
+    m='${OUT:-out/stripes}'/mesh/$mesh.lcem
+    mk="[ -s $m ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 -setnumber r 2 -setnumber Lx ${Lx}e-3 -setnumber Ly ${Ly}e-3 -format msh41 -v 2 -o $m.\$\$.msh meshes/film_s.geo > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $m.\$\$.msh $m.\$\$ > /dev/null \&\& rm -f $m.\$\$.msh \&\& mv $m.\$\$ $m; } \&\& "
+    echo "d=$d; [ -s \$d/ladder.txt ] || { ${mk}mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m $CONV nmax=$nmax frank_K=1e-4 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" | sed 's/\\&/\&/g'
+done
+# The 2-stripe rung of the extruded film at frank_K 1e-4 N left unbalanced
+# at qs_max_iter = 20000 on film_thin2 and film_thin2f: again to 100,000.
+for mesh in film_thin2 film_thin2f; do
+    d='${OUT:-out/stripes}'/long_${mesh}_K1e-4_plain_n2
+    echo "d=$d; [ -s \$d/ladder.txt ] || { mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=meshes/$mesh.lcem vol_mode=j strain=0.15 solver=lbfgs nmin=2 nmax=2 qs_max_iter=100000 frank_K=1e-4 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }"
 done

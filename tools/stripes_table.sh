@@ -138,42 +138,61 @@ mv "$OUT/angles.csv.tmp" "$OUT/angles.csv"
 echo
 echo "## Converged widths (lce stripes, solver = lbfgs, nmin = 1, 15% strain; conv_* runs)"
 echo
-echo "Per mesh, frank_K and element: the lowest stable count, its width (reference frame, the mean over the five lines), energy and stress; the gaps to the rungs N-1 and N+1 ((E - E_lowest) / E_lowest, permille; (x): that rung relaxed to x stripes; *: not balanced within qs_max_iter); the rung of least energy of any rung and its count.  h: the in-plane element size lce prints; xi = sqrt(K/mu)."
+echo "Per mesh, frank_K and element: the lowest stable count, its width (reference frame, the mean over the five lines), energy and stress; the gaps to the rungs N-1 and N+1 ((E - E_lowest) / E_lowest, permille; (x): that rung relaxed to x stripes; *: not balanced within qs_max_iter); the rung of least energy of any rung and its count; +: the rung rerun to qs_max_iter = 100,000 (long_* runs).  h: the in-plane element size lce prints; xi = sqrt(K/mu)."
 echo
 echo "| family | mesh | h (um) | frank_K (N) | xi (um) | element | lowest | width ref (um) | energy (1e-7 J) | stress (kPa) | balanced | gap N-1 | gap N+1 | least of any rung: count (seed) | all rungs N: count, permille |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 echo "family,mesh,h_m,xi_m,frank_K_N,element,lowest,width_ref_m,width_def_m,energy_J,stress_Pa,balanced,gap_below_pm,gap_above_pm,least_count,least_seed" > "$OUT/conv.csv.tmp"
-for f in "$OUT"/conv_*/ladder.txt; do
-    [ -s "$f" ] || continue
-    name=$(basename "$(dirname "$f")")
-    awk -v name="$name" -v csv="$OUT/conv.csv.tmp" '
+# ladder_row DIR CSV: one Markdown row (and one CSV line) of a convergence
+# or film-size ladder; a rung rerun longer (long_MESH_KK_EL_nN/ladder.txt,
+# larger qs_max_iter) replaces the ladder's rung N (marked +), and the
+# lowest stable count is recomputed over the rungs so merged
+ladder_row() {
+    name=$(basename "$1")
+    rest=${name#*_}
+    long=$(ls "$OUT"/long_"$rest"_n*/ladder.txt 2>/dev/null || true)
+    awk -v name="$name" -v csv="$2" -v nlong="$(echo $long | wc -w)" '
         /^# walls:/ { for (i = 1; i <= NF; i++) { if ($i == "xi") xi = $(i + 2); if ($i == "h") h = $(i + 2) } }
-        /^stripes / { k++; n[k] = $2; e[k] = $4; st[k] = $6; ca[k] = $8; w[k] = $10; wd[k] = $12; s[k] = $14; b[k] = $16
-                      if (k == 1 || $4 < emin) { emin = $4; kmin = k } }
-        /^lowest: / { low = $2 }
+        /^stripes / {
+            if (!($2 in at)) { at[$2] = ++k }
+            i = at[$2]; n[i] = $2; e[i] = $4; st[i] = $6; ca[i] = $8; w[i] = $10; wd[i] = $12; s[i] = $14; b[i] = $16
+            lg[i] = (FILENAME ~ /\/long_/) ? "+" : ""
+        }
         function gap(N,   i) {
             for (i = 1; i <= k; i++) if (n[i] == N)
-                return sprintf("%+.1f%s%s", 1000 * (e[i] - e[L]) / e[L], (ca[i] != N ? " (" ca[i] ")" : ""), (b[i] == "no" ? "*" : ""))
+                return sprintf("%+.1f%s%s%s", 1000 * (e[i] - e[L]) / e[L], (ca[i] != N ? " (" ca[i] ")" : ""), (b[i] == "no" ? "*" : ""), lg[i])
             return "-"
         }
         END {
-            split(name, p, "_"); mesh = p[2] "_" p[3]; K = substr(p[4], 2); el = p[5]
+            # name: PREFIX_MESH_KK_EL
+            el = name; sub(/.*_/, "", el)
+            K = name; sub(/_[^_]*$/, "", K); sub(/.*_K/, "", K)
+            mesh = name; sub(/^[a-z]*_/, "", mesh); sub(/_K[^_]*_[^_]*$/, "", mesh)
             fam = (mesh ~ /^film_thin2/) ? "extruded" : "structured"
-            L = 0; for (i = 1; i <= k; i++) if (n[i] == low) L = i
+            L = 0; kmin = 0
+            for (i = 1; i <= k; i++) {
+                if (kmin == 0 || e[i] < e[kmin]) kmin = i
+                if (st[i] == "yes" && (L == 0 || e[i] < e[L])) L = i
+            }
+            low = L ? n[L] : "none"
             r = ""
             for (i = 1; i <= k; i++)
-                r = r (r == "" ? "" : " / ") n[i] ": " (ca[i] != n[i] ? "(" ca[i] ")" : ca[i]) (L ? sprintf(" %+.1f", 1000 * (e[i] - e[L]) / e[L]) : "") (b[i] == "no" ? "*" : "")
+                r = r (r == "" ? "" : " / ") n[i] ": " (ca[i] != n[i] ? "(" ca[i] ")" : ca[i]) (L ? sprintf(" %+.1f", 1000 * (e[i] - e[L]) / e[L]) : "") (b[i] == "no" ? "*" : "") lg[i]
             if (L == 0) {
                 printf "| %s | %s | %.1f | %s | %.1f | %s | none | - | - | - | - | - | - | - | %s (%s) | %s |\n", fam, mesh, 1e6 * h, K, 1e6 * xi, el, ca[kmin], n[kmin], r
                 printf "%s,%s,%s,%s,%s,%s,none,,,,,,,,%s,%s\n", fam, mesh, h, xi, K, el, ca[kmin], n[kmin] >> csv
                 exit
             }
             gb = gap(low - 1); ga = gap(low + 1)
-            printf "| %s | %s | %.1f | %s | %.1f | %s | %s | %.0f | %.4f | %.1f | %s | %s | %s | %s (%s) | %s |\n",
-                fam, mesh, 1e6 * h, K, 1e6 * xi, el, low, 1e6 * w[L], 1e7 * e[L], 1e-3 * s[L], b[L], gb, ga, ca[kmin], n[kmin], r
-            g1 = gb; g2 = ga; sub(/ .*/, "", g1); sub(/ .*/, "", g2); sub(/\*/, "", g1); sub(/\*/, "", g2)
+            printf "| %s | %s | %.1f | %s | %.1f | %s | %s%s | %.0f | %.4f | %.1f | %s | %s | %s | %s (%s) | %s |\n",
+                fam, mesh, 1e6 * h, K, 1e6 * xi, el, low, lg[L], 1e6 * w[L], 1e7 * e[L], 1e-3 * s[L], b[L], gb, ga, ca[kmin], n[kmin], r
+            g1 = gb; g2 = ga; sub(/ .*/, "", g1); sub(/ .*/, "", g2); gsub(/[*+]/, "", g1); gsub(/[*+]/, "", g2)
             printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", fam, mesh, h, xi, K, el, low, w[L], wd[L], e[L], s[L], b[L], g1, g2, ca[kmin], n[kmin] >> csv
-        }' "$f"
+        }' "$1/ladder.txt" $long
+}
+for f in "$OUT"/conv_*/ladder.txt; do
+    [ -s "$f" ] || continue
+    ladder_row "$(dirname "$f")" "$OUT/conv.csv.tmp"
 done
 mv "$OUT/conv.csv.tmp" "$OUT/conv.csv"
 echo
@@ -245,6 +264,17 @@ awk -F, '
             printf "* %s: %d points, p = %.3f (%.3f to %.3f), c = %.3g m N^-p\n", el, n[el], p, pl, ph, c
         }
     }' "$OUT/conv_points.csv"
+echo
+echo "## The width against the film's size (size_* runs; columns as above)"
+echo
+echo "| family | mesh | h (um) | frank_K (N) | xi (um) | element | lowest | width ref (um) | energy (1e-7 J) | stress (kPa) | balanced | gap N-1 | gap N+1 | least of any rung: count (seed) | all rungs N: count, permille |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "family,mesh,h_m,xi_m,frank_K_N,element,lowest,width_ref_m,width_def_m,energy_J,stress_Pa,balanced,gap_below_pm,gap_above_pm,least_count,least_seed" > "$OUT/size.csv.tmp"
+for f in "$OUT"/size_*/ladder.txt; do
+    [ -s "$f" ] || continue
+    ladder_row "$(dirname "$f")" "$OUT/size.csv.tmp"
+done
+mv "$OUT/size.csv.tmp" "$OUT/size.csv"
 } > "$md.tmp"
 mv "$md.tmp" "$md"
 echo "stripes_table: wrote $md"
