@@ -179,28 +179,31 @@ ladder_row() {
             for (i = 1; i <= k; i++)
                 r = r (r == "" ? "" : " / ") n[i] ": " (ca[i] != n[i] ? "(" ca[i] ")" : ca[i]) (L ? sprintf(" %+.1f", 1000 * (e[i] - e[L]) / e[L]) : "") (b[i] == "no" ? "*" : "") lg[i]
             if (L == 0) {
+                printf "%s %s %s %s %012.3f\t", -log(K), el, fam, mesh, 1e6 / h
                 printf "| %s | %s | %.1f | %s | %.1f | %s | none | - | - | - | - | - | - | - | %s (%s) | %s |\n", fam, mesh, 1e6 * h, K, 1e6 * xi, el, ca[kmin], n[kmin], r
                 printf "%s,%s,%s,%s,%s,%s,none,,,,,,,,%s,%s\n", fam, mesh, h, xi, K, el, ca[kmin], n[kmin] >> csv
                 exit
             }
             gb = gap(low - 1); ga = gap(low + 1)
+            printf "%s %s %s %s %012.3f\t", -log(K), el, fam, mesh, 1e6 / h
             printf "| %s | %s | %.1f | %s | %.1f | %s | %s%s | %.0f | %.4f | %.1f | %s | %s | %s | %s (%s) | %s |\n",
                 fam, mesh, 1e6 * h, K, 1e6 * xi, el, low, lg[L], 1e6 * w[L], 1e7 * e[L], 1e-3 * s[L], b[L], gb, ga, ca[kmin], n[kmin], r
             g1 = gb; g2 = ga; sub(/ .*/, "", g1); sub(/ .*/, "", g2); gsub(/[*+]/, "", g1); gsub(/[*+]/, "", g2)
             printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", fam, mesh, h, xi, K, el, low, w[L], wd[L], e[L], s[L], b[L], g1, g2, ca[kmin], n[kmin] >> csv
         }' "$1/ladder.txt" $long
 }
+# rows by frank_K (largest first), element, family, mesh size (coarse first)
 for f in "$OUT"/conv_*/ladder.txt; do
     [ -s "$f" ] || continue
     ladder_row "$(dirname "$f")" "$OUT/conv.csv.tmp"
-done
+done | sort -k1,1n -k2,3 -k5,5n | cut -f 2-
 mv "$OUT/conv.csv.tmp" "$OUT/conv.csv"
 echo
 echo "Converged (per frank_K and element): the lowest count equal on the two finest meshes of a family, and between the families' finest meshes; the width the mean over those four meshes, its interval their range."
 echo
 echo "| frank_K (N) | element | extruded (coarse to fine) | structured (coarse to fine) | converged | width ref (um) | interval (um) | w / sqrt(xi L) |"
 echo "|---|---|---|---|---|---|---|---|"
-echo "frank_K_N,element,xi_m,converged,width_ref_m,width_lo_m,width_hi_m" > "$OUT/conv_points.csv.tmp"
+echo "frank_K_N,element,xi_m,converged,width_ref_m,width_lo_m,width_hi_m,count" > "$OUT/conv_points.csv.tmp"
 awk -F, -v pts="$OUT/conv_points.csv.tmp" '
     NR == 1 { next }
     {
@@ -232,20 +235,22 @@ awk -F, -v pts="$OUT/conv_points.csv.tmp" '
                     for (i = m - 1; i <= m; i++) { w = Wd[key, fam, i]; sw += w; nw++; if (w < lo) lo = w; if (w > hi) hi = w } }
                 w = sw / nw
                 printf "| %s | %s | %s | %s | yes (%s) | %.0f | %.0f-%.0f | %.2f |\n", kk[1], kk[2], col[1], col[2], fin, 1e6 * w, 1e6 * lo, 1e6 * hi, w / sqrt(xi[key] * Lc)
-                printf "%s,%s,%s,yes,%s,%s,%s\n", kk[1], kk[2], xi[key], w, lo, hi >> pts
+                printf "%s,%s,%s,yes,%s,%s,%s,%s\n", kk[1], kk[2], xi[key], w, lo, hi, fin >> pts
             } else {
                 printf "| %s | %s | %s | %s | no | - | - | - |\n", kk[1], kk[2], col[1], col[2]
-                printf "%s,%s,%s,no,,,\n", kk[1], kk[2], xi[key] >> pts
+                printf "%s,%s,%s,no,,,,\n", kk[1], kk[2], xi[key] >> pts
             }
         }
     }' "$OUT/conv.csv"
 mv "$OUT/conv_points.csv.tmp" "$OUT/conv_points.csv"
 echo
-echo "The law w = c K^p, least squares in log-log over the converged points, per element (p_lo, p_hi: the same fit through the interval ends that flatten and steepen it most); Warner-Terentjev w ~ sqrt(xi L) has p = 1/4."
+echo "The law w = c K^p, least squares in log-log over the converged points with 2 or more stripes (a lowest count of 1 is one sense across the whole width: its width is the film's, not a stripe's), per element (p_lo, p_hi: the same fit through the interval ends that flatten and steepen it most); Warner-Terentjev w ~ sqrt(xi L) has p = 1/4."
 echo
 awk -F, '
-    NR == 1 || $4 != "yes" { next }
-    { el = $2; m = ++n[el]; if (m == 1) els[++ne] = el
+    NR == 1 { next }
+    { if (!($2 in n)) { n[$2] = 0; els[++ne] = $2 } }
+    $4 != "yes" || $8 < 2 { next }
+    { el = $2; m = ++n[el]
       x[el, m] = log($1); y[el, m] = log($5); ylo[el, m] = log($6); yhi[el, m] = log($7) }
     function fit(el, which,   i, sx, sy, sxx, sxy, m, yy) {
         m = n[el]; sx = sy = sxx = sxy = 0
@@ -273,7 +278,7 @@ echo "family,mesh,h_m,xi_m,frank_K_N,element,lowest,width_ref_m,width_def_m,ener
 for f in "$OUT"/size_*/ladder.txt; do
     [ -s "$f" ] || continue
     ladder_row "$(dirname "$f")" "$OUT/size.csv.tmp"
-done
+done | sort -k4,4 | cut -f 2-
 mv "$OUT/size.csv.tmp" "$OUT/size.csv"
 } > "$md.tmp"
 mv "$md.tmp" "$md"

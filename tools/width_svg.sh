@@ -6,8 +6,9 @@
 # one line per mesh and element (colour: the mesh, light to dark from
 # coarse to fine; solid plain, dashed anpf), the converged widths marked
 # (black diamonds, the bar their interval over the two finest meshes of
-# both families), the least-squares law through them (black, dotted) and
-# the Warner-Terentjev slope K^(1/4) for comparison (grey).  Runs nothing;
+# both families), the least-squares law through those of 2 or more stripes
+# (black, dotted; a count of 1 is one sense across the film, its width the
+# film's) and the Warner-Terentjev slope K^(1/4) through them (grey).  Runs nothing;
 # POSIX sh and awk only.
 set -eu
 OUT=${OUT:-out/stripes}
@@ -25,7 +26,7 @@ awk -F, '
         m = ++np[key]; K[key, m] = $5; Wd[key, m] = $8
         next
     }
-    $4 == "yes" { nc++; cK[nc] = $1; cw[nc] = $5; clo[nc] = $6; chi[nc] = $7; cel[nc] = $2 }
+    $4 == "yes" { nc++; cK[nc] = $1; cw[nc] = $5; clo[nc] = $6; chi[nc] = $7; cel[nc] = $2; cn[nc] = $8 }
     function X(k) { return L + (log(k) - log(k0)) / (log(k1) - log(k0)) * PW }
     function Y(w) { return T + PH - (log(w) - log(w0)) / (log(w1) - log(w0)) * PH }
     END {
@@ -61,15 +62,16 @@ awk -F, '
                 printf "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\" stroke=\"%s\"/>\n", X(K[key, i]), Y(Wd[key, i]), (kk[2] == "plain" ? c : "white"), c
         }
         # the law through the converged points (all elements together) and the K^(1/4) slope
-        if (nc >= 2) {
-            sx = sy = sxx = sxy = 0
-            for (i = 1; i <= nc; i++) { x = log(cK[i]); y = log(cw[i]); sx += x; sy += y; sxx += x * x; sxy += x * y }
-            p = (nc * sxy - sx * sy) / (nc * sxx - sx * sx); a = (sy - p * sx) / nc
+        nf = 0; sx = sy = sxx = sxy = 0
+        for (i = 1; i <= nc; i++) if (cn[i] >= 2) {
+            nf++; x = log(cK[i]); y = log(cw[i]); sx += x; sy += y; sxx += x * x; sxy += x * y }
+        if (nf >= 2 && nf * sxx - sx * sx > 1e-12) {
+            p = (nf * sxy - sx * sy) / (nf * sxx - sx * sx); a = (sy - p * sx) / nf
             printf "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\" stroke-dasharray=\"2 3\"/>\n", X(k0), Y(exp(a + p * log(k0))), X(k1), Y(exp(a + p * log(k1)))
             printf "<text x=\"%d\" y=\"%d\">fit: w ~ K^%.2f</text>\n", L + PW + 14, T + 250, p
         }
-        if (nc >= 1) {
-            gx = gy = 0; for (i = 1; i <= nc; i++) { gx += log(cK[i]) / nc; gy += log(cw[i]) / nc }
+        if (nf >= 1) {
+            gx = gy = 0; for (i = 1; i <= nc; i++) if (cn[i] >= 2) { gx += log(cK[i]) / nf; gy += log(cw[i]) / nf }
             printf "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#999\" stroke-width=\"3\" stroke-opacity=\"0.5\"/>\n", X(k0), Y(exp(gy + 0.25 * (log(k0) - gx))), X(k1), Y(exp(gy + 0.25 * (log(k1) - gx)))
             printf "<text x=\"%d\" y=\"%d\" fill=\"#777\">grey: K^(1/4) (Warner-Terentjev)</text>\n", L + PW + 14, T + 268
         }
