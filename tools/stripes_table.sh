@@ -201,8 +201,8 @@ mv "$OUT/conv.csv.tmp" "$OUT/conv.csv"
 echo
 echo "Converged (per frank_K and element): the lowest count equal on the two finest meshes of a family, and between the families' finest meshes; the width the mean over those four meshes, its interval their range."
 echo
-echo "| frank_K (N) | element | extruded (coarse to fine) | structured (coarse to fine) | converged | width ref (um) | interval (um) | w / sqrt(xi L) |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| frank_K (N) | element | extruded (coarse to fine) | structured (coarse to fine) | extruded alone: count, width (two finest) | structured alone | converged (both families) | width ref (um) | interval (um) | w / sqrt(xi L) |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 echo "frank_K_N,element,xi_m,converged,width_ref_m,width_lo_m,width_hi_m,count" > "$OUT/conv_points.csv.tmp"
 awk -F, -v pts="$OUT/conv_points.csv.tmp" '
     NR == 1 { next }
@@ -225,8 +225,13 @@ awk -F, -v pts="$OUT/conv_points.csv.tmp" '
                 s = ""
                 for (i = 1; i <= m; i++) s = s (s == "" ? "" : ", ") C[key, fam, i] (C[key, fam, i] == "none" ? "" : sprintf(" (%.0f)", 1e6 * Wd[key, fam, i]))
                 col[f] = (s == "" ? "-" : s)
-                if (m < 2 || C[key, fam, m] != C[key, fam, m - 1] || C[key, fam, m] == "none") ok = 0
-                else { nfam++; if (fin == "") fin = C[key, fam, m]; else if (fin != C[key, fam, m]) ok = 0 }
+                if (m < 2 || C[key, fam, m] != C[key, fam, m - 1] || C[key, fam, m] == "none") { ok = 0; fc[f] = "no" }
+                else {
+                    nfam++; if (fin == "") fin = C[key, fam, m]; else if (fin != C[key, fam, m]) ok = 0
+                    w1 = Wd[key, fam, m - 1]; w2 = Wd[key, fam, m]
+                    fc[f] = sprintf("%s, %.0f (%.0f-%.0f)", C[key, fam, m], 5e5 * (w1 + w2), 1e6 * (w1 < w2 ? w1 : w2), 1e6 * (w1 < w2 ? w2 : w1))
+                    printf "%s,%s,%s,%s,%s,%s,%s,%s\n", kk[1], kk[2], xi[key], fam, 0.5 * (w1 + w2), (w1 < w2 ? w1 : w2), (w1 < w2 ? w2 : w1), C[key, fam, m] >> pts
+                }
             }
             if (nfam < 2) ok = 0
             if (ok) {
@@ -234,23 +239,25 @@ awk -F, -v pts="$OUT/conv_points.csv.tmp" '
                 for (f = 1; f <= 2; f++) { fam = (f == 1) ? "extruded" : "structured"; m = cnt[key, fam]
                     for (i = m - 1; i <= m; i++) { w = Wd[key, fam, i]; sw += w; nw++; if (w < lo) lo = w; if (w > hi) hi = w } }
                 w = sw / nw
-                printf "| %s | %s | %s | %s | yes (%s) | %.0f | %.0f-%.0f | %.2f |\n", kk[1], kk[2], col[1], col[2], fin, 1e6 * w, 1e6 * lo, 1e6 * hi, w / sqrt(xi[key] * Lc)
+                printf "| %s | %s | %s | %s | %s | %s | yes (%s) | %.0f | %.0f-%.0f | %.2f |\n", kk[1], kk[2], col[1], col[2], fc[1], fc[2], fin, 1e6 * w, 1e6 * lo, 1e6 * hi, w / sqrt(xi[key] * Lc)
                 printf "%s,%s,%s,yes,%s,%s,%s,%s\n", kk[1], kk[2], xi[key], w, lo, hi, fin >> pts
             } else {
-                printf "| %s | %s | %s | %s | no | - | - | - |\n", kk[1], kk[2], col[1], col[2]
+                printf "| %s | %s | %s | %s | %s | %s | no | - | - | - |\n", kk[1], kk[2], col[1], col[2], fc[1], fc[2]
                 printf "%s,%s,%s,no,,,,\n", kk[1], kk[2], xi[key] >> pts
             }
         }
     }' "$OUT/conv.csv"
 mv "$OUT/conv_points.csv.tmp" "$OUT/conv_points.csv"
 echo
-echo "The law w = c K^p, least squares in log-log over the converged points with 2 or more stripes (a lowest count of 1 is one sense across the whole width: its width is the film's, not a stripe's), per element (p_lo, p_hi: the same fit through the interval ends that flatten and steepen it most); Warner-Terentjev w ~ sqrt(xi L) has p = 1/4."
+echo "The law w = c K^p, least squares in log-log over the converged points (of both families, and of each family alone) with 2 or more stripes (a lowest count of 1 is one sense across the whole width: its width is the film's, not a stripe's), per element (p_lo, p_hi: the same fit through the interval ends that flatten and steepen it most); Warner-Terentjev w ~ sqrt(xi L) has p = 1/4."
 echo
 awk -F, '
     NR == 1 { next }
-    { if (!($2 in n)) { n[$2] = 0; els[++ne] = $2 } }
-    $4 != "yes" || $8 < 2 { next }
-    { el = $2; m = ++n[el]
+    { el = $2 ($4 == "yes" || $4 == "no" ? ", both families" : ", " $4 " alone")
+      if ($4 == "no") next
+      if (!(el in n)) { n[el] = 0; els[++ne] = el } }
+    $8 < 2 { next }
+    { m = ++n[el]
       x[el, m] = log($1); y[el, m] = log($5); ylo[el, m] = log($6); yhi[el, m] = log($7) }
     function fit(el, which,   i, sx, sy, sxx, sxy, m, yy) {
         m = n[el]; sx = sy = sxx = sxy = 0

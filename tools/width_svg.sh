@@ -6,9 +6,12 @@
 # one line per mesh and element (colour: the mesh, light to dark from
 # coarse to fine; solid plain, dashed anpf), the converged widths marked
 # (black diamonds, the bar their interval over the two finest meshes of
-# both families), the least-squares law through those of 2 or more stripes
-# (black, dotted; a count of 1 is one sense across the film, its width the
-# film's) and the Warner-Terentjev slope K^(1/4) through them (grey).  Runs nothing;
+# both families; squares in the family's colour: one family's two finest
+# agree), the least-squares law through the both-family points of 2 or
+# more stripes, or when there are fewer than 2 through the structured
+# family's alone (black, dotted; a count of 1 is one sense across the
+# film, its width the film's) and the Warner-Terentjev slope K^(1/4)
+# through the same points (grey).  Runs nothing;
 # POSIX sh and awk only.
 set -eu
 OUT=${OUT:-out/stripes}
@@ -27,6 +30,8 @@ awk -F, '
         next
     }
     $4 == "yes" { nc++; cK[nc] = $1; cw[nc] = $5; clo[nc] = $6; chi[nc] = $7; cel[nc] = $2; cn[nc] = $8 }
+    $4 == "extruded" || $4 == "structured" {
+        nf1++; fK[nf1] = $1; fw[nf1] = $5; flo[nf1] = $6; fhi[nf1] = $7; fel[nf1] = $2; fn[nf1] = $8; ffam[nf1] = $4 }
     function X(k) { return L + (log(k) - log(k0)) / (log(k1) - log(k0)) * PW }
     function Y(w) { return T + PH - (log(w) - log(w0)) / (log(w1) - log(w0)) * PH }
     END {
@@ -62,18 +67,31 @@ awk -F, '
                 printf "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\" stroke=\"%s\"/>\n", X(K[key, i]), Y(Wd[key, i]), (kk[2] == "plain" ? c : "white"), c
         }
         # the law through the converged points (all elements together) and the K^(1/4) slope
-        nf = 0; sx = sy = sxx = sxy = 0
+        # the fit: the points converged in both families (2 or more stripes);
+        # when fewer than 2, those of one family alone (the structured)
+        nf = 0; sx = sy = sxx = sxy = 0; what = "both families"
         for (i = 1; i <= nc; i++) if (cn[i] >= 2) {
-            nf++; x = log(cK[i]); y = log(cw[i]); sx += x; sy += y; sxx += x * x; sxy += x * y }
+            nf++; qx[nf] = log(cK[i]); qy[nf] = log(cw[i]) }
+        if (nf < 2) {
+            nf = 0; what = "structured alone, plain"
+            for (i = 1; i <= nf1; i++) if (fn[i] >= 2 && ffam[i] == "structured" && fel[i] == "plain") {
+                nf++; qx[nf] = log(fK[i]); qy[nf] = log(fw[i]) } }
+        for (i = 1; i <= nf; i++) { sx += qx[i]; sy += qy[i]; sxx += qx[i] * qx[i]; sxy += qx[i] * qy[i] }
         if (nf >= 2 && nf * sxx - sx * sx > 1e-12) {
             p = (nf * sxy - sx * sy) / (nf * sxx - sx * sx); a = (sy - p * sx) / nf
             printf "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\" stroke-dasharray=\"2 3\"/>\n", X(k0), Y(exp(a + p * log(k0))), X(k1), Y(exp(a + p * log(k1)))
-            printf "<text x=\"%d\" y=\"%d\">fit: w ~ K^%.2f</text>\n", L + PW + 14, T + 250, p
+            printf "<text x=\"%d\" y=\"%d\">dotted: fit w ~ K^%.2f</text>\n", L + PW + 14, T + 250, p
+            printf "<text x=\"%d\" y=\"%d\">(%s)</text>\n", L + PW + 14, T + 264, what
         }
         if (nf >= 1) {
-            gx = gy = 0; for (i = 1; i <= nc; i++) if (cn[i] >= 2) { gx += log(cK[i]) / nf; gy += log(cw[i]) / nf }
+            gx = gy = 0; for (i = 1; i <= nf; i++) { gx += qx[i] / nf; gy += qy[i] / nf }
             printf "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#999\" stroke-width=\"3\" stroke-opacity=\"0.5\"/>\n", X(k0), Y(exp(gy + 0.25 * (log(k0) - gx))), X(k1), Y(exp(gy + 0.25 * (log(k1) - gx)))
-            printf "<text x=\"%d\" y=\"%d\" fill=\"#777\">grey: K^(1/4) (Warner-Terentjev)</text>\n", L + PW + 14, T + 268
+            printf "<text x=\"%d\" y=\"%d\" fill=\"#777\">grey: K^(1/4) (Warner-Terentjev)</text>\n", L + PW + 14, T + 284
+        }
+        for (i = 1; i <= nf1; i++) {
+            x = X(fK[i]) + (fel[i] == "plain" ? -10 : 10); c = (ffam[i] == "structured" ? "#1b5e20" : "#0d47a1")
+            printf "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n", x, Y(flo[i]), x, Y(fhi[i]), c
+            printf "<rect x=\"%.1f\" y=\"%.1f\" width=\"7\" height=\"7\" fill=\"%s\" stroke=\"%s\"/>\n", x - 3.5, Y(fw[i]) - 3.5, (fel[i] == "plain" ? c : "white"), c
         }
         for (i = 1; i <= nc; i++) {
             x = X(cK[i]) + (cel[i] == "plain" ? -4 : 4)
@@ -90,6 +108,8 @@ awk -F, '
         printf "<text x=\"%d\" y=\"%d\">solid: plain; dashed: anpf</text>\n", lx, ly + 140
         printf "<path d=\"M%d %d l5 5 l-5 5 l-5 -5 z\" fill=\"black\"/><text x=\"%d\" y=\"%d\">converged (plain;</text>\n", lx + 5, ly + 160, lx + 16, ly + 170
         printf "<text x=\"%d\" y=\"%d\">open: anpf), bar: interval</text>\n", lx + 16, ly + 186
+        printf "<rect x=\"%d\" y=\"%d\" width=\"7\" height=\"7\" fill=\"#1b5e20\"/><text x=\"%d\" y=\"%d\">one family alone</text>\n", lx + 1, ly + 196, lx + 16, ly + 204
+        printf "<text x=\"%d\" y=\"%d\">converged (its 2 finest)</text>\n", lx + 16, ly + 220
         print "</svg>"
     }' "$in" "$pts" > "$svg.tmp"
 mv "$svg.tmp" "$svg"
