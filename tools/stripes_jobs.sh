@@ -35,7 +35,9 @@
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
 # (film_paper); an ensemble run 1 s (film_coarse) to ~1-2 min (film_thin2,
-# film_paper); an angle run ~1-2 min; about 6 h in all.
+# film_paper); an angle run ~1-2 min; about 6 h in all; the L-BFGS
+# convergence ladders 2 s (film_s2) to ~12 min (film_thin2f), the film-size
+# ones 1-25 s, the long rungs 3 and 13 min: about 1.5 h more (processor time).
 set -eu
 SCENE=meshes/scenes/film90.scene
 COMMON="vol_mode=j strain=0.15 nmax=8"
