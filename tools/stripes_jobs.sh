@@ -26,10 +26,18 @@
 #    ensembles again at 1.5 um (ensamp_*: the jitter's size)
 #  * the critical angle (issue 20 item 8): `lce run` on film_thin2 at
 #    frank_K 1e-4 N to 20%, no jitter, angle_deg 80 .. 90 -> the same files
+#  * converged widths (issue 20 items 4-5): L-BFGS ladders on two mesh
+#    sequences of 3 sizes (extruded 2-layer film_thin2c/film_thin2/
+#    film_thin2f; structured film_s r = 2, 3, 4, made by the job with gmsh)
+#    x frank_K 1e-3, 1e-4, 1e-5 N x element plain, anpf -> conv_*/ladder.txt;
+#    the width against the film size on film_s r = 2 (size_*), two 2-stripe
+#    rungs rerun to qs_max_iter 100,000 (long_*)
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
 # (film_paper); an ensemble run 1 s (film_coarse) to ~1-2 min (film_thin2,
-# film_paper); an angle run ~1-2 min; about 6 h in all.
+# film_paper); an angle run ~1-2 min; about 6 h in all; the L-BFGS
+# convergence ladders 2 s (film_s2) to ~12 min (film_thin2f), the film-size
+# ones 1-25 s, the long rungs 3 and 13 min: about 1.5 h more (processor time).
 set -eu
 SCENE=meshes/scenes/film90.scene
 COMMON="vol_mode=j strain=0.15 nmax=8"
@@ -79,4 +87,55 @@ ANG="solver=lbfgs vol_mode=j strain_end=0.2 qs_strain_step=0.005 images_at=none 
 for a in 80 82 84 86 87 88 89 89.5 89.9 90; do
     d='${OUT:-out/stripes}'/angle_film_thin2_K1e-4_a$a
     echo "d=$d; [ -s \$d/summary.txt ] || \${LCE:-build/lce} run $SCENE mesh=meshes/film_thin2.lcem $ANG element=plain frank_K=1e-4 angle_deg=$a --quiet --force --out \$d"
+done
+# Converged widths (issue 20 items 4-5; tools/BENCH.md "Converged widths"):
+# ladders with solver=lbfgs, nmin=1 (the unturned rung is never the
+# stable lowest), on two mesh sequences of 3 sizes each: the extruded
+# 2-layer film_thin2c / film_thin2 / film_thin2f (in-plane 27, 13.5,
+# 6.75 um; committed .lcem) and the structured film_s r = 2, 3, 4 (25,
+# 16.7, 12.5 um, r layers; made by the job from meshes/film_s.geo with
+# gmsh into ${OUT}/mesh, converter ${MSH2LCE:-build/msh2lce}), at frank_K
+# 1e-3, 1e-4, 1e-5 N, nmax 4, 5, 6 (the rungs past the least-energy count
+# that matter), element plain and anpf.  Each line makes its own mesh if
+# it is missing (a temporary name, then mv: concurrent jobs do not clash).
+CONV="vol_mode=j strain=0.15 solver=lbfgs nmin=1"
+for el in plain anpf; do
+    for K in 1e-4 1e-3 1e-5; do
+        case $K in 1e-3) nmax=4 ;; 1e-4) nmax=5 ;; *) nmax=6 ;; esac
+        for mesh in film_thin2c film_thin2 film_thin2f film_s2 film_s3 film_s4; do
+            d='${OUT:-out/stripes}'/conv_${mesh}_K${K}_${el}
+            case $mesh in
+            film_s*)
+                r=${mesh#film_s}
+                m='${OUT:-out/stripes}'/mesh/$mesh.lcem
+                mk="[ -s $m ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 -setnumber r $r -format msh41 -v 2 -o $m.\$\$.msh meshes/film_s.geo > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $m.\$\$.msh $m.\$\$ > /dev/null \&\& rm -f $m.\$\$.msh \&\& mv $m.\$\$ $m; } \&\& " ;;
+            *)
+                m=meshes/$mesh.lcem
+                mk= ;;
+            esac
+            echo "d=$d; [ -s \$d/ladder.txt ] || { ${mk}mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m $CONV nmax=$nmax frank_K=$K element=$el > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" | sed 's/\\&/\&/g'
+        done
+    done
+done
+# The width against the film's size (issue 20 item 5) at frank_K 1e-4 N,
+# where film_s r = 2, 3, 4 agree (2 stripes, 215-217 um: tools/BENCH.md
+# "Converged widths"), on film_s r = 2 (the coarsest of them; 5 s a
+# ladder): the length between the clamps Lx = 0.75 ... 3 mm at the width
+# 0.5 mm, and the width Ly = 0.25 ... 1 mm at Lx = 1.5 mm (the base size is
+# conv_film_s2_K1e-4_plain).  Meshes made by the job (film_s.geo's Lx, Ly).
+for size in 0.75:0.5 1.0:0.5 2.25:0.5 3.0:0.5 1.5:0.25 1.5:0.35 1.5:0.75 1.5:1.0; do
+    Lx=${size%%:*}
+    Ly=${size#*:}
+    case $Ly in 0.75|1.0) nmax=7 ;; *) nmax=5 ;; esac
+    mesh=film_s2_Lx${Lx}_Ly${Ly}
+    d='${OUT:-out/stripes}'/size_${mesh}_K1e-4_plain
+    m='${OUT:-out/stripes}'/mesh/$mesh.lcem
+    mk="[ -s $m ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 -setnumber r 2 -setnumber Lx ${Lx}e-3 -setnumber Ly ${Ly}e-3 -format msh41 -v 2 -o $m.\$\$.msh meshes/film_s.geo > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $m.\$\$.msh $m.\$\$ > /dev/null \&\& rm -f $m.\$\$.msh \&\& mv $m.\$\$ $m; } \&\& "
+    echo "d=$d; [ -s \$d/ladder.txt ] || { ${mk}mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m $CONV nmax=$nmax frank_K=1e-4 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" | sed 's/\\&/\&/g'
+done
+# The 2-stripe rung of the extruded film at frank_K 1e-4 N left unbalanced
+# at qs_max_iter = 20000 on film_thin2 and film_thin2f: again to 100,000.
+for mesh in film_thin2 film_thin2f; do
+    d='${OUT:-out/stripes}'/long_${mesh}_K1e-4_plain_n2
+    echo "d=$d; [ -s \$d/ladder.txt ] || { mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=meshes/$mesh.lcem vol_mode=j strain=0.15 solver=lbfgs nmin=2 nmax=2 qs_max_iter=100000 frank_K=1e-4 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }"
 done

@@ -58,7 +58,7 @@ for f in "$OUT"/ladder_*/ladder.txt; do
     [ -s "$f" ] || continue
     name=$(basename "$(dirname "$f")")
     awk -v name="$name" '
-        /^stripes / { n[$2] = $2; e[$2] = $4; st[$2] = $6; b[$2] = $18; k++ }
+        /^stripes / { n[$2] = $2; e[$2] = $4; st[$2] = $6; b[$2] = $16; k++ }
         /^lowest: / { low = $2 }
         END {
             split(name, p, "_");   # ladder film_X KY element
@@ -135,6 +135,158 @@ for d in $(ls -d "$OUT"/angle_*_a* 2>/dev/null | awk -F_a '{ print $NF " " $0 }'
     echo "$a $r15 $rend" | awk '{ print $1 "," $3 "," $7 "," $13 "," $17 "," $18 "," $21 "," $19 "," $20 }' >> "$OUT/angles.csv.tmp"
 done
 mv "$OUT/angles.csv.tmp" "$OUT/angles.csv"
+echo
+echo "## Converged widths (lce stripes, solver = lbfgs, nmin = 1, 15% strain; conv_* runs)"
+echo
+echo "Per mesh, frank_K and element: the lowest stable count, its width (reference frame, the mean over the five lines), energy and stress; the gaps to the rungs N-1 and N+1 ((E - E_lowest) / E_lowest, permille; (x): that rung relaxed to x stripes; *: not balanced within qs_max_iter); the rung of least energy of any rung and its count; +: the rung rerun to qs_max_iter = 100,000 (long_* runs).  h: the in-plane element size lce prints; xi = sqrt(K/mu)."
+echo
+echo "| family | mesh | h (um) | frank_K (N) | xi (um) | element | lowest | width ref (um) | energy (1e-7 J) | stress (kPa) | balanced | gap N-1 | gap N+1 | least of any rung: count (seed) | all rungs N: count, permille |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "family,mesh,h_m,xi_m,frank_K_N,element,lowest,width_ref_m,width_def_m,energy_J,stress_Pa,balanced,gap_below_pm,gap_above_pm,least_count,least_seed" > "$OUT/conv.csv.tmp"
+# ladder_row DIR CSV: one Markdown row (and one CSV line) of a convergence
+# or film-size ladder; a rung rerun longer (long_MESH_KK_EL_nN/ladder.txt,
+# larger qs_max_iter) replaces the ladder's rung N (marked +), and the
+# lowest stable count is recomputed over the rungs so merged
+ladder_row() {
+    name=$(basename "$1")
+    rest=${name#*_}
+    long=$(ls "$OUT"/long_"$rest"_n*/ladder.txt 2>/dev/null || true)
+    awk -v name="$name" -v csv="$2" -v nlong="$(echo $long | wc -w)" '
+        /^# walls:/ { for (i = 1; i <= NF; i++) { if ($i == "xi") xi = $(i + 2); if ($i == "h") h = $(i + 2) } }
+        /^stripes / {
+            if (!($2 in at)) { at[$2] = ++k }
+            i = at[$2]; n[i] = $2; e[i] = $4; st[i] = $6; ca[i] = $8; w[i] = $10; wd[i] = $12; s[i] = $14; b[i] = $16
+            lg[i] = (FILENAME ~ /\/long_/) ? "+" : ""
+        }
+        function gap(N,   i) {
+            for (i = 1; i <= k; i++) if (n[i] == N)
+                return sprintf("%+.1f%s%s%s", 1000 * (e[i] - e[L]) / e[L], (ca[i] != N ? " (" ca[i] ")" : ""), (b[i] == "no" ? "*" : ""), lg[i])
+            return "-"
+        }
+        END {
+            # name: PREFIX_MESH_KK_EL
+            el = name; sub(/.*_/, "", el)
+            K = name; sub(/_[^_]*$/, "", K); sub(/.*_K/, "", K)
+            mesh = name; sub(/^[a-z]*_/, "", mesh); sub(/_K[^_]*_[^_]*$/, "", mesh)
+            fam = (mesh ~ /^film_thin2/) ? "extruded" : "structured"
+            L = 0; kmin = 0
+            for (i = 1; i <= k; i++) {
+                if (kmin == 0 || e[i] < e[kmin]) kmin = i
+                if (st[i] == "yes" && (L == 0 || e[i] < e[L])) L = i
+            }
+            low = L ? n[L] : "none"
+            r = ""
+            for (i = 1; i <= k; i++)
+                r = r (r == "" ? "" : " / ") n[i] ": " (ca[i] != n[i] ? "(" ca[i] ")" : ca[i]) (L ? sprintf(" %+.1f", 1000 * (e[i] - e[L]) / e[L]) : "") (b[i] == "no" ? "*" : "") lg[i]
+            if (L == 0) {
+                printf "%s %s %s %s %012.3f\t", -log(K), el, fam, mesh, 1e6 / h
+                printf "| %s | %s | %.1f | %s | %.1f | %s | none | - | - | - | - | - | - | - | %s (%s) | %s |\n", fam, mesh, 1e6 * h, K, 1e6 * xi, el, ca[kmin], n[kmin], r
+                printf "%s,%s,%s,%s,%s,%s,none,,,,,,,,%s,%s\n", fam, mesh, h, xi, K, el, ca[kmin], n[kmin] >> csv
+                exit
+            }
+            gb = gap(low - 1); ga = gap(low + 1)
+            printf "%s %s %s %s %012.3f\t", -log(K), el, fam, mesh, 1e6 / h
+            printf "| %s | %s | %.1f | %s | %.1f | %s | %s%s | %.0f | %.4f | %.1f | %s | %s | %s | %s (%s) | %s |\n",
+                fam, mesh, 1e6 * h, K, 1e6 * xi, el, low, lg[L], 1e6 * w[L], 1e7 * e[L], 1e-3 * s[L], b[L], gb, ga, ca[kmin], n[kmin], r
+            g1 = gb; g2 = ga; sub(/ .*/, "", g1); sub(/ .*/, "", g2); gsub(/[*+]/, "", g1); gsub(/[*+]/, "", g2)
+            printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", fam, mesh, h, xi, K, el, low, w[L], wd[L], e[L], s[L], b[L], g1, g2, ca[kmin], n[kmin] >> csv
+        }' "$1/ladder.txt" $long
+}
+# rows by frank_K (largest first), element, family, mesh size (coarse first)
+for f in "$OUT"/conv_*/ladder.txt; do
+    [ -s "$f" ] || continue
+    ladder_row "$(dirname "$f")" "$OUT/conv.csv.tmp"
+done | sort -k1,1n -k2,3 -k5,5n | cut -f 2-
+mv "$OUT/conv.csv.tmp" "$OUT/conv.csv"
+echo
+echo "Converged (per frank_K and element): the lowest count equal on the two finest meshes of a family, and between the families' finest meshes; the width the mean over those four meshes, its interval their range."
+echo
+echo "| frank_K (N) | element | extruded (coarse to fine) | structured (coarse to fine) | extruded alone: count, width (two finest) | structured alone | converged (both families) | width ref (um) | interval (um) | w / sqrt(xi L) |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "frank_K_N,element,xi_m,converged,width_ref_m,width_lo_m,width_hi_m,count" > "$OUT/conv_points.csv.tmp"
+awk -F, -v pts="$OUT/conv_points.csv.tmp" '
+    NR == 1 { next }
+    {
+        key = $5 SUBSEP $6; if (!(key in seenk)) { seenk[key] = 1; keys[++nk] = key }
+        m = ++cnt[key, $1]; H[key, $1, m] = $3; C[key, $1, m] = $7; Wd[key, $1, m] = $8; xi[key] = $4
+    }
+    END {
+        Lc = 1.5e-3
+        for (q = 1; q <= nk; q++) {
+            key = keys[q]; split(key, kk, SUBSEP)
+            line = ""; ok = 1; fin = ""; nfam = 0
+            for (f = 1; f <= 2; f++) {
+                fam = (f == 1) ? "extruded" : "structured"; m = cnt[key, fam]
+                # sort by h, coarse first
+                for (i = 1; i <= m; i++) for (j = i + 1; j <= m; j++) if (H[key, fam, j] > H[key, fam, i]) {
+                    t = H[key, fam, i]; H[key, fam, i] = H[key, fam, j]; H[key, fam, j] = t
+                    t = C[key, fam, i]; C[key, fam, i] = C[key, fam, j]; C[key, fam, j] = t
+                    t = Wd[key, fam, i]; Wd[key, fam, i] = Wd[key, fam, j]; Wd[key, fam, j] = t }
+                s = ""
+                for (i = 1; i <= m; i++) s = s (s == "" ? "" : ", ") C[key, fam, i] (C[key, fam, i] == "none" ? "" : sprintf(" (%.0f)", 1e6 * Wd[key, fam, i]))
+                col[f] = (s == "" ? "-" : s)
+                if (m < 2 || C[key, fam, m] != C[key, fam, m - 1] || C[key, fam, m] == "none") { ok = 0; fc[f] = "no" }
+                else {
+                    nfam++; if (fin == "") fin = C[key, fam, m]; else if (fin != C[key, fam, m]) ok = 0
+                    w1 = Wd[key, fam, m - 1]; w2 = Wd[key, fam, m]
+                    fc[f] = sprintf("%s, %.0f (%.0f-%.0f)", C[key, fam, m], 5e5 * (w1 + w2), 1e6 * (w1 < w2 ? w1 : w2), 1e6 * (w1 < w2 ? w2 : w1))
+                    printf "%s,%s,%s,%s,%s,%s,%s,%s\n", kk[1], kk[2], xi[key], fam, 0.5 * (w1 + w2), (w1 < w2 ? w1 : w2), (w1 < w2 ? w2 : w1), C[key, fam, m] >> pts
+                }
+            }
+            if (nfam < 2) ok = 0
+            if (ok) {
+                sw = 0; nw = 0; lo = 1; hi = 0
+                for (f = 1; f <= 2; f++) { fam = (f == 1) ? "extruded" : "structured"; m = cnt[key, fam]
+                    for (i = m - 1; i <= m; i++) { w = Wd[key, fam, i]; sw += w; nw++; if (w < lo) lo = w; if (w > hi) hi = w } }
+                w = sw / nw
+                printf "| %s | %s | %s | %s | %s | %s | yes (%s) | %.0f | %.0f-%.0f | %.2f |\n", kk[1], kk[2], col[1], col[2], fc[1], fc[2], fin, 1e6 * w, 1e6 * lo, 1e6 * hi, w / sqrt(xi[key] * Lc)
+                printf "%s,%s,%s,yes,%s,%s,%s,%s\n", kk[1], kk[2], xi[key], w, lo, hi, fin >> pts
+            } else {
+                printf "| %s | %s | %s | %s | %s | %s | no | - | - | - |\n", kk[1], kk[2], col[1], col[2], fc[1], fc[2]
+                printf "%s,%s,%s,no,,,,\n", kk[1], kk[2], xi[key] >> pts
+            }
+        }
+    }' "$OUT/conv.csv"
+mv "$OUT/conv_points.csv.tmp" "$OUT/conv_points.csv"
+echo
+echo "The law w = c K^p, least squares in log-log over the converged points (of both families, and of each family alone) with 2 or more stripes (a lowest count of 1 is one sense across the whole width: its width is the film's, not a stripe's), per element (p_lo, p_hi: the same fit through the interval ends that flatten and steepen it most); Warner-Terentjev w ~ sqrt(xi L) has p = 1/4."
+echo
+awk -F, '
+    NR == 1 { next }
+    { el = $2 ($4 == "yes" || $4 == "no" ? ", both families" : ", " $4 " alone")
+      if ($4 == "no") next
+      if (!(el in n)) { n[el] = 0; els[++ne] = el } }
+    $8 < 2 { next }
+    { m = ++n[el]
+      x[el, m] = log($1); y[el, m] = log($5); ylo[el, m] = log($6); yhi[el, m] = log($7) }
+    function fit(el, which,   i, sx, sy, sxx, sxy, m, yy) {
+        m = n[el]; sx = sy = sxx = sxy = 0
+        for (i = 1; i <= m; i++) {
+            yy = (which == 0) ? y[el, i] : (which * (x[el, i] - xm) < 0 ? ylo[el, i] : yhi[el, i])
+            sx += x[el, i]; sy += yy; sxx += x[el, i] * x[el, i]; sxy += x[el, i] * yy }
+        P = (m * sxy - sx * sy) / (m * sxx - sx * sx); Cc = exp((sy - P * sx) / m)
+        return P
+    }
+    END {
+        for (q = 1; q <= ne; q++) {
+            el = els[q]
+            if (n[el] < 2) { printf "* %s: %d converged point(s), no fit\n", el, n[el]; continue }
+            xm = 0; for (i = 1; i <= n[el]; i++) xm += x[el, i] / n[el]
+            p = fit(el, 0); c = Cc; ph = fit(el, 1); pl = fit(el, -1)
+            printf "* %s: %d points, p = %.3f (%.3f to %.3f), c = %.3g m N^-p\n", el, n[el], p, pl, ph, c
+        }
+    }' "$OUT/conv_points.csv"
+echo
+echo "## The width against the film's size (size_* runs; columns as above)"
+echo
+echo "| family | mesh | h (um) | frank_K (N) | xi (um) | element | lowest | width ref (um) | energy (1e-7 J) | stress (kPa) | balanced | gap N-1 | gap N+1 | least of any rung: count (seed) | all rungs N: count, permille |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "family,mesh,h_m,xi_m,frank_K_N,element,lowest,width_ref_m,width_def_m,energy_J,stress_Pa,balanced,gap_below_pm,gap_above_pm,least_count,least_seed" > "$OUT/size.csv.tmp"
+for f in "$OUT"/size_*/ladder.txt; do
+    [ -s "$f" ] || continue
+    ladder_row "$(dirname "$f")" "$OUT/size.csv.tmp"
+done | sort -k4,4 | cut -f 2-
+mv "$OUT/size.csv.tmp" "$OUT/size.csv"
 } > "$md.tmp"
 mv "$md.tmp" "$md"
 echo "stripes_table: wrote $md"
