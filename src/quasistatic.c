@@ -65,11 +65,23 @@
  * dt_limit, 6 restarts and 138 iterations.  A fixed lower cap costs the
  * films, whose restarts are rare (film_medium 1.8x more iterations at
  * 0.5), so the cap is lowered only when that cycle is seen: the
- * FIRE_CAP_RUN-th restart at the cap in a row, each within
- * FIRE_CAP_WINDOW iterations of the one before, cuts the cap by
- * FIRE_CAP_DEC (and starts the count again), down to FIRE_CAP_MIN
- * dt_limit. */
+ * FIRE_CAP_RUN-th restart near the cap (dt >= FIRE_CAP_NEAR cap) in a
+ * row, each within FIRE_CAP_WINDOW iterations of the one before, sets the
+ * cap to FIRE_CAP_DEC times the largest dt of those restarts (and starts
+ * the count again), down to FIRE_CAP_MIN dt_limit.  "Near", not "at":
+ * the equibiaxially stretched disk thins as 1/lambda^2 (vol_mode = j), and
+ * its stability limit with it (the tangent's top eigenvalue: 0.81
+ * dt_limit at 17% strain, 0.65 at 30%; tools/BENCH.md "FIRE on
+ * disk_coarse"), so dt regrowing from each halving overshoots the true
+ * limit before it reaches the cap, every restart came below the cap, and
+ * the rule "at the cap" never fired: ~3,000 iterations per increment
+ * past 17%, some increments unbalanced.  disk_coarse (nematic = 0) to
+ * 30%: 228,982 iterations and 3 increments unbalanced at the cap, 40,579
+ * and none with 0.6 (0.5: 34,962, but film_coarse and film_medium
+ * +21% and +7%; 0.6 leaves their counts exactly as they were; 0.75:
+ * 136,752, 3 unbalanced). */
 #define FIRE_CAP_WINDOW 40
+#define FIRE_CAP_NEAR 0.6
 #define FIRE_CAP_RUN 3
 #define FIRE_CAP_DEC 0.7
 #define FIRE_CAP_MIN 0.25
@@ -309,8 +321,10 @@ int32_t lce_qs_fire(lce_world *w, int32_t max_it, double *e_pot, double *dn,
     const double ftol = lce_qs_force_tol(w);
     double dt = dt0, alpha = FIRE_ALPHA0, cap = dt_max;
     int32_t n_pos = 0, it, bad = -1, i, last_cap = -2 * FIRE_CAP_WINDOW;
-    int quick = 0; /* restarts at the cap in a row, each soon after the
-                      last (last_cap: the iteration of the last) */
+    int quick = 0; /* restarts near the cap in a row, each soon after the
+                      last (last_cap: the iteration of the last; dt_hi:
+                      their largest dt) */
+    double dt_hi = 0.0;
     const int np = lce_qs_threads(w);
 
     for (it = 0; bad < 0; it++) {
@@ -329,12 +343,19 @@ int32_t lce_qs_fire(lce_world *w, int32_t max_it, double *e_pot, double *dn,
             }
         } else {
             n_pos = 0;
-            if (dt >= 0.999 * cap) {
-                quick = it - last_cap <= FIRE_CAP_WINDOW ? quick + 1 : 1;
+            if (dt >= FIRE_CAP_NEAR * cap) {
+                if (it - last_cap <= FIRE_CAP_WINDOW) {
+                    quick++;
+                    dt_hi = fmax(dt_hi, dt);
+                } else {
+                    quick = 1;
+                    dt_hi = dt;
+                }
                 last_cap = it;
                 if (quick >= FIRE_CAP_RUN) {
-                    cap = fmax(FIRE_CAP_DEC * cap, FIRE_CAP_MIN * dt_max);
+                    cap = fmax(FIRE_CAP_DEC * fmin(dt_hi, cap), FIRE_CAP_MIN * dt_max);
                     quick = 0;
+                    dt_hi = 0.0;
                 }
             }
             if (it >= FIRE_N_DELAY) { /* FIRE 2.0: no cuts at the start */

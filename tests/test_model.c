@@ -1329,12 +1329,13 @@ static void test_qs_matches_homog(void)
          * tolerance in double (~B eps |x| a against qs_tol mu a^2) */
         if (sizeof(lce_real) == 8)
             ENSURE(lce_qs_force_floor(&world) < 1e-3 * lce_qs_force_tol(&world));
-        if (c == 0) { /* the director along the pull stays there (float
-                         with element = anp or anpf: 5.1e-8, an angle of 2e-4 rad,
-                         below float's director resolution of 3.5e-4 rad,
-                         hotloop.c; the plain element stays below 1e-9) */
-            ENSURE(o.sin2phi < (test_element != LCE_ELEMENT_PLAIN
-                                    ? PREC(1e-9, 2e-7) : 1e-9));
+        if (c == 0) { /* the director along the pull stays there (float:
+                         up to 5.1e-8 measured, an angle of 2e-4 rad, below
+                         float's director resolution of 3.5e-4 rad,
+                         hotloop.c; FIRE's path decides where in that
+                         noise: the plain element 2.3e-9 since the cap
+                         rule counts restarts near the cap) */
+            ENSURE(o.sin2phi < PREC(1e-9, 2e-7));
         }
     }
 }
