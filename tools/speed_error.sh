@@ -16,8 +16,10 @@
 # ONLY="ref name ..." to run and tabulate only those variants.
 # The *_qs variants are the quasi-static solver (solver = fire,
 # src/quasistatic.c): no speed, no inertia, the same reference; the
-# *_lbfgs_* ones the same increments minimised by L-BFGS (src/lbfgs.c),
-# _t2 on two threads (binary O), big_lbfgs with film_big's factor (B);
+# *_lbfgs_* ones the same increments minimised by L-BFGS (src/lbfgs.c)
+# with the rest-state factor (lbfgs_tangent=0, as measured in session 14),
+# *_tangent_* with the tangent factor (the default since session 15),
+# _t2 on two threads (binary O), big_* with film_big's factor (B);
 # *_anpf_* with element = anpf (issue 21), against the same plain-element
 # reference (whose own locking error is part of what they are measured by).
 # big_qs_de0.01 (film_big, quasi-static in 1% increments, ~1.7 h on one
@@ -67,7 +69,7 @@ function panel(c, oy, title,    i, k, x, y, lx, ly, y2, kd, wl, lxp, tr, dy, ty,
         if (v < 1e-3) ly = le0; else ly = log(v) / log(10);
         if (ly > le1) ly = le1;
         x = x0 + (lx - lt0) / (lt1 - lt0) * (x1 - x0); y = y0 - (ly - le0) / (le1 - le0) * (y0 - y1);
-        kd = l[i] ~ /lbfgs/ ? "lbfgs" : (l[i] ~ /_qs/ ? "qs" : (l[i] ~ /float/ ? "float" : "dyn"));
+        kd = l[i] ~ /tangent/ ? "tangent" : (l[i] ~ /lbfgs/ ? "lbfgs" : (l[i] ~ /_qs/ ? "qs" : (l[i] ~ /float/ ? "float" : "dyn")));
         print "<circle cx=\"" x "\" cy=\"" y "\" r=\"4\" fill=\"" ck[kd] "\"/>";
         wl = 5.5 * length(l[i]); lxp = x + 6;
         if (lxp + wl > W - 4) lxp = x - 6 - wl;   # left of the dot at the right edge
@@ -89,15 +91,15 @@ NR > 2 && !stop { for (f = 5; f <= 11; f++) gsub(/ /, "", $f); split($2, nm, " "
     if ($5 + 0 > 0 && $3 == "ok" && nm[1] != "ref") { n++; t[n] = $5; l[n] = nm[1]; err[n, 7] = $7; err[n, 9] = $9; err[n, 11] = $11 } }
 END { W = 640; PH = 400; H = 3 * PH + 40; x0 = 80; x1 = 600;
       lt0 = 0; lt1 = 4; le0 = -3; le1 = 0;
-      ck["qs"] = "#1a7f37"; ck["float"] = "#c2560c"; ck["dyn"] = "#22a"; ck["lbfgs"] = "#8e24aa";
+      ck["qs"] = "#1a7f37"; ck["float"] = "#c2560c"; ck["dyn"] = "#22a"; ck["lbfgs"] = "#8e24aa"; ck["tangent"] = "#d81b60";
       kn["qs"] = "quasi-static (FIRE)"; kn["float"] = "float (REAL=float)"; kn["dyn"] = "dynamic, double";
-      kn["lbfgs"] = "quasi-static (L-BFGS)";
-      ky[1] = "dyn"; ky[2] = "float"; ky[3] = "qs"; ky[4] = "lbfgs";
+      kn["lbfgs"] = "L-BFGS, rest"; kn["tangent"] = "L-BFGS, tangent";
+      ky[1] = "dyn"; ky[2] = "float"; ky[3] = "qs"; ky[4] = "lbfgs"; ky[5] = "tangent";
       print "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" W "\" height=\"" H "\">";
       print "<rect x=\"0\" y=\"0\" width=\"" W "\" height=\"" H "\" fill=\"#fff\"/>";
-      for (j = 1; j <= 4; j++) {   # the legend, once, at the top
-          print "<circle cx=\"" x0 - 60 + 150 * (j - 1) "\" cy=\"16\" r=\"4\" fill=\"" ck[ky[j]] "\"/>";
-          print "<text x=\"" x0 - 52 + 150 * (j - 1) "\" y=\"20\" font-size=\"11\">" kn[ky[j]] "</text>" }
+      for (j = 1; j <= 5; j++) {   # the legend, once, at the top
+          print "<circle cx=\"" x0 - 60 + 120 * (j - 1) "\" cy=\"16\" r=\"4\" fill=\"" ck[ky[j]] "\"/>";
+          print "<text x=\"" x0 - 52 + 120 * (j - 1) "\" y=\"20\" font-size=\"11\">" kn[ky[j]] "</text>" }
       panel(7, 30, "(a) stress-strain curve, relative L2 over 0-30% strain");
       panel(9, 30 + PH, "(b) threshold strain (first &lt;sin^2 phi&gt; &gt; 0.05), |relative error|");
       panel(11, 30 + 2 * PH, "(c) stripe width at the centre at 15% strain, |relative error|");
@@ -156,15 +158,20 @@ paper_qs_tol3e-4|D|mesh=meshes/film_paper.lcem solver=fire qs_tol=3e-4
 paper_qs_de0.01_tol1e-5|D|mesh=meshes/film_paper.lcem solver=fire qs_strain_step=0.01 qs_tol=1e-5
 coarse_qs_float|F|mesh=meshes/film_coarse.lcem solver=fire
 paper_qs_float|F|mesh=meshes/film_paper.lcem solver=fire
-coarse_lbfgs_de0.01|D|mesh=meshes/film_coarse.lcem solver=lbfgs qs_strain_step=0.01
-medium_lbfgs_de0.01|D|mesh=meshes/film_medium.lcem solver=lbfgs qs_strain_step=0.01
-paper_lbfgs_de0.01|D|mesh=meshes/film_paper.lcem solver=lbfgs qs_strain_step=0.01
-paper_lbfgs_de0.005|D|mesh=meshes/film_paper.lcem solver=lbfgs qs_strain_step=0.005
-paper_lbfgs_de0.01_t2|O|mesh=meshes/film_paper.lcem solver=lbfgs qs_strain_step=0.01 threads=2
-big_lbfgs_de0.01|B|mesh=meshes/film_big.lcem solver=lbfgs qs_strain_step=0.01
-coarse_anpf_lbfgs_de0.01|D|mesh=meshes/film_coarse.lcem solver=lbfgs qs_strain_step=0.01 element=anpf
-medium_anpf_lbfgs_de0.01|D|mesh=meshes/film_medium.lcem solver=lbfgs qs_strain_step=0.01 element=anpf
-paper_anpf_lbfgs_de0.01|D|mesh=meshes/film_paper.lcem solver=lbfgs qs_strain_step=0.01 element=anpf
+coarse_lbfgs_de0.01|D|mesh=meshes/film_coarse.lcem solver=lbfgs qs_strain_step=0.01 lbfgs_tangent=0
+medium_lbfgs_de0.01|D|mesh=meshes/film_medium.lcem solver=lbfgs qs_strain_step=0.01 lbfgs_tangent=0
+paper_lbfgs_de0.01|D|mesh=meshes/film_paper.lcem solver=lbfgs qs_strain_step=0.01 lbfgs_tangent=0
+paper_lbfgs_de0.005|D|mesh=meshes/film_paper.lcem solver=lbfgs qs_strain_step=0.005 lbfgs_tangent=0
+paper_lbfgs_de0.01_t2|O|mesh=meshes/film_paper.lcem solver=lbfgs qs_strain_step=0.01 threads=2 lbfgs_tangent=0
+big_lbfgs_de0.01|B|mesh=meshes/film_big.lcem solver=lbfgs qs_strain_step=0.01 lbfgs_tangent=0
+coarse_anpf_lbfgs_de0.01|D|mesh=meshes/film_coarse.lcem solver=lbfgs qs_strain_step=0.01 element=anpf lbfgs_tangent=0
+medium_anpf_lbfgs_de0.01|D|mesh=meshes/film_medium.lcem solver=lbfgs qs_strain_step=0.01 element=anpf lbfgs_tangent=0
+paper_anpf_lbfgs_de0.01|D|mesh=meshes/film_paper.lcem solver=lbfgs qs_strain_step=0.01 element=anpf lbfgs_tangent=0
+coarse_tangent_de0.01|D|mesh=meshes/film_coarse.lcem solver=lbfgs qs_strain_step=0.01
+medium_tangent_de0.01|D|mesh=meshes/film_medium.lcem solver=lbfgs qs_strain_step=0.01
+paper_tangent_de0.01|D|mesh=meshes/film_paper.lcem solver=lbfgs qs_strain_step=0.01
+paper_tangent_de0.01_t2|O|mesh=meshes/film_paper.lcem solver=lbfgs qs_strain_step=0.01 threads=2
+big_tangent_de0.01|B|mesh=meshes/film_big.lcem solver=lbfgs qs_strain_step=0.01
 EOF
 )
 if [ -n "$ONLY" ]; then
