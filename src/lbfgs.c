@@ -12,10 +12,10 @@
  * energy of the same evaluation, W_elastic + W_nematic from the pass plus
  * W_Frank summed here, is U at that x: the line search below compares
  * energies and slopes of one function.  (One sweep is the minimum only
- * while the neighbour coupling is weak against the local terms, as here:
- * penetration length 0.4 um against 8-16 um elements; a sweep at fixed x
- * can only lower the energy, so a lagging director never makes a step look
- * better than it is.)
+ * while the neighbour coupling is weak against the local terms, as with
+ * the paper's K: penetration length 0.4 um against 8-16 um elements.
+ * Where it is strong, as in the stripe studies at K >= 1e-5 N, the
+ * director is relaxed to relax_tol at each evaluation: evaluate below.)
  *
  * The method: limited-memory BFGS (Nocedal, Math. Comp. 35, 773 (1980);
  * Nocedal & Wright, Numerical Optimization, 2nd ed., Algorithm 7.4, the
@@ -727,6 +727,50 @@ static void pg_load(const lce_world *w, lce_lbfgs_work *b)
     (void)nt;
 }
 
+/* The neighbour term's strength against the memory term: sum of the
+ * face weights w_pq over sum beta V_p (no unit; both multiply 9 S^2 / 2
+ * (1 - cos^2) in the energy).  The paper's K = 1e-7 N on film_paper:
+ * 0.010; K = 1e-5 N there 1.0; film_thin2 at 1e-4 N 8.5. */
+static double neighbour_coupling(const lce_world *w)
+{
+    double f = 0.0, m = 0.0;
+    int32_t t;
+    int k;
+    for (t = 0; t < w->n_tets; t++) {
+        for (k = 0; k < 4; k++)
+            f += (double)w->fw[t][k];
+        m += w->p.beta * (double)w->vol0[t];
+    }
+    return m > 0.0 ? f / m : 0.0;
+}
+
+/* One evaluation at the current positions: the fast loop's pass (one
+ * director sweep, then the forces).  Where the neighbour term is strong
+ * (coupling above LB_RELAX_COUPLING) one sweep is not the director's
+ * minimum: if it moved a director by more than relax_tol, the director is
+ * relaxed to relax_tol (bounded sweeps) and the pass repeated, so that
+ * the energy and forces are those of U(x) and not of the path.  Without
+ * it the line search compared energies of different director states: on
+ * film_thin2 at K = 1e-4 N (coupling 8.5) the 2-stripe rung of `lce
+ * stripes` fell back to FIRE 162 times, returned to each search's start
+ * 1-3 permille above the energy it had left there, and stopped
+ * unbalanced at 20,000 evaluations at 6.1385e-7 J (100,000: 6.1303e-7);
+ * relaxed, it balanced in 515 evaluations at 6.0683e-7 J.  On film_paper
+ * at K = 1e-7 N the same would cost 63% more time for the same states
+ * (energies to 2e-8), so the weak coupling keeps the one sweep. */
+#define LB_RELAX_COUPLING 0.1
+
+static int32_t evaluate(lce_world *w, int relax, double *e_pot, double *dn)
+{
+    int32_t bad = lce_world_static_forces(w, e_pot, dn);
+    if (relax && bad < 0 && *dn > w->p.relax_tol) {
+        lce_diag d;
+        (void)lce_world_relax(w, w->p.relax_sweeps, w->p.relax_tol, &d);
+        bad = lce_world_static_forces(w, e_pot, dn);
+    }
+    return bad;
+}
+
 /* The free DOFs moved to x0 + a d. */
 static void move_to(lce_world *w, const lce_lbfgs_work *b, double a)
 {
@@ -785,6 +829,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
     const int nt = lce_qs_threads(w);
     const double ftol = lce_qs_force_tol(w);
     const double cap = LB_STEP_CAP * lce_qs_node_spacing(w);
+    const int relax = w->p.nematic && neighbour_coupling(w) > LB_RELAX_COUPLING;
     double e0 = e_pot + lce_world_frank_energy(w), res, gamma = 1.0;
     int32_t it = 0, bad = -1, k;
     int np = 0, head = 0;
@@ -821,7 +866,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
         for (trial = 0; trial < LB_MAX_TRIALS && it < max_it && slope < 0.0;
              trial++) {
             move_to(w, b, a);
-            bad = lce_world_static_forces(w, &e_pot, dn);
+            bad = evaluate(w, relax, &e_pot, dn);
             it++;
             if (bad >= 0) { /* inverted: as if the energy were infinite */
                 a *= 0.25;
@@ -842,7 +887,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
         if (!ok) { /* back to the search's start, then FIRE for a while */
             int32_t fit = 0;
             move_to(w, b, 0.0);
-            bad = lce_world_static_forces(w, &e_pot, dn);
+            bad = evaluate(w, relax, &e_pot, dn);
             it++;
             if (bad < 0 && it < max_it) {
                 info->fallbacks++;

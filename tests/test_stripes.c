@@ -503,6 +503,62 @@ static int ladder_count_direct(const lce_world *w)
  * agreed to 3e-6 of E; the gaps were 2.4% and 0.7%).  The unturned seed
  * (N = 0) does not stay a monodomain: past the threshold (~10%) it breaks
  * into stripes. */
+/* L-BFGS where the neighbour term is strong (film_coarse at K = 1e-3 N:
+ * the face weights 12.6x the memory term, lbfgs.c neighbour_coupling): the
+ * seeded 2- and 3-stripe rungs must balance within 5,000 evaluations
+ * (measured 756 and 1,409; when each evaluation kept the director of one
+ * sweep, the 3-stripe rung stopped unbalanced at 20,000, 17% higher, the
+ * line search comparing energies of different director states), the
+ * balanced state must be the relaxed minimum (a full relaxation of the
+ * director to 1e-9 rad lowers the energy by under 1e-5 of it: measured
+ * 3.4e-7, what relax_tol = 1e-3 rad leaves; the one-sweep states were
+ * 1-3e-3 off), and the
+ * wider stripes are the lower (7.193e-7 against 7.481e-7 J).  Double only
+ * (float's balance floor on this mesh is above qs_tol). */
+static void ladder_strong_coupling_lbfgs(void)
+{
+    static lce_scene s;
+    lce_stripes_rung r;
+    lce_stripes_seed sd;
+    lce_diag d;
+    double e[4];
+    int n;
+    if (sizeof(lce_real) != 8)
+        return;
+    if (st_world == NULL)
+        st_world = (lce_world *)calloc(1, sizeof *st_world);
+    ENSURE(st_world != NULL);
+    if (st_world == NULL)
+        return;
+    st_world->lbfgs = lce_cli_lbfgs();
+    lce_scene_default(&s);
+    ENSURE(lce_scene_read(&s, "meshes/scenes/film90.scene", &d) == LCE_OK);
+    ENSURE(lce_scene_override(&s, "mesh=meshes/film_coarse.lcem", &d) == LCE_OK);
+    ENSURE(lce_scene_override(&s, "vol_mode=j", &d) == LCE_OK);
+    ENSURE(lce_scene_override(&s, "frank_K=1e-3", &d) == LCE_OK);
+    ENSURE(lce_scene_override(&s, "solver=lbfgs", &d) == LCE_OK);
+    ENSURE(lce_scene_override(&s, "qs_max_iter=5000", &d) == LCE_OK);
+    ENSURE(lce_scene_finish(&s, &d) == LCE_OK);
+    ENSURE(lce_mesh_read(&st_mesh, s.mesh, &d) == LCE_OK);
+    sd.phi0 = 30 * LCE_PI / 180;
+    sd.shear = 0.3;
+    sd.strain = 0.15;
+    for (n = 2; n <= 3; n++) {
+        double e_pot, dn;
+        sd.n = n;
+        ENSURE(lce_world_init(st_world, &st_mesh, &s.p, &d) == LCE_OK);
+        ENSURE(lce_stripes_rung_relax(st_world, &sd, &r, &d) == LCE_OK);
+        ENSURE(r.balanced && r.iters <= 5000);
+        ENSURE(r.stable && r.count == n);
+        e[n] = r.energy;
+        ENSURE(lce_world_relax(st_world, 100000, 1e-9, &d) == LCE_OK);
+        (void)lce_world_static_forces(st_world, &e_pot, &dn);
+        ENSURE(lce_world_energy(st_world) > e[n] * (1.0 - 1e-5));
+    }
+    ENSURE(e[2] < e[3] * (1.0 - 1e-2));
+    ENSURE(e[3] < 7.6e-7); /* the one-sweep evaluations: 8.78e-7 */
+}
+
 static void ladder_film_coarse(void)
 {
     static lce_scene s;
@@ -677,6 +733,7 @@ const lce_test_case lce_suite_stripes[] = {
     {"perturb_mesh_tiny", perturb_mesh_tiny},
     {"perturb_run_tiny", perturb_run_tiny},
     {"ladder_film_coarse", ladder_film_coarse},
+    {"ladder_strong_coupling_lbfgs", ladder_strong_coupling_lbfgs},
     {"ladder_errors_tiny", ladder_errors_tiny},
     {"jobs_list_in_step_tiny", jobs_list_in_step_tiny},
     {NULL, NULL}};
