@@ -526,12 +526,6 @@ void lce_qs_tangent_rows(const lce_world *w, int32_t t, int a, double blk[4][9])
     tangent_rows(w, t, a, blk);
 }
 
-/* The preconditioner for this world: K0's sparse factor (chol.h), rebuilt
- * only when the mesh, mu, lambda or the drive pattern changed;
- * block-Jacobi when K0 is singular.  Returns 0, or LCE_ERR_CAPACITY when
- * the factor does not fit (d says how to rebuild). */
-/* b's factor: the tangent at the current state (b->factored = 2), or,
- * if that is not positive definite, K0 (1), or the nodal blocks (-1). */
 /* A checksum of the positions, directors and nematic constants (what
  * the tangent depends on beyond precond_build's key). */
 static double state_sum(const lce_world *w)
@@ -547,13 +541,21 @@ static double state_sum(const lce_world *w)
     return s;
 }
 
-static void precond_factor(lce_world *w, lce_lbfgs_work *b, int tangent)
+/* The factor's parts (chol.h lce_chol_partition: of the factorisation
+ * and the solve) for the world's threads. */
+static void parts_set(const lce_world *w, lce_lbfgs_work *b)
 {
-    if (b->parts != lce_qs_threads(w)) { /* the parts of the factorisation
-                                            and the solve (chol.h) */
+    if (b->parts != lce_qs_threads(w)) {
         b->parts = lce_qs_threads(w);
         (void)lce_chol_partition(&b->chol, b->parts);
     }
+}
+
+/* b's factor: the tangent at the current state (b->factored = 2), or,
+ * if that is not positive definite, K0 (1), or the nodal blocks (-1). */
+static void precond_factor(lce_world *w, lce_lbfgs_work *b, int tangent)
+{
+    parts_set(w, b);
     /* on rollers the rigid slides are free: K0 is singular (the nodal
      * blocks below), and the tangent, whose geometric term stiffens a
      * rigid turn of the stretched film, nearly so (in float it can pass
@@ -569,8 +571,11 @@ static void precond_factor(lce_world *w, lce_lbfgs_work *b, int tangent)
         jacobi_build(w, b);
 }
 
-/* The preconditioner's analysis and first factor, when the mesh, the
- * parameters or the drive pattern changed (*built = 1 then). */
+/* The preconditioner for this world: the analysis and first factor
+ * (precond_factor), redone only when the mesh, mu, B, the drive pattern or
+ * the kind of factor changed (*built = 1 then, if built is not NULL).
+ * Returns 0, or LCE_ERR_CAPACITY when the factor does not fit (d says how
+ * to rebuild; the nodal blocks are then used). */
 static int precond_build(lce_world *w, lce_lbfgs_work *b, lce_diag *d,
                          int *built)
 {
@@ -589,12 +594,12 @@ static int precond_build(lce_world *w, lce_lbfgs_work *b, lce_diag *d,
     key[5] = c1;
     key[6] = c2;
     key[7] = w->p.lbfgs_tangent > 0;
-    *built = 0;
     for (k = 0; k < 8; k++)
         same &= key[k] == b->key[k];
+    if (built != NULL)
+        *built = !same;
     if (same)
         return 0;
-    *built = 1;
     b->factored = 0;
     b->parts = 1; /* lce_chol_analyse: the sequential solve */
     rc = lce_chol_analyse(&b->chol, w->mesh, d);
@@ -650,10 +655,7 @@ static void precond_apply(const lce_world *w, lce_lbfgs_work *b, double *v)
 {
     int32_t i;
     if (b->factored > 0) {
-        if (b->parts != lce_qs_threads(w)) { /* the solve's parts (chol.h) */
-            b->parts = lce_qs_threads(w);
-            (void)lce_chol_partition(&b->chol, b->parts);
-        }
+        parts_set(w, b);
         lce_chol_solve(&b->chol, v);
         return;
     }
@@ -834,10 +836,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
     int32_t it = 0, bad = -1, k;
     int np = 0, head = 0;
 
-    {
-        int built;
-        (void)precond_build(w, b, NULL, &built);
-    }
+    (void)precond_build(w, b, NULL, NULL);
     res = gradient_load(w, b->g0);
     pg_load(w, b);
     positions_save(w, b);
