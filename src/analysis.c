@@ -2,7 +2,8 @@
  * analysis.c -- measurements of the director field for the comparison with
  * the paper (include/lce/analysis.h; methods in
  * meshes/scenes/paper/README.md).  Pure: reads a const world, writes a
- * caller-owned struct, no I/O, no state between calls.
+ * caller-owned struct, no I/O, no state between calls (one scratch array
+ * within a call: not re-entrant).
  */
 #include "lce/analysis.h"
 
@@ -10,6 +11,11 @@
 #include <string.h>
 
 #define N_LINE LCE_ANALYSIS_LINE
+
+/* Scratch of lce_analysis_measure: each tet's director in the lab frame
+ * (lce_tet_fields.n_lab), computed first on the world's threads (each tet
+ * alone, so the same bits on any number), then read by the sums. */
+static double nlab[LCE_MAX_TETS][3];
 
 int lce_analysis_sense(const double n[3], const double n0[3])
 {
@@ -354,14 +360,26 @@ int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d)
     zone = w->p.clamp_depth + LCE_ANALYSIS_CLAMP_ZONE;
     ref_setup(&L, w, Xlo, Xhi, band);
 
+    {
+#if defined(_OPENMP)
+        const int nthr = w->hot_parts > 1 ? (int)w->hot_parts : 1;
+        _Pragma("omp parallel for num_threads(nthr) if (nthr > 1) schedule(static)")
+#endif
+        for (t = 0; t < w->n_tets; t++) {
+            lce_tet_fields f;
+            lce_world_tet_fields(w, t, &f);
+            nlab[t][0] = f.n_lab[0];
+            nlab[t][1] = f.n_lab[1];
+            nlab[t][2] = f.n_lab[2];
+        }
+    }
     vsum = 0;
     for (t = 0; t < w->n_tets; t++) {
-        lce_tet_fields f;
+        const double *nl = nlab[t];
         const int32_t *v = m->tet[t];
         double V = (double)w->vol0[t], c, s2, X = 0, Y = 0;
         double cx = 0, cy = 0, cz = 0, rr;
         int s, q;
-        lce_world_tet_fields(w, t, &f);
         for (q = 0; q < 4; q++) {
             cx += 0.25 * (double)w->x[v[q]];
             cy += 0.25 * (double)w->y[v[q]];
@@ -369,17 +387,17 @@ int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d)
             X += 0.25 * m->x[v[q]];
             Y += 0.25 * m->y[v[q]];
         }
-        c = f.n_lab[0] * w->n0[0] + f.n_lab[1] * w->n0[1] +
-            f.n_lab[2] * w->n0[2];
+        c = nl[0] * w->n0[0] + nl[1] * w->n0[1] +
+            nl[2] * w->n0[2];
         s2 = 1.0 - c * c;
-        s = lce_analysis_sense(f.n_lab, w->n0);
+        s = lce_analysis_sense(nl, w->n0);
         vsum += V;
         if (s2 > LCE_ANALYSIS_ROT) {
             vrot += V;
             ry += V * (hW > 0 ? fabs(Y - Yc) / hW : 0);
             rx += V * (hL > 0 ? fabs(X - Xc) / hL : 0);
         }
-        if (f.n_lab[0] * f.n_lab[0] > LCE_ANALYSIS_ALIGNED)
+        if (nl[0] * nl[0] > LCE_ANALYSIS_ALIGNED)
             valn += V;
         vs += V * s;
         vsa += V * (s != 0);
@@ -397,7 +415,7 @@ int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d)
         }
         rr = sqrt((cx - cx0) * (cx - cx0) + (cy - cy0) * (cy - cy0));
         if (rr > 0) {
-            double nr = (f.n_lab[0] * (cx - cx0) + f.n_lab[1] * (cy - cy0)) /
+            double nr = (nl[0] * (cx - cx0) + nl[1] * (cy - cy0)) /
                         rr;
             rad += V * nr * nr;
         }

@@ -369,24 +369,27 @@ static void row_assemble(lce_chol *c, const lce_mesh *m, int32_t k,
             D[4 * r] = 1.0;
 }
 
-/* Row k of the factor: its pattern (the stack from hi down, tmp the
- * scratch of its paths), K's row k, then L(k, i) for the pattern's
- * columns i in order and L(k, k).  Returns 0, or -1 if the pivot is not
- * positive. */
-static int factor_row(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
-                      const void *ctx, int32_t k, int32_t hi, int32_t *tmp)
+/* The updates of block row k from the columns i of its pattern pat[0..len)
+ * that lie in the position range [lo, hi) (all of them: lo = 0, hi = n;
+ * only the separators': tops = 1, the range ignored): L(k, i), then the
+ * rows below i of column i, X(r) -= L(k, i) L(r, i)^T, and D -= L(k, i)
+ * L(k, i)^T (lower).  X is work[r] for rows r < hi; rows at or past hi
+ * (a part's separator rows) go to buf (9 per top index) instead. */
+static void row_columns(lce_chol *c, int32_t k, const int32_t *pat,
+                        int32_t len, int32_t lo, int32_t hi, int tops,
+                        double *buf, double *D)
 {
-    double *D = c->dinv[k], d0[3];
-    int32_t top = row_pattern(c, m, k, hi, tmp);
+    int32_t q;
     int r, s;
-    row_assemble(c, m, k, fn, ctx, D);
-    d0[0] = D[0], d0[1] = D[4], d0[2] = D[8];
-    for (; top < hi; top++) {
-        const int32_t i = c->stack[top];
+    for (q = 0; q < len; q++) {
+        const int32_t i = pat[q];
         const double *Di = c->dinv[i];
         double *X = c->work[i], Lk[9];
-        float *dst = c->val[c->next[i]];
+        float *dst;
         long p;
+        if (tops ? c->topi[i] < 0 : (i < lo || i >= hi))
+            continue;
+        dst = c->val[c->next[i]];
         /* L(k, i) = X L(i, i)^-T, rounded to the stored float */
         for (r = 0; r < 3; r++)
             for (s = 0; s < 3; s++) {
@@ -397,10 +400,10 @@ static int factor_row(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
             }
         for (r = 0; r < 9; r++)
             X[r] = 0.0;
-        /* the rows below i of column i: X(r) -= L(k, i) L(r, i)^T */
         for (p = c->colp[i]; p < c->next[i]; p++) {
             const float *Lr = c->val[p];
-            double *W = c->work[c->row[p]];
+            const int32_t rw = c->row[p];
+            double *W = rw < hi ? c->work[rw] : buf + 9 * c->topi[rw];
             int a;
             for (a = 0; a < 3; a++)
                 for (s = 0; s < 3; s++)
@@ -408,14 +411,13 @@ static int factor_row(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
                                     Lk[3 * a + 1] * (double)Lr[3 * s + 1] +
                                     Lk[3 * a + 2] * (double)Lr[3 * s + 2];
         }
-        for (r = 0; r < 3; r++) /* D -= L(k, i) L(k, i)^T (lower) */
+        for (r = 0; r < 3; r++)
             for (s = 0; s <= r; s++)
                 D[3 * r + s] -= Lk[3 * r] * Lk[3 * s] +
                                 Lk[3 * r + 1] * Lk[3 * s + 1] +
                                 Lk[3 * r + 2] * Lk[3 * s + 2];
         c->row[c->next[i]++] = k;
     }
-    return diag_invert(D, d0);
 }
 
 #if defined(_OPENMP)
@@ -424,6 +426,69 @@ static int factor_row(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
 #else
 #define PARTS_PARALLEL
 #endif
+
+/* Row k of the factor: its pattern (the stack from hi down, tmp the
+ * scratch of its paths), K's row k, then L(k, i) for the pattern's
+ * columns i in order and L(k, k).  Returns 0, or -1 if the pivot is not
+ * positive. */
+static int factor_row(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
+                      const void *ctx, int32_t k, int32_t hi, int32_t *tmp)
+{
+    double *D = c->dinv[k], d0[3];
+    int32_t top = row_pattern(c, m, k, hi, tmp);
+    row_assemble(c, m, k, fn, ctx, D);
+    d0[0] = D[0], d0[1] = D[4], d0[2] = D[8];
+    row_columns(c, k, c->stack + top, hi - top, 0, hi, 0, NULL, D);
+    return diag_invert(D, d0);
+}
+
+/* Row k of a separator above the parts (k = top[j]): its pattern's
+ * columns in the parts come first in any topological order (a part's
+ * column is never an ancestor of a separator's), and those of different
+ * parts touch different rows but for the separators' rows.  So the parts'
+ * columns run at once, each part's updates of separator rows and of D
+ * into its own buffer (c->buf[part], zero on entry and left zero), added
+ * in part order; then the separators' columns.  L(k, i) for a part's
+ * column is the one-part factor's bit for bit (the same operations in the
+ * same order); the separators' columns and L(k, k) round differently
+ * (the sums' order), the same on any number of threads. */
+static int factor_top_row(lce_chol *c, const lce_mesh *m,
+                          lce_chol_rows_fn fn, const void *ctx, int32_t k)
+{
+    const int np = c->n_parts;
+    double *D = c->dinv[k], d0[3], Dp[LCE_CHOL_MAX_PARTS][9];
+    const int32_t top = row_pattern(c, m, k, c->n, c->tmp);
+    const int32_t *pat = c->stack + top, len = c->n - top;
+    int32_t q;
+    int r, s;
+    row_assemble(c, m, k, fn, ctx, D);
+    d0[0] = D[0], d0[1] = D[4], d0[2] = D[8];
+    PARTS_PARALLEL
+    for (r = 0; r < np; r++) {
+        int e;
+        for (e = 0; e < 9; e++)
+            Dp[r][e] = 0.0;
+        row_columns(c, k, pat, len, c->part_lo[r], c->part_hi[r], 0,
+                    c->buf[r], Dp[r]);
+    }
+    for (q = 0; q < len; q++) { /* the buffers into X, zeroed again */
+        const int32_t i = pat[q];
+        if (c->topi[i] < 0)
+            continue;
+        for (r = 0; r < np; r++) {
+            double *b = c->buf[r] + 9 * c->topi[i];
+            for (s = 0; s < 9; s++) {
+                c->work[i][s] += b[s];
+                b[s] = 0.0;
+            }
+        }
+    }
+    for (r = 0; r < np; r++)
+        for (s = 0; s < 9; s++)
+            D[s] += Dp[r][s];
+    row_columns(c, k, pat, len, 0, c->n, 1, NULL, D);
+    return diag_invert(D, d0);
+}
 
 int lce_chol_factor(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
                     const void *ctx)
@@ -452,7 +517,11 @@ int lce_chol_factor(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
      * each part's rows touch only its own entries of work, flag, next and
      * the factor, and its stack and path scratch are its own position
      * range: the same operations in the same order as one after another.
-     * Then the separators' rows, in order. */
+     * Then the separators' rows, in order, their part columns at once
+     * too (factor_top_row; its buffers start zero). */
+    for (r = 0; r < np; r++)
+        for (k = 0; k < 9 * c->n_top; k++)
+            c->buf[r][k] = 0.0;
     PARTS_PARALLEL
     for (r = 0; r < np; r++) {
         int32_t q;
@@ -464,7 +533,7 @@ int lce_chol_factor(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
         if (bad[r])
             return -1;
     for (j = 0; j < c->n_top; j++)
-        if (factor_row(c, m, fn, ctx, c->top[j], n, c->tmp) != 0)
+        if (factor_top_row(c, m, fn, ctx, c->top[j]) != 0)
             return -1;
     return 0;
 }
@@ -568,7 +637,7 @@ void lce_chol_solve(lce_chol *c, double *v)
          * parts at once.  The same arithmetic on any number of threads. */
         PARTS_PARALLEL
         for (r = 0; r < np; r++) {
-            double *zb = c->ztop[r];
+            double *zb = c->buf[r];
             int32_t k;
             for (k = 0; k < 3 * c->n_top; k++)
                 zb[k] = 0.0;
@@ -578,9 +647,9 @@ void lce_chol_solve(lce_chol *c, double *v)
         for (j = 0; j < c->n_top; j++) {
             double *zr = z + 3 * c->top[j];
             for (r = 0; r < np; r++) {
-                zr[0] += c->ztop[r][3 * j];
-                zr[1] += c->ztop[r][3 * j + 1];
-                zr[2] += c->ztop[r][3 * j + 2];
+                zr[0] += c->buf[r][3 * j];
+                zr[1] += c->buf[r][3 * j + 1];
+                zr[2] += c->buf[r][3 * j + 2];
             }
         }
         for (j = 0; j < c->n_top; j++)

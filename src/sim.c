@@ -1044,15 +1044,22 @@ void lce_world_tet_fields(const lce_world *w, int32_t t, lce_tet_fields *f)
     lce_q_tensor(w->p.S, f->n_lab, f->Q_lab);
 }
 
-void lce_world_observe(const lce_world *w, lce_obs *o)
+/* The tet sums of lce_world_observe over tets [t0, t1). */
+typedef struct obs_sums {
+    double e_elastic, e_nematic; /* J */
+    double s2, vtot;             /* sum V sin^2 phi, sum V (m^3) */
+    double min_detF;
+} obs_sums;
+
+static void observe_range(const lce_world *w, int32_t t0, int32_t t1,
+                          obs_sums *o)
 {
     lce_mat m;
-    int32_t t, i;
-    double vtot = 0.0, s2 = 0.0, ke = 0.0, vmax = 0.0;
+    int32_t t;
     world_mat(w, &m);
-    memset(o, 0, sizeof *o);
+    o->e_elastic = o->e_nematic = o->s2 = o->vtot = 0.0;
     o->min_detF = DBL_MAX;
-    for (t = 0; t < w->n_tets; t++) {
+    for (t = t0; t < t1; t++) {
         double xa[4][3], dm[9], F[9], E[9], Spk[9], n[3], R[9], nl[3], c, J;
         double V = (double)w->vol0[t];
         int k;
@@ -1077,9 +1084,38 @@ void lce_world_observe(const lce_world *w, lce_obs *o)
                 nl[2] = n[2];
             }
             c = nl[0] * w->n0[0] + nl[1] * w->n0[1] + nl[2] * w->n0[2];
-            s2 += V * (1.0 - c * c);
+            o->s2 += V * (1.0 - c * c);
         }
-        vtot += V;
+        o->vtot += V;
+    }
+}
+
+/* The tet sums in w->hot_parts contiguous ranges, summed in range order
+ * like frank_energy (the same bits with or without OpenMP; one range is
+ * the plain sum). */
+void lce_world_observe(const lce_world *w, lce_obs *o)
+{
+    const int np = w->hot_parts > 1 ? (int)w->hot_parts : 1;
+    obs_sums part[LCE_MAX_THREADS];
+    int32_t i;
+    int r;
+    double vtot, s2, ke = 0.0, vmax = 0.0;
+#if defined(_OPENMP)
+    _Pragma("omp parallel for num_threads(np) if (np > 1) schedule(static, 1)")
+#endif
+    for (r = 0; r < np; r++)
+        observe_range(w, (int32_t)((int64_t)w->n_tets * r / np),
+                      (int32_t)((int64_t)w->n_tets * (r + 1) / np), &part[r]);
+    memset(o, 0, sizeof *o);
+    o->e_elastic = part[0].e_elastic, o->e_nematic = part[0].e_nematic;
+    s2 = part[0].s2, vtot = part[0].vtot, o->min_detF = part[0].min_detF;
+    for (r = 1; r < np; r++) {
+        o->e_elastic += part[r].e_elastic;
+        o->e_nematic += part[r].e_nematic;
+        s2 += part[r].s2;
+        vtot += part[r].vtot;
+        if (part[r].min_detF < o->min_detF)
+            o->min_detF = part[r].min_detF;
     }
     for (i = 0; i < w->n_nodes; i++) {
         double v2 = (double)w->vx[i] * w->vx[i] + (double)w->vy[i] * w->vy[i] +

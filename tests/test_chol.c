@@ -26,6 +26,8 @@ static double kd[DM][DM]; /* K, dense, in the factor's order */
 static double ld[DM][DM]; /* its dense Cholesky factor */
 static unsigned char fill[FN][FN];
 static double vb[DM], vx[DM], vr[DM], vs[DM];
+static float val1[DN * DN / 2][9]; /* the one-part factor's blocks */
+static double dinv1[DN][9];        /* and its inverted diagonals */
 
 static const double LAM = 50.0, MU = 1.0;
 
@@ -150,23 +152,6 @@ static long dense_fill(const lce_chol *c)
  * to float rounding; a solve leaves a residual at the float factor's
  * level, and one step of iterative refinement in double contracts it by
  * that level again (to 1e-8: the solve is K^-1 to ~1e-5). */
-/* FNV-1a of the factor's bytes (its blocks and inverted diagonals). */
-static unsigned factor_hash(const lce_chol *c)
-{
-    const unsigned char *b = (const unsigned char *)c->val;
-    unsigned h = 2166136261u;
-    size_t k;
-    int32_t j;
-    for (k = 0; k < (size_t)c->n_blocks * sizeof c->val[0]; k++)
-        h = (h ^ b[k]) * 16777619u;
-    for (j = 0; j < c->n; j++) {
-        b = (const unsigned char *)c->dinv[j];
-        for (k = 0; k < sizeof c->dinv[0]; k++)
-            h = (h ^ b[k]) * 16777619u;
-    }
-    return h;
-}
-
 static void test_factor_matches_dense(void)
 {
     lce_chol *c = &lce_cli_lbfgs()->chol;
@@ -174,7 +159,7 @@ static void test_factor_matches_dense(void)
     int32_t n, n3, i, j, k;
     long p;
     double err = 0.0, scale = 0.0, rb, rx;
-    unsigned seed = 7u, h1;
+    unsigned seed = 7u;
     int it;
     lce_cli_lbfgs()->factored = 0; /* the preconditioner's key goes stale */
     ENSURE(box(c, LCE_MAX_NODES >= DN ? 6 : 3, LCE_MAX_NODES >= DN ? 4 : 2, 2, 0.25) == 0);
@@ -275,18 +260,44 @@ static void test_factor_matches_dense(void)
     }
     /* The parallel solve's parts (2 and 4): disjoint, increasing, each
      * column's rows inside its part or in the top; the factorisation by
-     * parts bitwise the one-part factor (the same operations per row);
-     * the solve the same as the one-part solve to round-off (only the
-     * order of the top rows' updates differs), and the same bits on a
-     * second call. */
-    h1 = factor_hash(c);
+     * parts: the parts' columns bitwise the one-part factor's (the same
+     * operations per row), the separators' columns and diagonals to the
+     * float factor's rounding (the separator rows sum the parts' updates
+     * in part order: chol.c factor_top_row); the solve the same as the
+     * one-part solve to round-off (only the order of the top rows'
+     * updates differs), and the same bits on a second call. */
+    ENSURE(c->n_blocks <= DN * DN / 2);
+    memcpy(val1, c->val, (size_t)c->n_blocks * sizeof c->val[0]);
+    memcpy(dinv1, c->dinv, (size_t)n * sizeof c->dinv[0]);
     for (it = 2; it <= 4; it += 2) {
         int r, np = lce_chol_partition(c, it);
         int32_t covered = c->n_top;
-        double dmax = 0.0, vmax = 0.0;
+        double dmax = 0.0, vmax = 0.0, emax = 0.0;
         ENSURE(np == it);
         ENSURE(lce_chol_factor(c, &cm, rows, &cm) == 0);
-        ENSURE(factor_hash(c) == h1);
+        for (j = 0; j < n; j++) {
+            const int sep = c->topi[j] >= 0;
+            for (p = c->colp[j]; p < c->colp[j + 1]; p++) {
+                int a;
+                for (a = 0; a < 9; a++) {
+                    const double e = fabs((double)c->val[p][a] - (double)val1[p][a]) /
+                                     (fabs((double)val1[p][a]) + 1e-3 * fabs((double)dinv1[j][0]));
+                    if (!sep)
+                        ENSURE(c->val[p][a] == val1[p][a]);
+                    emax = fmax(emax, e);
+                }
+            }
+            for (k = 0; k < 9; k++) {
+                if (!sep)
+                    ENSURE(c->dinv[j][k] == dinv1[j][k]);
+                else
+                    emax = fmax(emax, fabs(c->dinv[j][k] - dinv1[j][k]) /
+                                          (fabs(dinv1[j][k]) + 1e-3 * fabs(dinv1[j][0])));
+            }
+        }
+        /* a float's last bit is 6e-8 relative; measured 4.2e-13 (the
+         * diagonals; no stored float differs on this box) */
+        ENSURE(emax < 1e-6);
         for (r = 0; r < np; r++) {
             ENSURE(c->part_lo[r] < c->part_hi[r]);
             ENSURE(r == 0 || c->part_lo[r] >= c->part_hi[r - 1]);

@@ -84,8 +84,9 @@ typedef struct lce_chol {
     int32_t n_top;
     int32_t top[LCE_MAX_NODES];
     int32_t topi[LCE_MAX_NODES];
-    double ztop[LCE_CHOL_MAX_PARTS][3 * LCE_MAX_NODES]; /* per part: its
-                                   updates of the top rows (solve) */
+    /* Per part: its updates of the top rows, 3 per top index in the
+     * solve, a 3x3 block per top index in the factorisation. */
+    double buf[LCE_CHOL_MAX_PARTS][9 * LCE_MAX_NODES];
 
     /* Scratch (no meaning between calls). */
     long next[LCE_MAX_NODES];     /* the next free slot of each column */
@@ -111,10 +112,12 @@ int lce_chol_analyse(lce_chol *c, const lce_mesh *m, lce_diag *d);
 int lce_chol_factor(lce_chol *c, const lce_mesh *m, lce_chol_rows_fn fn,
                     const void *ctx);
 
-/* The solve's parts for up to `parts` threads: the largest power of two
- * <= parts (at most LCE_CHOL_MAX_PARTS) subtrees of the dissection, which
- * the forward and back substitutions run at once (in parallel in a build
- * with OpenMP, one after another otherwise: the same result).  One part
+/* The parts for up to `parts` threads: the largest power of two <= parts
+ * (at most LCE_CHOL_MAX_PARTS) subtrees of the dissection, which the
+ * factorisation and the forward and back substitutions run at once (in
+ * parallel in a build with OpenMP, one after another otherwise: the same
+ * result; a factorisation with parts differs from the one-part factor
+ * only in the separator columns' rounding, chol.c factor_top_row).  One part
  * (the default after lce_chol_analyse) is the plain sequential solve.
  * Returns the number of parts (fewer if the mesh is small). */
 int lce_chol_partition(lce_chol *c, int parts);
