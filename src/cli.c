@@ -12,6 +12,7 @@
 #include "lce/drive.h"
 #include "lce/analysis.h"
 #include "lce/perturb.h"
+#include "lce/mode.h"
 #include "lce/stripes.h"
 
 #include <errno.h>
@@ -60,6 +61,8 @@ static const char help_main[] =
     "        time the step loop on a mesh\n"
     "  lce stripes SCENE [key=value ...] [strain=S] [nmax=N]\n"
     "        the energy ladder: seeded states of 0..N stripes, relaxed\n"
+    "  lce mode SCENE [key=value ...] [strain=S] [n=N]\n"
+    "        a balanced state's stability: its lowest eigenpairs\n"
     "  lce report DIR          the paper's numbers beside ours, from the\n"
     "        runs of make paper in DIR: DIR/report.md, DIR/rate.svg,\n"
     "        DIR/figN_RUN.png\n"
@@ -694,37 +697,156 @@ static const char help_stripes[] =
     "exit codes: 0 ok, 1 a rung failed (unstable), 2 usage or bad input,\n"
     "3 cannot read the scene or mesh\n";
 
-/* One of stripes' own keys: NAME=value into *x, within [lo, hi] (open at
- * lo when lo_open); 1 if a matched its name, -1 on a bad value or a
- * repeat (message printed), 0 if not its name. */
-static int stripes_key(const char *a, const char *name, double lo,
-                       double hi, int lo_open, int integer, double *x,
-                       int *seen, FILE *err, int *rc)
+/* A quasi-static subcommand's own key: NAME=value into *x, within [lo,
+ * hi] (open at lo when lo_open). */
+typedef struct own_key {
+    const char *name;
+    double lo, hi;
+    int lo_open, integer;
+    double *x;
+    int seen;
+} own_key;
+
+/* a as one of keys[0..n): 1 if it matched a name, -1 on a bad value or a
+ * repeat (message printed, *rc the exit code), 0 if it matched none. */
+static int own_key_read(const char *cmd, const char *a, own_key *keys, int n,
+                        FILE *err, int *rc)
 {
-    const size_t n = strlen(name);
-    char *end;
-    double t;
-    if (strncmp(a, name, n) != 0 || a[n] != '=')
-        return 0;
-    if ((*seen)++) {
-        *rc = usage_error(err, "stripes", "duplicate key", a);
-        return -1;
+    int k;
+    for (k = 0; k < n; k++) {
+        own_key *o = &keys[k];
+        const size_t l = strlen(o->name);
+        char *end;
+        double t;
+        if (strncmp(a, o->name, l) != 0 || a[l] != '=')
+            continue;
+        if (o->seen++) {
+            *rc = usage_error(err, cmd, "duplicate key", a);
+            return -1;
+        }
+        errno = 0;
+        t = strtod(a + l + 1, &end);
+        if (end == a + l + 1 || *end != '\0' || errno != 0 || !isfinite(t) ||
+            strpbrk(a + l + 1, "xX") != NULL ||
+            (o->lo_open ? !(t > o->lo) : !(t >= o->lo)) ||
+            !(t <= o->hi) || (o->integer && t != floor(t))) {
+            char what[160];
+            snprintf(what, sizeof what, "%s must be %s in %s%g, %g], got",
+                     o->name, o->integer ? "an integer" : "a decimal number",
+                     o->lo_open ? "(" : "[", o->lo, o->hi);
+            *rc = usage_error(err, cmd, what, a);
+            return -1;
+        }
+        *o->x = t;
+        return 1;
     }
-    errno = 0;
-    t = strtod(a + n + 1, &end);
-    if (end == a + n + 1 || *end != '\0' || errno != 0 || !isfinite(t) ||
-        strpbrk(a + n + 1, "xX") != NULL ||
-        (lo_open ? !(t > lo) : !(t >= lo)) ||
-        !(t <= hi) || (integer && t != floor(t))) {
-        char what[160];
-        snprintf(what, sizeof what, "%s must be %s in %s%g, %g], got", name,
-                 integer ? "an integer" : "a decimal number",
-                 lo_open ? "(" : "[", lo, hi);
-        *rc = usage_error(err, "stripes", what, a);
-        return -1;
+    return 0;
+}
+
+/* The common start of lce stripes and lce mode: SCENE and key=value
+ * arguments (the command's own keys, else scene keys; lce run's output
+ * keys refused), the solver defaulting to `solver` unless set, a
+ * quasi-static solver, load = film and a mesh required (qs_command_mesh
+ * reads it, after the command's own checks).  Returns -1 to go on, else
+ * the exit code (help printed: 0). */
+static int qs_command_start(const char *cmd, const char *help, int argc,
+                            char **argv, own_key *keys, int nkeys,
+                            int solver, lce_scene *s, FILE *out,
+                            FILE *err)
+{
+    /* lce run's outputs: these commands write no files */
+    static const char *const out_keys[] = {
+        "out", "title", "strain_end", "sample_every", "images_at", "vtk_at",
+        "png_width", "movie_frames", "vtk_every", "progress", NULL};
+    lce_diag d;
+    const char *scene = NULL;
+    int i, rc;
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (is_help(a)) {
+            fputs(help, out);
+            return LCE_EXIT_OK;
+        }
+        if (a[0] == '-')
+            return usage_error(err, cmd, "unknown option", a);
+        if (strchr(a, '=') == NULL) {
+            if (scene != NULL)
+                return usage_error(err, cmd, "more than one scene "
+                                   "file; second is", a);
+            scene = a;
+        }
     }
-    *x = t;
-    return 1;
+    if (scene == NULL)
+        return usage_error(err, cmd, "no scene file given", NULL);
+    lce_scene_default(s);
+    rc = lce_scene_read(s, scene, &d);
+    if (rc != LCE_OK)
+        return fail(err, cmd, rc, &d);
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        int k, r;
+        if (strchr(a, '=') == NULL)
+            continue;
+        if ((r = own_key_read(cmd, a, keys, nkeys, err, &rc)) != 0) {
+            if (r < 0)
+                return rc;
+            continue;
+        }
+        for (k = 0; out_keys[k] != NULL; k++) {
+            const size_t l = strlen(out_keys[k]);
+            if (strncmp(a, out_keys[k], l) == 0 && a[l] == '=') {
+                char what[96];
+                snprintf(what, sizeof what, "key not used by lce %s (it "
+                         "writes no files; the strain is strain=):", cmd);
+                return usage_error(err, cmd, what, a);
+            }
+        }
+        rc = lce_scene_override(s, a, &d);
+        if (rc != LCE_OK)
+            return fail(err, cmd, rc, &d);
+    }
+    if (!lce_scene_is_set(s, "solver"))
+        s->p.solver = solver;
+    rc = lce_scene_finish(s, &d);
+    if (rc != LCE_OK)
+        return fail(err, cmd, rc, &d);
+    if (s->p.solver == LCE_SOLVER_DYNAMIC)
+        return usage_error(err, cmd, "needs a quasi-static solver "
+                           "(solver = fire or lbfgs), got solver = dynamic",
+                           NULL);
+    if (s->p.load != LCE_LOAD_FILM)
+        return usage_error(err, cmd, "needs load = film (stripes "
+                           "across a film's width), not that of", s->path);
+    if (s->mesh[0] == '\0')
+        return usage_error(err, cmd, "the scene names no mesh:", s->path);
+    return -1;
+}
+
+/* The scene's mesh into cli_mesh (jittered as the scene says): -1, or
+ * the exit code (message printed). */
+static int qs_command_mesh(const char *cmd, const lce_scene *s, FILE *err)
+{
+    lce_diag d;
+    int rc = lce_mesh_read(&cli_mesh, s->mesh, &d);
+    if (rc == LCE_OK)
+        rc = lce_perturb_mesh(&cli_mesh, s->perturb_amp,
+                              (uint64_t)s->perturb_seed, &d);
+    if (rc != LCE_OK) {
+        fprintf(err, "lce %s: %s: %s\n", cmd, s->mesh, d.msg);
+        return lce_cli_exit_code(rc);
+    }
+    return -1;
+}
+
+/* The walls line of lce stripes and lce mode. */
+static void walls_line(const lce_scene *s, FILE *out)
+{
+    lce_walls wl;
+    lce_analysis_walls(&cli_mesh, &s->p, &wl);
+    if (wl.applies)
+        fprintf(out, "# walls: xi = %.3g m, in-plane h = %.3g m, h/xi = "
+                "%.3g%s\n", wl.xi, wl.h, wl.ratio,
+                wl.resolved ? "" : " (unresolved: counts set by the mesh)");
 }
 
 static lce_stripes_rung stripes_rungs[LCE_STRIPES_MAX + 1];
@@ -732,97 +854,29 @@ static lce_stripes_rung stripes_rungs[LCE_STRIPES_MAX + 1];
 static int cmd_stripes(int argc, char **argv, FILE *out, FILE *err)
 {
     static lce_scene s;
-    /* lce run's outputs: stripes writes no files */
-    static const char *const out_keys[] = {
-        "out", "title", "strain_end", "sample_every", "images_at", "vtk_at",
-        "png_width", "movie_frames", "vtk_every", "progress", NULL};
     lce_diag d;
-    const char *scene = NULL;
     double strain = 0.15, nmax_d = 8, nmin_d = 0, phi0 = 30, shear = 0.3;
-    int seen[5] = {0, 0, 0, 0, 0}, i, rc, nmax, n, lowest = -1;
-    lce_walls wl;
-    for (i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (is_help(a)) {
-            fputs(help_stripes, out);
-            return LCE_EXIT_OK;
-        }
-        if (a[0] == '-')
-            return usage_error(err, "stripes", "unknown option", a);
-        if (strchr(a, '=') == NULL) {
-            if (scene != NULL)
-                return usage_error(err, "stripes", "more than one scene "
-                                   "file; second is", a);
-            scene = a;
-        }
-    }
-    if (scene == NULL)
-        return usage_error(err, "stripes", "no scene file given", NULL);
-    lce_scene_default(&s);
-    rc = lce_scene_read(&s, scene, &d);
-    if (rc != LCE_OK)
-        return fail(err, "stripes", rc, &d);
-    for (i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        int k, r;
-        if (strchr(a, '=') == NULL)
-            continue;
-        if ((r = stripes_key(a, "strain", 0, 1, 1, 0, &strain, &seen[0],
-                             err, &rc)) != 0 ||
-            (r = stripes_key(a, "nmax", 0, LCE_STRIPES_MAX, 0, 1, &nmax_d,
-                             &seen[1], err, &rc)) != 0 ||
-            (r = stripes_key(a, "nmin", 0, LCE_STRIPES_MAX, 0, 1, &nmin_d,
-                             &seen[4], err, &rc)) != 0 ||
-            (r = stripes_key(a, "phi0", 0, 90, 1, 0, &phi0, &seen[2], err,
-                             &rc)) != 0 ||
-            (r = stripes_key(a, "shear", 0, 2, 0, 0, &shear, &seen[3], err,
-                             &rc)) != 0) {
-            if (r < 0)
-                return rc;
-            continue;
-        }
-        for (k = 0; out_keys[k] != NULL; k++) {
-            const size_t l = strlen(out_keys[k]);
-            if (strncmp(a, out_keys[k], l) == 0 && a[l] == '=')
-                return usage_error(err, "stripes", "key not used by lce "
-                                   "stripes (it writes no files; the strain "
-                                   "is strain=):", a);
-        }
-        rc = lce_scene_override(&s, a, &d);
-        if (rc != LCE_OK)
-            return fail(err, "stripes", rc, &d);
-    }
+    own_key keys[5] = {{"strain", 0, 1, 1, 0, NULL, 0},
+                       {"nmax", 0, LCE_STRIPES_MAX, 0, 1, NULL, 0},
+                       {"nmin", 0, LCE_STRIPES_MAX, 0, 1, NULL, 0},
+                       {"phi0", 0, 90, 1, 0, NULL, 0},
+                       {"shear", 0, 2, 0, 0, NULL, 0}};
+    int rc, nmax, n, lowest = -1;
+    keys[0].x = &strain, keys[1].x = &nmax_d, keys[2].x = &nmin_d;
+    keys[3].x = &phi0, keys[4].x = &shear;
+    rc = qs_command_start("stripes", help_stripes, argc, argv, keys, 5,
+                          LCE_SOLVER_FIRE, &s, out, err);
+    if (rc >= 0)
+        return rc;
     if (phi0 >= 90)
         return usage_error(err, "stripes", "phi0 must be below 90 degrees",
                            NULL);
     if (nmin_d > nmax_d)
         return usage_error(err, "stripes", "nmin must not exceed nmax",
                            NULL);
-    if (!lce_scene_is_set(&s, "solver"))
-        s.p.solver = LCE_SOLVER_FIRE;
-    rc = lce_scene_finish(&s, &d);
-    if (rc != LCE_OK)
-        return fail(err, "stripes", rc, &d);
-    if (s.p.solver == LCE_SOLVER_DYNAMIC)
-        return usage_error(err, "stripes", "needs a quasi-static solver "
-                           "(solver = fire or lbfgs), got solver = dynamic",
-                           NULL);
-    if (s.p.load != LCE_LOAD_FILM)
-        return usage_error(err, "stripes", "needs load = film (stripes "
-                           "across a film's width), not that of", s.path);
-    if (s.mesh[0] == '\0')
-        return usage_error(err, "stripes", "the scene names no mesh:",
-                           s.path);
+    if ((rc = qs_command_mesh("stripes", &s, err)) >= 0)
+        return rc;
     nmax = (int)nmax_d;
-    rc = lce_mesh_read(&cli_mesh, s.mesh, &d);
-    if (rc == LCE_OK)
-        rc = lce_perturb_mesh(&cli_mesh, s.perturb_amp,
-                              (uint64_t)s.perturb_seed, &d);
-    if (rc != LCE_OK) {
-        fprintf(err, "lce stripes: %s: %s\n", s.mesh, d.msg);
-        return lce_cli_exit_code(rc);
-    }
-    lce_analysis_walls(&cli_mesh, &s.p, &wl);
     fprintf(out, "# lce stripes: %s, mesh %s, strain %g, solver %s, "
             "element %s, vol_mode %s, frank_K %g N\n", s.path, s.mesh,
             strain, s.p.solver == LCE_SOLVER_LBFGS ? "lbfgs" : "fire",
@@ -831,10 +885,7 @@ static int cmd_stripes(int argc, char **argv, FILE *out, FILE *err)
     fprintf(out, "# seed: director turned +-%g deg in N bands across y, "
             "shear dx/dY %g; one increment from rest to the strain\n", phi0,
             shear);
-    if (wl.applies)
-        fprintf(out, "# walls: xi = %.3g m, in-plane h = %.3g m, h/xi = "
-                "%.3g%s\n", wl.xi, wl.h, wl.ratio,
-                wl.resolved ? "" : " (unresolved: counts set by the mesh)");
+    walls_line(&s, out);
     fflush(out);
     for (n = (int)nmin_d; n <= nmax; n++) {
         lce_stripes_seed sd;
@@ -878,6 +929,122 @@ static int cmd_stripes(int argc, char **argv, FILE *out, FILE *err)
         fprintf(out, "lowest: %d\n", lowest);
     else
         fprintf(out, "lowest: none\n");
+    return ferror(out) ? LCE_EXIT_IO : LCE_EXIT_OK;
+}
+
+/* --- mode --- */
+
+static const char help_mode[] =
+    "usage: lce mode SCENE [key=value ...] [strain=S] [n=N] [modes=K]\n"
+    "                [phi0=DEG] [shear=G] [iters=I] [tol=T]\n"
+    "\n"
+    "The stability of a balanced state (issue 20): on the scene's mesh\n"
+    "(load = film) balances the state of lce stripes' rung N at the\n"
+    "engineering strain S (N = 0: the unrotated film), then finds the K\n"
+    "lowest eigenvalues lambda of the Hessian of the relaxed energy (the\n"
+    "director at its minimum at each point; by central differences of the\n"
+    "forces) over the free degrees of freedom, by LOBPCG preconditioned\n"
+    "with solver = lbfgs's tangent factor, each in the complement of those\n"
+    "before it, and reads each eigenvector's pattern with the stripe\n"
+    "measure (each tet given the sense of the mode's director rotation).\n"
+    "All lambda > 0: a minimum; one below 0: a saddle, which a run leaves\n"
+    "along that mode.  Prints '# ' lines, then\n"
+    "  state n N count M rot_frac R energy_J E stress_Pa P balanced yes|no\n"
+    "  mode k lambda_N_per_m L residual R converged yes|no iterations I\n"
+    "      count M width_m W width_def_m W' dphi_per_m P out_of_plane F\n"
+    "(one line per mode, ascending; M the median stripe count of the five\n"
+    "reference-frame lines, W, W' the mean width in the reference and the\n"
+    "deformed frame, P the mode's largest director rotation per metre of\n"
+    "its largest nodal displacement, F the share of the mode in z\n"
+    "displacements), and last 'stable: yes|no' (no: the lowest lambda is\n"
+    "below 0).\n"
+    "  strain=S   applied strain, in (0, 1] (default 0.08)\n"
+    "  n=N        the rung's seeded count, integer in [0, "
+    LCE_STRIPES_STR(LCE_STRIPES_MAX)
+    "] (default 0)\n"
+    "  modes=K    eigenpairs, integer in [1, 8] (default 4)\n"
+    "  phi0=DEG, shear=G   the seed, as lce stripes (defaults 30, 0.3)\n"
+    "  iters=I    LOBPCG iterations per mode at most, integer in\n"
+    "             [1, 10000] (default 300)\n"
+    "  tol=T      residual |H v - lambda v| / |lambda| to stop at, in\n"
+    "             (0, 1] (default 1e-3)\n"
+    "Any scene key may be set (meshes/scenes/README.md); solver must be\n"
+    "lbfgs (the default here), and the keys of lce run's outputs are\n"
+    "refused.\n"
+    "exit codes: 0 ok (stable or not), 1 the state failed (unstable), 2\n"
+    "usage or bad input, 3 cannot read the scene or mesh\n";
+
+static lce_mode_result mode_result;
+
+static int cmd_mode(int argc, char **argv, FILE *out, FILE *err)
+{
+    static lce_scene s;
+    lce_diag d;
+    lce_mode_opts o;
+    lce_mode_result *r = &mode_result;
+    double strain = 0.08, n_d = 0, modes = 4, phi0 = 30, shear = 0.3;
+    double iters = 300, tol = 1e-3;
+    own_key keys[7] = {{"strain", 0, 1, 1, 0, NULL, 0},
+                       {"n", 0, LCE_STRIPES_MAX, 0, 1, NULL, 0},
+                       {"modes", 1, LCE_MODE_MAX, 0, 1, NULL, 0},
+                       {"phi0", 0, 90, 1, 0, NULL, 0},
+                       {"shear", 0, 2, 0, 0, NULL, 0},
+                       {"iters", 1, 10000, 0, 1, NULL, 0},
+                       {"tol", 0, 1, 1, 0, NULL, 0}};
+    int rc, k;
+    keys[0].x = &strain, keys[1].x = &n_d, keys[2].x = &modes;
+    keys[3].x = &phi0, keys[4].x = &shear, keys[5].x = &iters;
+    keys[6].x = &tol;
+    rc = qs_command_start("mode", help_mode, argc, argv, keys, 7,
+                          LCE_SOLVER_LBFGS, &s, out, err);
+    if (rc >= 0)
+        return rc;
+    if (s.p.solver != LCE_SOLVER_LBFGS)
+        return usage_error(err, "mode", "needs solver = lbfgs (its tangent "
+                           "factor preconditions the eigensolver)", NULL);
+    if (phi0 >= 90)
+        return usage_error(err, "mode", "phi0 must be below 90 degrees",
+                           NULL);
+    if ((rc = qs_command_mesh("mode", &s, err)) >= 0)
+        return rc;
+    fprintf(out, "# lce mode: %s, mesh %s, strain %g, rung %d, element %s, "
+            "vol_mode %s, frank_K %g N, angle %g deg\n", s.path, s.mesh,
+            strain, (int)n_d, lce_params_element_name(&s.p),
+            s.p.vol_mode == LCE_VOL_J ? "j" : "svk", s.p.frank_K,
+            s.p.angle_deg);
+    walls_line(&s, out);
+    fflush(out);
+    rc = lce_world_init(&cli_world, &cli_mesh, &s.p, &d);
+    if (rc != LCE_OK) {
+        fprintf(err, "lce mode: %s: %s\n", s.mesh, d.msg);
+        return lce_cli_exit_code(rc);
+    }
+    cli_world.lbfgs = &cli_lbfgs;
+    o.seed.n = (int)n_d;
+    o.seed.phi0 = phi0 * LCE_PI / 180.0;
+    o.seed.shear = shear;
+    o.seed.strain = strain;
+    o.n_modes = (int)modes;
+    o.max_iter = (int32_t)iters;
+    o.tol = tol;
+    rc = lce_mode_find(&cli_world, &o, r, &d);
+    if (rc != LCE_OK) {
+        fprintf(err, "lce mode: %s: %s\n", s.mesh, d.msg);
+        return lce_cli_exit_code(rc);
+    }
+    fprintf(out, "state n %d count %d rot_frac %.4g energy_J %.6e stress_Pa "
+            "%.6g balanced %s\n", (int)n_d, r->count, r->rot_frac, r->energy,
+            r->stress, r->balanced ? "yes" : "no");
+    for (k = 0; k < r->n_modes; k++) {
+        const lce_mode_one *e = &r->mode[k];
+        fprintf(out, "mode %d lambda_N_per_m %.6e residual %.3g converged %s "
+                "iterations %ld count %d width_m %.4g width_def_m %.4g "
+                "dphi_per_m %.4g out_of_plane %.3g\n", k, e->lambda,
+                e->residual, e->converged ? "yes" : "no", (long)e->iters,
+                e->count, e->width_ref, e->width_def, e->dphi_max,
+                e->out_of_plane);
+    }
+    fprintf(out, "stable: %s\n", r->mode[0].lambda > 0.0 ? "yes" : "no");
     return ferror(out) ? LCE_EXIT_IO : LCE_EXIT_OK;
 }
 
@@ -937,6 +1104,8 @@ static const char *help_for(const char *cmd)
         return help_report;
     if (strcmp(cmd, "stripes") == 0)
         return help_stripes;
+    if (strcmp(cmd, "mode") == 0)
+        return help_mode;
     return NULL;
 }
 
@@ -988,6 +1157,8 @@ static int cli_dispatch(int argc, char **argv, FILE *out, FILE *err)
         return cmd_report(argc - 2, argv + 2, out, err);
     if (strcmp(cmd, "stripes") == 0)
         return cmd_stripes(argc - 2, argv + 2, out, err);
+    if (strcmp(cmd, "mode") == 0)
+        return cmd_mode(argc - 2, argv + 2, out, err);
     return usage_error(err, "", "unknown subcommand", cmd);
 }
 

@@ -669,6 +669,23 @@ static void precond_apply(const lce_world *w, lce_lbfgs_work *b, double *v)
     }
 }
 
+int lce_qs_lbfgs_refactor(lce_world *w, lce_diag *d)
+{
+    lce_lbfgs_work *b = w->lbfgs;
+    lce_diag why;
+    const int rc = precond_build(w, b, &why, NULL);
+    if (rc != 0)
+        return lce_diag_set(d, rc, "solver = lbfgs: %s", why.msg);
+    if (b->factored > 0 && !(b->factored == 2 && b->state == state_sum(w)))
+        precond_factor(w, b, 1);
+    return 0;
+}
+
+void lce_qs_lbfgs_precond(lce_world *w, double *v)
+{
+    precond_apply(w, w->lbfgs, v);
+}
+
 /* d <- -H g0 by the two-loop recursion over the np newest pairs (newest
  * at slot head - 1, cyclic), H0 = gamma P^-1 (N&W Algorithm 7.4), without
  * a solve: the first loop's q = g0 - sum a_i y_i is only dotted with the

@@ -145,7 +145,7 @@ static double quad(const double M[9], const double n[3])
  * are now).  Returns the energy released (>= 0 up to round-off), J, and the
  * chord the director moved (~ the angle, rad) in *dn. */
 static double relax_one(lce_world *w, const lce_mat *m, int32_t t,
-                        const double E[9], double *dn)
+                        const double E[9], double *dn, int exact)
 {
     double M[9], n_old[3], n_new[3], c, gain, scale = 0.0;
     int i;
@@ -164,7 +164,7 @@ static double relax_one(lce_world *w, const lce_mat *m, int32_t t,
     /* a move that gains nothing beyond round-off is not made: near a
      * degenerate top eigenvalue the solver's answer is only defined to
      * ~eps/gap, and moving on noise would make the sweeps cycle */
-    if (!(gain > LCE_RELAX_GAIN_EPS * scale)) {
+    if (!exact && !(gain > LCE_RELAX_GAIN_EPS * scale)) {
         *dn = 0.0;
         return 0.0;
     }
@@ -299,7 +299,7 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
         if (nem) {
             double n[3], dn;
             if (relax && !after) {
-                o->relax += relax_one(w, &m, t, E, &dn);
+                o->relax += relax_one(w, &m, t, E, &dn, 0);
                 if (dn > o->max_dn)
                     o->max_dn = dn;
             }
@@ -307,7 +307,7 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
             o->e_pot += V * lce_tet_nematic(&m, E, n, Spk);
             if (relax && after) {
                 /* paper order: the stress used Q as it was; relax now */
-                o->relax += relax_one(w, &m, t, E, &dn);
+                o->relax += relax_one(w, &m, t, E, &dn, 0);
                 if (dn > o->max_dn)
                     o->max_dn = dn;
             }
@@ -328,8 +328,10 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
     lce_drive_apply_traction(w);
 }
 
-/* Relax-only Gauss-Seidel sweep (strain recomputed). */
-static void relax_sweep(lce_world *w, double *max_dn, double *gain)
+/* Relax-only Gauss-Seidel sweep (strain recomputed); exact: every tet
+ * takes its solve's answer (no round-off gate, lce_world_relax_exact). */
+static void relax_sweep(lce_world *w, double *max_dn, double *gain,
+                        int exact)
 {
     lce_mat m;
     int32_t t;
@@ -342,7 +344,7 @@ static void relax_sweep(lce_world *w, double *max_dn, double *gain)
         tet_dminv(w, t, dm);
         lce_tet_deformation(xa, dm, F);
         lce_tet_green(F, E);
-        *gain += relax_one(w, &m, t, E, &dn);
+        *gain += relax_one(w, &m, t, E, &dn, exact);
         if (dn > *max_dn)
             *max_dn = dn;
     }
@@ -813,7 +815,7 @@ int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
             /* a large jump: sweep to convergence, then recompute forces */
             double dn = o.max_dn, gain;
             while (dn > w->p.relax_tol && w->last_sweeps < w->p.relax_sweeps) {
-                relax_sweep(w, &dn, &gain);
+                relax_sweep(w, &dn, &gain, 0);
                 o.relax += gain;
                 w->last_sweeps++;
             }
@@ -876,7 +878,8 @@ int lce_world_step(lce_world *w, int64_t nsteps, lce_diag *d)
     return LCE_OK;
 }
 
-int lce_world_relax(lce_world *w, int max_sweeps, double tol, lce_diag *d)
+static int world_relax(lce_world *w, int max_sweeps, double tol, int exact,
+                       lce_diag *d)
 {
     int s;
     double dn = 2.0 * tol + 1.0, gain;
@@ -884,7 +887,7 @@ int lce_world_relax(lce_world *w, int max_sweeps, double tol, lce_diag *d)
     if (!w->p.nematic)
         return LCE_OK;
     for (s = 0; s < max_sweeps && dn > tol; s++) {
-        relax_sweep(w, &dn, &gain);
+        relax_sweep(w, &dn, &gain, exact);
         w->w_relax += gain;
     }
     w->last_sweeps = s;
@@ -896,6 +899,17 @@ int lce_world_relax(lce_world *w, int max_sweeps, double tol, lce_diag *d)
                             "%g rad > tol %g",
                             max_sweeps, dn, tol);
     return LCE_OK;
+}
+
+int lce_world_relax(lce_world *w, int max_sweeps, double tol, lce_diag *d)
+{
+    return world_relax(w, max_sweeps, tol, 0, d);
+}
+
+int lce_world_relax_exact(lce_world *w, int max_sweeps, double tol,
+                          lce_diag *d)
+{
+    return world_relax(w, max_sweeps, tol, 1, d);
 }
 
 double lce_world_forces(lce_world *w)

@@ -1303,7 +1303,7 @@ static void man_pages_match_help(void)
 {
     static char man[32768];
     static const char *const sub[] = {"run", "info", "homog", "bench",
-                                      "report", "stripes"};
+                                      "report", "stripes", "mode"};
     char missing[64], args[64], entry[48];
     const char *p;
     int k, listed = 0;
@@ -1323,9 +1323,9 @@ static void man_pages_match_help(void)
         ENSURE(strstr(man, entry) != NULL);
         listed++;
     }
-    ENSURE(listed == 6);
+    ENSURE(listed == 7);
     ENSURE(lce_test_man_covers(out_text, man, missing, sizeof missing) > 0);
-    for (k = 0; k < 6; k++) {
+    for (k = 0; k < 7; k++) {
         int c;
         snprintf(args, sizeof args, "%s --help", sub[k]);
         ENSURE(cli(args) == 0);

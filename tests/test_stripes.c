@@ -11,6 +11,8 @@
 #include "lce/analysis.h"
 #include "lce/scene.h"
 #include "lce/stripes.h"
+#include "lce/mode.h"
+#include "lce/sim.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -306,6 +308,14 @@ static void walls_run_tiny(void)
  * limit of the default code model; tests/test_paper.c). */
 static lce_world *st_world;
 
+/* st_world allocated (once): 1, or 0 if it cannot be. */
+static int st_world_get(void)
+{
+    if (st_world == NULL)
+        st_world = (lce_world *)calloc(1, sizeof *st_world);
+    return st_world != NULL;
+}
+
 /* A 1.5 x 0.5 x 0.05 mm film of 6 x 24 x 1 cells (cells 20.8 um across
  * the width) with the director turned +-30 degrees from y by band:
  * band(X, Y) gives 0 (unturned), +1 or -1 for a tet's reference
@@ -525,11 +535,7 @@ static void ladder_strong_coupling_lbfgs(void)
     int n;
     if (sizeof(lce_real) != 8)
         return;
-    if (st_world == NULL)
-        st_world = (lce_world *)calloc(1, sizeof *st_world);
-    ENSURE(st_world != NULL);
-    if (st_world == NULL)
-        return;
+    ENSURE(st_world_get());
     st_world->lbfgs = lce_cli_lbfgs();
     lce_scene_default(&s);
     ENSURE(lce_scene_read(&s, "meshes/scenes/film90.scene", &d) == LCE_OK);
@@ -656,6 +662,16 @@ static void ladder_errors_tiny(void)
         {"stripes S S", "more than one scene file"},
         {"stripes S nmin=5 nmax=4", "lce stripes: nmin must not exceed "
                                     "nmax"},
+        {"mode", "lce mode: no scene file given"},
+        {"mode S modes=9", "lce mode: modes must be an integer in [1, 8], "
+                           "got 'modes=9'"},
+        {"mode S n=33", "lce mode: n must be an integer in [0, 32]"},
+        {"mode S tol=0", "lce mode: tol must be a decimal number in (0, 1]"},
+        {"mode S iters=0", "lce mode: iters must be an integer"},
+        {"mode S solver=fire", "lce mode: needs solver = lbfgs"},
+        {"mode S vtk_at=0.1", "lce mode: key not used by lce mode"},
+        {"mode S phi0=90", "lce mode: phi0 must be below 90 degrees"},
+        {"mode D", "lce mode: needs load = film"},
     };
     size_t k;
     for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
@@ -680,9 +696,12 @@ static void ladder_errors_tiny(void)
         ENSURE(strchr(lce_test_err, '\n') ==
                lce_test_err + strlen(lce_test_err) - 1);
         ENSURE(strstr(lce_test_out, "stripes 0") == NULL);
+        ENSURE(strstr(lce_test_out, "mode 0") == NULL);
     }
     ENSURE(lce_test_cli("stripes --help", "st") == 0);
     ENSURE(strstr(lce_test_out, "lowest: N") != NULL);
+    ENSURE(lce_test_cli("mode --help", "st") == 0);
+    ENSURE(strstr(lce_test_out, "stable: yes|no") != NULL);
 }
 
 /* The committed job list of the stripe study is what its generator
@@ -724,6 +743,180 @@ static void jobs_list_in_step_tiny(void)
     ENSURE(lines == 204);
 }
 
+/* --- lce mode: the relaxed energy's lowest eigenpairs --- */
+
+#define MD_N 90 /* DOFs of the box below: 5 x 3 x 2 nodes */
+static double md_h[MD_N][MD_N], md_v[MD_N][MD_N], md_e[MD_N], md_x0[MD_N];
+static double md_u[MD_N], md_hu[MD_N];
+
+/* The eigenvalues (md_e) and eigenvectors (columns of md_v) of symmetric
+ * a[0..n)[0..n) by cyclic Jacobi rotations (Golub & Van Loan 8.5), a
+ * destroyed. */
+static void md_jacobi(double a[MD_N][MD_N], int n)
+{
+    int i, j, k, sweep;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++)
+            md_v[i][j] = i == j;
+    for (sweep = 0; sweep < 50; sweep++) {
+        double off = 0.0, dia = 0.0;
+        for (i = 0; i < n; i++)
+            for (j = 0; j < n; j++) {
+                if (i == j)
+                    dia += a[i][j] * a[i][j];
+                else
+                    off += a[i][j] * a[i][j];
+            }
+        if (off <= 1e-30 * dia)
+            break;
+        for (i = 0; i < n - 1; i++)
+            for (j = i + 1; j < n; j++) {
+                double th, t, c, sn;
+                if (a[i][j] == 0.0)
+                    continue;
+                th = (a[j][j] - a[i][i]) / (2.0 * a[i][j]);
+                t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
+                c = 1.0 / sqrt(t * t + 1.0);
+                sn = t * c;
+                for (k = 0; k < n; k++) {
+                    const double ki = a[k][i], kj = a[k][j];
+                    a[k][i] = c * ki - sn * kj;
+                    a[k][j] = sn * ki + c * kj;
+                }
+                for (k = 0; k < n; k++) {
+                    const double ik = a[i][k], jk = a[j][k];
+                    a[i][k] = c * ik - sn * jk;
+                    a[j][k] = sn * ik + c * jk;
+                }
+                for (k = 0; k < n; k++) {
+                    const double ki = md_v[k][i], kj = md_v[k][j];
+                    md_v[k][i] = c * ki - sn * kj;
+                    md_v[k][j] = sn * ki + c * kj;
+                }
+            }
+    }
+    for (i = 0; i < n; i++)
+        md_e[i] = a[i][i];
+}
+
+/* The relaxed energy at x0 + a u (u on the free DOFs), the director
+ * relaxed to machine precision there, J. */
+static double md_energy(lce_world *w, const double *u, double a)
+{
+    lce_diag d;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        if (!(w->minv[i] > 0))
+            continue;
+        if (w->drive[i] == LCE_NODE_FREE)
+            w->x[i] = (lce_coord)(md_x0[3 * i] + a * u[3 * i]);
+        w->y[i] = (lce_coord)(md_x0[3 * i + 1] + a * u[3 * i + 1]);
+        w->z[i] = (lce_coord)(md_x0[3 * i + 2] + a * u[3 * i + 2]);
+    }
+    (void)lce_world_relax_exact(w, 20000, 1e-13, &d);
+    return lce_world_energy(w);
+}
+
+/* On a small clamped box at 90 degrees with the neighbour term on: the
+ * two lowest eigenpairs lce mode finds are those of the dense Hessian
+ * assembled column by column from the same difference products (its
+ * asymmetry, the products' error, below 1e-7 of its largest entry), to
+ * 1e-5 in the eigenvalue and 1e-8 in the vector's overlap; the lowest
+ * equals the second difference of the relaxed energy along its mode (an
+ * independent route: energies, not forces) to 1e-5; and the first mode is
+ * orthogonal to the second. */
+static void mode_matches_dense_tiny(void)
+{
+    static lce_mode_result r;
+    lce_params p;
+    lce_diag d;
+    lce_mode_opts o;
+    int32_t i, j, n3;
+    int free_i[MD_N], nf = 0, k;
+    double hmax = 0.0, asym = 0.0, e0, ep, em, a, lam2, dot01 = 0.0;
+    if (sizeof(lce_real) != 8)
+        return;
+    ENSURE(st_world_get());
+    ENSURE(lce_test_box(&st_mesh, 4, 2, 1, 400e-6, 200e-6, 50e-6, 0.2) == 0);
+    n3 = 3 * st_mesh.n_nodes;
+    ENSURE(n3 == MD_N);
+    lce_params_default(&p);
+    p.load = LCE_LOAD_FILM;
+    p.angle_deg = 90;
+    p.solver = LCE_SOLVER_LBFGS;
+    p.frank_K = 1e-4; /* coupling ~1 on 100 um cells */
+    p.qs_tol = 1e-7;
+    ENSURE(lce_world_init(st_world, &st_mesh, &p, &d) == LCE_OK);
+    st_world->lbfgs = lce_cli_lbfgs();
+    o.seed.n = 0, o.seed.phi0 = 0, o.seed.shear = 0, o.seed.strain = 0.05;
+    o.n_modes = 2;
+    o.max_iter = 500;
+    o.tol = 1e-5; /* the products' noise: ~3e-7 */
+    ENSURE(lce_mode_find(st_world, &o, &r, &d) == LCE_OK);
+    ENSURE(r.balanced && r.n_modes == 2);
+    ENSURE(r.mode[0].converged && r.mode[1].converged);
+    ENSURE(r.mode[0].lambda > 0.0 && r.mode[1].lambda > r.mode[0].lambda);
+    for (i = 0; i < st_world->n_nodes; i++) {
+        md_x0[3 * i] = (double)st_world->x[i];
+        md_x0[3 * i + 1] = (double)st_world->y[i];
+        md_x0[3 * i + 2] = (double)st_world->z[i];
+    }
+    /* the second difference of the relaxed energy along mode 0 */
+    for (i = 0; i < n3; i++)
+        md_u[i] = lce_mode_vector(0)[i];
+    for (i = 0; i < n3; i++)
+        dot01 += md_u[i] * lce_mode_vector(1)[i];
+    ENSURE(fabs(dot01) < 1e-6);
+    a = 1e-3 * lce_qs_node_spacing(st_world);
+    e0 = md_energy(st_world, md_u, 0.0);
+    ep = md_energy(st_world, md_u, a);
+    em = md_energy(st_world, md_u, -a);
+    ENSURE_NEAR((ep - 2.0 * e0 + em) / (a * a), r.mode[0].lambda,
+                1e-5 * r.mode[0].lambda); /* measured 2.2e-7 */
+    /* the dense Hessian on the free DOFs */
+    for (i = 0; i < st_world->n_nodes; i++)
+        for (k = 0; k < 3; k++)
+            if (st_world->minv[i] > 0 &&
+                (k > 0 || st_world->drive[i] == LCE_NODE_FREE))
+                free_i[nf++] = 3 * i + k;
+    ENSURE(nf > 10 && nf < n3);
+    for (j = 0; j < nf; j++) {
+        for (i = 0; i < n3; i++)
+            md_u[i] = 0.0;
+        md_u[free_i[j]] = 1.0;
+        lce_mode_hessian(st_world, md_u, md_hu);
+        for (i = 0; i < nf; i++)
+            md_h[i][j] = md_hu[free_i[i]];
+    }
+    for (i = 0; i < nf; i++)
+        for (j = 0; j < nf; j++) {
+            hmax = fmax(hmax, fabs(md_h[i][j]));
+            asym = fmax(asym, fabs(md_h[i][j] - md_h[j][i]));
+        }
+    ENSURE(asym < 1e-7 * hmax); /* measured 2.2e-9 */
+    for (i = 0; i < nf; i++)
+        for (j = 0; j < i; j++)
+            md_h[i][j] = md_h[j][i] = 0.5 * (md_h[i][j] + md_h[j][i]);
+    md_jacobi(md_h, nf);
+    {   /* the two smallest, and mode 0 against its dense vector */
+        int m0 = 0, m1 = -1;
+        double ov = 0.0;
+        for (i = 1; i < nf; i++)
+            if (md_e[i] < md_e[m0])
+                m0 = (int)i;
+        for (i = 0; i < nf; i++)
+            if (i != m0 && (m1 < 0 || md_e[i] < md_e[m1]))
+                m1 = (int)i;
+        lam2 = md_e[m1];
+        /* measured 7.8e-7 and 3.0e-7 */
+        ENSURE_NEAR(r.mode[0].lambda, md_e[m0], 1e-5 * fabs(md_e[m0]));
+        ENSURE_NEAR(r.mode[1].lambda, lam2, 1e-5 * fabs(lam2));
+        for (i = 0; i < nf; i++)
+            ov += md_v[i][m0] * lce_mode_vector(0)[free_i[i]];
+        ENSURE(fabs(ov) > 1.0 - 1e-8); /* measured 1 - 5e-14 */
+    }
+}
+
 const lce_test_case lce_suite_stripes[] = {
     {"stripe_lines_two_domains", stripe_lines_two_domains},
     {"stripe_lines_three_six", stripe_lines_three_six},
@@ -735,5 +928,6 @@ const lce_test_case lce_suite_stripes[] = {
     {"ladder_film_coarse", ladder_film_coarse},
     {"ladder_strong_coupling_lbfgs", ladder_strong_coupling_lbfgs},
     {"ladder_errors_tiny", ladder_errors_tiny},
+    {"mode_matches_dense_tiny", mode_matches_dense_tiny},
     {"jobs_list_in_step_tiny", jobs_list_in_step_tiny},
     {NULL, NULL}};

@@ -72,6 +72,15 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
  * to rebuild).  lce_qs_increment calls it before each increment. */
 int lce_qs_lbfgs_prepare(lce_world *w, lce_diag *d);
 
+/* solver = lbfgs's factor refactored as the tangent of the current state
+ * (unless it is that already), for a caller that needs a preconditioner
+ * at a given state (src/mode.c): 0, or LCE_ERR_CAPACITY as above. */
+int lce_qs_lbfgs_refactor(lce_world *w, lce_diag *d);
+
+/* v <- P^-1 v with solver = lbfgs's preconditioner (3 entries per node;
+ * fixed directions stay 0). */
+void lce_qs_lbfgs_precond(lce_world *w, double *v);
+
 /* Tet t's blocks (a, b = 0..3, as chol.h's lce_chol_rows_fn) of the
  * tangent stiffness of the relaxed energy at the current positions and
  * directors, the preconditioner of lbfgs_tangent (src/lbfgs.c), N/m. */

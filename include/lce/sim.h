@@ -207,6 +207,15 @@ int lce_world_step(lce_world *w, int64_t n, lce_diag *d);
  * (bounded neighbour sweeps); returns LCE_ERR_NOCONV if the bound ran out. */
 int lce_world_relax(lce_world *w, int max_sweeps, double tol, lce_diag *d);
 
+/* The same with every move made: lce_world_relax leaves a director alone
+ * when its move gains no more than round-off (LCE_RELAX_GAIN_EPS: moves
+ * below ~3e-8 rad in double), so that sweeps cannot cycle on noise near a
+ * degenerate top eigenvalue; a linearisation needs the director to
+ * machine precision (src/mode.c's differences of the forces), so this
+ * one takes each solve's answer.  Only for states with a clear gap. */
+int lce_world_relax_exact(lce_world *w, int max_sweeps, double tol,
+                          lce_diag *d);
+
 /* Measures the observables of the current state (with element = anp the
  * volumetric energy is that of w->anp_theta, i.e. of the last force
  * evaluation: every step and solver iteration ends with one). */

@@ -1,0 +1,446 @@
+/*
+ * mode.c -- the lowest eigenpairs of a balanced state's relaxed-energy
+ * Hessian by LOBPCG (include/lce/mode.h; src/README.md section 14).
+ *
+ * H v is the central difference of the gradient g = -f (free DOFs) of
+ * U(x) = min_n U(x, n):
+ *     H v ~ (g(x0 + h v) - g(x0 - h v)) / (2 h),
+ * each g with the director relaxed exactly (lce_world_relax_exact, to
+ * MODE_RELAX_TOL) at its positions, so that the director's response, the
+ * neighbour term's included, is in H; h moves the largest node of v by
+ * MODE_FD node spacings (truncation ~h^2; the noise, ~3e-7 of |H v|, is
+ * the director solve's rounding over h).
+ *
+ * LOBPCG for the smallest eigenvalue of H v = lambda v (Knyazev, SIAM J.
+ * Sci. Comput. 23, 517 (2001), Algorithm 4.1 with one vector): the
+ * Rayleigh-Ritz step on span{x, w, p}, w = P^-1 (H x - rho x) the
+ * preconditioned residual (P the tangent factor of solver = lbfgs at x0:
+ * the director's softening in, the neighbour term out), p the previous
+ * step; one H product a step (H x and H p follow as the same
+ * combinations).  Each further mode in the complement of those found
+ * (deflation: H y = lambda_y y, so H's action there is known).  Started
+ * from P^-1 of a fixed pseudo-random vector (smooth: the low modes
+ * dominate it), so a run is reproducible.
+ */
+#include "lce/mode.h"
+
+#include "lce/director.h"
+#include "lce/stripes.h"
+
+#include <math.h>
+#include <string.h>
+
+#define MODE_FD 1e-4            /* difference step: largest move, node
+                                   spacings */
+#define MODE_RELAX_TOL 1e-12    /* director relaxation per point, rad */
+#define MODE_RELAX_SWEEPS 20000 /* its bound */
+#define MODE_STALL 20          /* iterations without a better residual:
+                                   the products' noise reached, stop */
+#define MODE_REFRESH 10        /* H x recomputed every this many
+                                   iterations: the combinations carry the
+                                   products' noise along */
+#define MODE_SENSE_FRAC 0.1     /* pattern: |dphi| above this of its max */
+#define MODE_SENSE_TURN 0.5     /* the pattern's director turn, rad */
+
+/* The vectors (3 per node, node order), and each tet's director angle
+ * about z at the + point of the last difference. */
+static double m_x[3 * LCE_MAX_NODES], m_hx[3 * LCE_MAX_NODES];
+static double m_w[3 * LCE_MAX_NODES], m_hw[3 * LCE_MAX_NODES];
+static double m_p[3 * LCE_MAX_NODES], m_hp[3 * LCE_MAX_NODES];
+static double m_x0[3 * LCE_MAX_NODES], m_gm[3 * LCE_MAX_NODES];
+static double m_best[3 * LCE_MAX_NODES];
+static double m_phi[LCE_MAX_TETS];
+
+static int dof_free(const lce_world *w, int32_t i, int c)
+{
+    return w->minv[i] > 0 && (c > 0 || w->drive[i] == LCE_NODE_FREE);
+}
+
+static double vdot(const lce_world *w, const double *a, const double *b)
+{
+    double s = 0.0;
+    int32_t k;
+    for (k = 0; k < 3 * w->n_nodes; k++)
+        s += a[k] * b[k];
+    return s;
+}
+
+/* The modes found (unit, 3 per node) and their eigenvalues, N/m. */
+static double m_y[LCE_MODE_MAX][3 * LCE_MAX_NODES];
+static double m_ly[LCE_MODE_MAX];
+static int m_ny;
+
+/* v <- v minus its components along the found modes; hv likewise (H y =
+ * lambda_y y). */
+static void deflate(const lce_world *w, double *v, double *hv)
+{
+    int j;
+    int32_t k;
+    for (j = 0; j < m_ny; j++) {
+        const double c = vdot(w, m_y[j], v);
+        for (k = 0; k < 3 * w->n_nodes; k++) {
+            v[k] -= c * m_y[j][k];
+            if (hv != NULL)
+                hv[k] -= c * m_ly[j] * m_y[j][k];
+        }
+    }
+}
+
+static void vzero_fixed(const lce_world *w, double *v)
+{
+    int32_t i;
+    int c;
+    for (i = 0; i < w->n_nodes; i++)
+        for (c = 0; c < 3; c++)
+            if (!dof_free(w, i, c))
+                v[3 * i + c] = 0.0;
+}
+
+/* Tet t's body-frame director angle about z from n0, rad. */
+static double tet_angle(const lce_world *w, int32_t t)
+{
+    const double nx = (double)w->nx[t], ny = (double)w->ny[t];
+    return atan2(w->n0[0] * ny - w->n0[1] * nx, w->n0[0] * nx + w->n0[1] * ny);
+}
+
+/* g <- -f on the free DOFs at x0 + a v, the director relaxed there; with
+ * phi set, each tet's director angle into m_phi. */
+static void gradient_at(lce_world *w, const double *v, double a, double *g,
+                        int phi)
+{
+    lce_diag d;
+    int32_t i;
+    for (i = 0; i < w->n_nodes; i++) {
+        const double *x0 = m_x0 + 3 * i, *u = v + 3 * i;
+        if (!(w->minv[i] > 0))
+            continue;
+        if (w->drive[i] == LCE_NODE_FREE)
+            w->x[i] = (lce_coord)(x0[0] + a * u[0]);
+        w->y[i] = (lce_coord)(x0[1] + a * u[1]);
+        w->z[i] = (lce_coord)(x0[2] + a * u[2]);
+    }
+    /* the reference sweeps to the tolerance, then the forces at that
+     * director (lce_world_relax ends with the pass; velocities are 0) */
+    if (w->p.nematic)
+        (void)lce_world_relax_exact(w, MODE_RELAX_SWEEPS, MODE_RELAX_TOL, &d);
+    else
+        (void)lce_world_forces(w);
+    for (i = 0; i < w->n_nodes; i++) {
+        g[3 * i] = dof_free(w, i, 0) ? -(double)w->fx[i] : 0.0;
+        g[3 * i + 1] = dof_free(w, i, 1) ? -(double)w->fy[i] : 0.0;
+        g[3 * i + 2] = dof_free(w, i, 2) ? -(double)w->fz[i] : 0.0;
+    }
+    if (phi)
+        for (i = 0; i < w->n_tets; i++)
+            m_phi[i] = tet_angle(w, i);
+}
+
+/* The step for v: MODE_FD node spacings over its largest entry, m. */
+static double fd_step(const lce_world *w, const double *v)
+{
+    double vmax = 0.0;
+    int32_t k;
+    for (k = 0; k < 3 * w->n_nodes; k++)
+        if (fabs(v[k]) > vmax)
+            vmax = fabs(v[k]);
+    return vmax > 0.0 ? MODE_FD * lce_qs_node_spacing(w) / vmax : 0.0;
+}
+
+/* hv <- H v (central difference); with phi, m_phi <- the director angles'
+ * difference quotient d phi / d a (rad per unit of v). */
+static void hessian_apply(lce_world *w, const double *v, double *hv, int phi)
+{
+    const double h = fd_step(w, v);
+    int32_t k;
+    if (!(h > 0.0)) {
+        for (k = 0; k < 3 * w->n_nodes; k++)
+            hv[k] = 0.0;
+        return;
+    }
+    gradient_at(w, v, h, hv, phi);
+    gradient_at(w, v, -h, m_gm, 0);
+    if (phi) {
+        int32_t t;
+        for (t = 0; t < w->n_tets; t++)
+            m_phi[t] = (m_phi[t] - tet_angle(w, t)) / (2.0 * h);
+    }
+    for (k = 0; k < 3 * w->n_nodes; k++)
+        hv[k] = (hv[k] - m_gm[k]) / (2.0 * h);
+}
+
+/* The smallest eigenpair of A c = theta B c (m = 2 or 3, symmetric, B
+ * positive definite): B = L L^T, C = L^-1 A L^-T, y the eigenvector of
+ * C's smallest eigenvalue (the top one of -C, director.h), c = L^-T y.
+ * Returns -1 if B is not numerically positive definite. */
+static int ritz_smallest(double A[3][3], double B[3][3], int m,
+                         double c[3], double *theta)
+{
+    double L[3][3] = {{0}}, Li[3][3] = {{0}}, C[9], T[3][3], y[3];
+    const double prev[3] = {1.0, 0.0, 0.0};
+    int i, j, k;
+    for (j = 0; j < m; j++) { /* Cholesky */
+        double s = B[j][j];
+        for (k = 0; k < j; k++)
+            s -= L[j][k] * L[j][k];
+        if (!(s > 1e-8 * B[j][j]))
+            return -1;
+        L[j][j] = sqrt(s);
+        for (i = j + 1; i < m; i++) {
+            double t = B[i][j];
+            for (k = 0; k < j; k++)
+                t -= L[i][k] * L[j][k];
+            L[i][j] = t / L[j][j];
+        }
+    }
+    for (i = 0; i < m; i++) { /* Li = L^-1 (lower) */
+        Li[i][i] = 1.0 / L[i][i];
+        for (j = 0; j < i; j++) {
+            double s = 0.0;
+            for (k = j; k < i; k++)
+                s -= L[i][k] * Li[k][j];
+            Li[i][j] = s / L[i][i];
+        }
+    }
+    for (i = 0; i < m; i++) /* T = Li A */
+        for (j = 0; j < m; j++) {
+            T[i][j] = 0.0;
+            for (k = 0; k < m; k++)
+                T[i][j] += Li[i][k] * A[k][j];
+        }
+    for (i = 0; i < 9; i++)
+        C[i] = 0.0;
+    for (i = 0; i < m; i++) /* -C = -T Li^T */
+        for (j = 0; j < m; j++) {
+            double s = 0.0;
+            for (k = 0; k < m; k++)
+                s += T[i][k] * Li[j][k];
+            C[3 * i + j] = -s;
+        }
+    if (m == 2) /* a third eigenvalue far above the others */
+        C[8] = -(fabs(C[0]) + fabs(C[4]) + fabs(C[1]) + 1.0) * 1e3;
+    (void)lce_director_solve(C, prev, y);
+    *theta = 0.0;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            *theta -= y[i] * C[3 * i + j] * y[j];
+    for (i = m - 1; i >= 0; i--) { /* c = L^-T y */
+        double s = y[i];
+        for (k = i + 1; k < m; k++)
+            s -= L[k][i] * c[k];
+        c[i] = s / L[i][i];
+    }
+    for (i = m; i < 3; i++)
+        c[i] = 0.0;
+    return 0;
+}
+
+/* v <- v / |v| and hv likewise; returns |v|. */
+static double normalise(const lce_world *w, double *v, double *hv)
+{
+    const double nv = sqrt(vdot(w, v, v));
+    int32_t k;
+    if (nv > 0.0)
+        for (k = 0; k < 3 * w->n_nodes; k++) {
+            v[k] /= nv;
+            if (hv != NULL)
+                hv[k] /= nv;
+        }
+    return nv;
+}
+
+/* The mode's pattern into r: each tet's director turned by
+ * MODE_SENSE_TURN with the sign of its rotation in the mode, where that
+ * is above MODE_SENSE_FRAC of the largest (else unturned), measured at
+ * x0; then the director relaxed at x0 again. */
+static int pattern_measure(lce_world *w, lce_mode_one *r, lce_diag *d)
+{
+    const double a = atan2(w->n0[1], w->n0[0]);
+    double pmax = 0.0, vmax = 0.0;
+    int32_t t, k;
+    int rc;
+    hessian_apply(w, m_x, m_hw, 1);
+    for (t = 0; t < w->n_tets; t++)
+        if (fabs(m_phi[t]) > pmax)
+            pmax = fabs(m_phi[t]);
+    for (k = 0; k < 3 * w->n_nodes; k++)
+        if (fabs(m_x[k]) > vmax)
+            vmax = fabs(m_x[k]);
+    r->dphi_max = vmax > 0.0 ? pmax / vmax : 0.0;
+    for (k = 0; k < w->n_nodes; k++) { /* back to x0 */
+        if (!(w->minv[k] > 0))
+            continue;
+        w->x[k] = (lce_coord)m_x0[3 * k];
+        w->y[k] = (lce_coord)m_x0[3 * k + 1];
+        w->z[k] = (lce_coord)m_x0[3 * k + 2];
+    }
+    for (t = 0; t < w->n_tets; t++) {
+        const double th = fabs(m_phi[t]) > MODE_SENSE_FRAC * pmax
+                              ? (m_phi[t] > 0 ? MODE_SENSE_TURN
+                                              : -MODE_SENSE_TURN)
+                              : 0.0;
+        w->nx[t] = (lce_real)cos(a + th);
+        w->ny[t] = (lce_real)sin(a + th);
+        w->nz[t] = (lce_real)0.0;
+    }
+    rc = lce_analysis_measure(w, &r->ana, d);
+    r->count = (int)r->ana.lines_med;
+    r->width_ref = r->ana.width_ref;
+    r->width_def = r->ana.width_def;
+    for (t = 0; t < w->n_tets; t++) { /* the relaxed director again */
+        w->nx[t] = (lce_real)w->n0[0];
+        w->ny[t] = (lce_real)w->n0[1];
+        w->nz[t] = (lce_real)w->n0[2];
+    }
+    {
+        lce_diag dd;
+        (void)lce_world_relax_exact(w, MODE_RELAX_SWEEPS, MODE_RELAX_TOL, &dd);
+    }
+    return rc;
+}
+
+void lce_mode_hessian(lce_world *w, const double *v, double *hv)
+{
+    hessian_apply(w, v, hv, 0);
+}
+
+const double *lce_mode_vector(int k) { return k >= 0 && k < m_ny ? m_y[k] : NULL; }
+
+/* One eigenpair by LOBPCG in the complement of the modes found (m_y), from
+ * a pseudo-random start (stream s); into m_x, m_hx.  Returns the Ritz
+ * value; *res the residual of a fresh H x, *iters the iterations. */
+static double lobpcg(lce_world *w, const lce_mode_opts *o, uint64_t *s,
+                     double *res, int32_t *iters)
+{
+    const int32_t n3 = 3 * w->n_nodes;
+    double rho, best = HUGE_VAL, best_rho = HUGE_VAL;
+    int32_t k, it;
+    int have_p = 0, since = 0;
+    for (k = 0; k < n3; k++) { /* xorshift64*: uniform in [-1, 1) */
+        *s ^= *s >> 12, *s ^= *s << 25, *s ^= *s >> 27;
+        m_x[k] = (double)((*s * UINT64_C(2685821657736338717)) >> 11) /
+                     9007199254740992.0 * 2.0 - 1.0;
+    }
+    vzero_fixed(w, m_x);
+    lce_qs_lbfgs_precond(w, m_x);
+    vzero_fixed(w, m_x);
+    deflate(w, m_x, NULL);
+    (void)normalise(w, m_x, NULL);
+    hessian_apply(w, m_x, m_hx, 0);
+    rho = vdot(w, m_x, m_hx);
+    for (it = 0; it < o->max_iter; it++) {
+        double A[3][3], B[3][3], c[3], theta, xw, rn;
+        double *bv[3], *hb[3];
+        int m, i, j;
+        if (it > 0 && it % MODE_REFRESH == 0) { /* H x afresh, p dropped */
+            hessian_apply(w, m_x, m_hx, 0);
+            rho = vdot(w, m_x, m_hx);
+            have_p = 0;
+        }
+        for (k = 0; k < n3; k++)
+            m_w[k] = m_hx[k] - rho * m_x[k];
+        rn = sqrt(vdot(w, m_w, m_w)) / fabs(rho);
+        /* the best iterate so far: the least residual, or a Ritz value
+         * below the best one's by more than its error bound |r| (Weyl:
+         * a lower eigenvalue found); no better one in MODE_STALL
+         * iterations: the products' noise is reached */
+        if (rn < best || rho < best_rho - best * fabs(best_rho)) {
+            best = rn, best_rho = rho, since = 0;
+            for (k = 0; k < n3; k++)
+                m_best[k] = m_x[k];
+        } else if (++since > MODE_STALL)
+            break;
+        if (rn <= o->tol)
+            break;
+        lce_qs_lbfgs_precond(w, m_w);
+        vzero_fixed(w, m_w);
+        deflate(w, m_w, NULL);
+        xw = vdot(w, m_x, m_w); /* w orthogonal to x: a better Gram */
+        for (k = 0; k < n3; k++)
+            m_w[k] -= xw * m_x[k];
+        (void)normalise(w, m_w, NULL);
+        hessian_apply(w, m_w, m_hw, 0);
+        bv[0] = m_x, bv[1] = m_w, bv[2] = m_p;
+        hb[0] = m_hx, hb[1] = m_hw, hb[2] = m_hp;
+        m = have_p ? 3 : 2;
+        for (i = 0; i < m; i++) /* Rayleigh-Ritz on span{x, w, p} */
+            for (j = 0; j <= i; j++) {
+                A[i][j] = A[j][i] = 0.5 * (vdot(w, bv[i], hb[j]) +
+                                           vdot(w, bv[j], hb[i]));
+                B[i][j] = B[j][i] = vdot(w, bv[i], bv[j]);
+            }
+        if (ritz_smallest(A, B, m, c, &theta) != 0) {
+            if (m == 3 && ritz_smallest(A, B, 2, c, &theta) == 0)
+                m = 2; /* p nearly in span{x, w}: dropped */
+            else
+                break;
+        }
+        for (k = 0; k < n3; k++) { /* p <- c1 w + c2 p; x <- c0 x + p */
+            const double pk = c[1] * m_w[k] + (m == 3 ? c[2] * m_p[k] : 0.0);
+            const double hpk =
+                c[1] * m_hw[k] + (m == 3 ? c[2] * m_hp[k] : 0.0);
+            m_p[k] = pk, m_hp[k] = hpk;
+            m_x[k] = c[0] * m_x[k] + pk;
+            m_hx[k] = c[0] * m_hx[k] + hpk;
+        }
+        have_p = normalise(w, m_p, m_hp) > 0.0;
+        deflate(w, m_x, m_hx);
+        (void)normalise(w, m_x, m_hx);
+        rho = vdot(w, m_x, m_hx);
+    }
+    /* the best iterate, its residual with H x afresh (the combinations
+     * carry the differences' noise) */
+    for (k = 0; k < n3; k++)
+        m_x[k] = m_best[k];
+    hessian_apply(w, m_x, m_hx, 0);
+    rho = vdot(w, m_x, m_hx);
+    for (k = 0; k < n3; k++)
+        m_w[k] = m_hx[k] - rho * m_x[k];
+    *res = sqrt(vdot(w, m_w, m_w)) / fabs(rho);
+    *iters = it;
+    return rho;
+}
+
+int lce_mode_find(lce_world *w, const lce_mode_opts *o, lce_mode_result *r,
+                  lce_diag *d)
+{
+    lce_stripes_rung rung;
+    uint64_t s = UINT64_C(0x9e3779b97f4a7c15);
+    int32_t k;
+    int j, rc;
+    memset(r, 0, sizeof *r);
+    rc = lce_stripes_rung_relax(w, &o->seed, &rung, d);
+    if (rc != LCE_OK)
+        return rc;
+    r->balanced = rung.balanced;
+    r->energy = rung.energy;
+    r->stress = rung.stress;
+    r->count = rung.count;
+    r->rot_frac = rung.ana.rot_frac;
+    for (k = 0; k < w->n_nodes; k++) { /* at rest: no viscous force */
+        w->vx[k] = w->vy[k] = w->vz[k] = (lce_real)0;
+        m_x0[3 * k] = (double)w->x[k];
+        m_x0[3 * k + 1] = (double)w->y[k];
+        m_x0[3 * k + 2] = (double)w->z[k];
+    }
+    rc = lce_qs_lbfgs_refactor(w, d);
+    if (rc != LCE_OK)
+        return rc;
+    m_ny = 0;
+    r->n_modes = o->n_modes < LCE_MODE_MAX ? o->n_modes : LCE_MODE_MAX;
+    for (j = 0; j < r->n_modes; j++) {
+        lce_mode_one *e = &r->mode[j];
+        double z2 = 0.0;
+        e->lambda = lobpcg(w, o, &s, &e->residual, &e->iters);
+        e->converged = e->residual <= o->tol;
+        for (k = 0; k < w->n_nodes; k++)
+            z2 += m_x[3 * k + 2] * m_x[3 * k + 2];
+        e->out_of_plane = z2; /* m_x is unit */
+        for (k = 0; k < 3 * w->n_nodes; k++)
+            m_y[m_ny][k] = m_x[k];
+        m_ly[m_ny++] = e->lambda;
+        rc = pattern_measure(w, e, d);
+        if (rc != LCE_OK)
+            return rc;
+    }
+    return LCE_OK;
+}
