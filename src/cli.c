@@ -951,13 +951,17 @@ static const char help_mode[] =
     "along that mode.  Prints '# ' lines, then\n"
     "  state n N count M rot_frac R energy_J E stress_Pa P balanced yes|no\n"
     "  mode k lambda_N_per_m L residual R converged yes|no iterations I\n"
-    "      count M width_m W width_def_m W' dphi_per_m P out_of_plane F\n"
+    "      count M width_m W width_def_m W' dphi_per_m P active A rot_y Y\n"
+    "      rot_x X out_of_plane F\n"
     "(one line per mode, ascending; M the median stripe count of the five\n"
     "reference-frame lines, W, W' the mean width in the reference and the\n"
     "deformed frame, P the mode's largest director rotation per metre of\n"
-    "its largest nodal displacement, F the share of the mode in z\n"
-    "displacements), and last 'stable: yes|no' (no: the lowest lambda is\n"
-    "below 0).\n"
+    "its largest nodal displacement, A the volume share where the mode\n"
+    "turns the director by more than a tenth of that, Y and X that\n"
+    "volume's mean |Y - Yc| / (W/2) and |X - Xc| / (L/2) (1/2: spread\n"
+    "evenly; near 1: at the edges, at the clamps), F the share of the\n"
+    "mode in z displacements), and last 'stable: yes|no' (no: the lowest\n"
+    "lambda is below 0).\n"
     "  strain=S   applied strain, in (0, 1] (default 0.08)\n"
     "  n=N        the rung's seeded count, integer in [0, "
     LCE_STRIPES_STR(LCE_STRIPES_MAX)
@@ -1039,9 +1043,11 @@ static int cmd_mode(int argc, char **argv, FILE *out, FILE *err)
         const lce_mode_one *e = &r->mode[k];
         fprintf(out, "mode %d lambda_N_per_m %.6e residual %.3g converged %s "
                 "iterations %ld count %d width_m %.4g width_def_m %.4g "
-                "dphi_per_m %.4g out_of_plane %.3g\n", k, e->lambda,
+                "dphi_per_m %.4g active %.3g rot_y %.3g rot_x %.3g "
+                "out_of_plane %.3g\n", k, e->lambda,
                 e->residual, e->converged ? "yes" : "no", (long)e->iters,
                 e->count, e->width_ref, e->width_def, e->dphi_max,
+                e->ana.rot_frac, e->ana.rot_y, e->ana.rot_x,
                 e->out_of_plane);
     }
     fprintf(out, "stable: %s\n", r->mode[0].lambda > 0.0 ? "yes" : "no");

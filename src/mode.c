@@ -36,6 +36,7 @@
 #define MODE_RELAX_SWEEPS 20000 /* its bound */
 #define MODE_STALL 20          /* iterations without a better residual:
                                    the products' noise reached, stop */
+#define MODE_RHO_NOISE 1e-6    /* a Ritz value's fall that is progress */
 #define MODE_REFRESH 10        /* H x recomputed every this many
                                    iterations: the combinations carry the
                                    products' noise along */
@@ -339,11 +340,11 @@ static double lobpcg(lce_world *w, const lce_mode_opts *o, uint64_t *s,
         for (k = 0; k < n3; k++)
             m_w[k] = m_hx[k] - rho * m_x[k];
         rn = sqrt(vdot(w, m_w, m_w)) / fabs(rho);
-        /* the best iterate so far: the least residual, or a Ritz value
-         * below the best one's by more than its error bound |r| (Weyl:
-         * a lower eigenvalue found); no better one in MODE_STALL
-         * iterations: the products' noise is reached */
-        if (rn < best || rho < best_rho - best * fabs(best_rho)) {
+        /* the best iterate so far: a lower residual, or a Ritz value
+         * lower by more than the products' noise (LOBPCG's values fall
+         * monotonically while it converges, slowly in a cluster); none in
+         * MODE_STALL iterations: the noise is reached */
+        if (rn < best || rho < best_rho - MODE_RHO_NOISE * fabs(best_rho)) {
             best = rn, best_rho = rho, since = 0;
             for (k = 0; k < n3; k++)
                 m_best[k] = m_x[k];
