@@ -32,12 +32,17 @@
 #    x frank_K 1e-3, 1e-4, 1e-5 N x element plain, anpf -> conv_*/ladder.txt;
 #    the width against the film size on film_s r = 2 (size_*), two 2-stripe
 #    rungs rerun to qs_max_iter 100,000 (long_*)
+#  * the paper's frank_K = 1e-7 N (issue 20 item 6) on the extruded family
+#    carried to 3.4 um (film_thin2ff, made by the job with gmsh): the
+#    count a pull selects (sel_*: lce run, solver=lbfgs, 0.5% steps to
+#    15%) and one-rung ladders N = 1 .. 4 and the selected count (rung_*)
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
 # (film_paper); an ensemble run 1 s (film_coarse) to ~1-2 min (film_thin2,
 # film_paper); an angle run ~1-2 min; about 6 h in all; the L-BFGS
 # convergence ladders 2 s (film_s2) to ~12 min (film_thin2f), the film-size
-# ones 1-25 s, the long rungs 3 and 13 min: about 1.5 h more (processor time).
+# ones 1-25 s, the long rungs 3 and 13 min: about 1.5 h more (processor time);
+# at 1e-7 N on film_thin2ff (907k tets) tens of minutes a job.
 set -eu
 SCENE=meshes/scenes/film90.scene
 COMMON="vol_mode=j strain=0.15 nmax=8"
@@ -138,4 +143,32 @@ done
 for mesh in film_thin2 film_thin2f; do
     d='${OUT:-out/stripes}'/long_${mesh}_K1e-4_plain_n2
     echo "d=$d; [ -s \$d/ladder.txt ] || { mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=meshes/$mesh.lcem vol_mode=j strain=0.15 solver=lbfgs nmin=2 nmax=2 qs_max_iter=100000 frank_K=1e-4 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }"
+done
+# The paper's frank_K = 1e-7 N (issue 20 item 6) on the extruded 2-layer
+# family carried one size further: film_thin2c / film_thin2 / film_thin2f
+# (27, 13.5, 6.75 um in-plane; committed) and film_thin2ff (3.4 um:
+# 228,540 nodes, 907,068 tets, within the default capacities; made by the
+# job from meshes/film_x2.geo with gmsh, 39 MB, not committed).  Per mesh
+# the count a pull selects (sel_*: lce run as the ensembles, no jitter)
+# and the ladder split into one rung a job (rung_*_nN: N = 1 .. 4, and
+# the count the pull selected on that mesh, measured with commit 586a8df:
+# tools/BENCH.md "The paper's K").
+K7="solver=lbfgs vol_mode=j strain_end=0.15 qs_strain_step=0.005 images_at=none vtk_at=none"
+for pair in film_thin2c: film_thin2: film_thin2f: film_thin2ff:; do
+    mesh=${pair%%:*}
+    nsel=${pair#*:}
+    case $mesh in
+    film_thin2ff)
+        m='${OUT:-out/stripes}'/mesh/$mesh.lcem
+        mk="[ -s $m ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 -setnumber lc 3.4e-6 -format msh41 -v 2 -o $m.\$\$.msh meshes/film_x2.geo > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $m.\$\$.msh $m.\$\$ > /dev/null \&\& rm -f $m.\$\$.msh \&\& mv $m.\$\$ $m; } \&\& " ;;
+    *)
+        m=meshes/$mesh.lcem
+        mk= ;;
+    esac
+    d='${OUT:-out/stripes}'/sel_${mesh}_K1e-7_plain
+    echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $K7 element=plain frank_K=1e-7 --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+    for n in 1 2 3 4 $nsel; do
+        d='${OUT:-out/stripes}'/rung_${mesh}_K1e-7_plain_n$n
+        echo "d=$d; [ -s \$d/ladder.txt ] || { ${mk}mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m vol_mode=j strain=0.15 solver=lbfgs nmin=$n nmax=$n frank_K=1e-7 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" | sed 's/\\&/\&/g'
+    done
 done
