@@ -147,14 +147,17 @@ done
 # The paper's frank_K = 1e-7 N (issue 20 item 6) on the extruded 2-layer
 # family carried one size further: film_thin2c / film_thin2 / film_thin2f
 # (27, 13.5, 6.75 um in-plane; committed) and film_thin2ff (3.4 um:
-# 228,540 nodes, 907,068 tets, within the default capacities; made by the
-# job from meshes/film_x2.geo with gmsh, 39 MB, not committed).  Per mesh
+# 228,540 nodes, 907,068 tets; its L-BFGS factor needs 3.71e7 blocks: a
+# binary built with make CHOL_BLOCKS=41772613 or more, else refused at
+# once; made by the job from meshes/film_x2.geo with gmsh, 39 MB, not
+# committed).  Per mesh
 # the count a pull selects (sel_*: lce run as the ensembles, no jitter)
 # and the ladder split into one rung a job (rung_*_nN: N = 1 .. 4, and
 # the count the pull selected on that mesh, measured with commit 586a8df:
-# tools/BENCH.md "The paper's K").
+# tools/BENCH.md "The reruns completed, and the paper's K"), and on the
+# two cheap meshes the rest of the ladder, N = 5 .. 30 (lad_*).
 K7="solver=lbfgs vol_mode=j strain_end=0.15 qs_strain_step=0.005 images_at=none vtk_at=none"
-for pair in film_thin2c: film_thin2: film_thin2f: film_thin2ff:; do
+for pair in film_thin2c:15 film_thin2:21 film_thin2f:16 film_thin2ff:; do
     mesh=${pair%%:*}
     nsel=${pair#*:}
     case $mesh in
@@ -171,4 +174,9 @@ for pair in film_thin2c: film_thin2: film_thin2f: film_thin2ff:; do
         d='${OUT:-out/stripes}'/rung_${mesh}_K1e-7_plain_n$n
         echo "d=$d; [ -s \$d/ladder.txt ] || { ${mk}mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m vol_mode=j strain=0.15 solver=lbfgs nmin=$n nmax=$n frank_K=1e-7 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" | sed 's/\\&/\&/g'
     done
+    case $mesh in
+    film_thin2c|film_thin2)
+        d='${OUT:-out/stripes}'/lad_${mesh}_K1e-7_plain
+        echo "d=$d; [ -s \$d/ladder.txt ] || { mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m vol_mode=j strain=0.15 solver=lbfgs nmin=5 nmax=30 frank_K=1e-7 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" ;;
+    esac
 done
