@@ -720,10 +720,10 @@ static void jobs_list_in_step_tiny(void)
     /* 40 ladders, 80 ensemble runs, 8 unjittered, 20 of the jitter's
      * size, 10 angles, 36 convergence ladders (2 families x 3 sizes x 3 K
      * x 2 elements), 8 of the film's size, 2 long 2-stripe rungs, and
-     * at frank_K = 1e-7 N 4 pulls, 19 one-rung ladders (rungs 1-4 on 4
-     * extruded meshes, the selected count on 3) and 2 ladders N = 5-30
+     * at frank_K = 1e-7 N 4 pulls, 20 one-rung ladders (rungs 1-4 on 4
+     * extruded meshes, the selected count on each) and 2 ladders N = 5-30
      * (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 229);
+    ENSURE(lines == 230);
 }
 
 const lce_test_case lce_suite_stripes[] = {

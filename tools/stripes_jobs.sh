@@ -42,7 +42,7 @@
 # film_paper); an angle run ~1-2 min; about 6 h in all; the L-BFGS
 # convergence ladders 2 s (film_s2) to ~12 min (film_thin2f), the film-size
 # ones 1-25 s, the long rungs 3 and 13 min: about 1.5 h more (processor time);
-# at 1e-7 N on film_thin2ff (907k tets) tens of minutes a job.
+# at 1e-7 N on film_thin2ff (907k tets) the pull 13 min, a rung ~5-10 min.
 set -eu
 SCENE=meshes/scenes/film90.scene
 COMMON="vol_mode=j strain=0.15 nmax=8"
@@ -157,7 +157,7 @@ done
 # tools/BENCH.md "The reruns completed, and the paper's K"), and on the
 # two cheap meshes the rest of the ladder, N = 5 .. 30 (lad_*).
 K7="solver=lbfgs vol_mode=j strain_end=0.15 qs_strain_step=0.005 images_at=none vtk_at=none"
-for pair in film_thin2c:15 film_thin2:21 film_thin2f:16 film_thin2ff:; do
+for pair in film_thin2c:15 film_thin2:21 film_thin2f:16 film_thin2ff:19; do
     mesh=${pair%%:*}
     nsel=${pair#*:}
     case $mesh in
