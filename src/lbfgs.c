@@ -62,8 +62,7 @@
 #define LB_BULK_SHEAR 6.0   /* largest B / mu of the factored stiffness
                                (k0_rows) */
 
-/* 1 if DOF c of node i is free: not driven, and not a roller's x. */
-static int dof_free(const lce_world *w, int32_t i, int c)
+int lce_qs_dof_free(const lce_world *w, int32_t i, int c)
 {
     return w->minv[i] > 0 && (c > 0 || w->drive[i] == LCE_NODE_FREE);
 }
@@ -152,8 +151,7 @@ static double abs_max(const lce_world *w, const double *a, int32_t n)
     return r;
 }
 
-/* g <- minus the free nodal forces (0 on fixed DOFs); returns max |g|. */
-static double gradient_load(const lce_world *w, double *g)
+double lce_qs_gradient(const lce_world *w, double *g)
 {
     const int nt = lce_qs_threads(w);
     double r = 0.0;
@@ -166,7 +164,7 @@ static double gradient_load(const lce_world *w, double *g)
         f[1] = &w->fy[i];
         f[2] = &w->fz[i];
         for (c = 0; c < 3; c++) {
-            double v = dof_free(w, i, c) ? -(double)*f[c] : 0.0;
+            double v = lce_qs_dof_free(w, i, c) ? -(double)*f[c] : 0.0;
             g[3 * i + c] = v;
             if (fabs(v) > r)
                 r = fabs(v);
@@ -230,7 +228,7 @@ static void jacobi_build(const lce_world *w, lce_lbfgs_work *b)
         A[0] = P[0], A[4] = P[1], A[8] = P[2];
         A[1] = A[3] = P[3], A[2] = A[6] = P[4], A[5] = A[7] = P[5];
         for (r = 0; r < 3; r++) /* a fixed DOF: its row and column out */
-            if (!dof_free(w, i, r))
+            if (!lce_qs_dof_free(w, i, r))
                 for (c = 0; c < 3; c++)
                     A[3 * r + c] = A[3 * c + r] = r == c ? 1.0 : 0.0;
         /* adjugate / determinant (xx yy zz xy xz yz) */
@@ -242,8 +240,8 @@ static void jacobi_build(const lce_world *w, lce_lbfgs_work *b)
         C[5] = A[2] * A[3] - A[0] * A[5];
         det = A[0] * C[0] + A[1] * C[3] + A[2] * C[4];
         for (r = 0; r < 6; r++)
-            P[r] = det > 0.0 && dof_free(w, i, ij[r][0]) &&
-                           dof_free(w, i, ij[r][1])
+            P[r] = det > 0.0 && lce_qs_dof_free(w, i, ij[r][0]) &&
+                           lce_qs_dof_free(w, i, ij[r][1])
                        ? C[r] / det
                        : 0.0; /* a node in no tet is left out */
     }
@@ -615,7 +613,7 @@ static int precond_build(lce_world *w, lce_lbfgs_work *b, lce_diag *d,
         int c;
         b->chol.fixed[i] = 0;
         for (c = 0; c < 3; c++)
-            if (!dof_free(w, i, c))
+            if (!lce_qs_dof_free(w, i, c))
                 b->chol.fixed[i] |= (unsigned char)(1u << c);
     }
     precond_factor(w, b, w->p.lbfgs_tangent > 0);
@@ -790,33 +788,32 @@ static int32_t evaluate(lce_world *w, int relax, double *e_pot, double *dn)
     return bad;
 }
 
-/* The free DOFs moved to x0 + a d. */
-static void move_to(lce_world *w, const lce_lbfgs_work *b, double a)
+void lce_qs_move(lce_world *w, const double *x0, const double *d, double a)
 {
     const int nt = lce_qs_threads(w);
     int32_t i;
     NODES_PARALLEL_NT
     for (i = 0; i < w->n_nodes; i++) {
-        const double *x0 = b->x0 + 3 * i, *d = b->d + 3 * i;
+        const double *p = x0 + 3 * i, *q = d + 3 * i;
         if (!(w->minv[i] > 0))
             continue;
         if (w->drive[i] == LCE_NODE_FREE)
-            w->x[i] = (lce_coord)(x0[0] + a * d[0]);
-        w->y[i] = (lce_coord)(x0[1] + a * d[1]);
-        w->z[i] = (lce_coord)(x0[2] + a * d[2]);
+            w->x[i] = (lce_coord)(p[0] + a * q[0]);
+        w->y[i] = (lce_coord)(p[1] + a * q[1]);
+        w->z[i] = (lce_coord)(p[2] + a * q[2]);
     }
     (void)nt;
 }
 
-static void positions_save(const lce_world *w, lce_lbfgs_work *b)
+void lce_qs_positions(const lce_world *w, double *x)
 {
     const int nt = lce_qs_threads(w);
     int32_t i;
     NODES_PARALLEL_NT
     for (i = 0; i < w->n_nodes; i++) {
-        b->x0[3 * i] = (double)w->x[i];
-        b->x0[3 * i + 1] = (double)w->y[i];
-        b->x0[3 * i + 2] = (double)w->z[i];
+        x[3 * i] = (double)w->x[i];
+        x[3 * i + 1] = (double)w->y[i];
+        x[3 * i + 2] = (double)w->z[i];
     }
     (void)nt;
 }
@@ -854,9 +851,9 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
     int np = 0, head = 0;
 
     (void)precond_build(w, b, NULL, NULL);
-    res = gradient_load(w, b->g0);
+    res = lce_qs_gradient(w, b->g0);
     pg_load(w, b);
-    positions_save(w, b);
+    lce_qs_positions(w, b->x0);
     for (;;) {
         double slope, dmax = 0.0, a = 1.0, e = e0, sa = 0.0, rt = res;
         int trial, ok = 0;
@@ -881,7 +878,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
             a = cap / dmax;
         for (trial = 0; trial < LB_MAX_TRIALS && it < max_it && slope < 0.0;
              trial++) {
-            move_to(w, b, a);
+            lce_qs_move(w, b->x0, b->d, a);
             bad = evaluate(w, relax, &e_pot, dn);
             it++;
             if (bad >= 0) { /* inverted: as if the energy were infinite */
@@ -889,7 +886,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
                 continue;
             }
             e = e_pot + lce_world_frank_energy(w);
-            rt = gradient_load(w, b->g);
+            rt = lce_qs_gradient(w, b->g);
             sa = dot(w, b->g, b->d, n);
             if ((rt < ftol && *dn < w->p.relax_tol) ||
                 e - e0 <= LB_C1 * a * slope ||
@@ -902,7 +899,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
         }
         if (!ok) { /* back to the search's start, then FIRE for a while */
             int32_t fit = 0;
-            move_to(w, b, 0.0);
+            lce_qs_move(w, b->x0, b->d, 0.0);
             bad = evaluate(w, relax, &e_pot, dn);
             it++;
             if (bad < 0 && it < max_it) {
@@ -918,9 +915,9 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
             np = 0;
             gamma = 1.0;
             e0 = e_pot + lce_world_frank_energy(w);
-            res = gradient_load(w, b->g0);
+            res = lce_qs_gradient(w, b->g0);
             pg_load(w, b);
-            positions_save(w, b);
+            lce_qs_positions(w, b->x0);
             info->converged = 0;
             continue;
         }
@@ -957,7 +954,7 @@ int32_t lce_qs_lbfgs(lce_world *w, int32_t max_it, double e_pot, double *dn,
                     np++;
             }
         }
-        positions_save(w, b);
+        lce_qs_positions(w, b->x0);
         e0 = e;
         res = rt;
         info->steps++;

@@ -52,11 +52,6 @@ static double m_x0[3 * LCE_MAX_NODES], m_gm[3 * LCE_MAX_NODES];
 static double m_best[3 * LCE_MAX_NODES];
 static double m_phi[LCE_MAX_TETS];
 
-static int dof_free(const lce_world *w, int32_t i, int c)
-{
-    return w->minv[i] > 0 && (c > 0 || w->drive[i] == LCE_NODE_FREE);
-}
-
 static double vdot(const lce_world *w, const double *a, const double *b)
 {
     double s = 0.0;
@@ -93,7 +88,7 @@ static void vzero_fixed(const lce_world *w, double *v)
     int c;
     for (i = 0; i < w->n_nodes; i++)
         for (c = 0; c < 3; c++)
-            if (!dof_free(w, i, c))
+            if (!lce_qs_dof_free(w, i, c))
                 v[3 * i + c] = 0.0;
 }
 
@@ -111,26 +106,14 @@ static void gradient_at(lce_world *w, const double *v, double a, double *g,
 {
     lce_diag d;
     int32_t i;
-    for (i = 0; i < w->n_nodes; i++) {
-        const double *x0 = m_x0 + 3 * i, *u = v + 3 * i;
-        if (!(w->minv[i] > 0))
-            continue;
-        if (w->drive[i] == LCE_NODE_FREE)
-            w->x[i] = (lce_coord)(x0[0] + a * u[0]);
-        w->y[i] = (lce_coord)(x0[1] + a * u[1]);
-        w->z[i] = (lce_coord)(x0[2] + a * u[2]);
-    }
+    lce_qs_move(w, m_x0, v, a);
     /* the reference sweeps to the tolerance, then the forces at that
      * director (lce_world_relax ends with the pass; velocities are 0) */
     if (w->p.nematic)
         (void)lce_world_relax_exact(w, MODE_RELAX_SWEEPS, MODE_RELAX_TOL, &d);
     else
         (void)lce_world_forces(w);
-    for (i = 0; i < w->n_nodes; i++) {
-        g[3 * i] = dof_free(w, i, 0) ? -(double)w->fx[i] : 0.0;
-        g[3 * i + 1] = dof_free(w, i, 1) ? -(double)w->fy[i] : 0.0;
-        g[3 * i + 2] = dof_free(w, i, 2) ? -(double)w->fz[i] : 0.0;
-    }
+    (void)lce_qs_gradient(w, g);
     if (phi)
         for (i = 0; i < w->n_tets; i++)
             m_phi[i] = tet_angle(w, i);
@@ -267,13 +250,7 @@ static int pattern_measure(lce_world *w, lce_mode_one *r, lce_diag *d)
         if (fabs(m_x[k]) > vmax)
             vmax = fabs(m_x[k]);
     r->dphi_max = vmax > 0.0 ? pmax / vmax : 0.0;
-    for (k = 0; k < w->n_nodes; k++) { /* back to x0 */
-        if (!(w->minv[k] > 0))
-            continue;
-        w->x[k] = (lce_coord)m_x0[3 * k];
-        w->y[k] = (lce_coord)m_x0[3 * k + 1];
-        w->z[k] = (lce_coord)m_x0[3 * k + 2];
-    }
+    lce_qs_move(w, m_x0, m_x, 0.0); /* back to x0 */
     for (t = 0; t < w->n_tets; t++) {
         const double th = fabs(m_phi[t]) > MODE_SENSE_FRAC * pmax
                               ? (m_phi[t] > 0 ? MODE_SENSE_TURN
@@ -417,12 +394,9 @@ int lce_mode_find(lce_world *w, const lce_mode_opts *o, lce_mode_result *r,
     r->stress = rung.stress;
     r->count = rung.count;
     r->rot_frac = rung.ana.rot_frac;
-    for (k = 0; k < w->n_nodes; k++) { /* at rest: no viscous force */
+    for (k = 0; k < w->n_nodes; k++) /* at rest: no viscous force */
         w->vx[k] = w->vy[k] = w->vz[k] = (lce_real)0;
-        m_x0[3 * k] = (double)w->x[k];
-        m_x0[3 * k + 1] = (double)w->y[k];
-        m_x0[3 * k + 2] = (double)w->z[k];
-    }
+    lce_qs_positions(w, m_x0);
     rc = lce_qs_lbfgs_refactor(w, d);
     if (rc != LCE_OK)
         return rc;

@@ -806,15 +806,7 @@ static void md_jacobi(double a[MD_N][MD_N], int n)
 static double md_energy(lce_world *w, const double *u, double a)
 {
     lce_diag d;
-    int32_t i;
-    for (i = 0; i < w->n_nodes; i++) {
-        if (!(w->minv[i] > 0))
-            continue;
-        if (w->drive[i] == LCE_NODE_FREE)
-            w->x[i] = (lce_coord)(md_x0[3 * i] + a * u[3 * i]);
-        w->y[i] = (lce_coord)(md_x0[3 * i + 1] + a * u[3 * i + 1]);
-        w->z[i] = (lce_coord)(md_x0[3 * i + 2] + a * u[3 * i + 2]);
-    }
+    lce_qs_move(w, md_x0, u, a);
     (void)lce_world_relax_exact(w, 20000, 1e-13, &d);
     return lce_world_energy(w);
 }
@@ -858,11 +850,7 @@ static void mode_matches_dense_tiny(void)
     ENSURE(r.balanced && r.n_modes == 2);
     ENSURE(r.mode[0].converged && r.mode[1].converged);
     ENSURE(r.mode[0].lambda > 0.0 && r.mode[1].lambda > r.mode[0].lambda);
-    for (i = 0; i < st_world->n_nodes; i++) {
-        md_x0[3 * i] = (double)st_world->x[i];
-        md_x0[3 * i + 1] = (double)st_world->y[i];
-        md_x0[3 * i + 2] = (double)st_world->z[i];
-    }
+    lce_qs_positions(st_world, md_x0);
     /* the second difference of the relaxed energy along mode 0 */
     for (i = 0; i < n3; i++)
         md_u[i] = lce_mode_vector(0)[i];
@@ -878,8 +866,7 @@ static void mode_matches_dense_tiny(void)
     /* the dense Hessian on the free DOFs */
     for (i = 0; i < st_world->n_nodes; i++)
         for (k = 0; k < 3; k++)
-            if (st_world->minv[i] > 0 &&
-                (k > 0 || st_world->drive[i] == LCE_NODE_FREE))
+            if (lce_qs_dof_free(st_world, i, k))
                 free_i[nf++] = 3 * i + k;
     ENSURE(nf > 10 && nf < n3);
     for (j = 0; j < nf; j++) {

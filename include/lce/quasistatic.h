@@ -77,6 +77,17 @@ int lce_qs_lbfgs_prepare(lce_world *w, lce_diag *d);
  * at a given state (src/mode.c): 0, or LCE_ERR_CAPACITY as above. */
 int lce_qs_lbfgs_refactor(lce_world *w, lce_diag *d);
 
+/* The minimisers' vectors (3 entries per node, node order: x y z of node
+ * i at 3i..).  lce_qs_dof_free: 1 if direction c of node i is free (not
+ * driven, and not a roller's x).  lce_qs_gradient: g <- minus the free
+ * nodal forces w->fx.. (0 on fixed directions), N; returns max |g|.
+ * lce_qs_positions: x <- the node positions, m.  lce_qs_move: the free
+ * directions of the nodes moved to x0 + a d (the fixed ones left). */
+int lce_qs_dof_free(const lce_world *w, int32_t i, int c);
+double lce_qs_gradient(const lce_world *w, double *g);
+void lce_qs_positions(const lce_world *w, double *x);
+void lce_qs_move(lce_world *w, const double *x0, const double *d, double a);
+
 /* v <- P^-1 v with solver = lbfgs's preconditioner (3 entries per node;
  * fixed directions stay 0). */
 void lce_qs_lbfgs_precond(lce_world *w, double *v);
