@@ -144,6 +144,39 @@ for mesh in film_thin2 film_thin2f; do
     d='${OUT:-out/stripes}'/long_${mesh}_K1e-4_plain_n2
     echo "d=$d; [ -s \$d/ladder.txt ] || { mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=meshes/$mesh.lcem vol_mode=j strain=0.15 solver=lbfgs nmin=2 nmax=2 qs_max_iter=100000 frank_K=1e-4 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }"
 done
+# Ensembles on the two mesh sequences (issue 20 items 1 and 4): the pull
+# of the ensembles above (solver=lbfgs, 0.5% increments to 15%, element
+# plain), perturb_seed 1..10, on the extruded film_thin2c / film_thin2 /
+# film_thin2f and the structured film_s r = 2, 3, 4, at frank_K 1e-5,
+# 1e-4, 1e-3 N -> seq_MESH_KK_sS, and each once without jitter
+# (seq0_MESH_KK_s0).  The jitter is h/15 on every mesh (h
+# the in-plane element size lce prints: 26.5, 13.4, 6.71; 28.2, 18.8,
+# 14.1 um), one ratio so that the jitter's energy (about quadratic in
+# amp/h) is the same along a sequence; h/10 is refused by some seed on
+# film_thin2f (a tet halved: seed 6) and on film_s r = 2, 3, 4 (4-8 of
+# 10 seeds), h/14 by none (tried seeds 1..10, 1e-4 N).
+SEQ="solver=lbfgs vol_mode=j strain_end=0.15 qs_strain_step=0.005 images_at=none vtk_at=none element=plain"
+for K in 1e-4 1e-5 1e-3; do
+    for pair in film_thin2c:1.77e-6 film_s2:1.88e-6 film_thin2:8.9e-7 film_s3:1.25e-6 film_s4:9.4e-7 film_thin2f:4.5e-7; do
+        mesh=${pair%%:*}
+        amp=${pair#*:}
+        case $mesh in
+        film_s*)
+            r=${mesh#film_s}
+            m='${OUT:-out/stripes}'/mesh/$mesh.lcem
+            mk="[ -s $m ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 -setnumber r $r -format msh41 -v 2 -o $m.\$\$.msh meshes/film_s.geo > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $m.\$\$.msh $m.\$\$ > /dev/null \&\& rm -f $m.\$\$.msh \&\& mv $m.\$\$ $m; } \&\& " ;;
+        *)
+            m=meshes/$mesh.lcem
+            mk= ;;
+        esac
+        for seed in 1 2 3 4 5 6 7 8 9 10; do
+            d='${OUT:-out/stripes}'/seq_${mesh}_K${K}_s$seed
+            echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+        done
+        d='${OUT:-out/stripes}'/seq0_${mesh}_K${K}_s0
+        echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+    done
+done
 # The paper's frank_K = 1e-7 N (issue 20 item 6) on the extruded 2-layer
 # family carried one size further: film_thin2c / film_thin2 / film_thin2f
 # (27, 13.5, 6.75 um in-plane; committed) and film_thin2ff (3.4 um:
