@@ -11,7 +11,9 @@
 #    mean and range of the reference width, the stress and the energy U =
 #    elastic + nematic + Frank (series.csv) over the runs, and per count;
 #  * the critical angle: per initial director angle the count and the
-#    sense balance at 15% and at the last row.
+#    sense balance at 15% and at the last row;
+#  * the selected counts along the two mesh sequences (seq_* ensembles)
+#    beside the unjittered pull and the ladder's lowest count.
 # Also ${OUT}/ensembles.csv and ${OUT}/angles.csv, one line a run
 # (tools/angle_svg.sh draws the second).  The jitter of a run is read
 # from its line in the job list ${JOBS:-tools/stripes_jobs.txt}.
@@ -82,7 +84,7 @@ echo "set,mesh,frank_K_N,perturb_amp_m,seed,count_min,count_med,count_max,width_
 for g in $(ls -d "$OUT"/*_film*_K*_s[0-9]* 2>/dev/null | sed 's/_s[0-9]*$//' | sort -u); do
     name=$(basename "$g")
     set=${name%%_film*}
-    mesh=$(echo "$name" | sed 's/^[a-z]*_//; s/_K.*//')
+    mesh=$(echo "$name" | sed 's/^[a-z0-9]*_//; s/_K.*//')
     K=$(echo "$name" | sed 's/.*_K//')
     amp=$(grep "/${name}_s[0-9]*;" "$JOBS" 2>/dev/null | head -n 1 | sed -n 's/.*perturb_amp=\([^ ]*\).*/\1/p')
     [ -n "$amp" ] || amp=0
@@ -287,6 +289,44 @@ for f in "$OUT"/size_*/ladder.txt; do
     ladder_row "$(dirname "$f")" "$OUT/size.csv.tmp"
 done | sort -k4,4 | cut -f 2-
 mv "$OUT/size.csv.tmp" "$OUT/size.csv"
+echo
+echo "## Selected counts along the mesh sequences (seq_* ensembles beside the ladders)"
+echo
+echo "Per frank_K and mesh (coarse to fine in each family): the counts the ten jittered pulls selected at 15% (seq_*), the most frequent, its runs' mean reference width; the unjittered pull (seq0_*); the plain ladder's lowest stable count and its width (conv_*, the table above).  Converged selected count: the most frequent count equal on the two finest meshes of the family."
+echo
+echo "| frank_K (N) | family | mesh | h (um) | counts selected (10 seeds) | most frequent: count, mean width ref (um) | unjittered: count, width (um) | ladder lowest: count, width (um) | family's two finest agree |"
+echo "|---|---|---|---|---|---|---|---|---|"
+awk -F, '
+    FNR == 1 { next }
+    FILENAME ~ /conv.csv$/ { if ($6 == "plain") { lc[$5, $2] = $7; lw[$5, $2] = $8; hm[$2] = $3 } ; next }
+    $1 == "seq0" { c0[$3, $2] = $7; w0[$3, $2] = $9; next }
+    $1 == "seq" {
+        k = $3 SUBSEP $2; if (!(k in n)) Ks[$3] = 1
+        n[k]++; cnt[k, $7]++; ws[k, $7] += $9; seen[k] = 1
+    }
+    function modal(k,   c, b, m) { b = 0; m = -1; for (c = 0; c <= 40; c++) if (cnt[k, c] > b) { b = cnt[k, c]; m = c }; return m }
+    END {
+        split("film_thin2c film_thin2 film_thin2f film_s2 film_s3 film_s4", ms, " ")
+        split("1e-3 1e-4 1e-5", kl, " ")
+        for (q = 1; q <= 3; q++) {
+            K = kl[q]; if (!(K in Ks)) continue
+            for (f = 0; f < 2; f++) {
+                fam = f ? "structured" : "extruded"
+                a = modal(K SUBSEP ms[3 * f + 2]); b = modal(K SUBSEP ms[3 * f + 3])
+                for (j = 3 * f + 1; j <= 3 * f + 3; j++) {
+                    m = ms[j]; k = K SUBSEP m
+                    if (!(k in seen)) continue
+                    h = ""; for (c = 0; c <= 40; c++) if (cnt[k, c] > 0) h = h (h == "" ? "" : ", ") c " x" cnt[k, c]
+                    c = modal(k)
+                    printf "| %s | %s | %s | %s | %s | %d, %.0f | %s | %s | %s |\n", K, fam, m,
+                        (m in hm) ? sprintf("%.1f", 1e6 * hm[m]) : "-", h, c, 1e6 * ws[k, c] / cnt[k, c],
+                        (k in c0) ? sprintf("%s, %.0f", c0[k], 1e6 * w0[k]) : "-",
+                        ((K, m) in lc) ? (lc[K, m] == "none" ? "none" : sprintf("%s, %.0f", lc[K, m], 1e6 * lw[K, m])) : "-",
+                        (j == 3 * f + 3) ? ((a >= 0 && a == b) ? "yes (" a ")" : "no") : ""
+                }
+            }
+        }
+    }' "$OUT/conv.csv" "$OUT/ensembles.csv"
 } > "$md.tmp"
 mv "$md.tmp" "$md"
 echo "stripes_table: wrote $md"
