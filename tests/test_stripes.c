@@ -709,7 +709,7 @@ static void ladder_errors_tiny(void)
  * names its own directory and skips itself when its result exists. */
 static void jobs_list_in_step_tiny(void)
 {
-    static char want[131072], got[131072];
+    static char want[262144], got[262144];
     char cmd[600], path[512];
     const char *p;
     long n_got, n_want;
@@ -740,9 +740,10 @@ static void jobs_list_in_step_tiny(void)
      * size, 10 angles, 36 convergence ladders (2 families x 3 sizes x 3 K
      * x 2 elements), 8 of the film's size, 2 long 2-stripe rungs, and
      * at frank_K = 1e-7 N 4 pulls, 20 one-rung ladders (rungs 1-4 on 4
-     * extruded meshes, the selected count on each) and 2 ladders N = 5-30
-     * (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 230);
+     * extruded meshes, the selected count on each) and 2 ladders N = 5-30,
+     * and the ensembles on the two mesh sequences: 6 meshes x 3 K x (10
+     * seeds + 1 unjittered) (tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 428);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */

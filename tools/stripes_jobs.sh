@@ -32,6 +32,10 @@
 #    x frank_K 1e-3, 1e-4, 1e-5 N x element plain, anpf -> conv_*/ladder.txt;
 #    the width against the film size on film_s r = 2 (size_*), two 2-stripe
 #    rungs rerun to qs_max_iter 100,000 (long_*)
+#  * ensembles on the two mesh sequences (issue 20 items 1 and 4): the
+#    ensembles' pull, perturb_seed 1..10 at a jitter of h/15, and once
+#    unjittered, on film_thin2c/film_thin2/film_thin2f and film_s r = 2,
+#    3, 4 at frank_K 1e-4, 1e-5, 1e-3 N -> seq_*, seq0_*
 #  * the paper's frank_K = 1e-7 N (issue 20 item 6) on the extruded family
 #    carried to 3.4 um (film_thin2ff, made by the job with gmsh): the
 #    count a pull selects (sel_*: lce run, solver=lbfgs, 0.5% steps to
@@ -42,7 +46,10 @@
 # film_paper); an angle run ~1-2 min; about 6 h in all; the L-BFGS
 # convergence ladders 2 s (film_s2) to ~12 min (film_thin2f), the film-size
 # ones 1-25 s, the long rungs 3 and 13 min: about 1.5 h more (processor time);
-# at 1e-7 N on film_thin2ff (907k tets) the pull 13 min, a rung ~5-10 min.
+# at 1e-7 N on film_thin2ff (907k tets) the pull 13 min, a rung ~5-10 min;
+# the sequence ensembles 3-15 s a run (film_thin2c, film_s2), 20-100 s
+# (film_thin2, film_s3), 2-4 min (film_s4), ~11 min (film_thin2f at
+# 1e-4 N): about 5 h of processor time for their 198 runs.
 set -eu
 SCENE=meshes/scenes/film90.scene
 COMMON="vol_mode=j strain=0.15 nmax=8"
