@@ -292,7 +292,7 @@ mv "$OUT/size.csv.tmp" "$OUT/size.csv"
 echo
 echo "## Selected counts along the mesh sequences (seq_* ensembles beside the ladders)"
 echo
-echo "Per frank_K and mesh (coarse to fine in each family): the counts the ten jittered pulls selected at 15% (seq_*), the most frequent, its runs' mean reference width; the unjittered pull (seq0_*); the plain ladder's lowest stable count and its width (conv_*, the table above).  Converged selected count: the most frequent count equal on the two finest meshes of the family."
+echo "Per frank_K and mesh (coarse to fine in each family): the counts the ten jittered pulls selected at 15% (seq_*), the most frequent, its runs' mean reference width; the unjittered pull (seq0_*); the plain ladder's lowest stable count and its width (conv_*, the table above).  Converged selected count: the most frequent count equal on the two finest meshes of the family (0, the unrotated film at 15%, is not a selected state: the pull still on the symmetric saddle)."
 echo
 echo "| frank_K (N) | family | mesh | h (um) | counts selected (10 seeds) | most frequent: count, mean width ref (um) | unjittered: count, width (um) | ladder lowest: count, width (um) | family's two finest agree |"
 echo "|---|---|---|---|---|---|---|---|---|"
@@ -322,7 +322,7 @@ awk -F, '
                         (m in hm) ? sprintf("%.1f", 1e6 * hm[m]) : "-", h, c, 1e6 * ws[k, c] / cnt[k, c],
                         (k in c0) ? sprintf("%s, %.0f", c0[k], 1e6 * w0[k]) : "-",
                         ((K, m) in lc) ? (lc[K, m] == "none" ? "none" : sprintf("%s, %.0f", lc[K, m], 1e6 * lw[K, m])) : "-",
-                        (j == 3 * f + 3) ? ((a >= 0 && a == b) ? "yes (" a ")" : "no") : ""
+                        (j == 3 * f + 3) ? ((a >= 1 && a == b) ? "yes (" a ")" : (a == 0 && b == 0 ? "no (both unrotated: the pull on the saddle)" : "no")) : ""
                 }
             }
         }
