@@ -294,7 +294,7 @@ echo "## Selected counts along the mesh sequences (seq_* ensembles beside the la
 echo
 echo "Per frank_K and mesh (coarse to fine in each family): the counts the ten jittered pulls selected at 15% (seq_*), the most frequent, its runs' mean reference width; the unjittered pull (seq0_*); the plain ladder's lowest stable count and its width (conv_*, the table above).  Converged selected count: the most frequent count equal on the two finest meshes of the family (0, the unrotated film at 15%, is not a selected state: the pull still on the symmetric saddle)."
 echo
-echo "| frank_K (N) | family | mesh | h (um) | counts selected (10 seeds) | most frequent: count, mean width ref (um) | unjittered: count, width (um) | ladder lowest: count, width (um) | family's two finest agree |"
+echo "| frank_K (N) | family | mesh | h (um) | counts selected (jitter seeds run) | most frequent: count, mean width ref (um) | unjittered: count, width (um) | ladder lowest: count, width (um) | family's two finest agree |"
 echo "|---|---|---|---|---|---|---|---|---|"
 awk -F, '
     FNR == 1 { next }
