@@ -110,21 +110,33 @@ done
 # 1e-3, 1e-4, 1e-5 N, nmax 4, 5, 6 (the rungs past the least-energy count
 # that matter), element plain and anpf.  Each line makes its own mesh if
 # it is missing (a temporary name, then mv: concurrent jobs do not clash).
+# gmsh_mk M ARGS GEO: mk <- a job line's prefix that makes the mesh M
+# (a path under ${OUT}/mesh) when it is missing: gmsh -3 ARGS GEO, then
+# the converter, under a temporary name and then mv (concurrent jobs do
+# not clash).  Its '&&' are written '\&\&' for the sed of each echo.
+gmsh_mk() {
+    mk="[ -s $1 ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 $2 -format msh41 -v 2 -o $1.\$\$.msh $3 > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $1.\$\$.msh $1.\$\$ > /dev/null \&\& rm -f $1.\$\$.msh \&\& mv $1.\$\$ $1; } \&\& "
+}
+# mesh_vars MESH: m <- the mesh's path in a job line, mk <- the prefix
+# that makes it (film_s r: from meshes/film_s.geo into ${OUT}/mesh; the
+# committed meshes need none)
+mesh_vars() {
+    case $1 in
+    film_s*)
+        m='${OUT:-out/stripes}'/mesh/$1.lcem
+        gmsh_mk "$m" "-setnumber r ${1#film_s}" meshes/film_s.geo ;;
+    *)
+        m=meshes/$1.lcem
+        mk= ;;
+    esac
+}
 CONV="vol_mode=j strain=0.15 solver=lbfgs nmin=1"
 for el in plain anpf; do
     for K in 1e-4 1e-3 1e-5; do
         case $K in 1e-3) nmax=4 ;; 1e-4) nmax=5 ;; *) nmax=6 ;; esac
         for mesh in film_thin2c film_thin2 film_thin2f film_s2 film_s3 film_s4; do
             d='${OUT:-out/stripes}'/conv_${mesh}_K${K}_${el}
-            case $mesh in
-            film_s*)
-                r=${mesh#film_s}
-                m='${OUT:-out/stripes}'/mesh/$mesh.lcem
-                mk="[ -s $m ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 -setnumber r $r -format msh41 -v 2 -o $m.\$\$.msh meshes/film_s.geo > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $m.\$\$.msh $m.\$\$ > /dev/null \&\& rm -f $m.\$\$.msh \&\& mv $m.\$\$ $m; } \&\& " ;;
-            *)
-                m=meshes/$mesh.lcem
-                mk= ;;
-            esac
+            mesh_vars $mesh
             echo "d=$d; [ -s \$d/ladder.txt ] || { ${mk}mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m $CONV nmax=$nmax frank_K=$K element=$el > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" | sed 's/\\&/\&/g'
         done
     done
@@ -142,7 +154,7 @@ for size in 0.75:0.5 1.0:0.5 2.25:0.5 3.0:0.5 1.5:0.25 1.5:0.35 1.5:0.75 1.5:1.0
     mesh=film_s2_Lx${Lx}_Ly${Ly}
     d='${OUT:-out/stripes}'/size_${mesh}_K1e-4_plain
     m='${OUT:-out/stripes}'/mesh/$mesh.lcem
-    mk="[ -s $m ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 -setnumber r 2 -setnumber Lx ${Lx}e-3 -setnumber Ly ${Ly}e-3 -format msh41 -v 2 -o $m.\$\$.msh meshes/film_s.geo > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $m.\$\$.msh $m.\$\$ > /dev/null \&\& rm -f $m.\$\$.msh \&\& mv $m.\$\$ $m; } \&\& "
+    gmsh_mk "$m" "-setnumber r 2 -setnumber Lx ${Lx}e-3 -setnumber Ly ${Ly}e-3" meshes/film_s.geo
     echo "d=$d; [ -s \$d/ladder.txt ] || { ${mk}mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m $CONV nmax=$nmax frank_K=1e-4 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" | sed 's/\\&/\&/g'
 done
 # The 2-stripe rung of the extruded film at frank_K 1e-4 N left unbalanced
@@ -167,15 +179,7 @@ for K in 1e-4 1e-5 1e-3; do
     for pair in film_thin2c:1.77e-6 film_s2:1.88e-6 film_thin2:8.9e-7 film_s3:1.25e-6 film_s4:9.4e-7 film_thin2f:4.5e-7; do
         mesh=${pair%%:*}
         amp=${pair#*:}
-        case $mesh in
-        film_s*)
-            r=${mesh#film_s}
-            m='${OUT:-out/stripes}'/mesh/$mesh.lcem
-            mk="[ -s $m ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 -setnumber r $r -format msh41 -v 2 -o $m.\$\$.msh meshes/film_s.geo > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $m.\$\$.msh $m.\$\$ > /dev/null \&\& rm -f $m.\$\$.msh \&\& mv $m.\$\$ $m; } \&\& " ;;
-        *)
-            m=meshes/$mesh.lcem
-            mk= ;;
-        esac
+        mesh_vars $mesh
         for seed in 1 2 3 4 5 6 7 8 9 10; do
             d='${OUT:-out/stripes}'/seq_${mesh}_K${K}_s$seed
             echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
@@ -203,7 +207,7 @@ for pair in film_thin2c:15 film_thin2:21 film_thin2f:16 film_thin2ff:19; do
     case $mesh in
     film_thin2ff)
         m='${OUT:-out/stripes}'/mesh/$mesh.lcem
-        mk="[ -s $m ] || { mkdir -p \${OUT:-out/stripes}/mesh \&\& gmsh -3 -setnumber lc 3.4e-6 -format msh41 -v 2 -o $m.\$\$.msh meshes/film_x2.geo > /dev/null \&\& \${MSH2LCE:-build/msh2lce} $m.\$\$.msh $m.\$\$ > /dev/null \&\& rm -f $m.\$\$.msh \&\& mv $m.\$\$ $m; } \&\& " ;;
+        gmsh_mk "$m" "-setnumber lc 3.4e-6" meshes/film_x2.geo ;;
     *)
         m=meshes/$mesh.lcem
         mk= ;;
