@@ -50,7 +50,8 @@ static const field params[] = {
     FD(stress_rate), FI(roller), FD(dt), FD(cfl_fraction), FI(allow_unstable),
     FD(energy_guard), FI(threads), FI(dt_cutbacks), FI(solver),
     FD(qs_strain_step), FD(qs_tol), FI(qs_max_iter), FI(element),
-    FI(svk_pass_inverted), FD(lbfgs_tangent)};
+    FI(svk_pass_inverted), FD(lbfgs_tangent), FI(qs_branch),
+    FI(qs_branch_iters), FD(qs_branch_from)};
 #define N_PARAMS ((int)(sizeof params / sizeof params[0]))
 
 int lce_checkpoint_param_count(void) { return N_PARAMS; }

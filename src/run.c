@@ -20,6 +20,7 @@
 #include "lce/quasistatic.h"
 #include "lce/drive.h"
 #include "lce/perturb.h"
+#include "lce/branch.h"
 
 #include <float.h>
 #include <math.h>
@@ -329,6 +330,16 @@ static int write_summary(const char *dir, const lce_scene *s,
             fprintf(f, "lbfgs_tangent_factorisations: %ld\n",
                     (long)w->qs_tangents);
         }
+        if (s->p.qs_branch) {
+            fprintf(f, "qs_branch_checks: %ld\n", (long)w->qs_checks);
+            fprintf(f, "qs_branch_switches: %ld\n", (long)w->qs_switches);
+            fprintf(f, "qs_branch_first_switch_strain: %.6g\n",
+                    w->qs_switch_first);
+            fprintf(f, "qs_branch_last_stable_strain: %.6g\n",
+                    w->qs_stable_last);
+            fprintf(f, "qs_branch_first_unstable_strain: %.6g\n",
+                    w->qs_unstable_first);
+        }
     }
     fprintf(f, "dt_limit_s: %.6g\n", w->dt_limit);
     fprintf(f, "speed_m_per_s: %.6g\n", s->p.speed);
@@ -631,7 +642,9 @@ static int64_t strain_steps(const lce_scene *s, const lce_world *w,
 }
 
 /* solver = fire: n increments of de (the last one cut to end on
- * strain_end). */
+ * strain_end); with qs_branch = mode each balanced increment from
+ * qs_branch_from on is checked for stability (src/branch.c), and a switch
+ * off a saddle is said on the messages stream. */
 static int qs_steps(const lce_scene *s, lce_world *w, int64_t n, double de,
                     lce_diag *d)
 {
@@ -643,6 +656,25 @@ static int qs_steps(const lce_scene *s, lce_world *w, int64_t n, double de,
                                   &info, d);
         if (rc != LCE_OK)
             return rc;
+        if (s->p.qs_branch &&
+            lce_world_strain(w) >= s->p.qs_branch_from - 1e-9 * de) {
+            lce_branch_info bi;
+            rc = lce_branch_check(w, &bi, d);
+            if (rc != LCE_OK)
+                return rc;
+            fprintf(msgs(), "lce run: strain %.6g: lowest eigenvalue %.4g "
+                    "N/m (residual %.2g, %ld LOBPCG iterations): %s",
+                    lce_world_strain(w), bi.lambda, bi.residual,
+                    (long)bi.iters, !bi.unstable ? "stable\n"
+                    : bi.switched ? "a saddle; " : "a saddle, no descent "
+                    "found along its mode (kept)\n");
+            if (bi.switched)
+                fprintf(msgs(), "stepped %.3g m down its mode, U %.6g -> "
+                        "%.6g J (%+.3g permille) in %ld L-BFGS evaluations"
+                        "%s\n", bi.step, bi.u0, bi.u1,
+                        1e3 * (bi.u1 - bi.u0) / fabs(bi.u0), (long)bi.evals,
+                        bi.converged ? "" : " (not balanced)");
+        }
     }
     return LCE_OK;
 }
@@ -1127,6 +1159,7 @@ static int run_setup(const lce_scene *s, int force, double checkpoint_every,
     rc = lce_perturb_mesh(m, s->perturb_amp, (uint64_t)s->perturb_seed, d);
     if (rc == LCE_OK) /* ^ seeded symmetry breaking (perturb.h; 0: off) */
         rc = lce_world_init(w, m, &s->p, d);
+    lce_branch_reset(); /* qs_branch: no warm start from another run */
     if (rc != LCE_OK) {   /* the scene's physics on this mesh: name it */
         char why[sizeof d->msg];
         if (d == NULL)

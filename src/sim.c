@@ -141,6 +141,16 @@ static double quad(const double M[9], const double n[3])
     return s;
 }
 
+/* lce_world_relax_exact's over-relaxation: each move is this multiple of
+ * the step to the tet's own minimum (nonlinear SOR; Ortega & Rheinboldt,
+ * Iterative Solution of Nonlinear Equations, 1970, section 7.4), as the
+ * neighbour coupling makes the sweeps a Gauss-Seidel iteration on a
+ * Laplacian-like operator whose slow, smooth errors SOR damps faster.  On
+ * film_thin2c at frank_K = 1e-3 N (lce mode at 10.25%): 1.0: 85 s, 1.6: 22
+ * s, 1.8: 24 s, 1.9: 46 s, the eigenvalue the same within 2e-4. */
+#ifndef RELAX_EXACT_OMEGA /* overridable for the benchmark of the choice */
+#define RELAX_EXACT_OMEGA 1.6
+#endif
 /* Relaxes tet t's director for strain E (Gauss-Seidel: neighbours as they
  * are now).  Returns the energy released (>= 0 up to round-off), J, and the
  * chord the director moved (~ the angle, rad) in *dn. */
@@ -176,6 +186,15 @@ static double relax_one(lce_world *w, const lce_mat *m, int32_t t,
         const double s = c < 0.0 ? -1.0 : 1.0, e0 = n_new[0] - s * n_old[0],
                      e1 = n_new[1] - s * n_old[1], e2 = n_new[2] - s * n_old[2];
         *dn = sqrt(e0 * e0 + e1 * e1 + e2 * e2);
+        if (exact) { /* over-relaxed, renormalised */
+            double u[3], nu;
+            u[0] = s * n_old[0] + RELAX_EXACT_OMEGA * e0;
+            u[1] = s * n_old[1] + RELAX_EXACT_OMEGA * e1;
+            u[2] = s * n_old[2] + RELAX_EXACT_OMEGA * e2;
+            nu = sqrt(dot3(u, u));
+            for (i = 0; i < 3; i++)
+                n_new[i] = u[i] / nu;
+        }
     }
     w->nx[t] = (lce_real)n_new[0];
     w->ny[t] = (lce_real)n_new[1];
@@ -329,7 +348,8 @@ static void element_pass(lce_world *w, int flags, pass_out *o)
 }
 
 /* Relax-only Gauss-Seidel sweep (strain recomputed); exact: every tet
- * takes its solve's answer (no round-off gate, lce_world_relax_exact). */
+ * takes its solve's answer, over-relaxed (no round-off gate,
+ * lce_world_relax_exact). */
 static void relax_sweep(lce_world *w, double *max_dn, double *gain,
                         int exact)
 {
@@ -540,6 +560,13 @@ static int check_params(const lce_params *p, lce_diag *d)
     if (!(p->qs_strain_step > 0.0) || !(p->qs_tol > 0.0) || p->qs_max_iter < 1)
         return lce_diag_set(d, LCE_ERR_RANGE, "qs_strain_step and qs_tol "
                             "must be > 0, qs_max_iter >= 1");
+    if (p->qs_branch && p->solver != LCE_SOLVER_LBFGS)
+        return lce_diag_set(d, LCE_ERR_RANGE,
+                            "qs_branch = mode needs solver = lbfgs (its "
+                            "factor preconditions the eigenvalue search)");
+    if (p->qs_branch_iters < 1 || !(p->qs_branch_from >= 0.0))
+        return lce_diag_set(d, LCE_ERR_RANGE, "qs_branch_iters must be >= "
+                            "1, qs_branch_from >= 0");
     if (p->threads < 1 || p->threads > LCE_MAX_THREADS)
         return lce_diag_set(d, LCE_ERR_RANGE,
                             "threads must be in 1..%d (LCE_MAX_THREADS; "
@@ -605,6 +632,11 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     w->qs_iters = 0;
     w->qs_unconverged = 0;
     w->qs_cuts = 0;
+    w->qs_checks = 0;
+    w->qs_switches = 0;
+    w->qs_switch_first = -1.0;
+    w->qs_unstable_first = -1.0;
+    w->qs_stable_last = -1.0;
     w->qs_tangents = 0;
     w->area0 = 0.0;
     w->gauge0 = 0.0;

@@ -1411,6 +1411,10 @@ static void test_qs_refuses(void)
     ENSURE(lce_world_init(&world, &mesh, &p, &d) == LCE_ERR_RANGE);
     ENSURE(strstr(d.msg, "qs_tol") != NULL);
     p.qs_tol = 1e-4;
+    p.qs_branch = 1; /* branch switching needs L-BFGS's factor */
+    ENSURE(lce_world_init(&world, &mesh, &p, &d) == LCE_ERR_RANGE);
+    ENSURE(strstr(d.msg, "qs_branch = mode needs solver = lbfgs") != NULL);
+    p.qs_branch = 0;
     ENSURE_OK(lce_world_init(&world, &mesh, &p, &d));
     for (i = 0; i < world.n_nodes && c < 0; i++)
         if (world.drive[i] == LCE_NODE_FREE && mesh.x[i] > 50e-6 &&

@@ -82,6 +82,9 @@ static const char good_scene[] =
     "qs_tol = 3e-5\n"
     "qs_max_iter = 5000\n"
     "lbfgs_tangent = 0.5\n"
+    "qs_branch = mode\n"
+    "qs_branch_iters = 33\n"
+    "qs_branch_from = 0.07\n"
     "ramp_strain = 0.004\n"
     "roller = 1\n"
     "relax_order = paper\n"
@@ -138,6 +141,8 @@ static void parse_every_key(void)
     ENSURE(sc.p.qs_tol == 3e-5);
     ENSURE(sc.p.qs_max_iter == 5000);
     ENSURE(sc.p.lbfgs_tangent == 0.5);
+    ENSURE(sc.p.qs_branch == 1 && sc.p.qs_branch_iters == 33 &&
+           sc.p.qs_branch_from == 0.07);
     ENSURE(sc.p.ramp_strain == 0.004);
     ENSURE(sc.p.roller == 1);
     ENSURE(sc.p.relax_order == LCE_RELAX_PAPER);

@@ -12,6 +12,7 @@
 #include "lce/scene.h"
 #include "lce/stripes.h"
 #include "lce/mode.h"
+#include "lce/branch.h"
 #include "lce/sim.h"
 
 #include <stdlib.h>
@@ -525,6 +526,32 @@ static int ladder_count_direct(const lce_world *w)
  * 1-3e-3 off), and the
  * wider stripes are the lower (7.193e-7 against 7.481e-7 J).  Double only
  * (float's balance floor on this mesh is above qs_tol). */
+/* film90 on film_coarse at frank_K = 1e-3 N, vol_mode = j, solver =
+ * lbfgs, and the overrides a, b (NULL: none) into s, its mesh read into
+ * st_mesh, the shared world given the L-BFGS arrays: 1, or 0 on a
+ * failure. */
+static int coarse_strong_scene(lce_scene *s, const char *a, const char *b)
+{
+    static const char *const keys[] = {"mesh=meshes/film_coarse.lcem",
+                                       "vol_mode=j", "frank_K=1e-3",
+                                       "solver=lbfgs"};
+    lce_diag d;
+    int k, ok;
+    if (!st_world_get())
+        return 0;
+    st_world->lbfgs = lce_cli_lbfgs();
+    lce_scene_default(s);
+    ok = lce_scene_read(s, "meshes/scenes/film90.scene", &d) == LCE_OK;
+    for (k = 0; k < 4 && ok; k++)
+        ok = lce_scene_override(s, keys[k], &d) == LCE_OK;
+    if (ok && a != NULL)
+        ok = lce_scene_override(s, a, &d) == LCE_OK;
+    if (ok && b != NULL)
+        ok = lce_scene_override(s, b, &d) == LCE_OK;
+    return ok && lce_scene_finish(s, &d) == LCE_OK &&
+           lce_mesh_read(&st_mesh, s->mesh, &d) == LCE_OK;
+}
+
 static void ladder_strong_coupling_lbfgs(void)
 {
     static lce_scene s;
@@ -535,17 +562,7 @@ static void ladder_strong_coupling_lbfgs(void)
     int n;
     if (sizeof(lce_real) != 8)
         return;
-    ENSURE(st_world_get());
-    st_world->lbfgs = lce_cli_lbfgs();
-    lce_scene_default(&s);
-    ENSURE(lce_scene_read(&s, "meshes/scenes/film90.scene", &d) == LCE_OK);
-    ENSURE(lce_scene_override(&s, "mesh=meshes/film_coarse.lcem", &d) == LCE_OK);
-    ENSURE(lce_scene_override(&s, "vol_mode=j", &d) == LCE_OK);
-    ENSURE(lce_scene_override(&s, "frank_K=1e-3", &d) == LCE_OK);
-    ENSURE(lce_scene_override(&s, "solver=lbfgs", &d) == LCE_OK);
-    ENSURE(lce_scene_override(&s, "qs_max_iter=5000", &d) == LCE_OK);
-    ENSURE(lce_scene_finish(&s, &d) == LCE_OK);
-    ENSURE(lce_mesh_read(&st_mesh, s.mesh, &d) == LCE_OK);
+    ENSURE(coarse_strong_scene(&s, "qs_max_iter=5000", NULL));
     sd.phi0 = 30 * LCE_PI / 180;
     sd.shear = 0.3;
     sd.strain = 0.15;
@@ -741,9 +758,10 @@ static void jobs_list_in_step_tiny(void)
      * x 2 elements), 8 of the film's size, 2 long 2-stripe rungs, and
      * at frank_K = 1e-7 N 4 pulls, 20 one-rung ladders (rungs 1-4 on 4
      * extruded meshes, the selected count on each) and 2 ladders N = 5-30,
-     * and the ensembles on the two mesh sequences: 6 meshes x 3 K x (10
-     * seeds + 1 unjittered) (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 428);
+     * the ensembles on the two mesh sequences: 6 meshes x 3 K x (10
+     * seeds + 1 unjittered), and the same 18 pulls with branch switching
+     * (tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 446);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */
@@ -751,56 +769,6 @@ static void jobs_list_in_step_tiny(void)
 #define MD_N 90 /* DOFs of the box below: 5 x 3 x 2 nodes */
 static double md_h[MD_N][MD_N], md_v[MD_N][MD_N], md_e[MD_N], md_x0[MD_N];
 static double md_u[MD_N], md_hu[MD_N];
-
-/* The eigenvalues (md_e) and eigenvectors (columns of md_v) of symmetric
- * a[0..n)[0..n) by cyclic Jacobi rotations (Golub & Van Loan 8.5), a
- * destroyed. */
-static void md_jacobi(double a[MD_N][MD_N], int n)
-{
-    int i, j, k, sweep;
-    for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++)
-            md_v[i][j] = i == j;
-    for (sweep = 0; sweep < 50; sweep++) {
-        double off = 0.0, dia = 0.0;
-        for (i = 0; i < n; i++)
-            for (j = 0; j < n; j++) {
-                if (i == j)
-                    dia += a[i][j] * a[i][j];
-                else
-                    off += a[i][j] * a[i][j];
-            }
-        if (off <= 1e-30 * dia)
-            break;
-        for (i = 0; i < n - 1; i++)
-            for (j = i + 1; j < n; j++) {
-                double th, t, c, sn;
-                if (a[i][j] == 0.0)
-                    continue;
-                th = (a[j][j] - a[i][i]) / (2.0 * a[i][j]);
-                t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
-                c = 1.0 / sqrt(t * t + 1.0);
-                sn = t * c;
-                for (k = 0; k < n; k++) {
-                    const double ki = a[k][i], kj = a[k][j];
-                    a[k][i] = c * ki - sn * kj;
-                    a[k][j] = sn * ki + c * kj;
-                }
-                for (k = 0; k < n; k++) {
-                    const double ik = a[i][k], jk = a[j][k];
-                    a[i][k] = c * ik - sn * jk;
-                    a[j][k] = sn * ik + c * jk;
-                }
-                for (k = 0; k < n; k++) {
-                    const double ki = md_v[k][i], kj = md_v[k][j];
-                    md_v[k][i] = c * ki - sn * kj;
-                    md_v[k][j] = sn * ki + c * kj;
-                }
-            }
-    }
-    for (i = 0; i < n; i++)
-        md_e[i] = a[i][i];
-}
 
 /* The relaxed energy at x0 + a u (u on the free DOFs), the director
  * relaxed to machine precision there, J. */
@@ -887,7 +855,7 @@ static void mode_matches_dense_tiny(void)
     for (i = 0; i < nf; i++)
         for (j = 0; j < i; j++)
             md_h[i][j] = md_h[j][i] = 0.5 * (md_h[i][j] + md_h[j][i]);
-    md_jacobi(md_h, nf);
+    lce_mode_jacobi(&md_h[0][0], nf, MD_N, md_e, &md_v[0][0]);
     {   /* the two smallest, and mode 0 against its dense vector */
         int m0 = 0, m1 = -1;
         double ov = 0.0;
@@ -907,6 +875,99 @@ static void mode_matches_dense_tiny(void)
     }
 }
 
+
+/* Branch switching (src/branch.c) on film_coarse at frank_K = 1e-3 N, the
+ * unrotated film balanced from rest (rung 0; L-BFGS meets its balance test
+ * there: the minimiser alone stays on the symmetric state).  At 6% strain
+ * (a cold start: the block of two)
+ * the check finds the lowest eigenvalue positive (lce mode: 1.40e-2 N/m)
+ * and leaves positions and director bitwise as they were.  At 12% (lce
+ * mode: -0.188 N/m; warm-started from the 6% mode: one vector) it finds a negative eigenvalue, which the second
+ * difference of the relaxed energy along the mode it returns (energies, not
+ * the forces LOBPCG differenced) confirms to 2%, and steps off: a new
+ * balance below the saddle's energy, with the director rotated. */
+static double bs_x0[3 * LCE_MAX_NODES], bs_v[3 * LCE_MAX_NODES];
+static lce_real bs_n[3][LCE_MAX_TETS];
+
+static void branch_switch_film_coarse(void)
+{
+    static lce_scene s;
+    lce_stripes_rung r;
+    lce_stripes_seed sd;
+    lce_diag d;
+    lce_branch_info bi;
+    lce_analysis a;
+    int32_t i, n3;
+    int k, same = 1;
+    if (sizeof(lce_real) != 8)
+        return;
+    ENSURE(coarse_strong_scene(&s, "qs_branch=mode", "qs_branch_iters=200"));
+    sd.n = 0, sd.phi0 = 0, sd.shear = 0;
+    for (k = 0; k < 2; k++) {
+        sd.strain = k == 0 ? 0.06 : 0.12;
+        if (k == 0) /* 6%: a cold start (block LOBPCG); 12%: warm, from
+                       the 6% state's mode (one vector) */
+            lce_branch_reset();
+        ENSURE(lce_world_init(st_world, &st_mesh, &s.p, &d) == LCE_OK);
+        ENSURE(lce_stripes_rung_relax(st_world, &sd, &r, &d) == LCE_OK);
+        ENSURE(r.balanced && r.ana.rot_frac == 0.0);
+        n3 = 3 * st_world->n_nodes;
+        lce_qs_positions(st_world, bs_x0);
+        for (i = 0; i < st_world->n_tets; i++)
+            bs_n[0][i] = st_world->nx[i], bs_n[1][i] = st_world->ny[i],
+            bs_n[2][i] = st_world->nz[i];
+        ENSURE(lce_branch_check(st_world, &bi, &d) == LCE_OK);
+        fprintf(stderr, "  strain %.2f: lambda %.5g N/m, residual %.2g, "
+                "%ld iterations, U %.7g -> %.7g J, step %.3g m\n",
+                sd.strain, bi.lambda, bi.residual, (long)bi.iters, bi.u0,
+                bi.u1, bi.step);
+        ENSURE(bi.residual < 1e-2);
+        if (k == 0) {
+            ENSURE(!bi.unstable && !bi.switched);
+            ENSURE_NEAR(bi.lambda, 1.40e-2, 0.02 * 1.40e-2);
+            lce_qs_positions(st_world, bs_v);
+            for (i = 0; i < n3; i++)
+                same &= bs_v[i] == bs_x0[i];
+            for (i = 0; i < st_world->n_tets; i++)
+                same &= st_world->nx[i] == bs_n[0][i] &&
+                        st_world->ny[i] == bs_n[1][i] &&
+                        st_world->nz[i] == bs_n[2][i];
+            ENSURE(same);
+            continue;
+        }
+        ENSURE(bi.unstable && bi.switched && bi.converged);
+        ENSURE(bi.u1 < bi.u0 * (1.0 - 1e-3));
+        ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+        fprintf(stderr, "  after the switch: rot_frac %.3f, %d stripes\n",
+                a.rot_frac, (int)a.lines_med);
+        ENSURE(a.rot_frac > 0.02); /* measured 0.046; 0 on the saddle */
+        ENSURE(a.lines_med == 2);  /* the critical mode's pattern (lce
+                                      mode: 2 stripes, 181 um) */
+        {   /* the second difference of U along the mode, at x0 */
+            const double h = 1e-3 * lce_qs_node_spacing(st_world);
+            double e0, ep, em;
+            for (i = 0; i < n3; i++)
+                bs_v[i] = lce_mode_vector(0)[i];
+            for (i = 0; i < st_world->n_tets; i++)
+                st_world->nx[i] = bs_n[0][i], st_world->ny[i] = bs_n[1][i],
+                st_world->nz[i] = bs_n[2][i];
+            lce_qs_move(st_world, bs_x0, bs_v, 0.0);
+            (void)lce_world_relax_exact(st_world, 100000, 1e-13, &d);
+            e0 = lce_world_energy(st_world);
+            lce_qs_move(st_world, bs_x0, bs_v, h);
+            (void)lce_world_relax_exact(st_world, 100000, 1e-13, &d);
+            ep = lce_world_energy(st_world);
+            lce_qs_move(st_world, bs_x0, bs_v, -h);
+            (void)lce_world_relax_exact(st_world, 100000, 1e-13, &d);
+            em = lce_world_energy(st_world);
+            fprintf(stderr, "  second difference %.5g N/m\n",
+                    (ep - 2.0 * e0 + em) / (h * h));
+            ENSURE_NEAR((ep - 2.0 * e0 + em) / (h * h), bi.lambda,
+                        0.02 * fabs(bi.lambda));
+        }
+    }
+}
+
 const lce_test_case lce_suite_stripes[] = {
     {"stripe_lines_two_domains", stripe_lines_two_domains},
     {"stripe_lines_three_six", stripe_lines_three_six},
@@ -919,5 +980,6 @@ const lce_test_case lce_suite_stripes[] = {
     {"ladder_strong_coupling_lbfgs", ladder_strong_coupling_lbfgs},
     {"ladder_errors_tiny", ladder_errors_tiny},
     {"mode_matches_dense_tiny", mode_matches_dense_tiny},
+    {"branch_switch_film_coarse", branch_switch_film_coarse},
     {"jobs_list_in_step_tiny", jobs_list_in_step_tiny},
     {NULL, NULL}};

@@ -35,7 +35,8 @@
 #  * ensembles on the two mesh sequences (issue 20 items 1 and 4): the
 #    ensembles' pull, perturb_seed 1..10 at a jitter of h/15, and once
 #    unjittered, on film_thin2c/film_thin2/film_thin2f and film_s r = 2,
-#    3, 4 at frank_K 1e-4, 1e-5, 1e-3 N -> seq_*, seq0_*
+#    3, 4 at frank_K 1e-4, 1e-5, 1e-3 N -> seq_*, seq0_*; the same
+#    unjittered pull with branch switching (qs_branch = mode) -> br_*
 #  * the paper's frank_K = 1e-7 N (issue 20 item 6) on the extruded family
 #    carried to 3.4 um (film_thin2ff, made by the job with gmsh): the
 #    count a pull selects (sel_*: lce run, solver=lbfgs, 0.5% steps to
@@ -49,7 +50,9 @@
 # at 1e-7 N on film_thin2ff (907k tets) the pull 13 min, a rung ~5-10 min;
 # the sequence ensembles 3-15 s a run (film_thin2c, film_s2), 20-100 s
 # (film_thin2, film_s3), 2-4 min (film_s4), ~11 min (film_thin2f at
-# 1e-4 N): about 5 h of processor time for their 198 runs.
+# 1e-4 N): about 5 h of processor time for their 198 runs; the pulls with
+# branch switching 1.5 min (film_thin2c, film_s2 at 1e-3 N) to 19 min
+# (film_thin2), film_s4 ~1.5 h, film_thin2f several hours (not measured).
 set -eu
 SCENE=meshes/scenes/film90.scene
 COMMON="vol_mode=j strain=0.15 nmax=8"
@@ -223,4 +226,18 @@ for pair in film_thin2c:15 film_thin2:21 film_thin2f:16 film_thin2ff:19; do
         d='${OUT:-out/stripes}'/lad_${mesh}_K1e-7_plain
         echo "d=$d; [ -s \$d/ladder.txt ] || { mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m vol_mode=j strain=0.15 solver=lbfgs nmin=5 nmax=30 frank_K=1e-7 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" ;;
     esac
+done
+# The pull with branch switching (scene key qs_branch = mode, src/README.md
+# section 15): the sequences' unjittered pull with a stability check after
+# every increment from a strain below the threshold (lce mode on
+# film_thin2c: 8.0-8.25% at 1e-4 N, 10.0-10.25% at 1e-3 N; none sharp at
+# 1e-5 N), a step down the lowest mode at a saddle -> br_MESH_KK, the
+# checks' lines in br_MESH_KK.log.
+for K in 1e-3 1e-4 1e-5; do
+    case $K in 1e-3) from=0.08 ;; 1e-4) from=0.06 ;; *) from=0.04 ;; esac
+    for mesh in film_thin2c film_s2 film_thin2 film_s3 film_s4 film_thin2f; do
+        mesh_vars $mesh
+        d='${OUT:-out/stripes}'/br_${mesh}_K${K}
+        echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}mkdir -p \$d \&\& \${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K qs_branch=mode qs_branch_from=$from --quiet --force --out \$d 2> \$d.log; }" | sed 's/\\&/\&/g'
+    done
 done

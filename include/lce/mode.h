@@ -79,7 +79,35 @@ int lce_mode_find(lce_world *w, const lce_mode_opts *o, lce_mode_result *r,
  * and director end at x0 - h v). */
 void lce_mode_hessian(lce_world *w, const double *v, double *hv);
 
-/* Mode k of the last lce_mode_find (unit, 3 per node), NULL if none. */
+/* Mode k of the last lce_mode_find or lce_mode_lowest (unit, 3 per
+ * node), NULL if none. */
 const double *lce_mode_vector(int k);
+
+/* The lowest eigenpair of H at w's current state x0 (balanced by the
+ * caller, velocities 0, solver = lbfgs's factor built: the
+ * preconditioner) by LOBPCG from start (3 per node; a warm start, e.g.
+ * the last increment's mode, plus 0.3 of the smooth random vector) or, if
+ * NULL, by block LOBPCG of two vectors from the random vector and its
+ * smoothed image (one vector from a cold start can settle on the upper
+ * of two close modes: film_thin2c at 1e-3 N and 10.5%, +4.8e-3 N/m found
+ * where -1.3e-2 N/m is there; the block finds it, at two products an
+ * iteration); at most max_iter iterations, tol as lce_mode_opts; the director
+ * relaxed to relax_tol (rad) at each point of a difference (lce mode:
+ * 1e-12; the products' relative noise ~ relax_tol / (h dphi), h dphi the
+ * director's move, ~1e-5 rad).  Into e
+ * (lambda, residual, converged, iters, out_of_plane; no pattern) and
+ * lce_mode_vector(0).  The positions end at x0, the director where the
+ * last difference left it (the caller restores it).  Returns 1 if the
+ * Rayleigh quotient found is negative (then H has a negative eigenvalue
+ * at least that low, converged or not), else 0. */
+int lce_mode_lowest(lce_world *w, const double *start, int32_t max_iter,
+                    double tol, double relax_tol, lce_mode_one *e);
+
+/* The eigenvalues (e, ascending) and eigenvectors (the columns of v) of
+ * the symmetric n x n matrix a, row-major with row length ld (a and v),
+ * by cyclic Jacobi rotations (Golub & Van Loan, Matrix Computations,
+ * section 8.5) to off-diagonal^2 <= 1e-30 diagonal^2; a is destroyed.
+ * Block LOBPCG's Rayleigh-Ritz step, and the tests' dense oracle. */
+void lce_mode_jacobi(double *a, int n, int ld, double *e, double *v);
 
 #endif

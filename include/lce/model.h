@@ -147,6 +147,17 @@ typedef struct lce_params {
                            factor_cost force evaluations (chol.h; 0.22:
                            40 on film_paper, 115 on film_big; src/lbfgs.c),
                            no unit */
+    int qs_branch;      /* solver = lbfgs: 0 (default) = each increment
+                           ends at the balance the minimiser reaches; 1
+                           (qs_branch = mode) = branch switching: after
+                           each increment from qs_branch_from on, the
+                           lowest eigenpair of the relaxed energy's
+                           Hessian, and at a saddle a step down its mode
+                           and a new balance (src/branch.c) */
+    int qs_branch_iters; /* LOBPCG iterations per check at most (60) */
+    double qs_branch_from; /* applied strain from which the checks run
+                           (0): below a known threshold they only cost,
+                           no unit */
 
     /* --- execution --- */
     int threads;        /* partitions of the element pass (1): the tets are

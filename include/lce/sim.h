@@ -108,6 +108,14 @@ typedef struct lce_world {
                                the start or the restart) */
     int32_t qs_unconverged; /* increments that used all qs_max_iter */
     int32_t qs_cuts;        /* halvings of increments (element inverted) */
+    int32_t qs_checks;      /* qs_branch = mode: stability checks made */
+    int32_t qs_switches;    /* and saddles left down a mode */
+    double qs_switch_first; /* applied strain of the first switch (-1:
+                               none), no unit */
+    double qs_unstable_first; /* of the first check that found a saddle
+                               (-1: none) */
+    double qs_stable_last;  /* of the last check before it that found
+                               none (-1: none): the threshold is between */
     int32_t qs_tangents;    /* solver = lbfgs: factorisations of the
                                tangent preconditioner (p.lbfgs_tangent) */
     double clamp_power;     /* power of the clamps at the last pass, W */
@@ -212,7 +220,10 @@ int lce_world_relax(lce_world *w, int max_sweeps, double tol, lce_diag *d);
  * below ~3e-8 rad in double), so that sweeps cannot cycle on noise near a
  * degenerate top eigenvalue; a linearisation needs the director to
  * machine precision (src/mode.c's differences of the forces), so this
- * one takes each solve's answer.  Only for states with a clear gap. */
+ * one takes each solve's answer, over-relaxed (each move 1.6 times the
+ * step to the tet's own minimum, renormalised: nonlinear SOR, ~4x fewer
+ * sweeps at strong neighbour coupling; the energy booked in w_relax is
+ * then not exact).  Only for states with a clear gap. */
 int lce_world_relax_exact(lce_world *w, int max_sweeps, double tol,
                           lce_diag *d);
 
