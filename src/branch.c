@@ -107,6 +107,10 @@ int lce_branch_check(lce_world *w, lce_branch_info *bi, lce_diag *d)
                                    BRANCH_RELAX_TOL, &e);
     bi->lambda = e.lambda;
     bi->residual = e.residual;
+    bi->resolved = e.residual <= BRANCH_TOL;
+    if (!bi->unstable && !bi->resolved)
+        w->qs_unresolved++; /* the Rayleigh quotient is an upper bound:
+                               positive and unconverged proves nothing */
     bi->iters = e.iters;
     v = lce_mode_vector(0);
     for (k = 0; k < n3; k++) {

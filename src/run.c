@@ -333,6 +333,8 @@ static int write_summary(const char *dir, const lce_scene *s,
         if (s->p.qs_branch) {
             fprintf(f, "qs_branch_checks: %ld\n", (long)w->qs_checks);
             fprintf(f, "qs_branch_switches: %ld\n", (long)w->qs_switches);
+            fprintf(f, "qs_branch_unresolved_checks: %ld\n",
+                    (long)w->qs_unresolved);
             fprintf(f, "qs_branch_first_switch_strain: %.6g\n",
                     w->qs_switch_first);
             fprintf(f, "qs_branch_last_stable_strain: %.6g\n",
@@ -665,7 +667,11 @@ static int qs_steps(const lce_scene *s, lce_world *w, int64_t n, double de,
             fprintf(msgs(), "lce run: strain %.6g: lowest eigenvalue %.4g "
                     "N/m (residual %.2g, %ld LOBPCG iterations): %s",
                     lce_world_strain(w), bi.lambda, bi.residual,
-                    (long)bi.iters, !bi.unstable ? "stable\n"
+                    (long)bi.iters,
+                    !bi.unstable && bi.resolved ? "stable\n"
+                    : !bi.unstable ? "no negative eigenvalue found, not "
+                    "resolved (residual above 1e-2: stability not shown; "
+                    "raise qs_branch_iters)\n"
                     : bi.switched ? "a saddle; " : "a saddle, no descent "
                     "found along its mode (kept)\n");
             if (bi.switched)

@@ -634,6 +634,7 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
     w->qs_cuts = 0;
     w->qs_checks = 0;
     w->qs_switches = 0;
+    w->qs_unresolved = 0;
     w->qs_switch_first = -1.0;
     w->qs_unstable_first = -1.0;
     w->qs_stable_last = -1.0;

@@ -759,9 +759,10 @@ static void jobs_list_in_step_tiny(void)
      * at frank_K = 1e-7 N 4 pulls, 20 one-rung ladders (rungs 1-4 on 4
      * extruded meshes, the selected count on each) and 2 ladders N = 5-30,
      * the ensembles on the two mesh sequences: 6 meshes x 3 K x (10
-     * seeds + 1 unjittered), and the same 18 pulls with branch switching
+     * seeds + 1 unjittered), and the same 18 pulls with branch switching,
+     * and 60 of them jittered (2 meshes x 3 K x 10 seeds)
      * (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 446);
+    ENSURE(lines == 506);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */
@@ -924,6 +925,7 @@ static void branch_switch_film_coarse(void)
         ENSURE(bi.residual < 1e-2);
         if (k == 0) {
             ENSURE(!bi.unstable && !bi.switched);
+            ENSURE(bi.resolved && st_world->qs_unresolved == 0);
             ENSURE_NEAR(bi.lambda, 1.40e-2, 0.02 * 1.40e-2);
             lce_qs_positions(st_world, bs_v);
             for (i = 0; i < n3; i++)
@@ -966,6 +968,27 @@ static void branch_switch_film_coarse(void)
                         0.02 * fabs(bi.lambda));
         }
     }
+    /* One LOBPCG iteration, cold, at 6%: the Rayleigh quotient is an upper
+     * bound on the lowest eigenvalue, so it is above the converged 1.40e-2
+     * N/m, not resolved (residual above 1e-2), counted as such, and the
+     * state is left as it was. */
+    s.p.qs_branch_iters = 1;
+    sd.strain = 0.06;
+    lce_branch_reset();
+    ENSURE(lce_world_init(st_world, &st_mesh, &s.p, &d) == LCE_OK);
+    ENSURE(lce_stripes_rung_relax(st_world, &sd, &r, &d) == LCE_OK);
+    n3 = 3 * st_world->n_nodes;
+    lce_qs_positions(st_world, bs_x0);
+    ENSURE(lce_branch_check(st_world, &bi, &d) == LCE_OK);
+    fprintf(stderr, "  1 iteration at 6%%: lambda %.5g N/m, residual %.2g\n",
+            bi.lambda, bi.residual);
+    ENSURE(!bi.unstable && !bi.resolved && !bi.switched);
+    ENSURE(bi.residual > 1e-2 && bi.lambda > 0.98 * 1.40e-2);
+    ENSURE(st_world->qs_unresolved == 1 && st_world->qs_checks == 1);
+    lce_qs_positions(st_world, bs_v);
+    for (i = 0; i < n3; i++)
+        same &= bs_v[i] == bs_x0[i];
+    ENSURE(same);
 }
 
 const lce_test_case lce_suite_stripes[] = {

@@ -36,7 +36,8 @@
 #    ensembles' pull, perturb_seed 1..10 at a jitter of h/15, and once
 #    unjittered, on film_thin2c/film_thin2/film_thin2f and film_s r = 2,
 #    3, 4 at frank_K 1e-4, 1e-5, 1e-3 N -> seq_*, seq0_*; the same
-#    unjittered pull with branch switching (qs_branch = mode) -> br_*
+#    unjittered pull with branch switching (qs_branch = mode) -> br_*,
+#    and jittered on film_thin2c and film_s2 (seeds 1..10) -> brseq_*
 #  * the paper's frank_K = 1e-7 N (issue 20 item 6) on the extruded family
 #    carried to 3.4 um (film_thin2ff, made by the job with gmsh): the
 #    count a pull selects (sel_*: lce run, solver=lbfgs, 0.5% steps to
@@ -239,5 +240,22 @@ for K in 1e-3 1e-4 1e-5; do
         mesh_vars $mesh
         d='${OUT:-out/stripes}'/br_${mesh}_K${K}
         echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}mkdir -p \$d \&\& \${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K qs_branch=mode qs_branch_from=$from --quiet --force --out \$d 2> \$d.log; }" | sed 's/\\&/\&/g'
+    done
+done
+# The same pull with branch switching as an ensemble (issue 20 items 1 and
+# 4): does the critical mode make the selection independent of the mesh's
+# irregularity?  The jittered pulls of seq_* (perturb_seed 1..10, h/15)
+# with the checks of br_*, on the two cheap meshes of the two families
+# (film_thin2c, film_s2; ~90 s a run) -> brseq_MESH_KK_sS.
+for K in 1e-3 1e-4 1e-5; do
+    case $K in 1e-3) from=0.08 ;; 1e-4) from=0.06 ;; *) from=0.04 ;; esac
+    for pair in film_thin2c:1.77e-6 film_s2:1.88e-6; do
+        mesh=${pair%%:*}
+        amp=${pair#*:}
+        mesh_vars $mesh
+        for seed in 1 2 3 4 5 6 7 8 9 10; do
+            d='${OUT:-out/stripes}'/brseq_${mesh}_K${K}_s$seed
+            echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}mkdir -p \$d \&\& \${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K perturb_amp=$amp perturb_seed=$seed qs_branch=mode qs_branch_from=$from --quiet --force --out \$d 2> \$d.log; }" | sed 's/\\&/\&/g'
+        done
     done
 done

@@ -26,7 +26,12 @@
 
 /* What one check did. */
 typedef struct lce_branch_info {
-    int unstable;       /* the Rayleigh quotient went below 0: a saddle */
+    int unstable;       /* the Rayleigh quotient went below 0: a saddle
+                           (a proof: it bounds the lowest eigenvalue
+                           from above, converged or not) */
+    int resolved;       /* the residual met 1e-2; a positive lambda not
+                           resolved shows nothing (the true lowest can
+                           lie below 0) */
     int switched;       /* left it: a new balance at lower energy */
     double lambda;      /* the lowest eigenvalue found, N/m */
     double residual;    /* its |H v - lambda v| / |lambda| */
@@ -53,7 +58,8 @@ void lce_branch_reset(void);
  * director, velocities, forces), as it is when lambda >= 0.  After a
  * switch the velocities are 0 (the next increment's guess is the affine
  * stretch of the new state).  Counts in w->qs_checks, qs_switches,
- * qs_switch_first, and brackets the threshold in qs_stable_last,
+ * qs_unresolved (checks with lambda >= 0 whose residual stayed above
+ * 1e-2), qs_switch_first, and brackets the threshold in qs_stable_last,
  * qs_unstable_first.  Returns 0, or an error code from the minimiser (an
  * element inverted in the new balance: the state is restored, d says
  * where). */

@@ -110,6 +110,9 @@ typedef struct lce_world {
     int32_t qs_cuts;        /* halvings of increments (element inverted) */
     int32_t qs_checks;      /* qs_branch = mode: stability checks made */
     int32_t qs_switches;    /* and saddles left down a mode */
+    int32_t qs_unresolved;  /* checks that found no negative eigenvalue
+                               with the residual above 1e-2 in
+                               p.qs_branch_iters: stability not shown */
     double qs_switch_first; /* applied strain of the first switch (-1:
                                none), no unit */
     double qs_unstable_first; /* of the first check that found a saddle
