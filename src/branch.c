@@ -31,8 +31,18 @@
 #define BRANCH_A1 (1.0 / 16.0) /* the first trial move, node spacings */
 #define BRANCH_DOUBLINGS 10    /* trial moves up to 2^10 a_1: 64 spacings */
 #define BRANCH_SWEEPS 20000    /* director sweeps per trial point at most */
-#define BRANCH_RELAX_TOL 1e-9  /* the products' director tolerance, rad:
-                                  noise ~1e-4 of H v, below BRANCH_TOL */
+#ifndef BRANCH_RELAX_TOL
+#define BRANCH_RELAX_TOL 1e-11 /* the products' director tolerance, rad.
+                                  The residual is relative to the lowest
+                                  |lambda|, a near-cancellation: at 1e-9
+                                  its noise held it at 0.03-0.5 (film_
+                                  thin2c, 1e-3 N, 10-13.5%: 0 of 6
+                                  positive checks resolved in 60
+                                  iterations, lambda off by 14% at 11%);
+                                  1e-10, 1e-11, 1e-12: all resolved in
+                                  20-50, processor time 0.74, 0.82, 1.23
+                                  of 1e-9's (tools/BENCH.md) */
+#endif
 
 static double b_x0[3 * LCE_MAX_NODES]; /* the balanced state's positions */
 static double b_v[3 * LCE_MAX_NODES];  /* the last check's mode (warm
