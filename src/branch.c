@@ -50,6 +50,13 @@ static double b_v[3 * LCE_MAX_NODES];  /* the last check's mode (warm
 static int32_t b_warm_nodes;           /* its node count, 0: none */
 
 void lce_branch_reset(void) { b_warm_nodes = 0; }
+int32_t lce_branch_mode_nodes(void) { return b_warm_nodes; }
+const double *lce_branch_mode(void) { return b_v; }
+double *lce_branch_mode_restore(int32_t n_nodes)
+{
+    b_warm_nodes = n_nodes;
+    return b_v;
+}
 
 static void zero_velocities(lce_world *w)
 {

@@ -10,6 +10,7 @@
  * 64 KiB buffer; nothing is allocated.
  */
 #include "lce/checkpoint.h"
+#include "lce/branch.h"
 #include "lce/output.h"
 
 #include <math.h>
@@ -19,6 +20,7 @@
 #define HEADER_BYTES 64
 #define NO_RUN 0xFFFFFFFFu
 #define N_SCALARS 14     /* 8 f64 + 6 i64 world scalars */
+#define BRANCH_SCALARS 6 /* qs_branch's 3 i64 counters + 3 f64 strains */
 #define OBS_FIELDS 15    /* step, 13 f64, relax_sweeps */
 /* A row of the run section: the series row and its analysis.csv values. */
 #define ROW_FIELDS (OBS_FIELDS + LCE_ANALYSIS_VALUES)
@@ -150,10 +152,21 @@ uint32_t lce_checkpoint_mesh_crc(const lce_mesh *m)
     return crc;
 }
 
+/* Nodes of the branch check's warm mode a checkpoint of w carries: all of
+ * w's when qs_branch is on and the last check was on a world of its size,
+ * else 0. */
+static uint32_t mode_nodes(const lce_world *w)
+{
+    return w->p.qs_branch && lce_branch_mode_nodes() == w->n_nodes
+               ? (uint32_t)w->n_nodes
+               : 0u;
+}
+
 size_t lce_checkpoint_size(const lce_world *w, int n_rows)
 {
     size_t s = HEADER_BYTES + 8u * (size_t)N_PARAMS + 8u * N_SCALARS +
-               72u * (size_t)w->n_nodes + 24u * (size_t)w->n_tets + 4u;
+               72u * (size_t)w->n_nodes + 24u * (size_t)w->n_tets +
+               8u * BRANCH_SCALARS + 24u * (size_t)mode_nodes(w) + 4u;
     if (n_rows >= 0)
         s += 8u * RUN_SCALARS + 8u * ROW_FIELDS * (size_t)n_rows;
     return s;
@@ -267,6 +280,7 @@ static void encode(sink *k, const lce_world *w, const lce_run_result *r,
     put_u32(h + 32, lce_checkpoint_mesh_crc(w->mesh));
     put_u32(h + 36, run ? (uint32_t)r->n_rows : NO_RUN);
     put_u32(h + 40, (uint32_t)sizeof(lce_coord));
+    put_u32(h + 44, mode_nodes(w));
     put_u32(h + 60, lce_crc32(0, h, 60));
     k->crc = 0;
     sink_put(k, h, sizeof h);
@@ -298,6 +312,14 @@ static void encode(sink *k, const lce_world *w, const lce_run_result *r,
     sink_reals(k, w->nx, w->n_tets);
     sink_reals(k, w->ny, w->n_tets);
     sink_reals(k, w->nz, w->n_tets);
+    sink_i64(k, (int64_t)w->qs_checks);
+    sink_i64(k, (int64_t)w->qs_switches);
+    sink_i64(k, (int64_t)w->qs_unresolved);
+    sink_f64(k, w->qs_switch_first);
+    sink_f64(k, w->qs_unstable_first);
+    sink_f64(k, w->qs_stable_last);
+    for (i = 0; i < 3 * (int)mode_nodes(w); i++)
+        sink_f64(k, lce_branch_mode()[i]);
     if (run) {
         sink_f64(k, c->sample_every);
         sink_f64(k, c->next_sample);
@@ -504,7 +526,7 @@ static void decode_obs(source *s, lce_obs *o)
 
 /* What the header says. */
 typedef struct header {
-    uint32_t n_nodes, n_tets, n_rows;
+    uint32_t n_nodes, n_tets, n_rows, mode_nodes;
     size_t size;
 } header;
 
@@ -536,13 +558,14 @@ static int read_header(source *s, const lce_world *w, int want_run,
         return lce_diag_set(d, LCE_ERR_FORMAT, "%s: header_bytes %lu, "
                             "expected %d", name,
                             (unsigned long)get_u32(h + 12), HEADER_BYTES);
-    for (k = 44; k < 60; k++)
+    for (k = 48; k < 60; k++)
         if (h[k] != 0)
             return lce_diag_set(d, LCE_ERR_FORMAT, "%s: reserved header "
                                 "byte %d is not zero", name, k);
     hd->n_nodes = get_u32(h + 16);
     hd->n_tets = get_u32(h + 20);
     hd->n_rows = get_u32(h + 36);
+    hd->mode_nodes = get_u32(h + 44);
     if (hd->n_nodes > (uint32_t)LCE_MAX_NODES)
         return lce_diag_set(d, LCE_ERR_CAPACITY, "%s: %lu nodes exceed "
                             "LCE_MAX_NODES=%d (rebuild with make "
@@ -592,11 +615,17 @@ static int read_header(source *s, const lce_world *w, int want_run,
                             "mesh (mesh CRC 0x%08lx, this mesh 0x%08lx)",
                             name, (unsigned long)get_u32(h + 32),
                             (unsigned long)crc);
+    if (hd->mode_nodes != 0 && hd->mode_nodes != hd->n_nodes)
+        return lce_diag_set(d, LCE_ERR_FORMAT, "%s: mode_nodes %lu is "
+                            "neither 0 nor the mesh's %lu nodes", name,
+                            (unsigned long)hd->mode_nodes,
+                            (unsigned long)hd->n_nodes);
     if (want_run && hd->n_rows == NO_RUN)
         return lce_diag_set(d, LCE_ERR_FORMAT, "%s: checkpoint has no run "
                             "section (not written by lce run)", name);
     hd->size = HEADER_BYTES + 8u * (size_t)N_PARAMS + 8u * N_SCALARS +
-               72u * (size_t)hd->n_nodes + 24u * (size_t)hd->n_tets + 4u;
+               72u * (size_t)hd->n_nodes + 24u * (size_t)hd->n_tets +
+               8u * BRANCH_SCALARS + 24u * (size_t)hd->mode_nodes + 4u;
     if (hd->n_rows != NO_RUN)
         hd->size += 8u * RUN_SCALARS + 8u * ROW_FIELDS * (size_t)hd->n_rows;
     return LCE_OK;
@@ -607,6 +636,8 @@ typedef struct scalars {
     double t, dt, w_clamp, w_diss, w_relax, clamp_power, react, e_start;
     int64_t step, relax_unconverged, last_sweeps;
     int64_t qs_iters, qs_unconverged, qs_cuts;
+    int64_t qs_checks, qs_switches, qs_unresolved;
+    double qs_switch_first, qs_unstable_first, qs_stable_last;
     double sample_every, next_sample, max_stress, strain_sin2phi;
     int64_t next_img, next_vtk;
 } scalars;
@@ -660,6 +691,18 @@ static int check_values(const lce_world *w, const uint64_t *code,
         return lce_diag_set(d, LCE_ERR_CORRUPT, "%s: bad time, step count or "
                             "energy (t = %g s, step %lld)", name, v->t,
                             (long long)v->step);
+    /* qs_branch's counters and strains (-1: none) */
+    if (v->qs_checks < 0 || v->qs_checks > INT32_MAX || v->qs_switches < 0 ||
+        v->qs_switches > v->qs_checks || v->qs_unresolved < 0 ||
+        v->qs_unresolved > v->qs_checks || !(v->qs_switch_first >= -1.0) ||
+        !(v->qs_unstable_first >= -1.0) || !(v->qs_stable_last >= -1.0) ||
+        !isfinite(v->qs_switch_first) || !isfinite(v->qs_unstable_first) ||
+        !isfinite(v->qs_stable_last))
+        return lce_diag_set(d, LCE_ERR_CORRUPT, "%s: bad qs_branch counts "
+                            "(%lld checks, %lld switches, %lld unresolved)",
+                            name, (long long)v->qs_checks,
+                            (long long)v->qs_switches,
+                            (long long)v->qs_unresolved);
     if (hd->n_rows != NO_RUN && c != NULL) {
         if (f64_bits(v->sample_every) != f64_bits(c->sample_every))
             return lce_diag_set(d, LCE_ERR_RANGE, "%s: sample_every differs "
@@ -685,7 +728,7 @@ static int decode(source *s, lce_world *w, lce_run_result *r,
                   scalars *v, lce_diag *d)
 {
     static uint64_t code[N_PARAMS];
-    header hd = {0, 0, 0, 0};
+    header hd = {0, 0, 0, 0, 0};
     int32_t bad = -1, i;
     int32_t nn = w->n_nodes, nt = w->n_tets;
     uint32_t crc;
@@ -727,6 +770,25 @@ static int decode(source *s, lce_world *w, lce_run_result *r,
     src_reals(s, apply ? w->nx : NULL, nt, &bad);
     src_reals(s, apply ? w->ny : NULL, nt, &bad);
     src_reals(s, apply ? w->nz : NULL, nt, &bad);
+    v->qs_checks = (int64_t)src_u64(s);
+    v->qs_switches = (int64_t)src_u64(s);
+    v->qs_unresolved = (int64_t)src_u64(s);
+    v->qs_switch_first = src_f64(s);
+    v->qs_unstable_first = src_f64(s);
+    v->qs_stable_last = src_f64(s);
+    {   /* the warm mode, into the branch check's buffer on the second
+           pass (the first found the file whole and sound) */
+        double *mv = apply && hd.mode_nodes > 0
+                         ? lce_branch_mode_restore((int32_t)hd.mode_nodes)
+                         : NULL;
+        for (i = 0; i < 3 * (int32_t)hd.mode_nodes; i++) {
+            const double x = src_entry(s, i, &bad);
+            if (mv != NULL)
+                mv[i] = x;
+        }
+        if (apply && hd.mode_nodes == 0)
+            lce_branch_reset();
+    }
     v->sample_every = v->next_sample = 0;
     v->max_stress = v->strain_sin2phi = 0;
     v->next_img = v->next_vtk = 0;
@@ -788,6 +850,12 @@ static void install(lce_world *w, lce_run_result *r, lce_ckpt_cursor *c,
     w->qs_iters = v->qs_iters;
     w->qs_unconverged = (int32_t)v->qs_unconverged;
     w->qs_cuts = (int32_t)v->qs_cuts;
+    w->qs_checks = (int32_t)v->qs_checks;
+    w->qs_switches = (int32_t)v->qs_switches;
+    w->qs_unresolved = (int32_t)v->qs_unresolved;
+    w->qs_switch_first = v->qs_switch_first;
+    w->qs_unstable_first = v->qs_unstable_first;
+    w->qs_stable_last = v->qs_stable_last;
     w->bad_tet = -1;
     /* Recompute what the forces pass derives (so nothing stale survives),
      * then put back the forces the running world carried. */

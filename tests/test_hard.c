@@ -220,7 +220,7 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(lce_checkpoint_write_buffer(wa, NULL, NULL, ck, sizeof ck, &n,
                                        &hd) == LCE_OK);
     ENSURE(n == 64 + 8 * (size_t)lce_checkpoint_param_count() + 8 * 14 +
-                    72 * 30 + 24 * 48 + 4);
+                    72 * 30 + 24 * 48 + 8 * 6 + 4);
     ENSURE(lce_world_init(wb, hm, &p, &hd) == LCE_OK);
     ENSURE(lce_world_step(wb, 7, &hd) == LCE_OK);
     h = world_hash(wb);
@@ -229,10 +229,13 @@ static void checkpoint_refuses_bad_tiny(void)
     ENSURE(refused(n, LCE_ERR_FORMAT, "bad magic", h));
     memcpy(ck2, ck, n); put32(ck2 + 8, 1); fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_FORMAT, "checkpoint version 1; this build "
-                   "reads version 3", h));
+                   "reads version 4", h));
     memcpy(ck2, ck, n); put32(ck2 + 8, 2); fix_crcs(ck2, n);
     ENSURE(refused(n, LCE_ERR_FORMAT, "checkpoint version 2; this build "
-                   "reads version 3", h));
+                   "reads version 4", h));
+    memcpy(ck2, ck, n); put32(ck2 + 8, 3); fix_crcs(ck2, n);
+    ENSURE(refused(n, LCE_ERR_FORMAT, "checkpoint version 3; this build "
+                   "reads version 4", h));
     memcpy(ck2, ck, n); ck2[17] ^= 1;
     ENSURE(refused(n, LCE_ERR_CORRUPT, "header checksum mismatch", h));
     memcpy(ck2, ck, n); ck2[n / 2] ^= 0x10;   /* inside the node arrays */
@@ -269,8 +272,25 @@ static void checkpoint_refuses_bad_tiny(void)
     } else {
         ENSURE(refused(n, LCE_ERR_FORMAT, "-byte coordinates", h));
     }
-    memcpy(ck2, ck, n); ck2[44] = 1; fix_crcs(ck2, n);
-    ENSURE(refused(n, LCE_ERR_FORMAT, "reserved header byte 44", h));
+    memcpy(ck2, ck, n); ck2[48] = 1; fix_crcs(ck2, n);
+    ENSURE(refused(n, LCE_ERR_FORMAT, "reserved header byte 48", h));
+    /* mode_nodes neither 0 nor n_nodes; n_nodes with the file too short
+     * for the mode it announces */
+    memcpy(ck2, ck, n); put32(ck2 + 44, 29); fix_crcs(ck2, n);
+    ENSURE(refused(n, LCE_ERR_FORMAT, "mode_nodes 29 is neither 0 nor the "
+                   "mesh's 30 nodes", h));
+    memcpy(ck2, ck, n); put32(ck2 + 44, 30); fix_crcs(ck2, n);
+    ENSURE(refused(n, LCE_ERR_CORRUPT, "truncated", h));
+    /* qs_branch counts: more switches than checks */
+    {
+        const size_t qb = 64 + 8 * (size_t)lce_checkpoint_param_count() +
+                          8 * 14 + 72 * 30 + 24 * 48;
+        memcpy(ck2, ck, n); put64(ck2 + qb + 8, 1); fix_crcs(ck2, n);
+        ENSURE(refused(n, LCE_ERR_CORRUPT, "bad qs_branch counts (0 checks, "
+                       "1 switches", h));
+        memcpy(ck2, ck, n); memset(ck2 + qb + 24, 0xFF, 8); fix_crcs(ck2, n);
+        ENSURE(refused(n, LCE_ERR_CORRUPT, "bad qs_branch counts", h));
+    }
     /* a NaN position with correct checksums */
     memcpy(ck2, ck, n);
     memset(ck2 + 64 + 8 * (size_t)lce_checkpoint_param_count() + 8 * 14 + 8 * 3,

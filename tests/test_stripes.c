@@ -13,6 +13,7 @@
 #include "lce/stripes.h"
 #include "lce/mode.h"
 #include "lce/branch.h"
+#include "lce/checkpoint.h"
 #include "lce/sim.h"
 
 #include <stdlib.h>
@@ -889,6 +890,7 @@ static void mode_matches_dense_tiny(void)
  * balance below the saddle's energy, with the director rotated. */
 static double bs_x0[3 * LCE_MAX_NODES], bs_v[3 * LCE_MAX_NODES];
 static lce_real bs_n[3][LCE_MAX_TETS];
+static unsigned char bs_ck[1 << 20];
 
 static void branch_switch_film_coarse(void)
 {
@@ -967,6 +969,40 @@ static void branch_switch_film_coarse(void)
             ENSURE_NEAR((ep - 2.0 * e0 + em) / (h * h), bi.lambda,
                         0.02 * fabs(bi.lambda));
         }
+    }
+    /* A checkpoint carries the warm start and the counters: the world
+     * after the 12% switch written, the warm start forgotten, the file
+     * read back: the mode is the one the check left, bit for bit, and the
+     * counts and strains are restored; with qs_branch off no mode is
+     * written (24 bytes a node fewer). */
+    {
+        size_t n = 0, n0 = 0;
+        const int32_t nn = st_world->n_nodes, checks = st_world->qs_checks;
+        const double first = st_world->qs_switch_first;
+        ENSURE(checks == 1 && st_world->qs_switches == 1 && first > 0.0);
+        for (i = 0; i < 3 * nn; i++)
+            bs_v[i] = lce_branch_mode()[i];
+        ENSURE(lce_branch_mode_nodes() == nn);
+        ENSURE(lce_checkpoint_write_buffer(st_world, NULL, NULL, bs_ck,
+                                           sizeof bs_ck, &n, &d) == LCE_OK);
+        ENSURE(n == lce_checkpoint_size(st_world, -1));
+        lce_branch_reset();
+        st_world->qs_checks = st_world->qs_switches = 0;
+        st_world->qs_switch_first = -1.0;
+        ENSURE(lce_checkpoint_read_buffer(st_world, NULL, NULL, bs_ck, n,
+                                          "br.lcec", &d) == LCE_OK);
+        ENSURE(lce_branch_mode_nodes() == nn);
+        for (i = 0; i < 3 * nn; i++)
+            same &= lce_branch_mode()[i] == bs_v[i];
+        ENSURE(same);
+        ENSURE(st_world->qs_checks == checks && st_world->qs_switches == 1);
+        ENSURE(st_world->qs_switch_first == first);
+        s.p.qs_branch = 0;
+        ENSURE(lce_world_init(st_world, &st_mesh, &s.p, &d) == LCE_OK);
+        ENSURE(lce_checkpoint_write_buffer(st_world, NULL, NULL, bs_ck,
+                                           sizeof bs_ck, &n0, &d) == LCE_OK);
+        ENSURE(n0 == n - 24 * (size_t)nn);
+        s.p.qs_branch = 1;
     }
     /* One LOBPCG iteration, cold, at 6%: the Rayleigh quotient is an upper
      * bound on the lowest eigenvalue, so it is above the converged 1.40e-2

@@ -48,6 +48,14 @@ typedef struct lce_branch_info {
 /* Forgets the warm start (a new run, or a new world). */
 void lce_branch_reset(void);
 
+/* The warm start a checkpoint carries (src/checkpoint.c): the last check's
+ * mode, unit, 3 per node in node order, and its node count (0: none). */
+int32_t lce_branch_mode_nodes(void);
+const double *lce_branch_mode(void);
+/* A restart's: the buffer for n_nodes nodes' mode, which becomes the warm
+ * start (the caller fills it). */
+double *lce_branch_mode_restore(int32_t n_nodes);
+
 /* At w's balanced state after an increment (solver = lbfgs, its factor
  * current): the lowest eigenpair of H (at most p.qs_branch_iters LOBPCG
  * iterations, relative residual 1e-2); if lambda < 0, the lowest energy

@@ -3,14 +3,15 @@
  * optionally of the run driver) in a binary file, so a run killed part-way
  * can be resumed and finishes bitwise identical to an uninterrupted run.
  *
- * File format (.lcec), version 3; every field little-endian, written and
+ * File format (.lcec), version 4; every field little-endian, written and
  * read byte by byte (never a struct dump):
  *
  *   header, 64 bytes
  *     0  8  magic "LCECKPT" and a NUL
- *     8  4  u32 version (3; version 2 held 17 analysis values a
+ *     8  4  u32 version (4; version 3 lacked the qs_branch block,
+ *                                version 2 held 17 analysis values a
  *                                row, version 1 lacked the qs counters and
- *                                the analysis values: both are refused)
+ *                                the analysis values: all are refused)
  *    12  4  u32 header_bytes (64)
  *    16  4  u32 n_nodes          20  4  u32 n_tets
  *    24  4  u32 real_bytes       sizeof(lce_real) of the writing build (4 or 8)
@@ -21,7 +22,9 @@
  *    40  4  u32 coord_bytes      sizeof(lce_coord) of the writing build (4 or
  *                                8); 0 in files written before the field
  *                                existed, meaning "equal to real_bytes"
- *    44 16  reserved, zero
+ *    44  4  u32 mode_nodes       0, or n_nodes when the qs_branch block
+ *                                carries the stability check's warm mode
+ *    48 12  reserved, zero
  *    60  4  u32 CRC-32 of bytes 0..59
  *   params: n_params x 8 bytes (f64 bit patterns; int fields as i64), in the
  *     order of lce_checkpoint_param_name
@@ -32,6 +35,11 @@
  *     are stored because the running world carries forces computed inside
  *     the step, e.g. before the paper-order relaxation moved the director)
  *   tet arrays nx, ny, nz: 3 x n_tets f64
+ *   qs_branch block: qs_checks, qs_switches, qs_unresolved (i64);
+ *     qs_switch_first, qs_unstable_first, qs_stable_last (f64, -1: none);
+ *     then 3 x mode_nodes f64, the last check's mode (x, y, z per node in
+ *     node order: src/branch.c's warm start, so that the first check
+ *     after a restart is the one the uninterrupted run makes)
  *   run section (only when n_rows != 0xFFFFFFFF): sample_every, next_sample,
  *     max_stress, strain_sin2phi (f64); next_img, next_vtk (i64); n_rows
  *     rows, each a row of lce_obs (step i64, then 13 f64 in the order of
@@ -54,7 +62,7 @@
 
 #include "lce/scene.h"
 
-#define LCE_CKPT_VERSION 3
+#define LCE_CKPT_VERSION 4
 
 /* Where the run driver is between chunks (saved with the run section). */
 typedef struct lce_ckpt_cursor {
