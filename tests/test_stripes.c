@@ -727,7 +727,7 @@ static void ladder_errors_tiny(void)
  * names its own directory and skips itself when its result exists. */
 static void jobs_list_in_step_tiny(void)
 {
-    static char want[262144], got[262144];
+    static char want[524288], got[524288];
     char cmd[600], path[512];
     const char *p;
     long n_got, n_want;
@@ -761,9 +761,9 @@ static void jobs_list_in_step_tiny(void)
      * extruded meshes, the selected count on each) and 2 ladders N = 5-30,
      * the ensembles on the two mesh sequences: 6 meshes x 3 K x (10
      * seeds + 1 unjittered), and the same 18 pulls with branch switching,
-     * and 60 of them jittered (2 meshes x 3 K x 10 seeds)
-     * (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 506);
+     * and 80 of them jittered (2 meshes x 3 K x 10 seeds, 2 more meshes
+     * at 1e-4 N) (tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 526);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */

@@ -53,7 +53,9 @@
 # (film_thin2, film_s3), 2-4 min (film_s4), ~11 min (film_thin2f at
 # 1e-4 N): about 5 h of processor time for their 198 runs; the pulls with
 # branch switching 1.5 min (film_thin2c, film_s2 at 1e-3 N) to 19 min
-# (film_thin2), film_s4 ~1.5 h, film_thin2f several hours (not measured).
+# (film_thin2), film_s4 ~1.5 h, film_thin2f several hours (its first
+# check had not ended 30 min into the pull: session 19); their jittered
+# ensembles (brseq_*) ~1.5-2.5 min a run, ~2 h for the 60.
 set -eu
 SCENE=meshes/scenes/film90.scene
 COMMON="vol_mode=j strain=0.15 nmax=8"
@@ -246,10 +248,14 @@ done
 # 4): does the critical mode make the selection independent of the mesh's
 # irregularity?  The jittered pulls of seq_* (perturb_seed 1..10, h/15)
 # with the checks of br_*, on the two cheap meshes of the two families
-# (film_thin2c, film_s2; ~90 s a run) -> brseq_MESH_KK_sS.
+# (film_thin2c, film_s2; ~90 s a run) -> brseq_MESH_KK_sS; at 1e-4 N, where
+# film_thin2c's ensemble split 3 / 4 and the families' unjittered pulls
+# disagreed (4 / 3), also the next size of each (film_thin2, film_s3).
 for K in 1e-3 1e-4 1e-5; do
     case $K in 1e-3) from=0.08 ;; 1e-4) from=0.06 ;; *) from=0.04 ;; esac
-    for pair in film_thin2c:1.77e-6 film_s2:1.88e-6; do
+    pairs="film_thin2c:1.77e-6 film_s2:1.88e-6"
+    [ $K = 1e-4 ] && pairs="$pairs film_thin2:8.9e-7 film_s3:1.25e-6"
+    for pair in $pairs; do
         mesh=${pair%%:*}
         amp=${pair#*:}
         mesh_vars $mesh
