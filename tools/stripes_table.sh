@@ -330,31 +330,36 @@ awk -F, '
 echo
 echo "## The pull with branch switching (br_* runs, qs_branch = mode)"
 echo
-echo "Per frank_K and mesh: the unjittered pull with a stability check after each increment (src/README.md section 15): the threshold's bracket (the last check that found no negative eigenvalue before the first that did), the first switch, the switches in all and the checks that ended positive with the residual above 1e-2 (stability not shown), and at 15% the count (median of the five lines), the mean reference width, the stress and the volume share rotated (sin^2 phi > 0.05); beside it the same pull without checks (seq0_*) and the jittered ensemble's most frequent count (seq_*); processor time with and without the checks."
+echo "Per frank_K and mesh: the unjittered pull with a stability check after each increment (src/README.md section 15): the threshold's bracket (the last check that found no negative eigenvalue before the first that did), the first switch, the switches in all and the checks that ended positive with the residual above 1e-2 (stability not shown), and at 15% the count (median of the five lines), the mean reference width, the stress and the volume share rotated (sin^2 phi > 0.05); beside it the same pull without checks (seq0_*), the jittered ensemble's most frequent count (seq_*) and the counts of the jittered pulls with checks (brseq_*); processor time with and without the checks."
 echo
-echo "| frank_K (N) | mesh | threshold between (%) | first switch (%) | switches; checks not resolved | count, width ref (um) | stress (kPa) | rotated share | without checks: count, width (um), stress (kPa), rotated | jittered: most frequent | processor s, with / without |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| frank_K (N) | mesh | threshold between (%) | first switch (%) | switches; checks not resolved | count, width ref (um) | stress (kPa) | rotated share | without checks: count, width (um), stress (kPa), rotated | jittered: most frequent | jittered with checks (brseq_*): counts | processor s, with / without |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 for K in 1e-3 1e-4 1e-5; do
     for mesh in film_thin2c film_thin2 film_thin2f film_s2 film_s3 film_s4; do
         d="$OUT/br_${mesh}_K$K"
         [ -s "$d/summary.txt" ] || continue
         row=$(run_row "$d" 0.15)
         d0="$OUT/seq0_${mesh}_K${K}_s0"
-        row0=$( [ -s "$d0/summary.txt" ] && run_row "$d0" 0.15 )
-        t0=$( [ -s "$d0/summary.txt" ] && sed -n 's/^cpu_time_s: //p' "$d0/summary.txt" )
+        row0=
+        t0=
+        if [ -s "$d0/summary.txt" ]; then # (a failed test in $(...) ends the row under set -e)
+            row0=$(run_row "$d0" 0.15)
+            t0=$(sed -n 's/^cpu_time_s: //p' "$d0/summary.txt")
+        fi
         modal=$(awk -F, -v m="$mesh" -v K="$K" '$1 == "seq" && $2 == m && $3 == K { c[$7]++ } END { b = 0; for (k in c) if (c[k] > b) { b = c[k]; r = k " (" c[k] " runs)" }; print (b ? r : "-") }' "$OUT/ensembles.csv")
-        awk -v K="$K" -v m="$mesh" -v row="$row" -v row0="$row0" -v t0="$t0" -v modal="$modal" '
+        hist=$(awk -F, -v m="$mesh" -v K="$K" '$1 == "brseq" && $2 == m && $3 == K { c[$7]++; n++ } END { h = ""; for (k = 0; k <= 40; k++) if (c[k] > 0) h = h (h == "" ? "" : ", ") k " x" c[k]; print (n ? h : "-") }' "$OUT/ensembles.csv")
+        awk -v K="$K" -v m="$mesh" -v row="$row" -v row0="$row0" -v t0="$t0" -v modal="$modal" -v hist="$hist" '
             { v[$1] = $2 }
             END {
                 split(row, a, " "); n0 = split(row0, b, " ")
                 pc = v["qs_branch_first_unstable_strain:"] < 0 ? "no saddle to " function_pct(v["qs_branch_last_stable_strain:"]) : \
                     function_pct(v["qs_branch_last_stable_strain:"]) "-" function_pct(v["qs_branch_first_unstable_strain:"])
-                printf "| %s | %s | %s | %s | %s; %s | %s, %.0f | %.1f | %.3f | %s | %s | %.0f / %s |\n", K, m,
+                printf "| %s | %s | %s | %s | %s; %s | %s, %.0f | %.1f | %.3f | %s | %s | %s | %.0f / %s |\n", K, m,
                     pc, function_pct(v["qs_branch_first_switch_strain:"]), v["qs_branch_switches:"],
                     ("qs_branch_unresolved_checks:" in v) ? v["qs_branch_unresolved_checks:"] : "-",
                     a[2], 1e6 * a[4], 1e-3 * a[8], a[7],
                     n0 ? sprintf("%s, %.0f, %.1f, %.3f", b[2], 1e6 * b[4], 1e-3 * b[8], b[7]) : "-",
-                    modal, v["cpu_time_s:"], t0 == "" ? "-" : sprintf("%.0f", t0)
+                    modal, hist, v["cpu_time_s:"], t0 == "" ? "-" : sprintf("%.0f", t0)
             }
             function function_pct(x) { return x < 0 ? "none" : sprintf("%.1f", 100 * x) }' "$d/summary.txt"
     done
