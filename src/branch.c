@@ -38,7 +38,7 @@
                                   its noise held it at 0.03-0.5 (film_
                                   thin2c, 1e-3 N, 10-13.5%: 0 of 6
                                   positive checks resolved in 60
-                                  iterations, lambda off by 14% at 11%);
+                                  iterations, lambda off by 13% at 11%);
                                   1e-10, 1e-11, 1e-12: all resolved in
                                   20-50, processor time 0.74, 0.82, 1.23
                                   of 1e-9's (tools/BENCH.md) */
@@ -124,7 +124,7 @@ int lce_branch_check(lce_world *w, lce_branch_info *bi, lce_diag *d)
                                    BRANCH_RELAX_TOL, &e);
     bi->lambda = e.lambda;
     bi->residual = e.residual;
-    bi->resolved = e.residual <= BRANCH_TOL;
+    bi->resolved = e.converged; /* residual <= BRANCH_TOL */
     if (!bi->unstable && !bi->resolved)
         w->qs_unresolved++; /* the Rayleigh quotient is an upper bound:
                                positive and unconverged proves nothing */

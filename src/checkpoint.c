@@ -269,6 +269,7 @@ static void encode(sink *k, const lce_world *w, const lce_run_result *r,
 {
     unsigned char h[HEADER_BYTES], b[4];
     int i, run = r != NULL && c != NULL;
+    const int n_mode = 3 * (int)mode_nodes(w);
     memset(h, 0, sizeof h);
     memcpy(h, magic, 8);
     put_u32(h + 8, LCE_CKPT_VERSION);
@@ -318,7 +319,7 @@ static void encode(sink *k, const lce_world *w, const lce_run_result *r,
     sink_f64(k, w->qs_switch_first);
     sink_f64(k, w->qs_unstable_first);
     sink_f64(k, w->qs_stable_last);
-    for (i = 0; i < 3 * (int)mode_nodes(w); i++)
+    for (i = 0; i < n_mode; i++)
         sink_f64(k, lce_branch_mode()[i]);
     if (run) {
         sink_f64(k, c->sample_every);

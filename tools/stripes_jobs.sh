@@ -181,10 +181,18 @@ done
 # film_thin2f (a tet halved: seed 6) and on film_s r = 2, 3, 4 (4-8 of
 # 10 seeds), h/14 by none (tried seeds 1..10, 1e-4 N).
 SEQ="solver=lbfgs vol_mode=j strain_end=0.15 qs_strain_step=0.005 images_at=none vtk_at=none element=plain"
+SEQ_AMPS="film_thin2c:1.77e-6 film_s2:1.88e-6 film_thin2:8.9e-7 film_s3:1.25e-6 film_s4:9.4e-7 film_thin2f:4.5e-7"
+# seq_amp MESH: the sequence's jitter (h/15) for MESH, m
+seq_amp() {
+    for pair in $SEQ_AMPS; do
+        [ "${pair%%:*}" = "$1" ] && { echo "${pair#*:}"; return; }
+    done
+    echo "seq_amp: no jitter for $1" >&2
+    exit 1
+}
 for K in 1e-4 1e-5 1e-3; do
-    for pair in film_thin2c:1.77e-6 film_s2:1.88e-6 film_thin2:8.9e-7 film_s3:1.25e-6 film_s4:9.4e-7 film_thin2f:4.5e-7; do
-        mesh=${pair%%:*}
-        amp=${pair#*:}
+    for mesh in film_thin2c film_s2 film_thin2 film_s3 film_s4 film_thin2f; do
+        amp=$(seq_amp $mesh)
         mesh_vars $mesh
         for seed in 1 2 3 4 5 6 7 8 9 10; do
             d='${OUT:-out/stripes}'/seq_${mesh}_K${K}_s$seed
@@ -236,8 +244,12 @@ done
 # film_thin2c: 8.0-8.25% at 1e-4 N, 10.0-10.25% at 1e-3 N; none sharp at
 # 1e-5 N), a step down the lowest mode at a saddle -> br_MESH_KK, the
 # checks' lines in br_MESH_KK.log.
+# branch_from K: the checks' first strain, below the threshold at K
+branch_from() {
+    case $1 in 1e-3) echo 0.08 ;; 1e-4) echo 0.06 ;; *) echo 0.04 ;; esac
+}
 for K in 1e-3 1e-4 1e-5; do
-    case $K in 1e-3) from=0.08 ;; 1e-4) from=0.06 ;; *) from=0.04 ;; esac
+    from=$(branch_from $K)
     for mesh in film_thin2c film_s2 film_thin2 film_s3 film_s4 film_thin2f; do
         mesh_vars $mesh
         d='${OUT:-out/stripes}'/br_${mesh}_K${K}
@@ -252,12 +264,11 @@ done
 # film_thin2c's ensemble split 3 / 4 and the families' unjittered pulls
 # disagreed (4 / 3), also the next size of each (film_thin2, film_s3).
 for K in 1e-3 1e-4 1e-5; do
-    case $K in 1e-3) from=0.08 ;; 1e-4) from=0.06 ;; *) from=0.04 ;; esac
-    pairs="film_thin2c:1.77e-6 film_s2:1.88e-6"
-    [ $K = 1e-4 ] && pairs="$pairs film_thin2:8.9e-7 film_s3:1.25e-6"
-    for pair in $pairs; do
-        mesh=${pair%%:*}
-        amp=${pair#*:}
+    from=$(branch_from $K)
+    meshes="film_thin2c film_s2"
+    [ $K = 1e-4 ] && meshes="$meshes film_thin2 film_s3"
+    for mesh in $meshes; do
+        amp=$(seq_amp $mesh)
         mesh_vars $mesh
         for seed in 1 2 3 4 5 6 7 8 9 10; do
             d='${OUT:-out/stripes}'/brseq_${mesh}_K${K}_s$seed
