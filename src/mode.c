@@ -42,7 +42,16 @@
 #define MODE_RHO_NOISE 1e-6    /* a Ritz value's fall that is progress */
 #define MODE_REFRESH 10        /* H x recomputed every this many
                                    iterations: the combinations carry the
-                                   products' noise along */
+                                   products' noise along.  P and its image
+                                   are kept: dropping them restarted the
+                                   iteration as steepest descent, and on a
+                                   rotated film (film_thin2, 1e-4 N, the
+                                   lowest lambda 1.2e-3 N/m, 4 stripes at
+                                   12%) one vector then needed 74
+                                   iterations against 49 (the eigenvalue
+                                   the same to 7 digits); a pull's checks
+                                   past its switch: tools/BENCH.md "The
+                                   checks on the rotated film" */
 #define MODE_WARM_MIX 0.3      /* a warm start's share of the random
                                    vector (lce_mode_lowest) */
 #define MODE_SENSE_FRAC 0.1     /* pattern: |dphi| above this of its max */
@@ -371,10 +380,9 @@ static double lobpcg(lce_world *w, const lce_mode_opts *o, uint64_t *s,
         double A[3][3], B[3][3], c[3], theta, xw, rn;
         double *bv[3], *hb[3];
         int m, i, j;
-        if (it > 0 && it % MODE_REFRESH == 0) { /* H x afresh, p dropped */
+        if (it > 0 && it % MODE_REFRESH == 0) { /* H x afresh, p kept */
             hessian_apply(w, m_x, m_hx, 0);
             rho = vdot(w, m_x, m_hx);
-            have_p = 0;
         }
         for (k = 0; k < n3; k++)
             m_w[k] = m_hx[k] - rho * m_x[k];
@@ -683,12 +691,12 @@ static double lobpcg2(lce_world *w, const lce_mode_opts *o, uint64_t *s,
             (void)normalise(w, wv[j], NULL);
             hessian_apply(w, wv[j], hw[j], 0);
         }
-        if (it % MODE_REFRESH == MODE_REFRESH - 1) { /* X's images afresh */
+        if (it % MODE_REFRESH == MODE_REFRESH - 1) { /* X's images afresh,
+                                                      P kept */
             for (j = 0; j < 2; j++) {
                 (void)normalise(w, x[j], NULL);
                 hessian_apply(w, x[j], hx[j], 0);
             }
-            have_p = 0;
         }
     }
     for (k = 0; k < n3; k++)

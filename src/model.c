@@ -47,7 +47,7 @@ void lce_params_default(lce_params *p)
     p->qs_tol = 1e-4;
     p->qs_max_iter = 20000;
     p->qs_branch = 0;
-    p->qs_branch_iters = 60;
+    p->qs_branch_iters = 150;
     p->qs_branch_from = 0.0;
     p->lbfgs_tangent = 0.22;
 }

@@ -788,8 +788,9 @@ static double md_energy(lce_world *w, const double *u, double a)
  * asymmetry, the products' error, below 1e-7 of its largest entry), to
  * 1e-5 in the eigenvalue and 1e-8 in the vector's overlap; the lowest
  * equals the second difference of the relaxed energy along its mode (an
- * independent route: energies, not forces) to 1e-5; and the first mode is
- * orthogonal to the second. */
+ * independent route: energies, not forces) to 1e-5; the first mode is
+ * orthogonal to the second; and the branch check's solver finds the same
+ * lowest eigenvalue cold and warm-started from that mode. */
 static void mode_matches_dense_tiny(void)
 {
     static lce_mode_result r;
@@ -874,6 +875,23 @@ static void mode_matches_dense_tiny(void)
         for (i = 0; i < nf; i++)
             ov += md_v[i][m0] * lce_mode_vector(0)[free_i[i]];
         ENSURE(fabs(ov) > 1.0 - 1e-8); /* measured 1 - 5e-14 */
+        {   /* the branch check's solver (lce_mode_lowest) at the same
+             * state: cold (the block of two) and warm from mode 0 (one
+             * vector, P kept across the refreshes of H x), each to the
+             * dense eigenvalue; measured 8 and 8 iterations, 7.8e-7 */
+            lce_mode_one ec, ew;
+            lce_qs_move(st_world, md_x0, md_u, 0.0);
+            ENSURE(lce_mode_lowest(st_world, NULL, 500, 1e-5, 1e-12, &ec) ==
+                   0);
+            for (i = 0; i < n3; i++)
+                md_u[i] = lce_mode_vector(0)[i];
+            ENSURE(lce_mode_lowest(st_world, md_u, 500, 1e-5, 1e-12, &ew) ==
+                   0);
+            ENSURE(ec.converged && ew.converged);
+            ENSURE_NEAR(ec.lambda, md_e[m0], 1e-5 * fabs(md_e[m0]));
+            ENSURE_NEAR(ew.lambda, md_e[m0], 1e-5 * fabs(md_e[m0]));
+            ENSURE(ew.iters <= 20 && ec.iters <= 40);
+        }
     }
 }
 

@@ -154,7 +154,7 @@ typedef struct lce_params {
                            lowest eigenpair of the relaxed energy's
                            Hessian, and at a saddle a step down its mode
                            and a new balance (src/branch.c) */
-    int qs_branch_iters; /* LOBPCG iterations per check at most (60) */
+    int qs_branch_iters; /* LOBPCG iterations per check at most (150) */
     double qs_branch_from; /* applied strain from which the checks run
                            (0): below a known threshold they only cost,
                            no unit */
