@@ -20,8 +20,14 @@ EndIf
 If (!Exists(Ly))
   Ly = 0.5e-3;
 EndIf
+// nz, the number of layers through the thickness (default r), may be set
+// apart from r for the through-thickness check of tools/BENCH.md "Why the
+// families differ", e.g. -setnumber r 4 -setnumber nz 2
+If (!Exists(nz))
+  nz = r;
+EndIf
 Lz = 50e-6;
-nx = Round(Lx / 50e-6) * r; ny = Round(Ly / 50e-6) * r; nz = r;
+nx = Round(Lx / 50e-6) * r; ny = Round(Ly / 50e-6) * r;
 Point(1) = {-Lx/2, -Ly/2, -Lz/2};
 Point(2) = { Lx/2, -Ly/2, -Lz/2};
 Point(3) = { Lx/2,  Ly/2, -Lz/2};

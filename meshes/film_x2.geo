@@ -19,6 +19,12 @@ EndIf
 If (!Exists(Ly))
   Ly = 0.5e-3;
 EndIf
+// nz, the number of layers through the thickness (default 2), is a
+// parameter for the through-thickness check of tools/BENCH.md "Why the
+// families differ": -setnumber nz 4 ... meshes/film_x2.geo
+If (!Exists(nz))
+  nz = 2;
+EndIf
 Lz = 50e-6;
 Point(1) = {-Lx/2, -Ly/2, -Lz/2, lc};
 Point(2) = { Lx/2, -Ly/2, -Lz/2, lc};
@@ -31,7 +37,7 @@ Line(4) = {4, 1};   // x = -Lx/2
 Curve Loop(1) = {1, 2, 3, 4};
 Plane Surface(1) = {1};
 // out[0]: top, out[1]: the volume, out[2..5]: the sides from lines 1..4
-out[] = Extrude {0, 0, Lz} { Surface{1}; Layers{2}; };
+out[] = Extrude {0, 0, Lz} { Surface{1}; Layers{nz}; };
 Physical Surface("clamp_left") = {out[5]};
 Physical Surface("clamp_right") = {out[3]};
 Physical Volume("film") = {out[1]};

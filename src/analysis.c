@@ -6,6 +6,7 @@
  * within a call: not re-entrant).
  */
 #include "lce/analysis.h"
+#include "lce/frank.h"
 
 #include <math.h>
 #include <string.h>
@@ -478,7 +479,9 @@ void lce_analysis_walls(const lce_mesh *m, const lce_params *p,
                         lce_walls *wl)
 {
     memset(wl, 0, sizeof *wl);
-    if (!p->nematic || p->frank_mode != LCE_FRANK_AREA ||
+    if (!p->nematic ||
+        (p->frank_mode != LCE_FRANK_AREA &&
+         p->frank_mode != LCE_FRANK_CALIBRATED) ||
         !(p->frank_K > 0.0) || !(p->mu > 0.0))
         return;
     wl->applies = 1;
@@ -486,4 +489,9 @@ void lce_analysis_walls(const lce_mesh *m, const lce_params *p,
     wl->h = lce_analysis_inplane_h(m);
     wl->ratio = wl->xi > 0.0 ? wl->h / wl->xi : HUGE_VAL;
     wl->resolved = wl->ratio <= LCE_ANALYSIS_WALL_RATIO;
+    if (p->frank_mode == LCE_FRANK_CALIBRATED)
+        (void)lce_frank_tensor_calibrated(m, wl->M);
+    else
+        lce_frank_tensor(m, wl->M);
+    wl->M_off = lce_frank_tensor_off(wl->M);
 }

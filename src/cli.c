@@ -11,6 +11,7 @@
 #include "lce/hotloop.h"
 #include "lce/drive.h"
 #include "lce/analysis.h"
+#include "lce/frank.h"
 #include "lce/perturb.h"
 #include "lce/mode.h"
 #include "lce/stripes.h"
@@ -207,6 +208,16 @@ static void walls_print(const lce_scene *s, FILE *out)
                 LCE_ANALYSIS_WALL_RATIO * wl.xi,
                 s->p.mu * (wl.h / LCE_ANALYSIS_WALL_RATIO) *
                     (wl.h / LCE_ANALYSIS_WALL_RATIO));
+    fprintf(out, "%s: neighbour term: effective K along x, y, z = %.3g, "
+            "%.3g, %.3g x frank_K (the elements' shapes: src/README.md "
+            "section 5)\n", s->name, wl.M[0][0], wl.M[1][1], wl.M[2][2]);
+    if (wl.M_off)
+        fprintf(out, "%s: warning: the neighbour term's in-plane Frank "
+                "constant is %.3g (x) and %.3g (y) x frank_K on this mesh, "
+                "off by more than %g, so stripes are those of another K; "
+                "use elements about as thick as they are wide (an "
+                "extruded film: more layers)\n", s->name, wl.M[0][0],
+                wl.M[1][1], LCE_FRANK_TENSOR_TOL);
 }
 
 static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
@@ -845,8 +856,11 @@ static void walls_line(const lce_scene *s, FILE *out)
     lce_analysis_walls(&cli_mesh, &s->p, &wl);
     if (wl.applies)
         fprintf(out, "# walls: xi = %.3g m, in-plane h = %.3g m, h/xi = "
-                "%.3g%s\n", wl.xi, wl.h, wl.ratio,
-                wl.resolved ? "" : " (unresolved: counts set by the mesh)");
+                "%.3g%s; neighbour K x, y, z = %.3g, %.3g, %.3g x "
+                "frank_K%s\n", wl.xi, wl.h, wl.ratio,
+                wl.resolved ? "" : " (unresolved: counts set by the mesh)",
+                wl.M[0][0], wl.M[1][1], wl.M[2][2],
+                wl.M_off ? " (off: stripes of another K)" : "");
 }
 
 static lce_stripes_rung stripes_rungs[LCE_STRIPES_MAX + 1];

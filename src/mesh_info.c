@@ -7,6 +7,7 @@
  * = 12 V (c - x0)  with a, b, c the edges from vertex 0.
  */
 #include "lce/mesh.h"
+#include "lce/frank.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -158,6 +159,16 @@ int lce_mesh_info_print(FILE *f, const lce_mesh *m)
             "%.4f max %.4f\n", qmin,
             m->n_tets > 0 ? qsum / (double)m->n_tets : 0.0, qmax);
     fprintf(f, "boundary: %ld faces, %.6g m^2\n", nbface, barea);
+    {
+        /* the neighbour term's effective Frank constant per direction
+         * (frank.h): 1 where the two-point differences are consistent */
+        double M[3][3];
+        lce_frank_tensor(m, M);
+        fprintf(f, "neighbour term (frank_mode = area): effective K / "
+                "frank_K along x, y, z %.4f, %.4f, %.4f (off-diagonal xy "
+                "%.3g, xz %.3g, yz %.3g)\n", M[0][0], M[1][1], M[2][2],
+                M[0][1], M[0][2], M[1][2]);
+    }
     fprintf(f, "groups: %ld\n", (long)m->n_groups);
     for (g = 0; g < m->n_groups; g++) {
         const lce_group *gr = &m->groups[g];

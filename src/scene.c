@@ -57,7 +57,7 @@ static const key_def keys[] = {
     REAL("S", S, 0, 1, LO_OPEN),
     REAL("alpha", alpha, 0, 0, NO_HI),
     REAL("beta", beta, 0, 0, NO_HI),
-    ENUM("frank_mode", P(frank_mode), "off|area|pair"),
+    ENUM("frank_mode", P(frank_mode), "off|area|pair|calibrated"),
     REAL("frank_K", frank_K, 0, 0, NO_HI),
     REAL("gamma_pair", gamma_pair, 0, 0, NO_HI),
     INT("nematic", nematic, 0, 1),

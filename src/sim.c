@@ -22,6 +22,7 @@
 #include "lce/anp.h"
 #include "lce/director.h"
 #include "lce/drive.h"
+#include "lce/frank.h"
 #include "lce/hotloop.h"
 #include "lce/stability.h"
 #include "lce/tet.h"
@@ -234,7 +235,7 @@ static int hot_ctx(const lce_world *w, int flags, lce_hotloop_ctx *c)
                  (w->p.alpha != 0.0 || w->p.beta != 0.0 || relax);
     c->relax = relax;
     c->frank = w->p.frank_mode != LCE_FRANK_OFF &&
-               (w->p.frank_mode == LCE_FRANK_AREA ? w->p.frank_K > 0.0
+               (w->p.frank_mode != LCE_FRANK_PAIR ? w->p.frank_K > 0.0
                                                   : w->p.gamma_pair > 0.0);
     c->visc = visc;
     c->volj = elastic && w->p.vol_mode == LCE_VOL_J;
@@ -428,59 +429,41 @@ double lce_world_frank_energy(const lce_world *w) { return frank_energy(w); }
 /* ---------------------------------------------------------------------- */
 /* Set-up                                                                  */
 
-/* Neighbour weights w_pq per face (src/README.md section 6). */
-static void setup_frank(lce_world *w)
+/* Neighbour weights w_pq per face (src/README.md section 5; the face
+ * geometry: frank.c). */
+static int setup_frank(lce_world *w, lce_diag *d)
 {
     const lce_mesh *m = w->mesh;
-    static const int face[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
     int32_t t;
     int k;
-    double S2 = w->p.S * w->p.S;
+    double S2 = w->p.S * w->p.S, C[3][3];
+    const int cal = w->p.nematic && w->p.frank_mode == LCE_FRANK_CALIBRATED;
+    if (cal && lce_frank_calibration(m, C) != 0)
+        return lce_diag_set(d, LCE_ERR_GEOMETRY,
+                            "frank_mode = calibrated: this mesh's Frank "
+                            "tensor cannot be made the identity with "
+                            "positive face weights (use frank_mode = area)");
     for (t = 0; t < w->n_tets; t++) {
-        double ct[3] = {0, 0, 0};
-        int a;
-        for (a = 0; a < 4; a++) {
-            int32_t i = m->tet[t][a];
-            ct[0] += 0.25 * m->x[i];
-            ct[1] += 0.25 * m->y[i];
-            ct[2] += 0.25 * m->z[i];
-        }
         for (k = 0; k < 4; k++) {
             int32_t q = m->adj[t][k];
             double wt = 0.0;
             if (q >= 0 && w->p.nematic) {
                 if (w->p.frank_mode == LCE_FRANK_PAIR) {
                     wt = w->p.gamma_pair;
-                } else if (w->p.frank_mode == LCE_FRANK_AREA) {
-                    double cq[3] = {0, 0, 0}, u[3], v[3], cr[3], A, dist;
-                    const int32_t *f = m->tet[t];
-                    int j;
-                    for (a = 0; a < 4; a++) {
-                        int32_t i = m->tet[q][a];
-                        cq[0] += 0.25 * m->x[i];
-                        cq[1] += 0.25 * m->y[i];
-                        cq[2] += 0.25 * m->z[i];
-                    }
-                    for (j = 0; j < 3; j++) {
-                        const double *cx = j == 0 ? m->x : j == 1 ? m->y : m->z;
-                        u[j] = cx[f[face[k][1]]] - cx[f[face[k][0]]];
-                        v[j] = cx[f[face[k][2]]] - cx[f[face[k][0]]];
-                    }
-                    cr[0] = u[1] * v[2] - u[2] * v[1];
-                    cr[1] = u[2] * v[0] - u[0] * v[2];
-                    cr[2] = u[0] * v[1] - u[1] * v[0];
-                    A = 0.5 * sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-                    dist = sqrt((cq[0] - ct[0]) * (cq[0] - ct[0]) +
-                                (cq[1] - ct[1]) * (cq[1] - ct[1]) +
-                                (cq[2] - ct[2]) * (cq[2] - ct[2]));
+                } else if (w->p.frank_mode == LCE_FRANK_AREA || cal) {
+                    double A, dist, dc[3];
+                    lce_frank_face(m, t, k, &A, &dist, dc);
                     /* K/2 |grad n|^2 = (K / 9S^2) |grad Q|^2 ~ sum K A/(9S^2 d) |dQ|^2 */
                     if (dist > 0.0 && S2 > 0.0)
                         wt = w->p.frank_K * A / (9.0 * S2 * dist);
+                    if (cal)
+                        wt *= lce_frank_gain(C, dc);
                 }
             }
             w->fw[t][k] = (lce_real)wt;
         }
     }
+    return LCE_OK;
 }
 
 void lce_world_snapshot(lce_world *w)
@@ -703,7 +686,9 @@ int lce_world_init(lce_world *w, const lce_mesh *m, const lce_params *p,
         w->area0 = (ymax - ymin) * (zmax - zmin);
     w->n_trac = p->load == LCE_LOAD_TRACTION ? w->n_trac : 0;
     w->pull_sign_area = w->area0 > 0.0 ? 1.0 / w->area0 : 0.0;
-    setup_frank(w);
+    rc = setup_frank(w, d);
+    if (rc)
+        return rc;
     {
         /* the fast loop's blocked copy of the above */
         int32_t need = lce_hotloop_prepare(w);

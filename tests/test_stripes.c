@@ -9,6 +9,7 @@
 
 #include "lce/perturb.h"
 #include "lce/analysis.h"
+#include "lce/frank.h"
 #include "lce/scene.h"
 #include "lce/stripes.h"
 #include "lce/mode.h"
@@ -297,11 +298,29 @@ static void walls_run_tiny(void)
     ENSURE(strstr(lce_test_out, "use elements of at most 6.28e-07 m in the "
                   "film plane or frank_K >= 0.00082 N\n") != NULL);
     ENSURE(strstr(lce_test_out, "walls: strain 0.01 in ") != NULL);
+    {
+        /* the Frank tensor's line, and its warning: this box's layers
+         * are half as thick as its cells are wide */
+        double M[3][3];
+        char want[256];
+        lce_frank_tensor(&st_mesh, M);
+        ENSURE(lce_frank_tensor_off(M));
+        snprintf(want, sizeof want, "walls: neighbour term: effective K "
+                 "along x, y, z = %.3g, %.3g, %.3g x frank_K", M[0][0],
+                 M[1][1], M[2][2]);
+        ENSURE(strstr(lce_test_out, want) != NULL);
+        snprintf(want, sizeof want, "walls: warning: the neighbour term's "
+                 "in-plane Frank constant is %.3g (x) and %.3g (y) x "
+                 "frank_K on this mesh, off by more than 0.15", M[0][0],
+                 M[1][1]);
+        ENSURE(strstr(lce_test_out, want) != NULL);
+    }
     snprintf(args, sizeof args, "run %s --quiet --force --out %s/walls "
              "strain_end=0.01 frank_K=1e-3", scn, lce_test_tmp);
     ENSURE(lce_test_cli(args, "st") == 0);
     ENSURE(strstr(lce_test_out, "h/xi = 1.36\n") != NULL);
-    ENSURE(strstr(lce_test_out, "warning") == NULL);
+    ENSURE(strstr(lce_test_out, "warning: domain walls") == NULL);
+    ENSURE(strstr(lce_test_out, "walls: neighbour term: ") != NULL);
 }
 
 /* --- the stripe measure on hand-built director fields --- */
@@ -316,6 +335,103 @@ static int st_world_get(void)
     if (st_world == NULL)
         st_world = (lce_world *)calloc(1, sizeof *st_world);
     return st_world != NULL;
+}
+
+/* --- the neighbour term's effective Frank tensor (src/frank.c) --- */
+
+/* The neighbour energy of the director turning in plane at the rate g
+ * (rad/m) along axis ax (theta = g X), over (K/2) g^2 V: through
+ * lce_world_observe, the energy's own path (Q tensors, the weights
+ * w->fw), not the tensor's. */
+static double frank_ratio_of_field(int ax, double g, int mode)
+{
+    lce_params p;
+    lce_diag d;
+    lce_obs o;
+    double V = 0.0;
+    int32_t t;
+    lce_params_default(&p);
+    p.load = LCE_LOAD_NONE;
+    p.frank_mode = mode;
+    if (lce_world_init(st_world, &st_mesh, &p, &d) != 0)
+        return -1.0;
+    for (t = 0; t < st_world->n_tets; t++) {
+        const double *c = ax == 0 ? st_mesh.x : ax == 1 ? st_mesh.y : st_mesh.z;
+        double X = 0.0;
+        int a;
+        for (a = 0; a < 4; a++)
+            X += 0.25 * c[st_mesh.tet[t][a]];
+        st_world->nx[t] = (lce_real)cos(g * X);
+        st_world->ny[t] = (lce_real)sin(g * X);
+        st_world->nz[t] = 0;
+        V += st_world->vol0[t];
+    }
+    lce_world_observe(st_world, &o);
+    return o.e_frank / (0.5 * p.frank_K * g * g * V);
+}
+
+/* lce_frank_tensor's diagonal is the small-rate limit of the neighbour
+ * energy of a uniformly turning director along each axis (Richardson from
+ * rates g and 2 g: the error O(g^4 h^4), ~1e-7 here), on a jittered box of
+ * cubic cells and on one whose layers are twice as thick as its cells are
+ * wide (the extruded films' shape): there the in-plane entries fall well
+ * below the cubic box's (measured xx, yy, zz 0.753, 0.754, 1.905 against
+ * 1.028, 1.026, 1.027), the shape effect the stripe study found
+ * (film_thin2 0.79, 0.77, 1.77).  It depends on
+ * the shape only: the box scaled by 10 gives the same tensor to 1e-12.
+ * frank_mode = calibrated makes the in-plane block the identity on both
+ * (to 1e-12 in the tensor, 1e-4 in the energy of the turning field). */
+static void frank_tensor(void)
+{
+    static const int shape[2][3] = {{6, 6, 6}, {6, 6, 3}};
+    double M[3][3], M2[3][3], C[3][3], in_plane[2];
+    int b, ax, i, j;
+    ENSURE(st_world_get());
+    for (b = 0; b < 2; b++) {
+        const double c = 20e-6;
+        ENSURE(lce_test_box(&st_mesh, shape[b][0], shape[b][1], shape[b][2],
+                            6 * c, 6 * c, 6 * c, 0.15) == 0);
+        lce_frank_tensor(&st_mesh, M);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                ENSURE(M[i][j] == M[j][i]);
+        for (ax = 0; ax < 3; ax++) {
+            const double g = 0.05 / (6 * c); /* 0.05 rad across the box */
+            const double r1 = frank_ratio_of_field(ax, g, LCE_FRANK_AREA);
+            const double r2 = frank_ratio_of_field(ax, 2 * g, LCE_FRANK_AREA);
+            ENSURE(r1 > 0 && r2 > 0);
+            ENSURE_REL((4 * r1 - r2) / 3, M[ax][ax], 1e-4);
+        }
+        /* calibrated: the in-plane block the identity, zz as it was, and
+         * the energy's own path gives 1 along x and y */
+        ENSURE(lce_frank_calibration(&st_mesh, C) == 0);
+        ENSURE(lce_frank_tensor_calibrated(&st_mesh, M2) == 0);
+        ENSURE(fabs(M2[0][0] - 1) < 1e-12 && fabs(M2[1][1] - 1) < 1e-12 &&
+               fabs(M2[0][1]) < 1e-12);
+        ENSURE(C[2][2] == 1 && C[0][2] == 0 && C[1][2] == 0);
+        ENSURE(C[0][0] > 0 && C[1][1] > 0);
+        for (ax = 0; ax < 2; ax++) {
+            const double g = 0.05 / (6 * c);
+            const double r1 = frank_ratio_of_field(ax, g, LCE_FRANK_CALIBRATED);
+            const double r2 =
+                frank_ratio_of_field(ax, 2 * g, LCE_FRANK_CALIBRATED);
+            ENSURE_REL((4 * r1 - r2) / 3, 1.0, 1e-4);
+        }
+        in_plane[b] = 0.5 * (M[0][0] + M[1][1]);
+        /* the warning's test: the cubic cells pass, the thick layers not */
+        ENSURE(lce_frank_tensor_off(M) == b);
+        /* scale invariance: the same shapes ten times larger */
+        for (i = 0; i < st_mesh.n_nodes; i++) {
+            st_mesh.x[i] *= 10;
+            st_mesh.y[i] *= 10;
+            st_mesh.z[i] *= 10;
+        }
+        lce_frank_tensor(&st_mesh, M2);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                ENSURE(fabs(M2[i][j] - M[i][j]) <= 1e-12);
+    }
+    ENSURE(in_plane[1] < in_plane[0] - 0.1);
 }
 
 /* A 1.5 x 0.5 x 0.05 mm film of 6 x 24 x 1 cells (cells 20.8 um across
@@ -762,8 +878,9 @@ static void jobs_list_in_step_tiny(void)
      * the ensembles on the two mesh sequences: 6 meshes x 3 K x (10
      * seeds + 1 unjittered), and the same 18 pulls with branch switching,
      * and 80 of them jittered (2 meshes x 3 K x 10 seeds, 2 more meshes
-     * at 1e-4 N) (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 526);
+     * at 1e-4 N), and 3 pulls with checks on other layer counts
+     * (tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 529);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */
@@ -1050,6 +1167,7 @@ const lce_test_case lce_suite_stripes[] = {
     {"stripe_lines_three_six", stripe_lines_three_six},
     {"walls_inplane_size_tiny", walls_inplane_size_tiny},
     {"walls_run_tiny", walls_run_tiny},
+    {"frank_tensor", frank_tensor},
     {"prng_uniform", prng_uniform},
     {"perturb_mesh_tiny", perturb_mesh_tiny},
     {"perturb_run_tiny", perturb_run_tiny},

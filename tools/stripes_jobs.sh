@@ -37,7 +37,9 @@
 #    unjittered, on film_thin2c/film_thin2/film_thin2f and film_s r = 2,
 #    3, 4 at frank_K 1e-4, 1e-5, 1e-3 N -> seq_*, seq0_*; the same
 #    unjittered pull with branch switching (qs_branch = mode) -> br_*,
-#    and jittered on film_thin2c and film_s2 (seeds 1..10) -> brseq_*
+#    and jittered on film_thin2c and film_s2 (seeds 1..10) -> brseq_*;
+#    that pull at 1e-4 N on other layer counts through the thickness
+#    (film_s4's grid in 2 and 6 layers, film_thin2's in 4) -> br_film_s4z2_*
 #  * the paper's frank_K = 1e-7 N (issue 20 item 6) on the extruded family
 #    carried to 3.4 um (film_thin2ff, made by the job with gmsh): the
 #    count a pull selects (sel_*: lce run, solver=lbfgs, 0.5% steps to
@@ -128,6 +130,15 @@ gmsh_mk() {
 # committed meshes need none)
 mesh_vars() {
     case $1 in
+    film_s*z*)
+        # film_sRzN: r = R in plane, N layers through the thickness
+        m='${OUT:-out/stripes}'/mesh/$1.lcem
+        r=${1#film_s}
+        gmsh_mk "$m" "-setnumber r ${r%z*} -setnumber nz ${1##*z}" meshes/film_s.geo ;;
+    film_thin2z*)
+        # film_thin2zN: film_thin2's in-plane size, N extruded layers
+        m='${OUT:-out/stripes}'/mesh/$1.lcem
+        gmsh_mk "$m" "-setnumber lc 13.5e-6 -setnumber nz ${1##*z}" meshes/film_x2.geo ;;
     film_s*)
         m='${OUT:-out/stripes}'/mesh/$1.lcem
         gmsh_mk "$m" "-setnumber r ${1#film_s}" meshes/film_s.geo ;;
@@ -275,4 +286,16 @@ for K in 1e-3 1e-4 1e-5; do
             echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}mkdir -p \$d \&\& \${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K perturb_amp=$amp perturb_seed=$seed qs_branch=mode qs_branch_from=$from --quiet --force --out \$d 2> \$d.log; }" | sed 's/\\&/\&/g'
         done
     done
+done
+# Why the families differ (issue 20 item 3): the layers through the
+# thickness.  The unjittered pull with checks at 1e-4 N (br_*) on one
+# in-plane mesh of each family with another layer count: film_s4's grid
+# (12.5 um) in 2 and 6 layers (it has 4), film_thin2's triangles (13.5 um)
+# in 4 layers (it has 2) -> br_film_s4z2_K1e-4, ... (tools/BENCH.md "Why
+# the families differ"; ~12, ~60 and ~30 min).
+from=$(branch_from 1e-4)
+for mesh in film_s4z2 film_s4z6 film_thin2z4; do
+    mesh_vars $mesh
+    d='${OUT:-out/stripes}'/br_${mesh}_K1e-4
+    echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}mkdir -p \$d \&\& \${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=1e-4 qs_branch=mode qs_branch_from=$from --quiet --force --out \$d 2> \$d.log; }" | sed 's/\\&/\&/g'
 done

@@ -144,8 +144,14 @@ typedef struct lce_walls {
     double ratio;       /* h / xi (HUGE_VAL when xi = 0) */
     int resolved;       /* ratio <= LCE_ANALYSIS_WALL_RATIO */
     int applies;        /* 1 when p has a director and frank_mode = area
+                           or calibrated
                            with frank_K > 0 (else no wall width to speak
                            of: the other fields are 0) */
+    double M[3][3];     /* the neighbour term's effective Frank constant
+                           over frank_K along each direction
+                           (lce_frank_tensor, dimensionless) */
+    int M_off;          /* lce_frank_tensor_off(M): in-plane K off by more
+                           than LCE_FRANK_TENSOR_TOL */
 } lce_walls;
 
 /* The in-plane element size of m, m: the mean length, projected on the
@@ -158,7 +164,8 @@ typedef struct lce_walls {
  * mesh without tets. */
 double lce_analysis_inplane_h(const lce_mesh *m);
 
-/* xi, h and their ratio for the mesh m and parameters p. */
+/* xi, h and their ratio, and the Frank tensor, for the mesh m and
+ * parameters p. */
 void lce_analysis_walls(const lce_mesh *m, const lce_params *p,
                         lce_walls *wl);
 

@@ -13,7 +13,11 @@
 enum {
     LCE_FRANK_OFF = 0,    /* no neighbour term */
     LCE_FRANK_AREA = 1,   /* weight K A_f / d_pq per face: converges (default) */
-    LCE_FRANK_PAIR = 2    /* paper's literal constant gamma per pair */
+    LCE_FRANK_PAIR = 2,   /* paper's literal constant gamma per pair */
+    LCE_FRANK_CALIBRATED = 3 /* area's weights times e^T C e per face (e
+                                the centroid link's direction), C making
+                                the mesh's Frank tensor the identity
+                                (frank.h) */
 };
 
 /* Volumetric part of the elastic energy. */
@@ -81,7 +85,8 @@ typedef struct lce_params {
     double alpha;       /* strain-order coupling, Pa (= mu) */
     double beta;        /* cross-link memory, Pa (= 0.3 mu) */
     int frank_mode;     /* LCE_FRANK_* */
-    double frank_K;     /* Frank-like constant for LCE_FRANK_AREA, N (1e-7) */
+    double frank_K;     /* Frank-like constant for LCE_FRANK_AREA and
+                           LCE_FRANK_CALIBRATED, N (1e-7) */
     double gamma_pair;  /* energy per neighbour pair for LCE_FRANK_PAIR, J */
     int nematic;        /* 0: no director at all (pure elastomer) */
     double angle_deg;   /* initial director angle to the pull axis x, degrees,
