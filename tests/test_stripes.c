@@ -878,9 +878,10 @@ static void jobs_list_in_step_tiny(void)
      * the ensembles on the two mesh sequences: 6 meshes x 3 K x (10
      * seeds + 1 unjittered), and the same 18 pulls with branch switching,
      * and 80 of them jittered (2 meshes x 3 K x 10 seeds, 2 more meshes
-     * at 1e-4 N), and 3 pulls with checks on other layer counts
-     * (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 529);
+     * at 1e-4 N), and 3 pulls with checks on other layer counts, 2 with
+     * frank_K / M_yy and 3 calibrated, 15 calibrated jittered pulls at
+     * 1e-5 N and 4 at 1e-7 N (tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 553);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */

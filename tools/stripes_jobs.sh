@@ -39,7 +39,10 @@
 #    unjittered pull with branch switching (qs_branch = mode) -> br_*,
 #    and jittered on film_thin2c and film_s2 (seeds 1..10) -> brseq_*;
 #    that pull at 1e-4 N on other layer counts through the thickness
-#    (film_s4's grid in 2 and 6 layers, film_thin2's in 4) -> br_film_s4z2_*
+#    (film_s4's grid in 2 and 6 layers, film_thin2's in 4) -> br_film_s4z2_*;
+#    with frank_K / M_yy and frank_mode = calibrated (the Frank tensor),
+#    and calibrated seq_* at 1e-5 N and sel_* at 1e-7 N on the extruded
+#    family -> *_Ky1e-4, *_cal*
 #  * the paper's frank_K = 1e-7 N (issue 20 item 6) on the extruded family
 #    carried to 3.4 um (film_thin2ff, made by the job with gmsh): the
 #    count a pull selects (sel_*: lce run, solver=lbfgs, 0.5% steps to
@@ -298,4 +301,43 @@ for mesh in film_s4z2 film_s4z6 film_thin2z4; do
     mesh_vars $mesh
     d='${OUT:-out/stripes}'/br_${mesh}_K1e-4
     echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}mkdir -p \$d \&\& \${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=1e-4 qs_branch=mode qs_branch_from=$from --quiet --force --out \$d 2> \$d.log; }" | sed 's/\\&/\&/g'
+done
+# The neighbour term's effective K (the Frank tensor, src/frank.c; `lce
+# info` prints it): the 2-layer meshes' in-plane K is M_yy x frank_K,
+# M_yy = 0.677 (film_s4z2) and 0.773 (film_thin2).  The same pull with
+# frank_K / M_yy (their in-plane K then 1e-4 N) -> br_MESH_Ky1e-4, and with
+# frank_mode = calibrated (the tensor's in-plane block made the identity)
+# at 1e-4 N -> br_MESH_K1e-4_cal; at 1e-5 N the jittered pulls without
+# checks (seq_*: seeds 1..5) and at the paper's 1e-7 N the selecting pull
+# (sel_*) on the extruded family, calibrated -> seq_MESH_K1e-5_cal_sS,
+# sel_MESH_K1e-7_cal (tools/BENCH.md "Why the families differ").
+for pair in film_s4z2:1.478e-4 film_thin2:1.295e-4; do
+    mesh=${pair%%:*}
+    mesh_vars $mesh
+    d='${OUT:-out/stripes}'/br_${mesh}_Ky1e-4
+    echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}mkdir -p \$d \&\& \${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=${pair#*:} qs_branch=mode qs_branch_from=$from --quiet --force --out \$d 2> \$d.log; }" | sed 's/\\&/\&/g'
+done
+for mesh in film_thin2c film_thin2 film_s4z2; do
+    mesh_vars $mesh
+    d='${OUT:-out/stripes}'/br_${mesh}_K1e-4_cal
+    echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}mkdir -p \$d \&\& \${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=1e-4 frank_mode=calibrated qs_branch=mode qs_branch_from=$from --quiet --force --out \$d 2> \$d.log; }" | sed 's/\\&/\&/g'
+done
+for mesh in film_thin2c film_thin2 film_thin2f; do
+    amp=$(seq_amp $mesh)
+    mesh_vars $mesh
+    for seed in 1 2 3 4 5; do
+        d='${OUT:-out/stripes}'/seq_${mesh}_K1e-5_cal_s$seed
+        echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=1e-5 frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+    done
+done
+for mesh in film_thin2c film_thin2 film_thin2f film_thin2ff; do
+    case $mesh in
+    film_thin2ff)
+        m='${OUT:-out/stripes}'/mesh/$mesh.lcem
+        gmsh_mk "$m" "-setnumber lc 3.4e-6" meshes/film_x2.geo ;;
+    *)
+        mesh_vars $mesh ;;
+    esac
+    d='${OUT:-out/stripes}'/sel_${mesh}_K1e-7_cal
+    echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $K7 frank_K=1e-7 frank_mode=calibrated --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
 done
