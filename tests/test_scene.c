@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lce/frank.h"
 #include "lce/scene.h"
 #include "test_util.h"
 
@@ -1264,6 +1265,19 @@ static void bench_and_info_tiny(void)
     snprintf(args, sizeof args, "info %s/e2e_box.lcem", lce_test_tmp);
     ENSURE(cli(args) == 0);
     ENSURE(strstr(out_text, "48") != NULL);
+    {
+        /* the neighbour term's Frank tensor, as lce_frank_tensor gives it
+         * for the box written (src/frank.c) */
+        double M[3][3];
+        char want[200];
+        lce_frank_tensor(&e2e_mesh, M);
+        snprintf(want, sizeof want, "neighbour term (frank_mode = area): "
+                 "effective K / frank_K along x, y, z %.4f, %.4f, %.4f "
+                 "(off-diagonal xy %.3g, xz %.3g, yz %.3g)\n", M[0][0],
+                 M[1][1], M[2][2], M[0][1], M[0][2], M[1][2]);
+        ENSURE(strstr(out_text, want) != NULL);
+        ENSURE(M[0][0] > 0.3 && M[0][0] < 1.5);
+    }
 }
 
 /* Without a director the homogeneous stretch is St Venant-Kirchhoff:
