@@ -879,9 +879,10 @@ static void jobs_list_in_step_tiny(void)
      * seeds + 1 unjittered), and the same 18 pulls with branch switching,
      * and 80 of them jittered (2 meshes x 3 K x 10 seeds, 2 more meshes
      * at 1e-4 N), and 3 pulls with checks on other layer counts, 2 with
-     * frank_K / M_yy and 3 calibrated, 15 calibrated jittered pulls at
-     * 1e-5 N and 4 at 1e-7 N (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 553);
+     * frank_K / M_yy and 3 calibrated, 12 of them calibrated and
+     * jittered, 15 calibrated jittered pulls at 1e-5 N and 4 at 1e-7 N
+     * (tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 565);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */

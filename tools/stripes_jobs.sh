@@ -307,7 +307,8 @@ done
 # M_yy = 0.677 (film_s4z2) and 0.773 (film_thin2).  The same pull with
 # frank_K / M_yy (their in-plane K then 1e-4 N) -> br_MESH_Ky1e-4, and with
 # frank_mode = calibrated (the tensor's in-plane block made the identity)
-# at 1e-4 N -> br_MESH_K1e-4_cal; at 1e-5 N the jittered pulls without
+# at 1e-4 N -> br_MESH_K1e-4_cal (and jittered: film_thin2c seeds 1..10,
+# film_thin2 1, 2 -> brseq_MESH_K1e-4_cal_sS); at 1e-5 N the jittered pulls without
 # checks (seq_*: seeds 1..5) and at the paper's 1e-7 N the selecting pull
 # (sel_*) on the extruded family, calibrated -> seq_MESH_K1e-5_cal_sS,
 # sel_MESH_K1e-7_cal (tools/BENCH.md "Why the families differ").
@@ -321,6 +322,16 @@ for mesh in film_thin2c film_thin2 film_s4z2; do
     mesh_vars $mesh
     d='${OUT:-out/stripes}'/br_${mesh}_K1e-4_cal
     echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}mkdir -p \$d \&\& \${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=1e-4 frank_mode=calibrated qs_branch=mode qs_branch_from=$from --quiet --force --out \$d 2> \$d.log; }" | sed 's/\\&/\&/g'
+done
+for mesh in film_thin2c film_thin2; do
+    amp=$(seq_amp $mesh)
+    mesh_vars $mesh
+    seeds="1 2"
+    [ $mesh = film_thin2c ] && seeds="1 2 3 4 5 6 7 8 9 10"
+    for seed in $seeds; do
+        d='${OUT:-out/stripes}'/brseq_${mesh}_K1e-4_cal_s$seed
+        echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}mkdir -p \$d \&\& \${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=1e-4 frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed qs_branch=mode qs_branch_from=$from --quiet --force --out \$d 2> \$d.log; }" | sed 's/\\&/\&/g'
+    done
 done
 for mesh in film_thin2c film_thin2 film_thin2f; do
     amp=$(seq_amp $mesh)
