@@ -22,10 +22,8 @@ static void centroid(const lce_mesh *m, int32_t t, double c[3])
     }
 }
 
-/* Face k of tet t: its area (m^2) into *area, the link dc = c_q - c_p (m)
- * into dc; returns the link's length d_pq (m; all 0 on the boundary). */
-static double face_geometry(const lce_mesh *m, int32_t t, int k,
-                            double *area, double dc[3])
+double lce_frank_face(const lce_mesh *m, int32_t t, int k, double *area,
+                      double dc[3])
 {
     const int32_t q = m->adj[t][k];
     const int32_t *f = m->tet[t];
@@ -50,32 +48,6 @@ static double face_geometry(const lce_mesh *m, int32_t t, int k,
     return sqrt(dc[0] * dc[0] + dc[1] * dc[1] + dc[2] * dc[2]);
 }
 
-void lce_frank_face(const lce_mesh *m, int32_t t, int k, double *area,
-                    double *dist, double dc[3])
-{
-    double l[3];
-    *dist = face_geometry(m, t, k, area, l);
-    if (dc != NULL) {
-        dc[0] = l[0];
-        dc[1] = l[1];
-        dc[2] = l[2];
-    }
-}
-
-/* The signed volume of tet t, m^3. */
-static double tet_volume(const lce_mesh *m, int32_t t)
-{
-    const int32_t *v = m->tet[t];
-    const double ax = m->x[v[1]] - m->x[v[0]], ay = m->y[v[1]] - m->y[v[0]],
-                 az = m->z[v[1]] - m->z[v[0]];
-    const double bx = m->x[v[2]] - m->x[v[0]], by = m->y[v[2]] - m->y[v[0]],
-                 bz = m->z[v[2]] - m->z[v[0]];
-    const double cx = m->x[v[3]] - m->x[v[0]], cy = m->y[v[3]] - m->y[v[0]],
-                 cz = m->z[v[3]] - m->z[v[0]];
-    return (ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) +
-            az * (bx * cy - by * cx)) / 6.0;
-}
-
 double lce_frank_gain(double C[3][3], const double dc[3])
 {
     const double l2 = dc[0] * dc[0] + dc[1] * dc[1] + dc[2] * dc[2];
@@ -92,20 +64,21 @@ double lce_frank_gain(double C[3][3], const double dc[3])
 /* The tensor of the weights A/d times the gain of C (C NULL: 1). */
 static void tensor(const lce_mesh *m, double C[3][3], double M[3][3])
 {
-    double V = 0.0;
+    const double V = lce_mesh_volume(m);
     int32_t t;
     int i, j, k;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             M[i][j] = 0.0;
+    if (!(V > 0.0))
+        return;
     for (t = 0; t < m->n_tets; t++) {
-        V += fabs(tet_volume(m, t));
         for (k = 0; k < 4; k++) {
             double dc[3], A, d, r;
             /* each interior face once: from its lower-numbered tet */
             if (m->adj[t][k] <= t)
                 continue;
-            d = face_geometry(m, t, k, &A, dc);
+            d = lce_frank_face(m, t, k, &A, dc);
             r = d > 0.0 ? A / d : 0.0;
             if (C != NULL)
                 r *= lce_frank_gain(C, dc);
@@ -114,18 +87,11 @@ static void tensor(const lce_mesh *m, double C[3][3], double M[3][3])
                     M[i][j] += r * dc[i] * dc[j];
         }
     }
-    for (i = 1; i < 3; i++)
-        for (j = 0; j < i; j++)
-            M[i][j] = M[j][i];
-    if (!(V > 0.0)) {
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++)
-                M[i][j] = 0.0;
-        return;
-    }
     for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
+        for (j = i; j < 3; j++) {
             M[i][j] /= V;
+            M[j][i] = M[i][j];
+        }
 }
 
 void lce_frank_tensor(const lce_mesh *m, double M[3][3])
@@ -146,19 +112,21 @@ int lce_frank_calibration(const lce_mesh *m, double C[3][3])
      * calibrated weights; columns: the coefficients of a, d, b; the last
      * column the target minus the ez^2 part. */
     static const int row[3][2] = {{0, 0}, {1, 1}, {0, 1}};
-    double G[3][4], V = 0.0;
+    const double V = lce_mesh_volume(m);
+    double G[3][4];
     int32_t t;
     int k, r, c, i;
+    if (!(V > 0.0))
+        return -1;
     for (r = 0; r < 3; r++)
         for (c = 0; c < 4; c++)
             G[r][c] = 0.0;
     for (t = 0; t < m->n_tets; t++) {
-        V += fabs(tet_volume(m, t));
         for (k = 0; k < 4; k++) {
             double dc[3], A, d, w, e[3];
             if (m->adj[t][k] <= t)
                 continue;
-            d = face_geometry(m, t, k, &A, dc);
+            d = lce_frank_face(m, t, k, &A, dc);
             if (!(d > 0.0))
                 continue;
             w = A / d;
@@ -173,8 +141,6 @@ int lce_frank_calibration(const lce_mesh *m, double C[3][3])
             }
         }
     }
-    if (!(V > 0.0))
-        return -1;
     for (r = 0; r < 3; r++) {
         for (c = 0; c < 4; c++)
             G[r][c] /= V;

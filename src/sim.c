@@ -451,8 +451,8 @@ static int setup_frank(lce_world *w, lce_diag *d)
                 if (w->p.frank_mode == LCE_FRANK_PAIR) {
                     wt = w->p.gamma_pair;
                 } else if (w->p.frank_mode == LCE_FRANK_AREA || cal) {
-                    double A, dist, dc[3];
-                    lce_frank_face(m, t, k, &A, &dist, dc);
+                    double A, dc[3];
+                    const double dist = lce_frank_face(m, t, k, &A, dc);
                     /* K/2 |grad n|^2 = (K / 9S^2) |grad Q|^2 ~ sum K A/(9S^2 d) |dQ|^2 */
                     if (dist > 0.0 && S2 > 0.0)
                         wt = w->p.frank_K * A / (9.0 * S2 * dist);

@@ -27,14 +27,14 @@
 #include "lce/mesh.h"
 
 /* Face k of tet t (the face opposite vertex k, shared with m->adj[t][k]):
- * its area A_pq (m^2), the centroids' distance d_pq (m) and the link
- * dc = c_q - c_p (m; dc may be NULL); all 0 when the face is on the
- * boundary. */
-void lce_frank_face(const lce_mesh *m, int32_t t, int k, double *area,
-                    double *dist, double dc[3]);
+ * its area A_pq (m^2) into *area and the link dc = c_q - c_p (m) into dc;
+ * returns the centroids' distance d_pq (m).  All 0 when the face is on
+ * the boundary. */
+double lce_frank_face(const lce_mesh *m, int32_t t, int k, double *area,
+                      double dc[3]);
 
-/* The tensor M above (dimensionless, symmetric) into M; all 0 for a mesh
- * of zero volume. */
+/* The tensor M above (dimensionless, symmetric; V = lce_mesh_volume) into
+ * M; all 0 for a mesh of zero volume. */
 void lce_frank_tensor(const lce_mesh *m, double M[3][3]);
 
 /* frank_mode = calibrated: each face's weight K A_pq / (9 S^2 d_pq) times
