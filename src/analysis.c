@@ -32,6 +32,15 @@ int lce_analysis_sense(const double n[3], const double n0[3])
     return cz > 0 ? 1 : (cz < 0 ? -1 : 0);
 }
 
+double lce_analysis_twist(const double n[3], const double n0[3])
+{
+    double c = n[0] * n0[0] + n[1] * n0[1] + n[2] * n0[2];
+    double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    if (!(nn > 0))
+        return 0.0;
+    return (n[0] * n0[1] - n[1] * n0[0]) * c / nn;
+}
+
 /* Extents of a coordinate array. */
 static void extent(const lce_coord *v, int32_t n, double *lo, double *hi)
 {
@@ -139,6 +148,8 @@ typedef struct ref_lines {
     double best[N_LINES][N_LINE];       /* squared distance of the nearest
                                            centroid so far, m^2 */
     signed char s[N_LINES][N_LINE];     /* its sense */
+    double t[N_LINES][N_LINE];          /* its signed rotation
+                                           lce_analysis_twist, no unit */
 } ref_lines;
 
 /* Lines at X = Xc + (j - 2) L0 / 8 and their extents from the nodes. */
@@ -159,6 +170,7 @@ static void ref_setup(ref_lines *L, const lce_world *w, double Xlo,
         for (k = 0; k < N_LINE; k++) {
             L->best[j][k] = HUGE_VAL;
             L->s[j][k] = 0;
+            L->t[j][k] = 0;
         }
     }
     for (i = 0; i < m->n_nodes; i++)
@@ -172,9 +184,10 @@ static void ref_setup(ref_lines *L, const lce_world *w, double Xlo,
             }
 }
 
-/* A tet with reference centroid (X, Y, Z) and sense s: the points of
- * every line it is nearest to so far. */
-static void ref_tet(ref_lines *L, double X, double Y, double Z, int s)
+/* A tet with reference centroid (X, Y, Z), sense s and signed rotation
+ * tw: the points of every line it is nearest to so far. */
+static void ref_tet(ref_lines *L, double X, double Y, double Z, int s,
+                    double tw)
 {
     int j, k;
     for (j = 0; j < N_LINES; j++) {
@@ -189,6 +202,7 @@ static void ref_tet(ref_lines *L, double X, double Y, double Z, int s)
             if (d2 < L->best[j][k]) {
                 L->best[j][k] = d2;
                 L->s[j][k] = (signed char)s;
+                L->t[j][k] = tw;
             }
         }
     }
@@ -225,6 +239,50 @@ static double line_dst_ref(const signed char *s, double W)
     return kbest > 0 ? W / kbest : 0.0;
 }
 
+/* The walls of one line (issue 20 item 7): between each pair of
+ * neighbouring runs of opposite sense (as counted by ref_finish), from the
+ * middle of one to the middle of the other, the integral of
+ * 1 - min(1, (t / t_d)^2) dY, t the points' signed rotation and t_d the
+ * mean of the two runs' largest |t| (their domains' value).  For a tanh
+ * wall t = t_d tanh(Y / delta) between runs much wider than delta the
+ * integral is 2 delta; a wall that jumps between two neighbouring points
+ * reads 0, one with a single intermediate element about that element's
+ * length along the line.  Adds each wall's integral to *sum (m) and
+ * counts it in *n. */
+static void line_walls(const signed char *s, const double *t, double dy,
+                       double *sum, long *n)
+{
+    int rs[N_LINE], re[N_LINE], nr = 0, cur = 0, k, r;
+    double rm[N_LINE];
+    for (k = 0; k < N_LINE; k++) {
+        if (s[k] == 0)
+            continue;
+        if (s[k] != cur) {
+            rs[nr] = k;
+            rm[nr] = 0;
+            nr++;
+            cur = s[k];
+        }
+        re[nr - 1] = k;
+        if (fabs(t[k]) > rm[nr - 1])
+            rm[nr - 1] = fabs(t[k]);
+    }
+    for (r = 0; r + 1 < nr; r++) {
+        const double ca = 0.5 * (rs[r] + re[r]);
+        const double cb = 0.5 * (rs[r + 1] + re[r + 1]);
+        const double td = 0.5 * (rm[r] + rm[r + 1]);
+        double wsum = 0;
+        if (!(td > 0))
+            continue;
+        for (k = (int)ceil(ca); k <= (int)floor(cb); k++) {
+            const double q = t[k] / td;
+            wsum += q * q < 1.0 ? (1.0 - q * q) * dy : 0.0;
+        }
+        *sum += wsum;
+        (*n)++;
+    }
+}
+
 static void sort_d(double *v, int n)
 {
     int i, j;
@@ -241,8 +299,8 @@ static void ref_finish(const ref_lines *L, lce_analysis *a)
 {
     double cnt[N_LINES], dft[N_LINES];
     double sum = 0, sum_def = 0, sp = 0, sn = 0, wc = 0, oc = 0, we = 0,
-           oe = 0;
-    long runs = 0, np = 0, nn = 0;
+           oe = 0, wall = 0;
+    long runs = 0, np = 0, nn = 0, walls = 0;
     int j, n_dft = 0;
     for (j = 0; j < N_LINES; j++) {
         const double W = L->yhi[j] - L->ylo[j], dy = W / N_LINE;
@@ -282,6 +340,7 @@ static void ref_finish(const ref_lines *L, lce_analysis *a)
         }
         cnt[j] = n;
         runs += n;
+        line_walls(L->s[j], L->t[j], dy, &wall, &walls);
         if (n > 0)
             dft[n_dft++] = line_dst_ref(L->s[j], W);
     }
@@ -295,6 +354,8 @@ static void ref_finish(const ref_lines *L, lce_analysis *a)
     a->width_neg_ref = nn > 0 ? sn / (double)nn : 0.0;
     a->width_centre_ref = oc > 0 ? wc / oc : 0.0;
     a->width_edge_ref = oe > 0 ? we / oe : 0.0;
+    a->n_walls = (int32_t)walls;
+    a->wall_width_ref = walls > 0 ? wall / (double)walls : 0.0;
     sort_d(dft, n_dft);
     a->dft_width_ref = n_dft == 0 ? 0.0
                        : n_dft % 2 ? dft[n_dft / 2]
@@ -421,7 +482,8 @@ int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d)
             rad += V * nr * nr;
         }
         ref_tet(&L, X, Y, 0.25 * (m->z[v[0]] + m->z[v[1]] + m->z[v[2]] +
-                                  m->z[v[3]]), s);
+                                  m->z[v[3]]), s,
+                lce_analysis_twist(nl, w->n0));
         if (fabs(cx - xc) < band) {
             double dxz = (cx - xc) * (cx - xc) + (cz - zc) * (cz - zc);
             for (k = 0; k < N_LINE; k++) {

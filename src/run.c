@@ -352,6 +352,18 @@ static int write_summary(const char *dir, const lce_scene *s,
     else
         fprintf(f, "strain_sin2phi_gt_0.05: none\n");
     fprintf(f, "rows: %d\n", r->n_rows);
+    {   /* the final state's domain walls (lce_analysis.wall_width_ref)
+         * beside the in-plane element size: their ratio says whether the
+         * walls were resolved (issue 20 item 7) */
+        lce_analysis a;
+        lce_diag dd;
+        if (lce_analysis_measure(w, &a, &dd) == LCE_OK) {
+            fprintf(f, "walls_final: %ld\n", (long)a.n_walls);
+            fprintf(f, "wall_width_ref_m: %.6g\n", a.wall_width_ref);
+            fprintf(f, "inplane_h_m: %.6g\n",
+                    lce_analysis_inplane_h(w->mesh));
+        }
+    }
     /* numerical health: relaxation bound, energy balance, worst element */
     fprintf(f, "relax_steps_unconverged: %lld\n",
             (long long)w->relax_unconverged);

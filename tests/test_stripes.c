@@ -568,6 +568,78 @@ static void stripe_lines_three_six(void)
     ENSURE_NEAR(a.width_ref, (3 * ST_W + 2 * ST_W) / 18, ST_CELL / 2);
 }
 
+/* The walls' width (analysis.c line_walls): two domains rotated by
+ * +-phi_d = 30 degrees about z with a tanh wall of width DELTA between
+ * them, phi(Y) = phi_d tanh((Y - W/2) / DELTA), on a box of 5.2 um cells
+ * (24 x 96 x 1: cells along x short enough for the lines' band),
+ * DELTA = 4 cells.  The measure is the integral of
+ * 1 - (t / t_d)^2 over the line between the runs' middles, t = sin(2 phi)/2:
+ * computed here independently by the midpoint rule on 20000 points
+ * (t_d = t at the run's middle, Y = W/4: the largest |t| of a run).  The
+ * line's points take the nearest centroid's director, so the integrand is
+ * sampled in steps of the centroids' spacing along Y (1/3 to 2/3 of a
+ * cell): measured 35.817 um against 35.814 um (1e-4) on this box,
+ * asserted within 1%.  A jump
+ * between two neighbouring points (the sharp bands) reads exactly 0, and
+ * every line counts its walls: 1 for two domains, 2 for three bands. */
+#define WL_NY 96
+#define WL_DELTA (4.0 * ST_W / WL_NY)
+static double wl_phi(double Y)
+{
+    return (LCE_PI / 6) * tanh((Y - ST_W / 2) / WL_DELTA);
+}
+static void stripe_walls_width(void)
+{
+    lce_params p;
+    lce_analysis a;
+    lce_diag d;
+    double want = 0, td;
+    int32_t t;
+    int k;
+    if (st_world == NULL)
+        st_world = (lce_world *)calloc(1, sizeof *st_world);
+    ENSURE(st_world != NULL);
+    ENSURE(lce_test_box(&st_mesh, 24, WL_NY, 1, 1.5e-3, ST_W, 0.05e-3,
+                        0.0) == 0);
+    lce_params_default(&p);
+    p.load = LCE_LOAD_FILM;
+    p.angle_deg = 90;
+    ENSURE(lce_world_init(st_world, &st_mesh, &p, &d) == LCE_OK);
+    for (t = 0; t < st_world->n_tets; t++) {
+        double Y = 0, ph;
+        int q;
+        for (q = 0; q < 4; q++)
+            Y += 0.25 * st_mesh.y[st_mesh.tet[t][q]];
+        ph = wl_phi(Y);
+        /* n0 = y; sense +1 for (n . n0)(n x n0)_z > 0: n = (-sin, cos) */
+        st_world->nx[t] = (lce_real)(-sin(ph));
+        st_world->ny[t] = (lce_real)cos(ph);
+        st_world->nz[t] = 0;
+    }
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.lines_min == 2 && a.lines_max == 2);
+    ENSURE(a.n_walls == LCE_ANALYSIS_LINES);
+    td = 0.5 * sin(2 * wl_phi(ST_W / 4));
+    for (k = 0; k < 20000; k++) {
+        const double Y = ST_W / 4 + (k + 0.5) * (ST_W / 2) / 20000;
+        const double q = 0.5 * sin(2 * wl_phi(Y)) / td;
+        want += (1 - q * q) * (ST_W / 2) / 20000;
+    }
+
+    ENSURE_REL(a.wall_width_ref, want, 0.01);
+    /* a tanh profile in phi, not in t: 0.86 x 2 DELTA here */
+    ENSURE_REL(want, 2 * WL_DELTA, 0.2);
+    ENSURE(st_film(two_domains) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.n_walls == LCE_ANALYSIS_LINES && a.wall_width_ref == 0.0);
+    ENSURE(st_film(three_bands) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.n_walls == 2 * LCE_ANALYSIS_LINES && a.wall_width_ref == 0.0);
+    ENSURE(st_film(one_sense) == 0);
+    ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
+    ENSURE(a.n_walls == 0 && a.wall_width_ref == 0.0);
+}
+
 /* --- the energy ladder (lce stripes; src/stripes.c) --- */
 
 /* The stripe count of w straight from its director field, independent of
@@ -1167,6 +1239,7 @@ static void branch_switch_film_coarse(void)
 const lce_test_case lce_suite_stripes[] = {
     {"stripe_lines_two_domains", stripe_lines_two_domains},
     {"stripe_lines_three_six", stripe_lines_three_six},
+    {"stripe_walls_width", stripe_walls_width},
     {"walls_inplane_size_tiny", walls_inplane_size_tiny},
     {"walls_run_tiny", walls_run_tiny},
     {"frank_tensor", frank_tensor},

@@ -107,6 +107,16 @@ typedef struct lce_analysis {
                                edges), so 2 domains read W/2 and 3
                                stripes W/3 (the DFT's whole periods
                                cannot); one sense everywhere W; m */
+    /* --- the walls between the reference lines' runs (not in
+     * analysis.csv, which a checkpoint stores: lce run's summary.txt gives
+     * the final state's; src/analysis.c line_walls) --- */
+    int32_t n_walls;        /* pairs of neighbouring runs of opposite sense
+                               over all LCE_ANALYSIS_LINES lines */
+    double wall_width_ref;  /* their mean width, m: the integral of
+                               1 - (t / t_d)^2 from the middle of one run
+                               to that of the next, t = lce_analysis_twist
+                               and t_d its domains' value (2 delta for a
+                               tanh wall of width delta; 0: no wall) */
     /* the sense along the line: +1, -1, 0 (no sense: sin^2 phi outside
      * (LCE_ANALYSIS_SENSE_MIN, LCE_ANALYSIS_SENSE_MAX)) */
     signed char line_s[LCE_ANALYSIS_LINE];
@@ -116,6 +126,13 @@ typedef struct lce_analysis {
  * sign((n . n0) (n x n0)_z), even in n (the director's sign is arbitrary),
  * 0 when sin^2 phi <= LCE_ANALYSIS_SENSE_MIN or >= LCE_ANALYSIS_SENSE_MAX. */
 int lce_analysis_sense(const double n[3], const double n0[3]);
+
+/* Signed rotation of n from n0: (n . n0) (n x n0)_z / |n|^2, no unit:
+ * sin(phi) cos(phi) = sin(2 phi) / 2 for an in-plane rotation by phi in
+ * the sense of lce_analysis_sense, continuous through both kinds of wall
+ * (0 where n is along n0 and where it is perpendicular to it); 0 for a
+ * zero vector. */
+double lce_analysis_twist(const double n[3], const double n0[3]);
 
 /* Measures the current state of w into a (all fields; cost: one
  * lce_world_tet_fields per tet plus LCE_ANALYSIS_LINE distance tests per
