@@ -298,6 +298,7 @@ static void walls_run_tiny(void)
     ENSURE(strstr(lce_test_out, "use elements of at most 6.28e-07 m in the "
                   "film plane or frank_K >= 0.00082 N\n") != NULL);
     ENSURE(strstr(lce_test_out, "walls: strain 0.01 in ") != NULL);
+    ENSURE(strstr(lce_test_out, "final walls") == NULL);   /* unrotated */
     {
         /* the Frank tensor's line, and its warning: this box's layers
          * are half as thick as its cells are wide */
@@ -321,6 +322,47 @@ static void walls_run_tiny(void)
     ENSURE(strstr(lce_test_out, "h/xi = 1.36\n") != NULL);
     ENSURE(strstr(lce_test_out, "warning: domain walls") == NULL);
     ENSURE(strstr(lce_test_out, "walls: neighbour term: ") != NULL);
+}
+
+/* lce run's check of the result (cli.c final_walls_print): on
+ * film_coarse at frank_K = 1e-4 N, pulled by L-BFGS to 15% (~1 s), the
+ * "final walls" line gives summary.txt's walls_final, wall_width_ref_m and
+ * inplane_h_m and their ratio, the walls are those of the runs counted
+ * (2 a line for the 3 stripes on every line: 10), and the warning is there
+ * exactly when the ratio is below LCE_ANALYSIS_WALL_ELEMS (measured
+ * 46.9 um = 1.18 elements of 39.8 um: there).  A film that has not
+ * rotated (walls_run_tiny's 1%) prints no such line. */
+static void walls_final_film_coarse(void)
+{
+    char args[1024], sum[8192], *p;
+    long nw = -1, n_line = -1;
+    double ww = -1, h = -1, ww_line = -1, ratio_line = -1, h_line = -1;
+    snprintf(args, sizeof args, "run meshes/scenes/film90.scene "
+             "mesh=meshes/film_coarse.lcem solver=lbfgs vol_mode=j "
+             "strain_end=0.15 qs_strain_step=0.01 images_at=none "
+             "vtk_at=none frank_K=1e-4 --quiet --force --out %s/wfinal",
+             lce_test_tmp);
+    ENSURE(lce_test_cli(args, "st") == 0);
+    snprintf(args, sizeof args, "%s/wfinal/summary.txt", lce_test_tmp);
+    ENSURE(lce_test_read(args, sum, sizeof sum) > 0);
+    ENSURE((p = strstr(sum, "\nwalls_final: ")) != NULL);
+    nw = strtol(p + 14, NULL, 10);
+    ENSURE((p = strstr(sum, "\nwall_width_ref_m: ")) != NULL);
+    ww = strtod(p + 19, NULL);
+    ENSURE((p = strstr(sum, "\ninplane_h_m: ")) != NULL);
+    h = strtod(p + 14, NULL);
+    ENSURE(nw == 10 && ww > 0 && h > 0);
+    ENSURE((p = strstr(lce_test_out, "film90: final walls: ")) != NULL);
+    ENSURE(sscanf(p, "film90: final walls: %ld on the 5 reference lines, "
+                  "mean width %lf m = %lf in-plane elements (h = %lf m)",
+                  &n_line, &ww_line, &ratio_line, &h_line) == 4);
+    ENSURE(n_line == nw);
+    ENSURE_REL(ww_line, ww, 5e-3);   /* printed to 3 digits */
+    ENSURE_REL(h_line, h, 5e-3);
+    ENSURE_NEAR(ratio_line, ww / h, 0.006);
+    ENSURE((strstr(lce_test_out, "film90: warning: the walls span fewer "
+                   "than 2 elements") != NULL) ==
+           (ww < LCE_ANALYSIS_WALL_ELEMS * h));
 }
 
 /* --- the stripe measure on hand-built director fields --- */
@@ -1240,6 +1282,7 @@ const lce_test_case lce_suite_stripes[] = {
     {"stripe_lines_two_domains", stripe_lines_two_domains},
     {"stripe_lines_three_six", stripe_lines_three_six},
     {"stripe_walls_width", stripe_walls_width},
+    {"walls_final_film_coarse", walls_final_film_coarse},
     {"walls_inplane_size_tiny", walls_inplane_size_tiny},
     {"walls_run_tiny", walls_run_tiny},
     {"frank_tensor", frank_tensor},
