@@ -138,6 +138,18 @@ mesh_vars() {
         m='${OUT:-out/stripes}'/mesh/$1.lcem
         r=${1#film_s}
         gmsh_mk "$m" "-setnumber r ${r%z*} -setnumber nz ${1##*z}" meshes/film_s.geo ;;
+    film_thin2cz*|film_thin2fz*)
+        # film_thin2czN, film_thin2fzN: film_thin2c's / film_thin2f's
+        # in-plane size (27, 6.75 um), N extruded layers
+        m='${OUT:-out/stripes}'/mesh/$1.lcem
+        lc=27e-6
+        case $1 in film_thin2fz*) lc=6.75e-6 ;; esac
+        gmsh_mk "$m" "-setnumber lc $lc -setnumber nz ${1##*z}" meshes/film_x2.geo ;;
+    film_thin2ff)
+        # film_thin2f halved in plane (3.4 um, 2 layers; 907k tets: a
+        # binary built with CHOL_BLOCKS=41772613)
+        m='${OUT:-out/stripes}'/mesh/$1.lcem
+        gmsh_mk "$m" "-setnumber lc 3.4e-6" meshes/film_x2.geo ;;
     film_thin2z*)
         # film_thin2zN: film_thin2's in-plane size, N extruded layers
         m='${OUT:-out/stripes}'/mesh/$1.lcem
@@ -351,4 +363,22 @@ for mesh in film_thin2c film_thin2 film_thin2f film_thin2ff; do
     esac
     d='${OUT:-out/stripes}'/sel_${mesh}_K1e-7_cal
     echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $K7 frank_K=1e-7 frank_mode=calibrated --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+done
+# The walls' width (issue 20 item 7; summary.txt's walls_final,
+# wall_width_ref_m, inplane_h_m): the calibrated jittered pull without
+# checks, seed 1, at 1e-4 N on both sequences and at 1e-5 N on the
+# structured one (the extruded one's are seq_MESH_K1e-5_cal_s1 above), and
+# at 1e-5 N on one size more of each family (film_s6, film_thin2ff) and on
+# the extruded in-plane meshes in 4 layers -> seq_MESH_KK_cal_s1
+# (tools/BENCH.md "The walls' width").
+SEQ_AMPS="$SEQ_AMPS film_s6:6.3e-7 film_thin2cz4:1.77e-6 film_thin2z4:8.9e-7 film_thin2fz4:4.5e-7 film_thin2ff:2.25e-7"
+for mk_pair in 1e-4:"film_thin2c film_s2 film_s3 film_thin2 film_s4 film_thin2f" \
+        1e-5:"film_s2 film_s3 film_s4 film_thin2cz4 film_thin2z4 film_s6 film_thin2fz4 film_thin2ff"; do
+    K=${mk_pair%%:*}
+    for mesh in ${mk_pair#*:}; do
+        amp=$(seq_amp $mesh)
+        mesh_vars $mesh
+        d='${OUT:-out/stripes}'/seq_${mesh}_K${K}_cal_s1
+        echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=1 --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+    done
 done

@@ -13,7 +13,9 @@
 #  * the critical angle: per initial director angle the count and the
 #    sense balance at 15% and at the last row;
 #  * the selected counts along the two mesh sequences (seq_* ensembles)
-#    beside the unjittered pull and the ladder's lowest count.
+#    beside the unjittered pull and the ladder's lowest count;
+#  * the walls' width: per mesh and frank_K the final state's walls
+#    (summary.txt) against the in-plane element size.
 # Also ${OUT}/ensembles.csv and ${OUT}/angles.csv, one line a run
 # (tools/angle_svg.sh draws the second).  The jitter of a run is read
 # from its line in the job list ${JOBS:-tools/stripes_jobs.txt}.
@@ -362,6 +364,29 @@ for K in 1e-3 1e-4 1e-5; do
                     modal, hist, v["cpu_time_s:"], t0 == "" ? "-" : sprintf("%.0f", t0)
             }
             function function_pct(x) { return x < 0 ? "none" : sprintf("%.1f", 100 * x) }' "$d/summary.txt"
+    done
+done
+echo
+echo "## The walls' width (seq_*_cal_s1 runs: calibrated, jitter h/15, seed 1, no checks)"
+echo
+echo "Per frank_K and mesh: the count (median of the five lines) and mean reference width at 15%, the final state's walls (summary.txt: walls_final on the five lines, wall_width_ref_m, the integral of 1 - (t/t_d)^2 across each wall, 2 delta for a tanh wall), the in-plane element size h and the walls' width in elements (below 2: unresolved, lce run warns)."
+echo
+echo "| frank_K (N) | mesh | h (um) | count, width ref (um) | stress (kPa) | walls | wall width (um) | in elements |"
+echo "|---|---|---|---|---|---|---|---|"
+for K in 1e-4 1e-5; do
+    for mesh in film_thin2c film_s2 film_s3 film_thin2 film_s4 film_thin2f film_s6 film_thin2ff film_thin2cz4 film_thin2z4 film_thin2fz4; do
+        d="$OUT/seq_${mesh}_K${K}_cal_s1"
+        [ -s "$d/summary.txt" ] || continue
+        grep -q '^wall_width_ref_m:' "$d/summary.txt" || continue
+        row=$(run_row "$d" 0.15)
+        awk -v K="$K" -v m="$mesh" -v row="$row" '
+            { v[$1] = $2 }
+            END {
+                split(row, a, " ")
+                h = v["inplane_h_m:"]; ww = v["wall_width_ref_m:"]
+                printf "| %s | %s | %.1f | %s, %.0f | %.1f | %s | %.1f | %.2f |\n", K, m, 1e6 * h,
+                    a[2], 1e6 * a[4], 1e-3 * a[8], v["walls_final:"], 1e6 * ww, (h > 0 ? ww / h : 0)
+            }' "$d/summary.txt"
     done
 done
 } > "$md.tmp"
