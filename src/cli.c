@@ -223,10 +223,10 @@ static void walls_print(const lce_scene *s, FILE *out)
 /* The final state's domain walls, measured (lce_analysis.wall_width_ref,
  * as summary.txt gives them), against the in-plane element size h: where
  * walls were found, one line with their count and mean width in elements,
- * and a warning when that is below LCE_ANALYSIS_WALL_ELEMS -- the walls
- * then are jumps across one element or less, their energy the mesh's
- * (tools/BENCH.md "The walls' width").  After xi's check above, which
- * predicts before the run, this one reads the result. */
+ * and a warning when that is below LCE_ANALYSIS_WALL_ELEMS, where the
+ * study found the walls' width still moving with the mesh (tools/BENCH.md
+ * "The walls' width").  After xi's check above, which predicts before the
+ * run, this one reads the result. */
 static void final_walls_print(const lce_scene *s, FILE *out)
 {
     lce_analysis a;
@@ -244,8 +244,9 @@ static void final_walls_print(const lce_scene *s, FILE *out)
             (long)a.n_walls, a.wall_width_ref, a.wall_width_ref / h, h);
     if (a.wall_width_ref < LCE_ANALYSIS_WALL_ELEMS * h)
         fprintf(out, "%s: warning: the walls span fewer than %g elements: "
-                "unresolved, so their energy, and with it the stripe count "
-                "and width, depend on the mesh\n", s->name, LCE_ANALYSIS_WALL_ELEMS);
+                "their width is not converged, and the stripe count may "
+                "be the mesh's (tools/BENCH.md \"The walls' width\")\n",
+                s->name, LCE_ANALYSIS_WALL_ELEMS);
 }
 
 static int cmd_run(int argc, char **argv, FILE *out, FILE *err)

@@ -371,14 +371,23 @@ done
 # at 1e-5 N on one size more of each family (film_s6, film_thin2ff) and on
 # the extruded in-plane meshes in 4 layers -> seq_MESH_KK_cal_s1
 # (tools/BENCH.md "The walls' width").
-SEQ_AMPS="$SEQ_AMPS film_s6:6.3e-7 film_thin2cz4:1.77e-6 film_thin2z4:8.9e-7 film_thin2fz4:4.5e-7 film_thin2ff:2.25e-7"
-for mk_pair in 1e-4:"film_thin2c film_s2 film_s3 film_thin2 film_s4 film_thin2f" \
-        1e-5:"film_s2 film_s3 film_s4 film_thin2cz4 film_thin2z4 film_s6 film_thin2fz4 film_thin2ff"; do
+# Also the layers at 1e-5 N: film_s4's grid in 2 and 6 layers; and seeds
+# 2..5 on the cheaper meshes of 4 layers (film_s2, film_s3, film_s4,
+# film_thin2cz4, film_thin2z4).  film_s6, film_thin2fz4, film_s4z6 and
+# film_thin2ff need a binary built with CHOL_BLOCKS=41772613.
+SEQ_AMPS="$SEQ_AMPS film_s6:6.3e-7 film_thin2cz4:1.77e-6 film_thin2z4:8.9e-7 film_thin2fz4:4.5e-7 film_thin2ff:2.25e-7 film_s4z2:9.4e-7 film_s4z6:9.4e-7"
+for mk_pair in 1e-4:1:"film_thin2c film_s2 film_s3 film_thin2 film_s4 film_thin2f" \
+        1e-5:1:"film_s2 film_s3 film_s4 film_thin2cz4 film_thin2z4 film_s6 film_thin2fz4 film_thin2ff film_s4z2 film_s4z6" \
+        1e-5:"2 3 4 5":"film_s2 film_thin2cz4 film_s3 film_thin2z4 film_s4"; do
     K=${mk_pair%%:*}
-    for mesh in ${mk_pair#*:}; do
+    rest=${mk_pair#*:}
+    seeds=${rest%%:*}
+    for mesh in ${rest#*:}; do
         amp=$(seq_amp $mesh)
         mesh_vars $mesh
-        d='${OUT:-out/stripes}'/seq_${mesh}_K${K}_cal_s1
-        echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=1 --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+        for seed in $seeds; do
+            d='${OUT:-out/stripes}'/seq_${mesh}_K${K}_cal_s$seed
+            echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+        done
     done
 done

@@ -367,26 +367,28 @@ for K in 1e-3 1e-4 1e-5; do
     done
 done
 echo
-echo "## The walls' width (seq_*_cal_s1 runs: calibrated, jitter h/15, seed 1, no checks)"
+echo "## The walls' width (seq_*_cal_sS runs: calibrated, jitter h/15, no checks)"
 echo
-echo "Per frank_K and mesh: the count (median of the five lines) and mean reference width at 15%, the final state's walls (summary.txt: walls_final on the five lines, wall_width_ref_m, the integral of 1 - (t/t_d)^2 across each wall, 2 delta for a tanh wall), the in-plane element size h and the walls' width in elements (below 2: unresolved, lce run warns)."
+echo "Per frank_K and mesh: the count (median of the five lines) and mean reference width at 15%, the final state's walls (summary.txt: walls_final on the five lines, wall_width_ref_m, the integral of 1 - (t/t_d)^2 across each wall, 2 delta for a tanh wall), the in-plane element size h and the walls' width in elements (below 2 lce run warns: not shown converged)."
 echo
-echo "| frank_K (N) | mesh | h (um) | count, width ref (um) | stress (kPa) | walls | wall width (um) | in elements |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| frank_K (N) | mesh | seed | h (um) | count, width ref (um) | stress (kPa) | walls | wall width (um) | in elements |"
+echo "|---|---|---|---|---|---|---|---|---|"
 for K in 1e-4 1e-5; do
-    for mesh in film_thin2c film_s2 film_s3 film_thin2 film_s4 film_thin2f film_s6 film_thin2ff film_thin2cz4 film_thin2z4 film_thin2fz4; do
-        d="$OUT/seq_${mesh}_K${K}_cal_s1"
+    for mesh in film_thin2c film_s2 film_s3 film_thin2 film_s4 film_thin2f film_s6 film_thin2ff film_thin2cz4 film_thin2z4 film_thin2fz4 film_s4z2 film_s4z6; do
+      for seed in 1 2 3 4 5; do
+        d="$OUT/seq_${mesh}_K${K}_cal_s$seed"
         [ -s "$d/summary.txt" ] || continue
         grep -q '^wall_width_ref_m:' "$d/summary.txt" || continue
         row=$(run_row "$d" 0.15)
-        awk -v K="$K" -v m="$mesh" -v row="$row" '
+        awk -v K="$K" -v m="$mesh" -v seed="$seed" -v row="$row" '
             { v[$1] = $2 }
             END {
                 split(row, a, " ")
                 h = v["inplane_h_m:"]; ww = v["wall_width_ref_m:"]
-                printf "| %s | %s | %.1f | %s, %.0f | %.1f | %s | %.1f | %.2f |\n", K, m, 1e6 * h,
+                printf "| %s | %s | %s | %.1f | %s, %.0f | %.1f | %s | %.1f | %.2f |\n", K, m, seed, 1e6 * h,
                     a[2], 1e6 * a[4], 1e-3 * a[8], v["walls_final:"], 1e6 * ww, (h > 0 ? ww / h : 0)
             }' "$d/summary.txt"
+      done
     done
 done
 } > "$md.tmp"

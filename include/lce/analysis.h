@@ -157,11 +157,14 @@ int lce_analysis_measure(const lce_world *w, lce_analysis *a, lce_diag *d);
 
 /* The check of the result (lce run's "final walls" line): walls measured
  * (lce_analysis.wall_width_ref) narrower than this many in-plane elements
- * are unresolved.  From tools/BENCH.md "The walls' width": at
- * frank_K = 1e-4 N the 3-stripe states' walls read 57.2, 56.3 and
- * 54.7 um on film_s2 / s3 / s4 (2.0, 3.0 and 3.9 elements: converged to
- * 5% from 2 elements on), at 1e-5 N 13-18 um on every mesh of h 13-28 um
- * (0.5-1.0 elements), at 1e-7 N 0.7-1.2 um (0.05-0.14: jumps). */
+ * are not resolved.  From tools/BENCH.md "The walls' width" (calibrated
+ * pulls to 15%): at frank_K = 1e-4 N the 3-stripe state's walls read
+ * 57.2, 56.3 and 54.7 um on film_s2 / s3 / s4 (2.0, 3.0 and 3.9 elements:
+ * within 5% from 2 elements on); at 1e-5 N the 5-stripe state's read
+ * 12.9 to 16.5 um from film_s2 to film_s6 (0.46 to 1.75 elements: still
+ * growing by 25%, while the count, 4 or 5, agreed on every mesh of 4 or
+ * more layers); at 1e-7 N 0.7-1.2 um (0.05-0.14 elements: jumps; the
+ * count 15-21, not converged). */
 #define LCE_ANALYSIS_WALL_ELEMS 2.0
 
 typedef struct lce_walls {
