@@ -218,6 +218,13 @@ static void walls_print(const lce_scene *s, FILE *out)
                 "use elements about as thick as they are wide (an "
                 "extruded film: more layers)\n", s->name, wl.M[0][0],
                 wl.M[1][1], LCE_FRANK_TENSOR_TOL);
+    if (wl.M[2][2] > LCE_FRANK_TALL_ZZ)
+        fprintf(out, "%s: warning: the elements are much taller than wide "
+                "(the neighbour term's K through the thickness is %.3g x "
+                "frank_K, above %g): such meshes selected more stripes "
+                "than any other (tools/BENCH.md \"The walls' width\"); "
+                "refine through the thickness with the plane\n", s->name,
+                wl.M[2][2], LCE_FRANK_TALL_ZZ);
 }
 
 /* The final state's domain walls, measured (lce_analysis.wall_width_ref,

@@ -322,6 +322,27 @@ static void walls_run_tiny(void)
     ENSURE(strstr(lce_test_out, "h/xi = 1.36\n") != NULL);
     ENSURE(strstr(lce_test_out, "warning: domain walls") == NULL);
     ENSURE(strstr(lce_test_out, "walls: neighbour term: ") != NULL);
+    ENSURE(strstr(lce_test_out, "much taller than wide") == NULL);
+    {
+        /* tall elements: one layer of cells 50 um wide and 300 um high;
+         * the warning names M_zz (measured 4.87), above LCE_FRANK_TALL_ZZ */
+        double M[3][3];
+        char want[256];
+        ENSURE(lce_test_box(&st_mesh, 3, 3, 1, 150e-6, 150e-6, 300e-6,
+                            0.0) == 0);
+        lce_frank_tensor(&st_mesh, M);
+        ENSURE(M[2][2] > LCE_FRANK_TALL_ZZ);
+        scn = st_scene("walls_tall", "");
+        ENSURE(scn != NULL);
+        snprintf(args, sizeof args, "run %s --quiet --force --out "
+                 "%s/walls_tall strain_end=0.01 frank_K=1e-3", scn,
+                 lce_test_tmp);
+        ENSURE(lce_test_cli(args, "st") == 0);
+        snprintf(want, sizeof want, "walls_tall: warning: the elements are "
+                 "much taller than wide (the neighbour term's K through the "
+                 "thickness is %.3g x frank_K, above 3)", M[2][2]);
+        ENSURE(strstr(lce_test_out, want) != NULL);
+    }
 }
 
 /* lce run's check of the result (cli.c final_walls_print): on

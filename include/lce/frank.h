@@ -68,4 +68,13 @@ int lce_frank_tensor_calibrated(const lce_mesh *m, double M[3][3]);
 /* 1 when M's xx or yy entry is off by more than LCE_FRANK_TENSOR_TOL. */
 int lce_frank_tensor_off(double M[3][3]);
 
+/* Elements much taller than wide: M_zz above this (the neighbour term's
+ * through-thickness K over frank_K, roughly the square of layer thickness
+ * over in-plane size; lce run warns).  From tools/BENCH.md "The walls'
+ * width", frank_K = 1e-5 N, calibrated in plane: the 2-layer extruded
+ * film_thin2f (M_zz 3.87) and film_thin2ff (7.70) selected 7-8 stripes
+ * where every mesh with M_zz <= 2.11 (film_s4z2; film_thin2fz4 2.01,
+ * film_thin2 1.90) selected 4-6, 5 on the finest pair. */
+#define LCE_FRANK_TALL_ZZ 3.0
+
 #endif
