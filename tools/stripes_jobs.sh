@@ -391,3 +391,10 @@ for mk_pair in 1e-4:1:"film_thin2c film_s2 film_s3 film_thin2 film_s4 film_thin2
         done
     done
 done
+# and with the locking-free element at 1e-5 N, seed 1 -> seq_MESH_K1e-5_cal_anpf_s1
+for mesh in film_thin2c film_thin2 film_s4 film_thin2f; do
+    amp=$(seq_amp $mesh)
+    mesh_vars $mesh
+    d='${OUT:-out/stripes}'/seq_${mesh}_K1e-5_cal_anpf_s1
+    echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m ${SEQ%element=plain}element=anpf frank_K=1e-5 frank_mode=calibrated perturb_amp=$amp perturb_seed=1 --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+done
