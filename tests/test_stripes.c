@@ -694,10 +694,15 @@ static void stripe_walls_width(void)
     ENSURE_REL(want, 2 * WL_DELTA, 0.2);
     ENSURE(st_film(two_domains) == 0);
     ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
-    ENSURE(a.n_walls == LCE_ANALYSIS_LINES && a.wall_width_ref == 0.0);
+    /* 0 up to rounding: n0 at 90 degrees is (6e-17, 1), so the two senses'
+     * |t| can differ in the last bit (exactly 0 in the default build; the
+     * FAST build's contractions leave a residue of rounding size) */
+    ENSURE(a.n_walls == LCE_ANALYSIS_LINES);
+    ENSURE_NEAR(a.wall_width_ref, 0.0, 1e-12 * ST_W);
     ENSURE(st_film(three_bands) == 0);
     ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
-    ENSURE(a.n_walls == 2 * LCE_ANALYSIS_LINES && a.wall_width_ref == 0.0);
+    ENSURE(a.n_walls == 2 * LCE_ANALYSIS_LINES);
+    ENSURE_NEAR(a.wall_width_ref, 0.0, 1e-12 * ST_W);
     ENSURE(st_film(one_sense) == 0);
     ENSURE(lce_analysis_measure(st_world, &a, &d) == LCE_OK);
     ENSURE(a.n_walls == 0 && a.wall_width_ref == 0.0);
