@@ -1022,7 +1022,7 @@ static void jobs_list_in_step_tiny(void)
      * frank_K / M_yy and 3 calibrated, 12 of them calibrated and
      * jittered, 15 calibrated jittered pulls at 1e-5 N and 4 at 1e-7 N
      * (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 605);
+    ENSURE(lines == 607);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */

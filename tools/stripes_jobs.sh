@@ -372,13 +372,14 @@ done
 # the extruded in-plane meshes in 4 layers -> seq_MESH_KK_cal_s1
 # (tools/BENCH.md "The walls' width").
 # Also the layers at 1e-5 N: film_s4's grid in 2 and 6 layers; and seeds
-# 2..5 on the cheaper meshes of 4 layers (film_s2, film_s3, film_s4,
-# film_thin2cz4, film_thin2z4).  film_s6, film_thin2fz4, film_s4z6 and
+# 2..5 on the cheaper meshes (film_s2, film_s3, film_s4, film_thin2cz4,
+# film_thin2z4) and 2, 3 on film_s6.  film_s6, film_thin2fz4, film_s4z6 and
 # film_thin2ff need a binary built with CHOL_BLOCKS=41772613.
 SEQ_AMPS="$SEQ_AMPS film_s6:6.3e-7 film_thin2cz4:1.77e-6 film_thin2z4:8.9e-7 film_thin2fz4:4.5e-7 film_thin2ff:2.25e-7 film_s4z2:9.4e-7 film_s4z6:9.4e-7"
 for mk_pair in 1e-4:1:"film_thin2c film_s2 film_s3 film_thin2 film_s4 film_thin2f" \
         1e-5:1:"film_s2 film_s3 film_s4 film_thin2cz4 film_thin2z4 film_s6 film_thin2fz4 film_thin2ff film_s4z2 film_s4z6" \
-        1e-5:"2 3 4 5":"film_s2 film_thin2cz4 film_s3 film_thin2z4 film_s4"; do
+        1e-5:"2 3 4 5":"film_s2 film_thin2cz4 film_s3 film_thin2z4 film_s4" \
+        1e-5:"2 3":"film_s6"; do
     K=${mk_pair%%:*}
     rest=${mk_pair#*:}
     seeds=${rest%%:*}
