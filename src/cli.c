@@ -227,29 +227,27 @@ static void walls_print(const lce_scene *s, FILE *out)
                 wl.M[2][2], LCE_FRANK_TALL_ZZ);
 }
 
-/* The final state's domain walls, measured (lce_analysis.wall_width_ref,
- * as summary.txt gives them), against the in-plane element size h: where
- * walls were found, one line with their count and mean width in elements,
- * and a warning when that is below LCE_ANALYSIS_WALL_ELEMS, where the
- * study found the walls' width still moving with the mesh (tools/BENCH.md
- * "The walls' width").  After xi's check above, which predicts before the
- * run, this one reads the result. */
-static void final_walls_print(const lce_scene *s, FILE *out)
+/* The final state's domain walls as the run measured them
+ * (lce_run_result.walls_final, wall_width_final: summary.txt's), against
+ * the in-plane element size h: where walls were found, one line with
+ * their count and mean width in elements, and a warning when that is below
+ * LCE_ANALYSIS_WALL_ELEMS, where the study found the walls' width still
+ * moving with the mesh (tools/BENCH.md "The walls' width").  After xi's
+ * check above, which predicts before the run, this one reads the result. */
+static void final_walls_print(const lce_scene *s, const lce_run_result *r,
+                              FILE *out)
 {
-    lce_analysis a;
-    lce_diag d;
     double h;
-    if (!(s->p.frank_K > 0) ||
-        lce_analysis_measure(&cli_world, &a, &d) != LCE_OK ||
-        a.n_walls <= 0)
+    if (!(s->p.frank_K > 0) || r->walls_final <= 0)
         return;
     h = lce_analysis_inplane_h(cli_world.mesh);
     if (!(h > 0))
         return;
     fprintf(out, "%s: final walls: %ld on the 5 reference lines, mean "
             "width %.3g m = %.2f in-plane elements (h = %.3g m)\n", s->name,
-            (long)a.n_walls, a.wall_width_ref, a.wall_width_ref / h, h);
-    if (a.wall_width_ref < LCE_ANALYSIS_WALL_ELEMS * h)
+            (long)r->walls_final, r->wall_width_final,
+            r->wall_width_final / h, h);
+    if (r->wall_width_final < LCE_ANALYSIS_WALL_ELEMS * h)
         fprintf(out, "%s: warning: the walls span fewer than %g elements: "
                 "their width is not converged, and the stripe count may "
                 "be the mesh's (tools/BENCH.md \"The walls' width\")\n",
@@ -371,7 +369,7 @@ static int cmd_run(int argc, char **argv, FILE *out, FILE *err)
         lce_drive_describe(&cli_world, driven, sizeof driven);
         fprintf(out, "%s: driven nodes: %s\n", s.name, driven);
     }
-    final_walls_print(&s, out);
+    final_walls_print(&s, &cli_result, out);
     return LCE_EXIT_OK;
 }
 

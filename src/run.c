@@ -354,12 +354,19 @@ static int write_summary(const char *dir, const lce_scene *s,
     fprintf(f, "rows: %d\n", r->n_rows);
     {   /* the final state's domain walls (lce_analysis.wall_width_ref)
          * beside the in-plane element size: their ratio says whether the
-         * walls were resolved (issue 20 item 7) */
+         * walls were resolved (issue 20 item 7).  The last row measured
+         * them; a restart that measured no row measures here. */
         lce_analysis a;
         lce_diag dd;
-        if (lce_analysis_measure(w, &a, &dd) == LCE_OK) {
-            fprintf(f, "walls_final: %ld\n", (long)a.n_walls);
-            fprintf(f, "wall_width_ref_m: %.6g\n", a.wall_width_ref);
+        long nw = r->walls_final;
+        double ww = r->wall_width_final;
+        if (nw < 0 && lce_analysis_measure(w, &a, &dd) == LCE_OK) {
+            nw = a.n_walls;
+            ww = a.wall_width_ref;
+        }
+        if (nw >= 0) {
+            fprintf(f, "walls_final: %ld\n", nw);
+            fprintf(f, "wall_width_ref_m: %.6g\n", ww);
             fprintf(f, "inplane_h_m: %.6g\n",
                     lce_analysis_inplane_h(w->mesh));
         }
@@ -634,6 +641,8 @@ static int analysis_row(lce_analysis_csv *ac, const lce_world *w,
     if (rc != LCE_OK)
         return rc;
     lce_analysis_pack(&a, r->ana[k]);
+    r->walls_final = a.n_walls;
+    r->wall_width_final = a.wall_width_ref;
     return lce_analysis_csv_row(ac, r->rows[k].step, r->rows[k].strain,
                                 r->ana[k], d);
 }
@@ -1332,6 +1341,7 @@ int lce_run_checkpointed(const lce_scene *s, int force,
     memset(&out, 0, sizeof out);   /* no movie frames: next HUGE_VAL */
     memset(&pl, 0, sizeof pl);
     r->strain_sin2phi = -1;
+    r->walls_final = -1;
     r->max_stress = -HUGE_VAL;
     c.next_sample = 0.0;   /* a new run: a row, images, ... at strain 0 */
     c.next_img = c.next_vtk = 0;

@@ -145,6 +145,12 @@ typedef struct lce_run_result {
     double max_stress;               /* largest engineering stress, Pa */
     double strain_sin2phi;           /* strain at which <sin^2 phi> first
                                         exceeds 0.05, or -1 */
+    int32_t walls_final;             /* the walls of the latest row's
+                                        state (lce_analysis.n_walls), or -1
+                                        before a row was measured (a
+                                        restart's rows are read back) */
+    double wall_width_final;         /* their mean width
+                                        (lce_analysis.wall_width_ref), m */
     char out_dir[LCE_SCENE_PATH];    /* the output directory used */
     int started;                     /* 1 once the output files are open
                                         (a failure after it leaves results
