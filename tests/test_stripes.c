@@ -983,7 +983,7 @@ static void ladder_errors_tiny(void)
  * names its own directory and skips itself when its result exists. */
 static void jobs_list_in_step_tiny(void)
 {
-    static char want[524288], got[524288];
+    static char want[2097152], got[2097152]; /* the list is ~0.9 MB */
     char cmd[600], path[512];
     const char *p;
     long n_got, n_want;
@@ -1020,9 +1020,12 @@ static void jobs_list_in_step_tiny(void)
      * and 80 of them jittered (2 meshes x 3 K x 10 seeds, 2 more meshes
      * at 1e-4 N), and 3 pulls with checks on other layer counts, 2 with
      * frank_K / M_yy and 3 calibrated, 12 of them calibrated and
-     * jittered, 15 calibrated jittered pulls at 1e-5 N and 4 at 1e-7 N
-     * (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 607);
+     * jittered, 15 calibrated jittered pulls at 1e-5 N and 4 at 1e-7 N,
+     * 38 calibrated jittered pulls for the walls' width and 4 with
+     * element = anpf, 260 against the film's size (2 meshes x 10 sizes x
+     * 2 K x 10 and 3 seeds) and 64 angle runs on them (8 angles x 5 and
+     * 3 seeds) (tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 931);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */

@@ -47,6 +47,12 @@
 #    carried to 3.4 um (film_thin2ff, made by the job with gmsh): the
 #    count a pull selects (sel_*: lce run, solver=lbfgs, 0.5% steps to
 #    15%) and one-rung ladders N = 1 .. 4 and the selected count (rung_*)
+#  * the walls' width (issue 20 item 7): calibrated jittered pulls at 1e-4
+#    and 1e-5 N on both sequences, film_s6, film_thin2ff and other layer
+#    counts -> seq_MESH_KK_cal_sS; with element = anpf -> *_cal_anpf_s1
+#  * the selected width against the film's size (issue 20 item 5) on
+#    film_s r = 2, 3 at 1e-4 and 1e-5 N -> sizesel_*; the critical angle
+#    on the same calibrated jittered setting -> cangle_*
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
 # (film_paper); an ensemble run 1 s (film_coarse) to ~1-2 min (film_thin2,
@@ -60,7 +66,9 @@
 # branch switching 1.5 min (film_thin2c, film_s2 at 1e-3 N) to 19 min
 # (film_thin2), film_s4 ~1.5 h, film_thin2f several hours (its first
 # check had not ended 30 min into the pull: session 19); their jittered
-# ensembles (brseq_*) ~1.5-2.5 min a run, ~2 h for the 60.
+# ensembles (brseq_*) ~1.5-2.5 min a run, ~2 h for the 60; the film-size
+# pulls 3-60 s (film_s2) and 20-300 s (film_s3), ~2 h for the 260; the
+# calibrated angle runs ~12 s (film_s2) and ~1 min (film_s3).
 set -eu
 SCENE=meshes/scenes/film90.scene
 COMMON="vol_mode=j strain=0.15 nmax=8"
@@ -133,6 +141,12 @@ gmsh_mk() {
 # committed meshes need none)
 mesh_vars() {
     case $1 in
+    film_s*_Lx*_Ly*)
+        # film_sR_LxX_LyY: film_s r = R, X mm between the clamps, Y mm wide
+        m='${OUT:-out/stripes}'/mesh/$1.lcem
+        r=${1#film_s}
+        lx=${1#*_Lx}
+        gmsh_mk "$m" "-setnumber r ${r%%_*} -setnumber Lx ${lx%%_*}e-3 -setnumber Ly ${1##*_Ly}e-3" meshes/film_s.geo ;;
     film_s*z*)
         # film_sRzN: r = R in plane, N layers through the thickness
         m='${OUT:-out/stripes}'/mesh/$1.lcem
@@ -398,4 +412,39 @@ for mesh in film_thin2c film_thin2 film_s4 film_thin2f; do
     mesh_vars $mesh
     d='${OUT:-out/stripes}'/seq_${mesh}_K1e-5_cal_anpf_s1
     echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m ${SEQ%element=plain}element=anpf frank_K=1e-5 frank_mode=calibrated perturb_amp=$amp perturb_seed=1 --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+done
+# The width the pull selects against the film's size (issue 20 item 5; session
+# 23): the calibrated jittered pull of seq_*_cal_* above on film_s r = 2, 3 at
+# the sizes of size_* (Lx 0.75 ... 3 mm between the clamps at 0.5 mm wide; Ly
+# 0.25 ... 1.5 mm wide at 1.5 mm) and the base size, at frank_K 1e-4 and 1e-5 N,
+# seeds 1..3 (film_s r = 2: 1..10) -> sizesel_film_sR_LxX_LyY_KK_cal_sS
+# (tools/BENCH.md "The selected width against the film's size").
+for r in 2 3; do
+    case $r in 2) seeds="1 2 3 4 5 6 7 8 9 10" ;; *) seeds="1 2 3" ;; esac
+    amp=$(seq_amp film_s$r)
+    for K in 1e-4 1e-5; do
+        for size in 1.5:0.5 0.75:0.5 1.0:0.5 2.25:0.5 3.0:0.5 1.5:0.25 1.5:0.35 1.5:0.75 1.5:1.0 1.5:1.5; do
+            mesh=film_s${r}_Lx${size%%:*}_Ly${size#*:}
+            mesh_vars $mesh
+            for seed in $seeds; do
+                d='${OUT:-out/stripes}'/sizesel_${mesh}_K${K}_cal_s$seed
+                echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+            done
+        done
+    done
+done
+# The critical angle on the converged setting (issue 20 item 8; session 23):
+# the angle runs above (to 20%) with the calibrated neighbour term and the
+# sequences' jitter, on film_s r = 2 (seeds 1..5) and 3 (seeds 1..3) at
+# frank_K 1e-4 N -> cangle_film_sR_K1e-4_cal_aA_sS.
+for r in 2 3; do
+    case $r in 2) seeds="1 2 3 4 5" ;; *) seeds="1 2 3" ;; esac
+    amp=$(seq_amp film_s$r)
+    mesh_vars film_s$r
+    for a in 80 84 86 87 88 89 89.5 90; do
+        for seed in $seeds; do
+            d='${OUT:-out/stripes}'/cangle_film_s${r}_K1e-4_cal_a${a}_s$seed
+            echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $ANG element=plain frank_K=1e-4 frank_mode=calibrated angle_deg=$a perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+        done
+    done
 done
