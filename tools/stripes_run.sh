@@ -3,8 +3,8 @@
 # one job at a time, niced, from the repository root; a job whose result
 # exists skips itself (tools/stripes_jobs.sh), so a stopped study resumes
 # where it was.  Then writes the tables (tools/stripes_table.sh) and, when
-# there are angle runs or convergence ladders, their plots
-# (tools/angle_svg.sh, tools/width_svg.sh).  A failed
+# there are angle runs, convergence ladders or film-size pulls, their
+# plots (tools/angle_svg.sh, tools/width_svg.sh, tools/size_svg.sh).  A failed
 # job is reported and the list goes on; the exit status is 1 if any failed.
 set -u
 list=${1:-tools/stripes_jobs.txt}
@@ -24,5 +24,8 @@ if [ "$(wc -l < "${OUT:-out/stripes}/angles.csv")" -gt 1 ]; then
 fi
 if [ "$(wc -l < "${OUT:-out/stripes}/conv.csv")" -gt 1 ]; then
     sh tools/width_svg.sh
+fi
+if [ "$(wc -l < "${OUT:-out/stripes}/sizes.csv")" -gt 1 ]; then
+    sh tools/size_svg.sh
 fi
 [ "$fails" -eq 0 ]

@@ -15,9 +15,13 @@
 #  * the selected counts along the two mesh sequences (seq_* ensembles)
 #    beside the unjittered pull and the ladder's lowest count;
 #  * the walls' width: per mesh and frank_K the final state's walls
-#    (summary.txt) against the in-plane element size.
-# Also ${OUT}/ensembles.csv and ${OUT}/angles.csv, one line a run
-# (tools/angle_svg.sh draws the second).  The jitter of a run is read
+#    (summary.txt) against the in-plane element size;
+#  * the selected width against the film's size (sizesel_*) and the
+#    critical angle calibrated and jittered (cangle_*): the counts of the
+#    seeds per case.
+# Also ${OUT}/ensembles.csv, ${OUT}/angles.csv, ${OUT}/sizes.csv and
+# ${OUT}/cangles.csv, one line a run (tools/angle_svg.sh draws the second;
+# tools/size_svg.sh the third).  The jitter of a run is read
 # from its line in the job list ${JOBS:-tools/stripes_jobs.txt}.
 set -eu
 OUT=${OUT:-out/stripes}
@@ -391,6 +395,89 @@ for K in 1e-4 1e-5; do
       done
     done
 done
+echo
+echo "## The selected width against the film's size (sizesel_*: film_s r = 2, 3, calibrated, jitter h/15, no checks)"
+echo
+echo "Per frank_K, mesh and size (Lx between the clamps, Ly wide, mm): the counts the seeds selected at 15% (median of the five lines), the most frequent count and its mean reference width, the lowest U of any seed and its count, the stress range, and the onset (the first strain whose median line count is 2 or more; 'none': no stripes to 15%)."
+echo
+echo "| frank_K (N) | r | Lx (mm) | Ly (mm) | seeds | counts selected | most frequent: count, width ref (um) | least U of the seeds: count, U (1e-7 J) | stress (kPa) | onset strain (%) |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "K,r,Lx_mm,Ly_mm,seed,count_med_15,width_ref_m,stress_Pa,U_J,onset_strain" > "$OUT/sizes.csv.tmp"
+for K in 1e-4 1e-5; do
+    for r in 2 3; do
+        for size in 0.75:0.5 1.0:0.5 1.5:0.5 2.25:0.5 3.0:0.5 1.5:0.25 1.5:0.35 1.5:0.75 1.5:1.0 1.5:1.5; do
+            lx=${size%%:*}; ly=${size#*:}
+            for d in "$OUT"/sizesel_film_s${r}_Lx${lx}_Ly${ly}_K${K}_cal_s*; do
+                [ -s "$d/summary.txt" ] || continue
+                row=$(run_row "$d" 0.15)
+                on=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+                    $(c["lines_stripes_med"]) >= 2 { print $(c["strain"]); f = 1; exit }
+                    END { if (!f) print -1 }' "$d/analysis.csv")
+                echo "$row" | awk -v K="$K" -v r="$r" -v lx="$lx" -v ly="$ly" -v s="${d##*_s}" -v on="$on" \
+                    '{ print K "," r "," lx "," ly "," s "," $2 "," $4 "," $8 "," $9 "," on }' >> "$OUT/sizes.csv.tmp"
+            done
+        done
+    done
+done
+mv "$OUT/sizes.csv.tmp" "$OUT/sizes.csv"
+awk -F, 'NR > 1 {
+        k = $1 SUBSEP $2 SUBSEP $3 SUBSEP $4
+        if (!(k in n)) { ord[++m] = k }
+        n[k]++; c[k, $6]++; w[k, $6] += $7
+        if (!((k) in umin) || $9 < umin[k]) { umin[k] = $9; ucount[k] = $6 }
+        if (!((k) in smin) || $8 < smin[k]) smin[k] = $8
+        if (!((k) in smax) || $8 > smax[k]) smax[k] = $8
+        if ($10 >= 0) { if (!((k) in omin) || $10 < omin[k]) omin[k] = $10; if (!((k) in omax) || $10 > omax[k]) omax[k] = $10 }
+        else none[k]++
+    }
+    END {
+        for (i = 1; i <= m; i++) {
+            k = ord[i]; split(k, f, SUBSEP)
+            h = ""; b = 0
+            for (q = 0; q <= 60; q++) if (c[k, q] > 0) {
+                h = h (h == "" ? "" : ", ") q " x" c[k, q]
+                if (c[k, q] > b) { b = c[k, q]; best = q }
+            }
+            o = (k in omin) ? sprintf("%.1f-%.1f", 100 * omin[k], 100 * omax[k]) : ""
+            if (none[k] > 0) o = o (o == "" ? "" : "; ") "none x" none[k]
+            printf "| %s | %s | %s | %s | %d | %s | %d, %.0f | %d, %.4f | %.1f-%.1f | %s |\n", f[1], f[2], f[3], f[4], n[k], h,
+                best, 1e6 * w[k, best] / c[k, best], ucount[k], 1e7 * umin[k], 1e-3 * smin[k], 1e-3 * smax[k], o
+        }
+    }' "$OUT/sizes.csv"
+echo
+echo "## The critical angle, calibrated and jittered (cangle_*: film_s r = 2, 3, frank_K = 1e-4 N, to 20%)"
+echo
+echo "Per mesh and initial director angle: the counts the seeds selected (median of the five lines) at 15% and at the last row, the mean |sense balance| there (1: one sense over the whole film) and the stress range there."
+echo
+echo "| r | angle_deg | seeds | counts at 15% | counts at the last row | mean abs sense balance at the last row | stress there (kPa) |"
+echo "|---|---|---|---|---|---|---|"
+echo "r,angle_deg,seed,count_med_15,sense_balance_15,count_med_end,sense_balance_end,stress_end_Pa,U_end_J" > "$OUT/cangles.csv.tmp"
+for r in 2 3; do
+    for a in 80 84 86 87 88 89 89.5 90; do
+        for d in "$OUT"/cangle_film_s${r}_K1e-4_cal_a${a}_s*; do
+            [ -s "$d/summary.txt" ] || continue
+            r15=$(run_row "$d" 0.15)
+            rend=$(run_row "$d" 9)
+            echo "$r15 $rend" | awk -v r="$r" -v a="$a" -v s="${d##*_s}" \
+                '{ print r "," a "," s "," $2 "," $6 "," $12 "," $16 "," $18 "," $19 }' >> "$OUT/cangles.csv.tmp"
+        done
+    done
+done
+mv "$OUT/cangles.csv.tmp" "$OUT/cangles.csv"
+awk -F, 'NR > 1 {
+        k = $1 SUBSEP $2
+        if (!(k in n)) ord[++m] = k
+        n[k]++; c15[k, $4]++; ce[k, $6]++; b[k] += ($7 < 0 ? -$7 : $7)
+        if (!((k) in smin) || $8 < smin[k]) smin[k] = $8
+        if (!((k) in smax) || $8 > smax[k]) smax[k] = $8
+    }
+    function hist(arr, k,   q, h) { h = ""; for (q = 0; q <= 60; q++) if (arr[k, q] > 0) h = h (h == "" ? "" : ", ") q " x" arr[k, q]; return h }
+    END {
+        for (i = 1; i <= m; i++) {
+            k = ord[i]; split(k, f, SUBSEP)
+            printf "| %s | %s | %d | %s | %s | %.3f | %.1f-%.1f |\n", f[1], f[2], n[k], hist(c15, k), hist(ce, k), b[k] / n[k], 1e-3 * smin[k], 1e-3 * smax[k]
+        }
+    }' "$OUT/cangles.csv"
 } > "$md.tmp"
 mv "$md.tmp" "$md"
 echo "stripes_table: wrote $md"
