@@ -1022,10 +1022,10 @@ static void jobs_list_in_step_tiny(void)
      * frank_K / M_yy and 3 calibrated, 12 of them calibrated and
      * jittered, 15 calibrated jittered pulls at 1e-5 N and 4 at 1e-7 N,
      * 38 calibrated jittered pulls for the walls' width and 4 with
-     * element = anpf, 260 against the film's size (2 meshes x 10 sizes x
-     * 2 K x 10 and 3 seeds) and 64 angle runs on them (8 angles x 5 and
+     * element = anpf, 280 against the film's size (3 meshes x 10 sizes x
+     * 2 K x 10, 3 and 1 seeds) and 64 angle runs on them (8 angles x 5 and
      * 3 seeds) (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 931);
+    ENSURE(lines == 951);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */

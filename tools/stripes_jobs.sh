@@ -67,7 +67,8 @@
 # (film_thin2), film_s4 ~1.5 h, film_thin2f several hours (its first
 # check had not ended 30 min into the pull: session 19); their jittered
 # ensembles (brseq_*) ~1.5-2.5 min a run, ~2 h for the 60; the film-size
-# pulls 3-60 s (film_s2) and 20-300 s (film_s3), ~2 h for the 260; the
+# pulls 3-60 s (film_s2), 20-300 s (film_s3), 1-10 min (film_s4), ~3 h for
+# the 280; the
 # calibrated angle runs ~12 s (film_s2) and ~1 min (film_s3).
 set -eu
 SCENE=meshes/scenes/film90.scene
@@ -414,13 +415,14 @@ for mesh in film_thin2c film_thin2 film_s4 film_thin2f; do
     echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m ${SEQ%element=plain}element=anpf frank_K=1e-5 frank_mode=calibrated perturb_amp=$amp perturb_seed=1 --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
 done
 # The width the pull selects against the film's size (issue 20 item 5; session
-# 23): the calibrated jittered pull of seq_*_cal_* above on film_s r = 2, 3 at
-# the sizes of size_* (Lx 0.75 ... 3 mm between the clamps at 0.5 mm wide; Ly
+# 23): the calibrated jittered pull of seq_*_cal_* above on film_s r = 2, 3, 4
+# at the sizes of size_* (Lx 0.75 ... 3 mm between the clamps at 0.5 mm wide; Ly
 # 0.25 ... 1.5 mm wide at 1.5 mm) and the base size, at frank_K 1e-4 and 1e-5 N,
-# seeds 1..3 (film_s r = 2: 1..10) -> sizesel_film_sR_LxX_LyY_KK_cal_sS
-# (tools/BENCH.md "The selected width against the film's size").
-for r in 2 3; do
-    case $r in 2) seeds="1 2 3 4 5 6 7 8 9 10" ;; *) seeds="1 2 3" ;; esac
+# seeds 1..10 (film_s r = 2), 1..3 (r = 3), 1 (r = 4) ->
+# sizesel_film_sR_LxX_LyY_KK_cal_sS (tools/BENCH.md "The selected width
+# against the film's size").
+for r in 2 3 4; do
+    case $r in 2) seeds="1 2 3 4 5 6 7 8 9 10" ;; 3) seeds="1 2 3" ;; *) seeds=1 ;; esac
     amp=$(seq_amp film_s$r)
     for K in 1e-4 1e-5; do
         for size in 1.5:0.5 0.75:0.5 1.0:0.5 2.25:0.5 3.0:0.5 1.5:0.25 1.5:0.35 1.5:0.75 1.5:1.0 1.5:1.5; do

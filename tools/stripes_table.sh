@@ -396,7 +396,7 @@ for K in 1e-4 1e-5; do
     done
 done
 echo
-echo "## The selected width against the film's size (sizesel_*: film_s r = 2, 3, calibrated, jitter h/15, no checks)"
+echo "## The selected width against the film's size (sizesel_*: film_s r = 2, 3, 4, calibrated, jitter h/15, no checks)"
 echo
 echo "Per frank_K, mesh and size (Lx between the clamps, Ly wide, mm): the counts the seeds selected at 15% (median of the five lines), the most frequent count and its mean reference width, the lowest U of any seed and its count, the stress range, and the onset (the first strain whose median line count is 2 or more; 'none': no stripes to 15%)."
 echo
@@ -404,7 +404,7 @@ echo "| frank_K (N) | r | Lx (mm) | Ly (mm) | seeds | counts selected | most fre
 echo "|---|---|---|---|---|---|---|---|---|---|"
 echo "K,r,Lx_mm,Ly_mm,seed,count_med_15,width_ref_m,stress_Pa,U_J,onset_strain" > "$OUT/sizes.csv.tmp"
 for K in 1e-4 1e-5; do
-    for r in 2 3; do
+    for r in 2 3 4; do
         for size in 0.75:0.5 1.0:0.5 1.5:0.5 2.25:0.5 3.0:0.5 1.5:0.25 1.5:0.35 1.5:0.75 1.5:1.0 1.5:1.5; do
             lx=${size%%:*}; ly=${size#*:}
             for d in "$OUT"/sizesel_film_s${r}_Lx${lx}_Ly${ly}_K${K}_cal_s*; do
