@@ -445,6 +445,33 @@ awk -F, 'NR > 1 {
         }
     }' "$OUT/sizes.csv"
 echo
+echo "The laws over the seeds (least squares in logs over every run of 2 or more stripes; +- one standard error of the slope): w ~ Lx^q at 0.5 mm wide, w ~ Ly^s at 1.5 mm between the clamps, against Warner-Terentjev's q = 1/2, s = 0; and w / sqrt(xi Lx) (xi = sqrt(K/mu), mu = 5.7e5 Pa) over the same runs."
+echo
+echo "| frank_K (N) | r | runs (Lx) | q | runs (Ly) | s | w / sqrt(xi Lx): mean (min-max) |"
+echo "|---|---|---|---|---|---|---|"
+awk -F, 'function fit(k, x, y) { n[k]++; sx[k] += x; sy[k] += y; sxx[k] += x * x; sxy[k] += x * y; syy[k] += y * y }
+    function slope(k) { return (n[k] * sxy[k] - sx[k] * sy[k]) / (n[k] * sxx[k] - sx[k] ^ 2) }
+    function se(k,   b, a, r2) {
+        if (n[k] < 3) return -1
+        b = slope(k); a = (sy[k] - b * sx[k]) / n[k]
+        r2 = syy[k] - 2 * a * sy[k] - 2 * b * sxy[k] + n[k] * a * a + 2 * a * b * sx[k] + b * b * sxx[k]
+        return sqrt((r2 < 0 ? 0 : r2) / (n[k] - 2) / (sxx[k] - sx[k] ^ 2 / n[k]))
+    }
+    function law(k) { return (n[k] >= 2 && n[k] * sxx[k] - sx[k] ^ 2 > 1e-12) ? sprintf("%.2f +- %.2f", slope(k), se(k)) : "-" }
+    NR > 1 && $6 >= 2 {
+        k = $1 SUBSEP $2
+        if (!(k in seen)) { seen[k] = 1; ord[++m] = k }
+        if ($4 == 0.5) { fit("x" k, log($3), log($7)); xi = sqrt($1 / 5.7e5); ratio = $7 / sqrt(xi * $3 * 1e-3)
+            rs[k] += ratio; rn[k]++; if (!(k in rlo) || ratio < rlo[k]) rlo[k] = ratio; if (!(k in rhi) || ratio > rhi[k]) rhi[k] = ratio }
+        if ($3 == 1.5) fit("y" k, log($4), log($7))
+    }
+    END {
+        for (i = 1; i <= m; i++) {
+            k = ord[i]; split(k, f, SUBSEP)
+            printf "| %s | %s | %d | %s | %d | %s | %.2f (%.2f-%.2f) |\n", f[1], f[2], n["x" k], law("x" k), n["y" k], law("y" k), rs[k] / rn[k], rlo[k], rhi[k]
+        }
+    }' "$OUT/sizes.csv"
+echo
 echo "## The critical angle, calibrated and jittered (cangle_*: film_s r = 2, 3, frank_K = 1e-4 N, to 20%)"
 echo
 echo "Per mesh and initial director angle: the counts the seeds selected (median of the five lines) at 15% and at the last row, the mean |sense balance| there (1: one sense over the whole film) and the stress range there."
