@@ -472,6 +472,27 @@ awk -F, 'function fit(k, x, y) { n[k]++; sx[k] += x; sy[k] += y; sxx[k] += x * x
         }
     }' "$OUT/sizes.csv"
 echo
+echo "The ensemble's mean width per size (runs of 2 or more stripes; one-sense runs counted apart) at both K, the exponent between them p = log10(w(1e-4) / w(1e-5)) (Warner-Terentjev: 1/4) and w / sqrt(xi Lx) at each K."
+echo
+echo "| r | Lx (mm) | Ly (mm) | 1e-4 N: mean width (um), runs (one-sense) | 1e-5 N: mean width (um), runs (one-sense) | p | w / sqrt(xi Lx) at 1e-4, 1e-5 |"
+echo "|---|---|---|---|---|---|---|"
+awk -F, 'NR > 1 {
+        k = $2 SUBSEP $3 SUBSEP $4
+        if (!(k in seen)) { seen[k] = 1; ord[++m] = k }
+        if ($6 >= 2) { w[k, $1] += $7; n[k, $1]++ } else one[k, $1]++
+    }
+    END {
+        for (i = 1; i <= m; i++) {
+            k = ord[i]; split(k, f, SUBSEP)
+            a = n[k, "1e-4"] ? w[k, "1e-4"] / n[k, "1e-4"] : 0; b = n[k, "1e-5"] ? w[k, "1e-5"] / n[k, "1e-5"] : 0
+            printf "| %s | %s | %s | %s | %s | %s | %s |\n", f[1], f[2], f[3],
+                a ? sprintf("%.0f, %d (%d)", 1e6 * a, n[k, "1e-4"], one[k, "1e-4"]) : sprintf("-, 0 (%d)", one[k, "1e-4"]),
+                b ? sprintf("%.0f, %d (%d)", 1e6 * b, n[k, "1e-5"], one[k, "1e-5"]) : sprintf("-, 0 (%d)", one[k, "1e-5"]),
+                (a && b) ? sprintf("%.2f", log(a / b) / log(10)) : "-",
+                sprintf("%s, %s", a ? sprintf("%.2f", a / sqrt(sqrt(1e-4 / 5.7e5) * f[2] * 1e-3)) : "-", b ? sprintf("%.2f", b / sqrt(sqrt(1e-5 / 5.7e5) * f[2] * 1e-3)) : "-")
+        }
+    }' "$OUT/sizes.csv"
+echo
 echo "## The critical angle, calibrated and jittered (cangle_*: film_s r = 2, 3, frank_K = 1e-4 N, to 20%)"
 echo
 echo "Per mesh and initial director angle: the counts the seeds selected (median of the five lines) at 15% and at the last row, the mean |sense balance| there (1: one sense over the whole film) and the stress range there."
