@@ -6,13 +6,14 @@
 # five reference-frame lines) and |sense balance| (right axis, 0 .. 1; 1 is
 # one sense of rotation over the whole film, ~0 stripes of both senses),
 # each at 15% strain (filled markers, solid lines) and at the run's last row
-# (open markers, dashed).  POSIX sh and awk only.
+# (open markers, dashed).  TITLE names the runs in the title (default
+# film_thin2's).  POSIX sh and awk only.
 set -eu
 OUT=${OUT:-out/stripes}
 in=${1:-$OUT/angles.csv}
 svg=${2:-$OUT/angle.svg}
 [ -s "$in" ] || { echo "angle_svg: $in: no table (run tools/stripes_table.sh)" >&2; exit 3; }
-awk -F, '
+awk -F, -v title="${TITLE:-film_thin2, frank_K 1e-4 N}" '
     NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     {
         n++
@@ -40,7 +41,7 @@ awk -F, '
         kmax = int(kmax) + 1
         printf "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" font-family=\"sans-serif\" font-size=\"12\">\n", W, H
         printf "<rect width=\"%d\" height=\"%d\" fill=\"white\"/>\n", W, H
-        printf "<text x=\"%d\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Stripes against the initial director angle (film_thin2, frank_K 1e-4 N)</text>\n", W / 2
+        printf "<text x=\"%d\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Stripes against the initial director angle (%s)</text>\n", W / 2, title
         for (v = x0; v <= x1 + 1e-9; v += (x1 - x0 > 5 ? 2 : 1)) {
             printf "<line x1=\"%.1f\" y1=\"%d\" x2=\"%.1f\" y2=\"%d\" stroke=\"#ddd\"/>\n", X(v), T, X(v), T + PH
             printf "<text x=\"%.1f\" y=\"%d\" text-anchor=\"middle\">%g</text>\n", X(v), T + PH + 16, v

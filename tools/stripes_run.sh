@@ -28,4 +28,11 @@ fi
 if [ "$(wc -l < "${OUT:-out/stripes}/sizes.csv")" -gt 1 ]; then
     sh tools/size_svg.sh
 fi
+for r in 3 2; do # the finer mesh's calibrated angle runs, when there are any
+    if [ "$(wc -l < "${OUT:-out/stripes}/cangles_r$r.csv")" -gt 1 ]; then
+        TITLE="film_s$r calibrated, 1e-4 N, median of seeds" \
+            sh tools/angle_svg.sh "${OUT:-out/stripes}/cangles_r$r.csv" "${OUT:-out/stripes}/angle_cal.svg"
+        break
+    fi
+done
 [ "$fails" -eq 0 ]

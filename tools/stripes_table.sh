@@ -21,7 +21,9 @@
 #    seeds per case.
 # Also ${OUT}/ensembles.csv, ${OUT}/angles.csv, ${OUT}/sizes.csv and
 # ${OUT}/cangles.csv, one line a run (tools/angle_svg.sh draws the second;
-# tools/size_svg.sh the third).  The jitter of a run is read
+# tools/size_svg.sh the third), and ${OUT}/cangles_rR.csv, per film_s r the
+# seeds' median counts and mean |sense balance| per angle in angles.csv's
+# columns (tools/angle_svg.sh draws them too).  The jitter of a run is read
 # from its line in the job list ${JOBS:-tools/stripes_jobs.txt}.
 set -eu
 OUT=${OUT:-out/stripes}
@@ -526,6 +528,26 @@ awk -F, 'NR > 1 {
             printf "| %s | %s | %d | %s | %s | %.3f | %.1f-%.1f |\n", f[1], f[2], n[k], hist(c15, k), hist(ce, k), b[k] / n[k], 1e-3 * smin[k], 1e-3 * smax[k]
         }
     }' "$OUT/cangles.csv"
+# per mesh the seeds' median counts and mean |sense balance| per angle in
+# angles.csv's columns (tools/angle_svg.sh draws them)
+for r in 2 3; do
+    awk -F, -v r="$r" 'NR > 1 && $1 == r {
+            if (!($2 in n)) a[++m] = $2
+            k = ++n[$2]; c15[$2, k] = $4; ce[$2, k] = $6
+            b15[$2] += ($5 < 0 ? -$5 : $5); be[$2] += ($7 < 0 ? -$7 : $7); st[$2] += $8; u[$2] += $9
+        }
+        function med(arr, x, k,   i, j, t, v) {
+            for (i = 1; i <= k; i++) v[i] = arr[x, i]
+            for (i = 1; i <= k; i++) for (j = i + 1; j <= k; j++) if (v[j] < v[i]) { t = v[i]; v[i] = v[j]; v[j] = t }
+            return v[int((k + 1) / 2)]
+        }
+        END {
+            print "angle_deg,count_med_15,sense_balance_15,count_med_end,sense_balance_end,rot_frac_end,strain_end,stress_end_Pa,U_end_J"
+            for (i = 1; i <= m; i++) { x = a[i]; k = n[x]
+                printf "%s,%s,%.4f,%s,%.4f,,0.2,%.6g,%.6g\n", x, med(c15, x, k), b15[x] / k, med(ce, x, k), be[x] / k, st[x] / k, u[x] / k }
+        }' "$OUT/cangles.csv" > "$OUT/cangles_r$r.csv.tmp"
+    mv "$OUT/cangles_r$r.csv.tmp" "$OUT/cangles_r$r.csv"
+done
 } > "$md.tmp"
 mv "$md.tmp" "$md"
 echo "stripes_table: wrote $md"
