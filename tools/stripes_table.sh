@@ -447,10 +447,10 @@ awk -F, 'NR > 1 {
         }
     }' "$OUT/sizes.csv"
 echo
-echo "The laws over the seeds (least squares in logs over every run of 2 or more stripes; +- one standard error of the slope): w ~ Lx^q at 0.5 mm wide, w ~ Ly^s at 1.5 mm between the clamps, against Warner-Terentjev's q = 1/2, s = 0; and w / sqrt(xi Lx) (xi = sqrt(K/mu), mu = 5.7e5 Pa) over the same runs."
+echo "The laws over the seeds (least squares in logs over every run of 2 or more stripes; +- one standard error of the slope): w ~ Lx^q at 0.5 mm wide, w ~ Ly^s at 1.5 mm between the clamps, against Warner-Terentjev's q = 1/2, s = 0; and w / sqrt(xi Lx) (xi = sqrt(K/mu), mu = 5.7e5 Pa) over the same runs at 0.5 mm wide, bare and with the paper's threshold factor 1 / sqrt(1 - 1/l1^3) (paper.tex: h ~ sqrt(xi L) / sqrt(1 - 1/l1^3))."
 echo
-echo "| frank_K (N) | r | runs (Lx) | q | runs (Ly) | s | w / sqrt(xi Lx): mean (min-max) |"
-echo "|---|---|---|---|---|---|---|"
+echo "| frank_K (N) | r | runs (Lx) | q | runs (Ly) | s | w / sqrt(xi Lx): mean (min-max) | with the threshold factor, w sqrt(1 - 1/l1^3) / sqrt(xi Lx), l1 = 1 + the onset strain: mean (min-max) |"
+echo "|---|---|---|---|---|---|---|---|"
 awk -F, 'function fit(k, x, y) { n[k]++; sx[k] += x; sy[k] += y; sxx[k] += x * x; sxy[k] += x * y; syy[k] += y * y }
     function slope(k) { return (n[k] * sxy[k] - sx[k] * sy[k]) / (n[k] * sxx[k] - sx[k] ^ 2) }
     function se(k,   b, a, r2) {
@@ -464,13 +464,16 @@ awk -F, 'function fit(k, x, y) { n[k]++; sx[k] += x; sy[k] += y; sxx[k] += x * x
         k = $1 SUBSEP $2
         if (!(k in seen)) { seen[k] = 1; ord[++m] = k }
         if ($4 == 0.5) { fit("x" k, log($3), log($7)); xi = sqrt($1 / 5.7e5); ratio = $7 / sqrt(xi * $3 * 1e-3)
-            rs[k] += ratio; rn[k]++; if (!(k in rlo) || ratio < rlo[k]) rlo[k] = ratio; if (!(k in rhi) || ratio > rhi[k]) rhi[k] = ratio }
+            rs[k] += ratio; rn[k]++; if (!(k in rlo) || ratio < rlo[k]) rlo[k] = ratio; if (!(k in rhi) || ratio > rhi[k]) rhi[k] = ratio
+            if ($10 > 0) { t = ratio * sqrt(1 - (1 + $10) ^ -3); ts[k] += t; tn[k]++
+                if (!(k in tlo) || t < tlo[k]) tlo[k] = t; if (!(k in thi) || t > thi[k]) thi[k] = t } }
         if ($3 == 1.5) fit("y" k, log($4), log($7))
     }
     END {
         for (i = 1; i <= m; i++) {
             k = ord[i]; split(k, f, SUBSEP)
-            printf "| %s | %s | %d | %s | %d | %s | %.2f (%.2f-%.2f) |\n", f[1], f[2], n["x" k], law("x" k), n["y" k], law("y" k), rs[k] / rn[k], rlo[k], rhi[k]
+            printf "| %s | %s | %d | %s | %d | %s | %.2f (%.2f-%.2f) | %s |\n", f[1], f[2], n["x" k], law("x" k), n["y" k], law("y" k), rs[k] / rn[k], rlo[k], rhi[k],
+                tn[k] ? sprintf("%.2f (%.2f-%.2f)", ts[k] / tn[k], tlo[k], thi[k]) : "-"
         }
     }' "$OUT/sizes.csv"
 echo
