@@ -420,7 +420,8 @@ done
 # 0.25 ... 1.5 mm wide at 1.5 mm) and the base size, at frank_K 1e-4 and 1e-5 N,
 # seeds 1..10 (film_s r = 2), 1..3 (r = 3), 1 (r = 4) ->
 # sizesel_film_sR_LxX_LyY_KK_cal_sS (tools/BENCH.md "The selected width
-# against the film's size").
+# against the film's size").  film_s4_Lx1.5_Ly1.5 needs a binary built with
+# CHOL_BLOCKS=14447455 or more (the capacity error says so).
 for r in 2 3 4; do
     case $r in 2) seeds="1 2 3 4 5 6 7 8 9 10" ;; 3) seeds="1 2 3" ;; *) seeds=1 ;; esac
     amp=$(seq_amp film_s$r)
