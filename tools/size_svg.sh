@@ -5,7 +5,7 @@
 # ${OUT:-out/stripes}/sizes.csv, to ${OUT}/size.svg).  Left: the selected
 # width (reference frame) against the length between the clamps Lx at
 # 0.5 mm wide, log-log, one marker a seed (colour: frank_K; circle film_s
-# r = 2, square r = 3; a count of 1, one sense across the width, is drawn
+# r = 2, square r = 3, diamond r = 4; a count of 1, one sense across the width, is drawn
 # open at the film's width and left out of the fit), the least-squares law
 # w ~ Lx^q through each K's points of 2 or more stripes (solid) and the
 # Warner-Terentjev estimate sqrt(xi Lx), xi = sqrt(K/mu), mu = 5.7e5 Pa
@@ -29,13 +29,14 @@ awk -F, -v mu="${MU:-5.7e5}" '
     function XB(v) { return LB + v / yl1 * PW }
     function YB(v) { return T + PH - v / c1 * PH }
     function mark(x, y, sq, col, open) {
-        if (sq) printf "<rect x=\"%.1f\" y=\"%.1f\" width=\"7\" height=\"7\" fill=\"%s\" stroke=\"%s\"/>\n", x - 3.5, y - 3.5, open ? "white" : col, col
+        if (sq == 2) printf "<path d=\"M%.1f %.1f l4.5 4.5 l-4.5 4.5 l-4.5 -4.5 z\" fill=\"%s\" stroke=\"%s\"/>\n", x, y - 4.5, open ? "white" : col, col
+        else if (sq) printf "<rect x=\"%.1f\" y=\"%.1f\" width=\"7\" height=\"7\" fill=\"%s\" stroke=\"%s\"/>\n", x - 3.5, y - 3.5, open ? "white" : col, col
         else printf "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3.5\" fill=\"%s\" stroke=\"%s\"/>\n", x, y, open ? "white" : col, col
     }
     END {
         if (n == 0) { print "size_svg: empty table" > "/dev/stderr"; exit 3 }
         W = 980; H = 470; T = 50; PW = 340; PH = 340; LA = 70; LB = 560
-        x0 = 0.6e-3; x1 = 4e-3; y0 = 50e-6; y1 = 600e-6; yl1 = 1.6e-3; c1 = 12
+        x0 = 0.6e-3; x1 = 4e-3; y0 = 50e-6; y1 = 600e-6; yl1 = 1.6e-3; c1 = 16
         col["1e-4"] = "#2e7d32"; col["1e-5"] = "#1565c0"; col["1e-3"] = "#c62828"
         printf "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" font-family=\"sans-serif\" font-size=\"12\">\n", W, H
         printf "<rect width=\"%d\" height=\"%d\" fill=\"white\"/>\n", W, H
@@ -76,14 +77,14 @@ awk -F, -v mu="${MU:-5.7e5}" '
         }
         # the points (a small offset by seed and mesh so that equal ones show)
         for (i = 1; i <= n; i++) {
-            cc = (K[i] in col) ? col[K[i]] : "#888"; dx = (s[i] - 5.5) * 1.2 + (r[i] == 3 ? 3 : 0)
+            cc = (K[i] in col) ? col[K[i]] : "#888"; dx = (s[i] - 5.5) * 1.2 + 3 * (r[i] - 2)
             if (ly[i] > 0.49e-3 && ly[i] < 0.51e-3) {
                 yv = (cnt[i] >= 2 ? w[i] : ly[i]); if (yv < y0) yv = y0; if (yv > y1) yv = y1
-                mark(XA(lx[i]) + dx, YA(yv), r[i] == 3, cc, cnt[i] < 2)
+                mark(XA(lx[i]) + dx, YA(yv), (r[i] >= 4 ? 2 : r[i] == 3), cc, cnt[i] < 2)
                 if (cnt[i] >= 2) { q = K[i]; nf[q]++; sx[q] += log(lx[i]); sy[q] += log(w[i]); sxx[q] += log(lx[i]) ^ 2; sxy[q] += log(lx[i]) * log(w[i]) }
             }
             if (lx[i] > 1.49e-3 && lx[i] < 1.51e-3)
-                mark(XB(ly[i]) + dx, YB(cnt[i]), r[i] == 3, cc, 0)
+                mark(XB(ly[i]) + dx, YB(cnt[i]), (r[i] >= 4 ? 2 : r[i] == 3), cc, 0)
         }
         # left: the fits and Warner-Terentjev
         yl = T + 14
@@ -98,7 +99,7 @@ awk -F, -v mu="${MU:-5.7e5}" '
             }
             printf "<text x=\"%d\" y=\"%d\" fill=\"%s\">%s</text>\n", LA + 6, yl, cc, txt; yl += 15
         }
-        printf "<text x=\"%d\" y=\"%d\" fill=\"#555\">circle r = 2, square r = 3; open: one sense (no stripes)</text>\n", LA + 6, T + PH - 8
+        printf "<text x=\"%d\" y=\"%d\" fill=\"#555\">circle r = 2, square r = 3, diamond r = 4; open: one sense</text>\n", LA + 6, T + PH - 8
         print "</svg>"
     }' "$in" > "$svg.tmp"
 mv "$svg.tmp" "$svg"
