@@ -51,7 +51,7 @@
 #    and 1e-5 N on both sequences, film_s6, film_thin2ff and other layer
 #    counts -> seq_MESH_KK_cal_sS; with element = anpf -> *_cal_anpf_s1
 #  * the selected width against the film's size (issue 20 item 5) on
-#    film_s r = 2, 3 at 1e-4 and 1e-5 N -> sizesel_*; the critical angle
+#    film_s r = 2, 3, 4 at 1e-4 and 1e-5 N -> sizesel_*; the critical angle
 #    on the same calibrated jittered setting -> cangle_*
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
