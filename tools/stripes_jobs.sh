@@ -67,7 +67,7 @@
 # (film_thin2), film_s4 ~1.5 h, film_thin2f several hours (its first
 # check had not ended 30 min into the pull: session 19); their jittered
 # ensembles (brseq_*) ~1.5-2.5 min a run, ~2 h for the 60; the film-size
-# pulls 3-60 s (film_s2), 20-300 s (film_s3), 1-10 min (film_s4), ~3 h for
+# pulls 1-67 s (film_s2), 8-292 s (film_s3), 0.5-13 min (film_s4), ~3 h for
 # the 280; the
 # calibrated angle runs ~12 s (film_s2) and ~1 min (film_s3).
 set -eu
