@@ -200,8 +200,7 @@ for size in 0.75:0.5 1.0:0.5 2.25:0.5 3.0:0.5 1.5:0.25 1.5:0.35 1.5:0.75 1.5:1.0
     case $Ly in 0.75|1.0) nmax=7 ;; *) nmax=5 ;; esac
     mesh=film_s2_Lx${Lx}_Ly${Ly}
     d='${OUT:-out/stripes}'/size_${mesh}_K1e-4_plain
-    m='${OUT:-out/stripes}'/mesh/$mesh.lcem
-    gmsh_mk "$m" "-setnumber r 2 -setnumber Lx ${Lx}e-3 -setnumber Ly ${Ly}e-3" meshes/film_s.geo
+    mesh_vars $mesh
     echo "d=$d; [ -s \$d/ladder.txt ] || { ${mk}mkdir -p \$d && \${LCE:-build/lce} stripes $SCENE mesh=$m $CONV nmax=$nmax frank_K=1e-4 element=plain > \$d/ladder.txt.tmp && mv \$d/ladder.txt.tmp \$d/ladder.txt; }" | sed 's/\\&/\&/g'
 done
 # The 2-stripe rung of the extruded film at frank_K 1e-4 N left unbalanced

@@ -28,6 +28,7 @@
 set -eu
 OUT=${OUT:-out/stripes}
 JOBS=${JOBS:-tools/stripes_jobs.txt}
+MU=${MU:-5.7e5} # the scenes' shear modulus, Pa (src/model.c): xi = sqrt(frank_K / MU)
 md=$OUT/stripes.md
 mkdir -p "$OUT"
 # run_row DIR STRAIN: "count_min count_med count_max width_ref_m
@@ -447,23 +448,23 @@ awk -F, 'NR > 1 {
         }
     }' "$OUT/sizes.csv"
 echo
-echo "The laws over the seeds (least squares in logs over every run of 2 or more stripes; +- one standard error of the slope): w ~ Lx^q at 0.5 mm wide, w ~ Ly^s at 1.5 mm between the clamps, against Warner-Terentjev's q = 1/2, s = 0; and w / sqrt(xi Lx) (xi = sqrt(K/mu), mu = 5.7e5 Pa) over the same runs at 0.5 mm wide, bare and with the paper's threshold factor 1 / sqrt(1 - 1/l1^3) (paper.tex: h ~ sqrt(xi L) / sqrt(1 - 1/l1^3))."
+echo "The laws over the seeds (least squares in logs over every run of 2 or more stripes; +- one standard error of the slope): w ~ Lx^q at 0.5 mm wide, w ~ Ly^s at 1.5 mm between the clamps, against Warner-Terentjev's q = 1/2, s = 0; and w / sqrt(xi Lx) (xi = sqrt(K/mu), mu = $MU Pa) over the same runs at 0.5 mm wide, bare and with the paper's threshold factor 1 / sqrt(1 - 1/l1^3) (paper.tex: h ~ sqrt(xi L) / sqrt(1 - 1/l1^3))."
 echo
 echo "| frank_K (N) | r | runs (Lx) | q | runs (Ly) | s | w / sqrt(xi Lx): mean (min-max) | with the threshold factor, w sqrt(1 - 1/l1^3) / sqrt(xi Lx), l1 = 1 + the onset strain: mean (min-max) |"
 echo "|---|---|---|---|---|---|---|---|"
-awk -F, 'function fit(k, x, y) { n[k]++; sx[k] += x; sy[k] += y; sxx[k] += x * x; sxy[k] += x * y; syy[k] += y * y }
+awk -F, -v mu="$MU" 'function fit(k, x, y) { n[k]++; sx[k] += x; sy[k] += y; sxx[k] += x * x; sxy[k] += x * y; syy[k] += y * y }
     function slope(k) { return (n[k] * sxy[k] - sx[k] * sy[k]) / (n[k] * sxx[k] - sx[k] ^ 2) }
     function se(k,   b, a, r2) {
         if (n[k] < 3) return -1
         b = slope(k); a = (sy[k] - b * sx[k]) / n[k]
-        r2 = syy[k] - 2 * a * sy[k] - 2 * b * sxy[k] + n[k] * a * a + 2 * a * b * sx[k] + b * b * sxx[k]
+        r2 = syy[k] - a * sy[k] - b * sxy[k]   # the sum of squared residuals
         return sqrt((r2 < 0 ? 0 : r2) / (n[k] - 2) / (sxx[k] - sx[k] ^ 2 / n[k]))
     }
     function law(k) { return (n[k] >= 2 && n[k] * sxx[k] - sx[k] ^ 2 > 1e-12) ? sprintf("%.2f +- %.2f", slope(k), se(k)) : "-" }
     NR > 1 && $6 >= 2 {
         k = $1 SUBSEP $2
         if (!(k in seen)) { seen[k] = 1; ord[++m] = k }
-        if ($4 == 0.5) { fit("x" k, log($3), log($7)); xi = sqrt($1 / 5.7e5); ratio = $7 / sqrt(xi * $3 * 1e-3)
+        if ($4 == 0.5) { fit("x" k, log($3), log($7)); xi = sqrt($1 / mu); ratio = $7 / sqrt(xi * $3 * 1e-3)
             rs[k] += ratio; rn[k]++; if (!(k in rlo) || ratio < rlo[k]) rlo[k] = ratio; if (!(k in rhi) || ratio > rhi[k]) rhi[k] = ratio
             if ($10 > 0) { t = ratio * sqrt(1 - (1 + $10) ^ -3); ts[k] += t; tn[k]++
                 if (!(k in tlo) || t < tlo[k]) tlo[k] = t; if (!(k in thi) || t > thi[k]) thi[k] = t } }
@@ -481,7 +482,7 @@ echo "The ensemble's mean width per size (runs of 2 or more stripes; one-sense r
 echo
 echo "| r | Lx (mm) | Ly (mm) | 1e-4 N: mean width (um), runs (one-sense) | 1e-5 N: mean width (um), runs (one-sense) | p | w / sqrt(xi Lx) at 1e-4, 1e-5 |"
 echo "|---|---|---|---|---|---|---|"
-awk -F, 'NR > 1 {
+awk -F, -v mu="$MU" 'NR > 1 {
         k = $2 SUBSEP $3 SUBSEP $4
         if (!(k in seen)) { seen[k] = 1; ord[++m] = k }
         if ($6 >= 2) { w[k, $1] += $7; n[k, $1]++ } else one[k, $1]++
@@ -494,7 +495,7 @@ awk -F, 'NR > 1 {
                 a ? sprintf("%.0f, %d (%d)", 1e6 * a, n[k, "1e-4"], one[k, "1e-4"]) : sprintf("-, 0 (%d)", one[k, "1e-4"]),
                 b ? sprintf("%.0f, %d (%d)", 1e6 * b, n[k, "1e-5"], one[k, "1e-5"]) : sprintf("-, 0 (%d)", one[k, "1e-5"]),
                 (a && b) ? sprintf("%.2f", log(a / b) / log(10)) : "-",
-                sprintf("%s, %s", a ? sprintf("%.2f", a / sqrt(sqrt(1e-4 / 5.7e5) * f[2] * 1e-3)) : "-", b ? sprintf("%.2f", b / sqrt(sqrt(1e-5 / 5.7e5) * f[2] * 1e-3)) : "-")
+                sprintf("%s, %s", a ? sprintf("%.2f", a / sqrt(sqrt(1e-4 / mu) * f[2] * 1e-3)) : "-", b ? sprintf("%.2f", b / sqrt(sqrt(1e-5 / mu) * f[2] * 1e-3)) : "-")
         }
     }' "$OUT/sizes.csv"
 echo
