@@ -1024,8 +1024,11 @@ static void jobs_list_in_step_tiny(void)
      * 38 calibrated jittered pulls for the walls' width and 4 with
      * element = anpf, 280 against the film's size (3 meshes x 10 sizes x
      * 2 K x 10, 3 and 1 seeds) and 64 angle runs on them (8 angles x 5 and
-     * 3 seeds) (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 951);
+     * 3 seeds), and 174 against K: 132 at the base size (film_s r = 2,
+     * 3, 4, 6 x 3e-6 ... 1e-3 N: 120 new, 12 more seeds of the base
+     * size's ensembles at 1e-4 and 1e-5 N) and 42 at 1.5 mm wide (r = 2,
+     * 3, 4 x 3 K x 10, 3 and 1 seeds) (tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 1125);
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */

@@ -53,6 +53,9 @@
 #  * the selected width against the film's size (issue 20 item 5) on
 #    film_s r = 2, 3, 4 at 1e-4 and 1e-5 N -> sizesel_*; the critical angle
 #    on the same calibrated jittered setting -> cangle_*
+#  * the selected width against frank_K (issue 20 items 4 and 5) at the
+#    base size on film_s r = 2, 3, 4, 6 from 3e-6 to 1e-3 N, and at 1.5 mm
+#    wide on r = 2, 3, 4 at 3e-5, 3e-4, 1e-3 N -> kscan_*
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
 # (film_paper); an ensemble run 1 s (film_coarse) to ~1-2 min (film_thin2,
@@ -447,6 +450,50 @@ for r in 2 3; do
         for seed in $seeds; do
             d='${OUT:-out/stripes}'/cangle_film_s${r}_K1e-4_cal_a${a}_s$seed
             echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $ANG element=plain frank_K=1e-4 frank_mode=calibrated angle_deg=$a perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+        done
+    done
+done
+# The selected width against K on the converged setting (issue 20 items 4
+# and 5; session 24): the calibrated jittered pull of sizesel_* at the base
+# size (1.5 x 0.5 mm) on film_s r = 2, 3, 4, 6 at frank_K 3e-6, 3e-5, 3e-4
+# and 1e-3 N, seeds 1..10 (r = 2, 3), 1..5 (r = 4), 1..2 (r = 6) ->
+# kscan_film_sR_KK_cal_sS; at 1e-4 and 1e-5 N the base size's sizesel_*
+# ensembles above carried to the same seeds (film_s6 at 1e-5 N is
+# seq_film_s6_K1e-5_cal_sS).  film_s6 needs a binary built with
+# CHOL_BLOCKS=41772613 (tools/BENCH.md "The selected width against K").
+for r in 2 3 4 6; do
+    case $r in 2|3) seeds="1 2 3 4 5 6 7 8 9 10" ;; 4) seeds="1 2 3 4 5" ;; *) seeds="1 2" ;; esac
+    amp=$(seq_amp film_s$r)
+    mesh_vars film_s$r
+    for K in 3e-6 3e-5 3e-4 1e-3 1e-4 1e-5; do
+        for seed in $seeds; do
+            case $K:$r in
+            1e-4:2|1e-5:2) continue ;; # all ten in sizesel_* above
+            1e-4:3|1e-5:3|1e-4:4|1e-5:4)
+                [ $seed -le $(case $r in 3) echo 3 ;; *) echo 1 ;; esac) ] && continue
+                d='${OUT:-out/stripes}'/sizesel_film_s${r}_Lx1.5_Ly0.5_K${K}_cal_s$seed ;;
+            1e-5:6) continue ;; # seq_film_s6_K1e-5_cal_s1..3 above
+            1e-4:6) d='${OUT:-out/stripes}'/seq_film_s6_K1e-4_cal_s$seed ;;
+            *) d='${OUT:-out/stripes}'/kscan_film_s${r}_K${K}_cal_s$seed ;;
+            esac
+            echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+        done
+    done
+done
+# and the same at 1.5 mm wide (the width does not depend on the film's
+# width: "The selected width against the film's size"), where the film holds
+# 4 or more stripes at the larger K: film_s r = 2, 3, 4 at 3e-5, 3e-4 and
+# 1e-3 N, seeds 1..10, 1..3, 1 (1e-4 and 1e-5 N are sizesel_*'s) ->
+# kscan_film_sR_Lx1.5_Ly1.5_KK_cal_sS.
+for r in 2 3 4; do
+    case $r in 2) seeds="1 2 3 4 5 6 7 8 9 10" ;; 3) seeds="1 2 3" ;; *) seeds=1 ;; esac
+    amp=$(seq_amp film_s$r)
+    mesh=film_s${r}_Lx1.5_Ly1.5
+    mesh_vars $mesh
+    for K in 3e-5 3e-4 1e-3; do
+        for seed in $seeds; do
+            d='${OUT:-out/stripes}'/kscan_${mesh}_K${K}_cal_s$seed
+            echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
         done
     done
 done

@@ -18,10 +18,12 @@
 #    (summary.txt) against the in-plane element size;
 #  * the selected width against the film's size (sizesel_*) and the
 #    critical angle calibrated and jittered (cangle_*): the counts of the
-#    seeds per case.
-# Also ${OUT}/ensembles.csv, ${OUT}/angles.csv, ${OUT}/sizes.csv and
-# ${OUT}/cangles.csv, one line a run (tools/angle_svg.sh draws the second;
-# tools/size_svg.sh the third), and ${OUT}/cangles_rR.csv, per film_s r the
+#    seeds per case;
+#  * the selected width against frank_K at the base size (kscan_*): the
+#    counts per K and mesh, the walls' resolution, the law w = c K^p.
+# Also ${OUT}/ensembles.csv, ${OUT}/angles.csv, ${OUT}/sizes.csv,
+# ${OUT}/cangles.csv and ${OUT}/kscan.csv, one line a run (tools/angle_svg.sh
+# draws the second; tools/size_svg.sh the third, tools/kscan_svg.sh the fifth), and ${OUT}/cangles_rR.csv, per film_s r the
 # seeds' median counts and mean |sense balance| per angle in angles.csv's
 # columns (tools/angle_svg.sh draws them too).  The jitter of a run is read
 # from its line in the job list ${JOBS:-tools/stripes_jobs.txt}.
@@ -498,6 +500,137 @@ awk -F, -v mu="$MU" 'NR > 1 {
                 sprintf("%s, %s", a ? sprintf("%.2f", a / sqrt(sqrt(1e-4 / mu) * f[2] * 1e-3)) : "-", b ? sprintf("%.2f", b / sqrt(sqrt(1e-5 / mu) * f[2] * 1e-3)) : "-")
         }
     }' "$OUT/sizes.csv"
+echo
+echo "## The selected width against frank_K (kscan_*, with sizesel_* at 1e-4 and 1e-5 N and film_s6's seq_*_cal: film_s r = 2, 3, 4, 6, 1.5 mm between the clamps, 0.5 and 1.5 mm wide, calibrated, jitter h/15, no checks)"
+echo
+echo "Per frank_K, mesh and width Ly: the counts the seeds selected at 15% (median of the five lines), the mean reference width over the runs of 2 or more stripes (+- its standard error; one-sense runs counted apart), the least U of the seeds and its count, the onset (the first strain with 2 or more stripes), xi = sqrt(K/mu), the in-plane element size h over xi, and the final walls' width in elements (summary.txt: wall_width_ref_m / inplane_h_m, the seeds' mean; 'yes' when it is 2 or more, lce run's threshold, LCE_ANALYSIS_WALL_ELEMS)."
+echo
+echo "| frank_K (N) | r | Ly (mm) | h/xi | seeds | counts selected | mean width ref (um) | least U of the seeds: count, U (1e-7 J) | onset (%) | walls in elements | resolved |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "K,r,Ly_mm,seed,count_med_15,width_ref_m,stress_Pa,U_J,onset_strain,wall_width_ref_m,inplane_h_m" > "$OUT/kscan.csv.tmp"
+for K in 3e-6 1e-5 3e-5 1e-4 3e-4 1e-3; do
+    for r in 2 3 4 6; do
+      for ly in 0.5 1.5; do
+        if [ $ly = 0.5 ]; then
+            set -- "$OUT"/kscan_film_s${r}_K${K}_cal_s* "$OUT"/sizesel_film_s${r}_Lx1.5_Ly0.5_K${K}_cal_s*
+            [ $r = 6 ] && set -- "$@" "$OUT"/seq_film_s6_K${K}_cal_s* # film_s r <= 4's seq_*_cal are sizesel_*'s seeds
+        else
+            set -- "$OUT"/kscan_film_s${r}_Lx1.5_Ly1.5_K${K}_cal_s* "$OUT"/sizesel_film_s${r}_Lx1.5_Ly1.5_K${K}_cal_s*
+        fi
+        for d in "$@"; do
+            [ -s "$d/summary.txt" ] || continue
+            row=$(run_row "$d" 0.15)
+            on=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+                $(c["lines_stripes_med"]) >= 2 { print $(c["strain"]); f = 1; exit }
+                END { if (!f) print -1 }' "$d/analysis.csv")
+            wall=$(awk '$1 == "wall_width_ref_m:" { w = $2 } $1 == "inplane_h_m:" { h = $2 } END { print (w == "" ? 0 : w) "," (h == "" ? 0 : h) }' "$d/summary.txt")
+            echo "$row" | awk -v K="$K" -v r="$r" -v ly="$ly" -v s="${d##*_s}" -v on="$on" -v wall="$wall" \
+                '{ print K "," r "," ly "," s "," $2 "," $4 "," $8 "," $9 "," on "," wall }' >> "$OUT/kscan.csv.tmp"
+        done
+      done
+    done
+done
+mv "$OUT/kscan.csv.tmp" "$OUT/kscan.csv"
+awk -F, -v mu="$MU" 'NR > 1 {
+        k = $1 SUBSEP $2 SUBSEP $3
+        if (!(k in n)) ord[++m] = k
+        n[k]++; c[k, $5]++; h[k] = $11
+        if ($5 >= 2) { ns[k]++; sw[k] += $6; sww[k] += $6 * $6 } else one[k]++
+        if ($11 > 0) { we[k] += $10 / $11; wn[k]++ }
+        if (!(k in umin) || $8 < umin[k]) { umin[k] = $8; ucount[k] = $5 }
+        if ($9 >= 0) { if (!(k in omin) || $9 < omin[k]) omin[k] = $9; if (!(k in omax) || $9 > omax[k]) omax[k] = $9 }
+        else none[k]++
+    }
+    END {
+        for (i = 1; i <= m; i++) {
+            k = ord[i]; split(k, f, SUBSEP)
+            s = ""
+            for (q = 0; q <= 60; q++) if (c[k, q] > 0) s = s (s == "" ? "" : ", ") q " x" c[k, q]
+            if (ns[k] > 0) {
+                a = sw[k] / ns[k]; v = ns[k] > 1 ? (sww[k] - ns[k] * a * a) / (ns[k] - 1) : 0
+                wtxt = sprintf("%.0f +- %.0f (%d runs%s)", 1e6 * a, 1e6 * sqrt((v < 0 ? 0 : v) / ns[k]), ns[k], one[k] ? sprintf("; %d one-sense", one[k]) : "")
+            } else wtxt = sprintf("- (%d one-sense)", one[k])
+            o = (k in omin) ? sprintf("%.1f-%.1f", 100 * omin[k], 100 * omax[k]) : ""
+            if (none[k] > 0) o = o (o == "" ? "" : "; ") "none x" none[k]
+            e = wn[k] ? we[k] / wn[k] : 0
+            printf "| %s | %s | %s | %.2f | %d | %s | %s | %d, %.4f | %s | %.2f | %s |\n", f[1], f[2], f[3], h[k] / sqrt(f[1] / mu), n[k], s, wtxt,
+                ucount[k], 1e7 * umin[k], o, e, (e >= 2 ? "yes" : "no")
+        }
+    }' "$OUT/kscan.csv"
+echo
+echo "Converged per frank_K and width: the two finest meshes with runs of 2 or more stripes, their mean widths and ratio, 'yes' when they agree within 10% (the finest mesh's runs then enter the law below), and whether the finest mesh's walls span 2 or more elements."
+echo
+echo "| frank_K (N) | Ly (mm) | finest pair (r) | mean widths (um) | ratio | converged | walls resolved on the finest |"
+echo "|---|---|---|---|---|---|---|"
+awk -F, 'NR > 1 { k = $1 SUBSEP $3
+        if (!(k in seen)) { seen[k] = 1; ord[++m] = k }
+        if ($5 >= 2) { w[k, $2] += $6; n[k, $2]++ }
+        if ($11 > 0) { we[k, $2] += $10 / $11; wn[k, $2]++ } }
+    END {
+        for (i = 1; i <= m; i++) {
+            k = ord[i]; split(k, f, SUBSEP); r1 = r2 = 0
+            split("6 4 3 2", rs, " ")
+            for (j = 1; j <= 4; j++) if (n[k, rs[j]] > 0) { if (!r1) r1 = rs[j]; else if (!r2) r2 = rs[j] }
+            if (!r2) { printf "| %s | %s | %s | %s | - | no (one mesh) | - |\n", f[1], f[2], r1 ? r1 : "-", r1 ? sprintf("%.0f", 1e6 * w[k, r1] / n[k, r1]) : "-"; continue }
+            a1 = w[k, r1] / n[k, r1]; a2 = w[k, r2] / n[k, r2]; e = wn[k, r1] ? we[k, r1] / wn[k, r1] : 0
+            printf "| %s | %s | %s, %s | %.0f, %.0f | %.3f | %s | %s (%.2f) |\n", f[1], f[2], r1, r2, 1e6 * a1, 1e6 * a2, a1 / a2,
+                ((a1 / a2 >= 0.9 && a1 / a2 <= 1.1) ? "yes" : "no"), (e >= 2 ? "yes" : "no"), e
+        }
+    }' "$OUT/kscan.csv"
+echo
+echo "The law w = c K^p (least squares in logs, every run of 2 or more stripes; +- one standard error of the slope; Warner-Terentjev p = 1/4): over the converged points (the finest mesh's runs) per width and both, over the points whose walls span 2 or more elements (the runs of r >= 3), and per mesh over all its K (unconverged; for the trend), with the width carried to the paper's 1e-7 N (the band: the slope +- one standard error about the points' centre)."
+echo
+echo "| points | runs | K range (N) | p | w at 1e-7 N carried (um) |"
+echo "|---|---|---|---|---|"
+awk -F, 'NR > 1 { k = $1 SUBSEP $3; line[NR] = $0
+        if ($5 >= 2) { w[k, $2] += $6; n[k, $2]++ }
+        if ($11 > 0) { we[$1, $2] += $10 / $11; wn[$1, $2]++ } }
+    function fit(g, x, y) { if (!(g in nn)) go[++ng] = g; nn[g]++; sx[g] += x; sy[g] += y; sxx[g] += x * x; sxy[g] += x * y; syy[g] += y * y
+        if (!(g in lo) || x < lo[g]) lo[g] = x; if (!(g in hi) || x > hi[g]) hi[g] = x }
+    END {
+        for (k in n) { split(k, f, SUBSEP); kk = f[1] SUBSEP f[2]; if (!(kk in fin) || f[3] + 0 > fin[kk] + 0) { nxt[kk] = fin[kk]; fin[kk] = f[3] } else if (f[3] + 0 > nxt[kk] + 0) nxt[kk] = f[3] }
+        for (kk in fin) if (nxt[kk] != "") { a1 = w[kk, fin[kk]] / n[kk, fin[kk]]; a2 = w[kk, nxt[kk]] / n[kk, nxt[kk]]; conv[kk] = (a1 / a2 >= 0.9 && a1 / a2 <= 1.1) }
+        for (i = 2; i <= NR; i++) {
+            split(line[i], f, ","); kk = f[1] SUBSEP f[3]
+            if (f[5] < 2) continue
+            x = log(f[1]); y = log(f[6])
+            if (conv[kk] && f[2] == fin[kk]) { fit("converged, " f[3] " mm wide", x, y); fit("converged, both widths", x, y) }
+            if (f[2] >= 3 && wn[f[1], f[2]] && we[f[1], f[2]] / wn[f[1], f[2]] >= 2) fit("walls resolved, r >= 3, " f[3] " mm wide", x, y)
+            fit("all K, film_s" f[2] ", " f[3] " mm wide", x, y)
+        }
+        for (j = 1; j <= ng; j++) {
+            g = go[j]
+            if (nn[g] < 3 || hi[g] - lo[g] < 1e-6) continue
+            b = (nn[g] * sxy[g] - sx[g] * sy[g]) / (nn[g] * sxx[g] - sx[g] ^ 2); a = (sy[g] - b * sx[g]) / nn[g]
+            r2 = syy[g] - a * sy[g] - b * sxy[g]
+            se = sqrt((r2 < 0 ? 0 : r2) / (nn[g] - 2) / (sxx[g] - sx[g] ^ 2 / nn[g]))
+            d = log(1e-7) - sx[g] / nn[g]; w7 = exp(a + b * log(1e-7))
+            printf "| %s | %d | %.0e-%.0e | %.3f +- %.3f | %.0f (%.0f-%.0f) |\n", g, nn[g], exp(lo[g]), exp(hi[g]), b, se,
+                1e6 * w7, 1e6 * w7 * exp(-se * (d < 0 ? -d : d)), 1e6 * w7 * exp(se * (d < 0 ? -d : d))
+        }
+    }' "$OUT/kscan.csv" | awk 'NR <= 2 { print; next } { print | "sort" }'
+echo
+echo "| frank_K (N) | xi (um) | c per mesh r = 2, 3, 4, 6 (runs of 2 or more stripes; 'unresolved': walls under 2 elements): mean (min-max) |"
+echo "|---|---|---|"
+awk -F, -v mu="$MU" 'NR > 1 { k = $1 SUBSEP $2; if ($11 > 0) { we[k] += $10 / $11; wn[k]++ }; line[NR] = $0
+        if (!($1 in ks)) { ks[$1] = 1; ko[++nk] = $1 } }
+    END {
+        for (i = 2; i <= NR; i++) {
+            split(line[i], f, ","); k = f[1] SUBSEP f[2]
+            if (f[5] < 2 || f[9] <= 0) continue
+            t = f[6] * sqrt(1 - (1 + f[9]) ^ -3) / sqrt(sqrt(f[1] / mu) * 1.5e-3)
+            cs[k] += t; cn[k]++; if (!(k in clo) || t < clo[k]) clo[k] = t; if (!(k in chi) || t > chi[k]) chi[k] = t
+        }
+        for (q = 1; q <= nk; q++) {
+            s = ""
+            split("2 3 4 6", rs, " ")
+            for (j = 1; j <= 4; j++) {
+                k = ko[q] SUBSEP rs[j]
+                s = s (j > 1 ? "; " : "") (cn[k] ? sprintf("%.2f (%.2f-%.2f)%s", cs[k] / cn[k], clo[k], chi[k], (wn[k] && we[k] / wn[k] >= 2) ? "" : " unresolved") : "-")
+            }
+            printf "| %s | %.2f | %s |\n", ko[q], 1e6 * sqrt(ko[q] / mu), s
+        }
+    }' "$OUT/kscan.csv"
 echo
 echo "## The critical angle, calibrated and jittered (cangle_*: film_s r = 2, 3, frank_K = 1e-4 N, to 20%)"
 echo
