@@ -8,8 +8,9 @@
 # standard error (colour: film_s r, light to dark from coarse to fine; circles
 # and solid lines 0.5 mm wide, squares and dashed lines 1.5 mm; open when the
 # final walls span fewer than 2 elements, lce run's threshold); a black ring
-# where the two finest meshes agree within 10% (converged, as
-# tools/stripes_table.sh decides); the least-squares law through the
+# where the two finest meshes on which at least half the seeds selected 2 or
+# more stripes agree within 10% (converged, as tools/stripes_table.sh
+# decides); the least-squares law through the
 # converged points' runs (black, dotted) and the Warner-Terentjev slope
 # K^(1/4) through the same points (grey).  Runs nothing; POSIX sh and awk.
 set -eu
@@ -23,9 +24,9 @@ awk -F, '
         K = $(c["K"]); r = $(c["r"]); ly = $(c["Ly_mm"]); w = $(c["width_ref_m"]); h = $(c["inplane_h_m"])
         k = K SUBSEP ly SUBSEP r
         if (!(k in n)) key[++nk] = k
-        n[k] += 0
+        n[k] += 0; seeds[k]++
         if ($(c["count_med_15"]) >= 2) { n[k]++; s[k] += w; ss[k] += w * w; line[++nl] = k SUBSEP w }
-        if (h > 0) { we[k] += $(c["wall_width_ref_m"]) / h; wn[k]++ }
+        if (h > 0 && $(c["wall_width_ref_m"]) > 0) { we[k] += $(c["wall_width_ref_m"]) / h; wn[k]++ }
     }
     function X(v) { return L + (log(v) - log(k0)) / (log(k1) - log(k0)) * PW }
     function Y(v) { return T + PH - (log(v) - log(w0)) / (log(w1) - log(w0)) * PH }
@@ -34,7 +35,7 @@ awk -F, '
         k0 = 2e-6; k1 = 2e-3; w0 = 60e-6; w1 = 400e-6
         col[2] = "#a5d6a7"; col[3] = "#43a047"; col[4] = "#1b5e20"; col[6] = "#00251a"
         # converged (K, Ly): the two finest meshes with runs agree within 10%
-        for (i = 1; i <= nk; i++) if (n[key[i]] > 0) {
+        for (i = 1; i <= nk; i++) if (n[key[i]] > 0 && 2 * n[key[i]] >= seeds[key[i]]) {
             split(key[i], f, SUBSEP); kl = f[1] SUBSEP f[2]
             if (!(kl in fin) || f[3] + 0 > fin[kl] + 0) { nxt[kl] = fin[kl]; fin[kl] = f[3] }
             else if (nxt[kl] == "" || f[3] + 0 > nxt[kl] + 0) nxt[kl] = f[3]

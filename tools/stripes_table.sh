@@ -536,7 +536,7 @@ awk -F, -v mu="$MU" 'NR > 1 {
         if (!(k in n)) ord[++m] = k
         n[k]++; c[k, $5]++; h[k] = $11
         if ($5 >= 2) { ns[k]++; sw[k] += $6; sww[k] += $6 * $6 } else one[k]++
-        if ($11 > 0) { we[k] += $10 / $11; wn[k]++ }
+        if ($11 > 0 && $10 > 0) { we[k] += $10 / $11; wn[k]++ }
         if (!(k in umin) || $8 < umin[k]) { umin[k] = $8; ucount[k] = $5 }
         if ($9 >= 0) { if (!(k in omin) || $9 < omin[k]) omin[k] = $9; if (!(k in omax) || $9 > omax[k]) omax[k] = $9 }
         else none[k]++
@@ -558,19 +558,20 @@ awk -F, -v mu="$MU" 'NR > 1 {
         }
     }' "$OUT/kscan.csv"
 echo
-echo "Converged per frank_K and width: the two finest meshes with runs of 2 or more stripes, their mean widths and ratio, 'yes' when they agree within 10% (the finest mesh's runs then enter the law below), and whether the finest mesh's walls span 2 or more elements."
+echo "Converged per frank_K and width: the two finest meshes on which at least half the seeds selected 2 or more stripes, their mean widths and ratio, 'yes' when they agree within 10% (the finest mesh's runs then enter the law below), and whether the finest mesh's walls span 2 or more elements."
 echo
 echo "| frank_K (N) | Ly (mm) | finest pair (r) | mean widths (um) | ratio | converged | walls resolved on the finest |"
 echo "|---|---|---|---|---|---|---|"
 awk -F, 'NR > 1 { k = $1 SUBSEP $3
         if (!(k in seen)) { seen[k] = 1; ord[++m] = k }
+        seeds[k, $2]++
         if ($5 >= 2) { w[k, $2] += $6; n[k, $2]++ }
-        if ($11 > 0) { we[k, $2] += $10 / $11; wn[k, $2]++ } }
+        if ($11 > 0 && $10 > 0) { we[k, $2] += $10 / $11; wn[k, $2]++ } }
     END {
         for (i = 1; i <= m; i++) {
             k = ord[i]; split(k, f, SUBSEP); r1 = r2 = 0
             split("6 4 3 2", rs, " ")
-            for (j = 1; j <= 4; j++) if (n[k, rs[j]] > 0) { if (!r1) r1 = rs[j]; else if (!r2) r2 = rs[j] }
+            for (j = 1; j <= 4; j++) if (n[k, rs[j]] > 0 && 2 * n[k, rs[j]] >= seeds[k, rs[j]]) { if (!r1) r1 = rs[j]; else if (!r2) r2 = rs[j] }
             if (!r2) { printf "| %s | %s | %s | %s | - | no (one mesh) | - |\n", f[1], f[2], r1 ? r1 : "-", r1 ? sprintf("%.0f", 1e6 * w[k, r1] / n[k, r1]) : "-"; continue }
             a1 = w[k, r1] / n[k, r1]; a2 = w[k, r2] / n[k, r2]; e = wn[k, r1] ? we[k, r1] / wn[k, r1] : 0
             printf "| %s | %s | %s, %s | %.0f, %.0f | %.3f | %s | %s (%.2f) |\n", f[1], f[2], r1, r2, 1e6 * a1, 1e6 * a2, a1 / a2,
@@ -582,13 +583,13 @@ echo "The law w = c K^p (least squares in logs, every run of 2 or more stripes; 
 echo
 echo "| points | runs | K range (N) | p | w at 1e-7 N carried (um) |"
 echo "|---|---|---|---|---|"
-awk -F, 'NR > 1 { k = $1 SUBSEP $3; line[NR] = $0
+awk -F, 'NR > 1 { k = $1 SUBSEP $3; line[NR] = $0; seeds[k, $2]++
         if ($5 >= 2) { w[k, $2] += $6; n[k, $2]++ }
-        if ($11 > 0) { we[$1, $2] += $10 / $11; wn[$1, $2]++ } }
+        if ($11 > 0 && $10 > 0) { we[$1, $2] += $10 / $11; wn[$1, $2]++ } }
     function fit(g, x, y) { if (!(g in nn)) go[++ng] = g; nn[g]++; sx[g] += x; sy[g] += y; sxx[g] += x * x; sxy[g] += x * y; syy[g] += y * y
         if (!(g in lo) || x < lo[g]) lo[g] = x; if (!(g in hi) || x > hi[g]) hi[g] = x }
     END {
-        for (k in n) { split(k, f, SUBSEP); kk = f[1] SUBSEP f[2]; if (!(kk in fin) || f[3] + 0 > fin[kk] + 0) { nxt[kk] = fin[kk]; fin[kk] = f[3] } else if (f[3] + 0 > nxt[kk] + 0) nxt[kk] = f[3] }
+        for (k in n) { if (2 * n[k] < seeds[k]) continue; split(k, f, SUBSEP); kk = f[1] SUBSEP f[2]; if (!(kk in fin) || f[3] + 0 > fin[kk] + 0) { nxt[kk] = fin[kk]; fin[kk] = f[3] } else if (f[3] + 0 > nxt[kk] + 0) nxt[kk] = f[3] }
         for (kk in fin) if (nxt[kk] != "") { a1 = w[kk, fin[kk]] / n[kk, fin[kk]]; a2 = w[kk, nxt[kk]] / n[kk, nxt[kk]]; conv[kk] = (a1 / a2 >= 0.9 && a1 / a2 <= 1.1) }
         for (i = 2; i <= NR; i++) {
             split(line[i], f, ","); kk = f[1] SUBSEP f[3]
@@ -610,25 +611,27 @@ awk -F, 'NR > 1 { k = $1 SUBSEP $3; line[NR] = $0
         }
     }' "$OUT/kscan.csv" | awk 'NR <= 2 { print; next } { print | "sort" }'
 echo
-echo "| frank_K (N) | xi (um) | c per mesh r = 2, 3, 4, 6 (runs of 2 or more stripes; 'unresolved': walls under 2 elements): mean (min-max) |"
-echo "|---|---|---|"
-awk -F, -v mu="$MU" 'NR > 1 { k = $1 SUBSEP $2; if ($11 > 0) { we[k] += $10 / $11; wn[k]++ }; line[NR] = $0
-        if (!($1 in ks)) { ks[$1] = 1; ko[++nk] = $1 } }
+echo "The constant of Warner-Terentjev's estimate with the paper's threshold factor (paper.tex: h ~ sqrt(xi L) / sqrt(1 - 1/l1^3)), c = w sqrt(1 - 1/l1^3) / sqrt(xi Lx), xi = sqrt(K/mu), mu = $MU Pa, Lx = 1.5 mm, l1 = 1 + the run's onset strain, per K and width."
+echo
+echo "| frank_K (N) | Ly (mm) | xi (um) | c per mesh r = 2, 3, 4, 6 (runs of 2 or more stripes; 'unresolved': walls under 2 elements): mean (min-max) |"
+echo "|---|---|---|---|"
+awk -F, -v mu="$MU" 'NR > 1 { if ($11 > 0 && $10 > 0) { we[$1, $2] += $10 / $11; wn[$1, $2]++ }; line[NR] = $0
+        if (!(($1, $3) in ks)) { ks[$1, $3] = 1; ko[++nk] = $1 SUBSEP $3 } }
     END {
         for (i = 2; i <= NR; i++) {
-            split(line[i], f, ","); k = f[1] SUBSEP f[2]
+            split(line[i], f, ","); k = f[1] SUBSEP f[3] SUBSEP f[2]
             if (f[5] < 2 || f[9] <= 0) continue
             t = f[6] * sqrt(1 - (1 + f[9]) ^ -3) / sqrt(sqrt(f[1] / mu) * 1.5e-3)
             cs[k] += t; cn[k]++; if (!(k in clo) || t < clo[k]) clo[k] = t; if (!(k in chi) || t > chi[k]) chi[k] = t
         }
         for (q = 1; q <= nk; q++) {
-            s = ""
+            s = ""; split(ko[q], g, SUBSEP)
             split("2 3 4 6", rs, " ")
             for (j = 1; j <= 4; j++) {
                 k = ko[q] SUBSEP rs[j]
-                s = s (j > 1 ? "; " : "") (cn[k] ? sprintf("%.2f (%.2f-%.2f)%s", cs[k] / cn[k], clo[k], chi[k], (wn[k] && we[k] / wn[k] >= 2) ? "" : " unresolved") : "-")
+                s = s (j > 1 ? "; " : "") (cn[k] ? sprintf("%.2f (%.2f-%.2f)%s", cs[k] / cn[k], clo[k], chi[k], (wn[g[1], rs[j]] && we[g[1], rs[j]] / wn[g[1], rs[j]] >= 2) ? "" : " unresolved") : "-")
             }
-            printf "| %s | %.2f | %s |\n", ko[q], 1e6 * sqrt(ko[q] / mu), s
+            printf "| %s | %s | %.2f | %s |\n", g[1], g[2], 1e6 * sqrt(g[1] / mu), s
         }
     }' "$OUT/kscan.csv"
 echo
