@@ -503,10 +503,10 @@ awk -F, -v mu="$MU" 'NR > 1 {
 echo
 echo "## The selected width against frank_K (kscan_*, with sizesel_* at 1e-4 and 1e-5 N and film_s6's seq_*_cal: film_s r = 2, 3, 4, 6, 1.5 mm between the clamps, 0.5 and 1.5 mm wide, calibrated, jitter h/15, no checks)"
 echo
-echo "Per frank_K, mesh and width Ly: the counts the seeds selected at 15% (median of the five lines), the mean reference width over the runs of 2 or more stripes (+- its standard error; one-sense runs counted apart), the least U of the seeds and its count, the onset (the first strain with 2 or more stripes), xi = sqrt(K/mu), the in-plane element size h over xi, and the final walls' width in elements (summary.txt: wall_width_ref_m / inplane_h_m, the seeds' mean; 'yes' when it is 2 or more, lce run's threshold, LCE_ANALYSIS_WALL_ELEMS)."
+echo "Per frank_K, mesh and width Ly: the counts the seeds selected at 15% (median of the five lines), the mean reference width over the runs of 2 or more stripes (+- its standard error; runs of 0 stripes, the unrotated film, and of 1, one sense, counted apart), the least U of the seeds and its count, the onset (the first strain with 2 or more stripes), xi = sqrt(K/mu), the in-plane element size h over xi, and the final walls' width in elements (summary.txt: wall_width_ref_m / inplane_h_m, the mean over the seeds with walls; 'yes' when it is 2 or more, lce run's threshold, LCE_ANALYSIS_WALL_ELEMS)."
 echo
 echo "| frank_K (N) | r | Ly (mm) | h/xi | seeds | counts selected | mean width ref (um) | least U of the seeds: count, U (1e-7 J) | onset (%) | walls in elements | resolved |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 echo "K,r,Ly_mm,seed,count_med_15,width_ref_m,stress_Pa,U_J,onset_strain,wall_width_ref_m,inplane_h_m" > "$OUT/kscan.csv.tmp"
 for K in 3e-6 1e-5 3e-5 1e-4 3e-4 1e-3; do
     for r in 2 3 4 6; do
@@ -548,8 +548,8 @@ awk -F, -v mu="$MU" 'NR > 1 {
             for (q = 0; q <= 60; q++) if (c[k, q] > 0) s = s (s == "" ? "" : ", ") q " x" c[k, q]
             if (ns[k] > 0) {
                 a = sw[k] / ns[k]; v = ns[k] > 1 ? (sww[k] - ns[k] * a * a) / (ns[k] - 1) : 0
-                wtxt = sprintf("%.0f +- %.0f (%d runs%s)", 1e6 * a, 1e6 * sqrt((v < 0 ? 0 : v) / ns[k]), ns[k], one[k] ? sprintf("; %d one-sense", one[k]) : "")
-            } else wtxt = sprintf("- (%d one-sense)", one[k])
+                wtxt = sprintf("%.0f +- %.0f (%d runs%s)", 1e6 * a, 1e6 * sqrt((v < 0 ? 0 : v) / ns[k]), ns[k], one[k] ? sprintf("; %d of 0-1 stripes", one[k]) : "")
+            } else wtxt = sprintf("- (%d of 0-1 stripes)", one[k])
             o = (k in omin) ? sprintf("%.1f-%.1f", 100 * omin[k], 100 * omax[k]) : ""
             if (none[k] > 0) o = o (o == "" ? "" : "; ") "none x" none[k]
             e = wn[k] ? we[k] / wn[k] : 0
