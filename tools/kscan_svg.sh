@@ -1,30 +1,38 @@
 #!/bin/sh
-# kscan_svg.sh [KSCAN.csv [OUT.svg]] -- issue 20 items 4, 5 and 9: the width
+# kscan_svg.sh [KSCAN.csv [CONV.csv [OUT.svg]]] -- issue 20 items 4, 5 and 9: the width
 # the calibrated jittered pulls select at 15% strain against frank_K, log-log,
 # from the table tools/stripes_table.sh writes (default
-# ${OUT:-out/stripes}/kscan.csv, to ${OUT}/kscan.svg; kscan_*, sizesel_* and
+# ${OUT:-out/stripes}/kscan.csv and kscan_conv.csv, to ${OUT}/kscan.svg; kscan_*, sizesel_* and
 # seq_film_s6_*_cal jobs).  One marker per (frank_K, mesh, film width): the
 # mean reference width of the seeds' runs of 2 or more stripes, the bar +- its
 # standard error (colour: film_s r, light to dark from coarse to fine; circles
 # and solid lines 0.5 mm wide, squares and dashed lines 1.5 mm; open when the
 # final walls span fewer than 2 elements, lce run's threshold); a black ring
-# where the two finest meshes on which at least half the seeds selected 2 or
-# more stripes agree within 10% (converged, as tools/stripes_table.sh
-# decides); the least-squares law through the
+# on the finest mesh where the two finest meshes on which at least half the
+# seeds selected 2 or more stripes agree within 10% (converged: CONV.csv,
+# tools/stripes_table.sh decides); the least-squares law through the
 # converged points' runs (black, dotted) and the Warner-Terentjev slope
 # K^(1/4) through the same points (grey).  Runs nothing; POSIX sh and awk.
 set -eu
 OUT=${OUT:-out/stripes}
 in=${1:-$OUT/kscan.csv}
-svg=${2:-$OUT/kscan.svg}
-[ -s "$in" ] || { echo "kscan_svg: $in: no table (run tools/stripes_table.sh)" >&2; exit 3; }
+cv=${2:-$OUT/kscan_conv.csv}
+svg=${3:-$OUT/kscan.svg}
+for f in "$in" "$cv"; do
+    [ -s "$f" ] || { echo "kscan_svg: $f: no table (run tools/stripes_table.sh)" >&2; exit 3; }
+done
 awk -F, '
-    NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    FNR == 1 && FILENAME == ARGV[1] { for (i = 1; i <= NF; i++) vc[$i] = i; next }
+    FNR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    FILENAME == ARGV[1] {
+        if ($(vc["converged"]) == 1) { kl = $(vc["K"]) SUBSEP $(vc["Ly_mm"]); conv[kl] = 1; fin[kl] = $(vc["finest_r"]) }
+        next
+    }
     {
         K = $(c["K"]); r = $(c["r"]); ly = $(c["Ly_mm"]); w = $(c["width_ref_m"]); h = $(c["inplane_h_m"])
         k = K SUBSEP ly SUBSEP r
         if (!(k in n)) key[++nk] = k
-        n[k] += 0; seeds[k]++
+        n[k] += 0
         if ($(c["count_med_15"]) >= 2) { n[k]++; s[k] += w; ss[k] += w * w; line[++nl] = k SUBSEP w }
         if (h > 0 && $(c["wall_width_ref_m"]) > 0) { we[k] += $(c["wall_width_ref_m"]) / h; wn[k]++ }
     }
@@ -34,14 +42,6 @@ awk -F, '
         W = 760; H = 470; L = 70; T = 40; PW = 440; PH = 370
         k0 = 2e-6; k1 = 2e-3; w0 = 60e-6; w1 = 400e-6
         col[2] = "#a5d6a7"; col[3] = "#43a047"; col[4] = "#1b5e20"; col[6] = "#00251a"
-        # converged (K, Ly): the two finest meshes with runs agree within 10%
-        for (i = 1; i <= nk; i++) if (n[key[i]] > 0 && 2 * n[key[i]] >= seeds[key[i]]) {
-            split(key[i], f, SUBSEP); kl = f[1] SUBSEP f[2]
-            if (!(kl in fin) || f[3] + 0 > fin[kl] + 0) { nxt[kl] = fin[kl]; fin[kl] = f[3] }
-            else if (nxt[kl] == "" || f[3] + 0 > nxt[kl] + 0) nxt[kl] = f[3]
-        }
-        for (kl in fin) if (nxt[kl] != "") {
-            q = (s[kl, fin[kl]] / n[kl, fin[kl]]) / (s[kl, nxt[kl]] / n[kl, nxt[kl]]); conv[kl] = (q >= 0.9 && q <= 1.1) }
         printf "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" font-family=\"sans-serif\" font-size=\"12\">\n", W, H
         printf "<rect width=\"%d\" height=\"%d\" fill=\"white\"/>\n", W, H
         printf "<text x=\"%d\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Selected stripe width against frank_K (15%%, calibrated, jittered)</text>\n", L + PW / 2
@@ -109,6 +109,6 @@ awk -F, '
         printf "<text x=\"%d\" y=\"%d\">of the seeds (1.5 mm</text>\n", lx, T + 214
         printf "<text x=\"%d\" y=\"%d\">markers shifted right)</text>\n", lx, T + 228
         print "</svg>"
-    }' "$in" > "$svg.tmp"
+    }' "$cv" "$in" > "$svg.tmp"
 mv "$svg.tmp" "$svg"
 echo "kscan_svg: wrote $svg"

@@ -23,7 +23,9 @@
 #    counts per K and mesh, the walls' resolution, the law w = c K^p.
 # Also ${OUT}/ensembles.csv, ${OUT}/angles.csv, ${OUT}/sizes.csv,
 # ${OUT}/cangles.csv and ${OUT}/kscan.csv, one line a run (tools/angle_svg.sh
-# draws the second; tools/size_svg.sh the third, tools/kscan_svg.sh the fifth), and ${OUT}/cangles_rR.csv, per film_s r the
+# draws the second; tools/size_svg.sh the third, tools/kscan_svg.sh the fifth
+# with ${OUT}/kscan_conv.csv, per K and width the finest mesh and converged
+# 1/0), and ${OUT}/cangles_rR.csv, per film_s r the
 # seeds' median counts and mean |sense balance| per angle in angles.csv's
 # columns (tools/angle_svg.sh draws them too).  The jitter of a run is read
 # from its line in the job list ${JOBS:-tools/stripes_jobs.txt}.
@@ -562,36 +564,38 @@ echo "Converged per frank_K and width: the two finest meshes on which at least h
 echo
 echo "| frank_K (N) | Ly (mm) | finest pair (r) | mean widths (um) | ratio | converged | walls resolved on the finest |"
 echo "|---|---|---|---|---|---|---|"
-awk -F, 'NR > 1 { k = $1 SUBSEP $3
+awk -F, -v conv="$OUT/kscan_conv.csv.tmp" 'NR > 1 { k = $1 SUBSEP $3
         if (!(k in seen)) { seen[k] = 1; ord[++m] = k }
         seeds[k, $2]++
         if ($5 >= 2) { w[k, $2] += $6; n[k, $2]++ }
         if ($11 > 0 && $10 > 0) { we[k, $2] += $10 / $11; wn[k, $2]++ } }
     END {
+        print "K,Ly_mm,finest_r,converged" > conv
         for (i = 1; i <= m; i++) {
             k = ord[i]; split(k, f, SUBSEP); r1 = r2 = 0
             split("6 4 3 2", rs, " ")
             for (j = 1; j <= 4; j++) if (n[k, rs[j]] > 0 && 2 * n[k, rs[j]] >= seeds[k, rs[j]]) { if (!r1) r1 = rs[j]; else if (!r2) r2 = rs[j] }
+            a1 = r2 ? w[k, r1] / n[k, r1] : 0; a2 = r2 ? w[k, r2] / n[k, r2] : 1
+            print f[1] "," f[2] "," r1 "," ((r2 && a1 / a2 >= 0.9 && a1 / a2 <= 1.1) ? 1 : 0) > conv
             if (!r2) { printf "| %s | %s | %s | %s | - | no (one mesh) | - |\n", f[1], f[2], r1 ? r1 : "-", r1 ? sprintf("%.0f", 1e6 * w[k, r1] / n[k, r1]) : "-"; continue }
-            a1 = w[k, r1] / n[k, r1]; a2 = w[k, r2] / n[k, r2]; e = wn[k, r1] ? we[k, r1] / wn[k, r1] : 0
+            e = wn[k, r1] ? we[k, r1] / wn[k, r1] : 0
             printf "| %s | %s | %s, %s | %.0f, %.0f | %.3f | %s | %s (%.2f) |\n", f[1], f[2], r1, r2, 1e6 * a1, 1e6 * a2, a1 / a2,
                 ((a1 / a2 >= 0.9 && a1 / a2 <= 1.1) ? "yes" : "no"), (e >= 2 ? "yes" : "no"), e
         }
     }' "$OUT/kscan.csv"
+mv "$OUT/kscan_conv.csv.tmp" "$OUT/kscan_conv.csv"
 echo
 echo "The law w = c K^p (least squares in logs, every run of 2 or more stripes; +- one standard error of the slope; Warner-Terentjev p = 1/4): over the converged points (the finest mesh's runs) per width and both, over the points whose walls span 2 or more elements (the runs of r >= 3), and per mesh over all its K (unconverged; for the trend), with the width carried to the paper's 1e-7 N (the band: the slope +- one standard error about the points' centre)."
 echo
 echo "| points | runs | K range (N) | p | w at 1e-7 N carried (um) |"
 echo "|---|---|---|---|---|"
-awk -F, 'NR > 1 { k = $1 SUBSEP $3; line[NR] = $0; seeds[k, $2]++
-        if ($5 >= 2) { w[k, $2] += $6; n[k, $2]++ }
-        if ($11 > 0 && $10 > 0) { we[$1, $2] += $10 / $11; wn[$1, $2]++ } }
+awk -F, 'FNR == 1 { next }
+    FILENAME == ARGV[1] { fin[$1, $2] = $3; conv[$1, $2] = $4; next }
+    { line[++nl] = $0; if ($11 > 0 && $10 > 0) { we[$1, $2] += $10 / $11; wn[$1, $2]++ } }
     function fit(g, x, y) { if (!(g in nn)) go[++ng] = g; nn[g]++; sx[g] += x; sy[g] += y; sxx[g] += x * x; sxy[g] += x * y; syy[g] += y * y
         if (!(g in lo) || x < lo[g]) lo[g] = x; if (!(g in hi) || x > hi[g]) hi[g] = x }
     END {
-        for (k in n) { if (2 * n[k] < seeds[k]) continue; split(k, f, SUBSEP); kk = f[1] SUBSEP f[2]; if (!(kk in fin) || f[3] + 0 > fin[kk] + 0) { nxt[kk] = fin[kk]; fin[kk] = f[3] } else if (f[3] + 0 > nxt[kk] + 0) nxt[kk] = f[3] }
-        for (kk in fin) if (nxt[kk] != "") { a1 = w[kk, fin[kk]] / n[kk, fin[kk]]; a2 = w[kk, nxt[kk]] / n[kk, nxt[kk]]; conv[kk] = (a1 / a2 >= 0.9 && a1 / a2 <= 1.1) }
-        for (i = 2; i <= NR; i++) {
+        for (i = 1; i <= nl; i++) {
             split(line[i], f, ","); kk = f[1] SUBSEP f[3]
             if (f[5] < 2) continue
             x = log(f[1]); y = log(f[6])
@@ -609,7 +613,7 @@ awk -F, 'NR > 1 { k = $1 SUBSEP $3; line[NR] = $0; seeds[k, $2]++
             printf "| %s | %d | %.0e-%.0e | %.3f +- %.3f | %.0f (%.0f-%.0f) |\n", g, nn[g], exp(lo[g]), exp(hi[g]), b, se,
                 1e6 * w7, 1e6 * w7 * exp(-se * (d < 0 ? -d : d)), 1e6 * w7 * exp(se * (d < 0 ? -d : d))
         }
-    }' "$OUT/kscan.csv" | awk 'NR <= 2 { print; next } { print | "sort" }'
+    }' "$OUT/kscan_conv.csv" "$OUT/kscan.csv" | awk 'NR <= 2 { print; next } { print | "sort" }'
 echo
 echo "The constant of Warner-Terentjev's estimate with the paper's threshold factor (paper.tex: h ~ sqrt(xi L) / sqrt(1 - 1/l1^3)), c = w sqrt(1 - 1/l1^3) / sqrt(xi Lx), xi = sqrt(K/mu), mu = $MU Pa, Lx = 1.5 mm, l1 = 1 + the run's onset strain, per K and width."
 echo
