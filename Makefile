@@ -426,14 +426,29 @@ paper-clean:
 
 # Issue 20's stripe study as a job list (tools/stripes_jobs.sh: one
 # self-contained command per line, each in its own directory under
-# STRIPES_OUT, skipped when its result exists): make stripes runs it one
-# job at a time and writes STRIPES_OUT/stripes.md (tools/stripes_table.sh);
-# GNU parallel or a Slurm array can run the same list.  make stripes-jobs
-# regenerates the committed list.
-STRIPES_OUT ?= out/stripes
-stripes: all
-	OUT=$(STRIPES_OUT) LCE=$(BUILD)/lce MSH2LCE=$(BUILD)/msh2lce sh tools/stripes_run.sh tools/stripes_jobs.txt
+# STRIPES_OUT, skipped when its result exists).  make stripes runs the
+# reduced list (tools/stripes_core.txt, ~2.6 h on 2 cores: the converged
+# setting's width against K, film size and angle on film_s r = 2-4) on
+# STRIPES_JOBS workers, make stripes-all the full one (tools/stripes_jobs.txt,
+# days here), both with a FAST=1 binary whose L-BFGS factor holds film_s4 at
+# 1.5 mm wide (CHOL_BLOCKS = STRIPES_CHOL), built in BUILD/stripes; then
+# STRIPES_OUT/stripes.md (tools/stripes_table.sh) and the plots.  GNU
+# parallel or a Slurm array can run the same lists.  make stripes-jobs
+# regenerates the committed lists.
+STRIPES_OUT  ?= out/stripes
+STRIPES_JOBS ?= 2
+STRIPES_CHOL ?= 41772613
+STRIPES_LIST ?= tools/stripes_core.txt
+stripes:
+	$(MAKE) --no-print-directory BUILD=$(BUILD)/stripes FAST=1 CHOL_BLOCKS=$(STRIPES_CHOL) \
+	    $(BUILD)/stripes/lce $(BUILD)/stripes/msh2lce
+	OUT=$(STRIPES_OUT) LCE=$(BUILD)/stripes/lce MSH2LCE=$(BUILD)/stripes/msh2lce \
+	    JOBS=$(STRIPES_JOBS) sh tools/stripes_run.sh $(STRIPES_LIST)
+stripes-all:
+	$(MAKE) --no-print-directory stripes STRIPES_LIST=tools/stripes_jobs.txt
 stripes-jobs:
 	sh tools/stripes_jobs.sh > tools/stripes_jobs.txt.tmp && \
 	    mv tools/stripes_jobs.txt.tmp tools/stripes_jobs.txt
-.PHONY: stripes stripes-jobs
+	sh tools/stripes_jobs.sh core > tools/stripes_core.txt.tmp && \
+	    mv tools/stripes_core.txt.tmp tools/stripes_core.txt
+.PHONY: stripes stripes-all stripes-jobs

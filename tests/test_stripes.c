@@ -978,38 +978,103 @@ static void ladder_errors_tiny(void)
     ENSURE(strstr(lce_test_out, "stable: yes|no") != NULL);
 }
 
-/* The committed job list of the stripe study is what its generator
- * writes (tools/stripes_jobs.sh; make stripes-jobs), and every job line
- * names its own directory and skips itself when its result exists. */
+/* The committed job lists of the stripe study are what their generator
+ * writes (tools/stripes_jobs.sh, and with `core` the reduced list make
+ * stripes runs; make stripes-jobs), every job line names its own
+ * directory, no two the same, and skips itself when its result exists,
+ * a film_s mesh named film_sR_LxX_LyY is made with r = R, Lx = X mm and
+ * Ly = Y mm (until session 25 a loop variable clobbered by mesh_vars grew
+ * the names, film_s2_Lx1.5_Ly0.5_Lx0.75_..., on meshes of the base size),
+ * and every line of the reduced list is a line of the full one. */
+#define JOBS_MAX 2048
+static const char *jobs_dir[JOBS_MAX]; /* a job's directory name, in place */
+static size_t jobs_dir_len[JOBS_MAX];
+
+/* The job lines of the list in text (one a line, '#' lines skipped),
+ * each checked and its directory recorded: *count <- their number. */
+static void jobs_check(const char *text, int *count)
+{
+    static char line[8192];
+    const char *p, *e, *q;
+    int lines = 0, i;
+    *count = -1; /* a failed check leaves no count */
+    for (p = text; *p != '\0'; p = e + 1) {
+        size_t len;
+        e = strchr(p, '\n');
+        if (e == NULL)
+            e = p + strlen(p);
+        len = (size_t)(e - p);
+        if (*p != '#' && len > 0) {
+            ENSURE(len < sizeof line);
+            memcpy(line, p, len);
+            line[len] = '\0';
+            ENSURE(strncmp(line, "d=${OUT:-out/stripes}/", 22) == 0);
+            ENSURE(strstr(line, "[ -s $d/") != NULL);
+            ENSURE(lines < JOBS_MAX);
+            jobs_dir[lines] = p + 22;
+            jobs_dir_len[lines] = strcspn(p + 22, ";");
+            for (i = 0; i < lines; i++)
+                ENSURE(jobs_dir_len[i] != jobs_dir_len[lines] ||
+                       memcmp(jobs_dir[i], jobs_dir[lines], jobs_dir_len[i]) != 0);
+            for (q = strstr(line, "/mesh/film_s"); q != NULL;
+                 q = strstr(q + 1, "/mesh/film_s")) {
+                int r, n = 0;
+                const char *end;
+                char lx[16], ly[16], want[96];
+                if (sscanf(q, "/mesh/film_s%d_Lx%15[0-9.]_Ly%n", &r, lx, &n) != 2 ||
+                    n == 0)
+                    continue;
+                end = strstr(q + n, ".lcem"); /* Ly, then the extension */
+                ENSURE(end != NULL && end > q + n && end - (q + n) < 16);
+                memcpy(ly, q + n, (size_t)(end - (q + n)));
+                ly[end - (q + n)] = '\0';
+                ENSURE(strspn(ly, "0123456789.") == strlen(ly));
+                snprintf(want, sizeof want,
+                         "-setnumber r %d -setnumber Lx %se-3 -setnumber Ly %se-3 ",
+                         r, lx, ly);
+                ENSURE(strstr(line, want) != NULL);
+            }
+            lines++;
+        }
+        if (*e == '\0')
+            break;
+    }
+    *count = lines;
+}
+
+/* want <- the committed list at path (read whole), checked equal to
+ * what `sh tools/stripes_jobs.sh ARG` writes now; *ok <- 1 then. */
+static void jobs_same(const char *arg, const char *path, char *want,
+                      size_t cap, int *ok)
+{
+    static char got[2097152]; /* the full list is ~0.9 MB */
+    char cmd[600], tmp[512];
+    long n_got, n_want;
+    *ok = 0;
+    snprintf(tmp, sizeof tmp, "%s/stripes_jobs%s.txt", lce_test_tmp, arg);
+    snprintf(cmd, sizeof cmd, "sh tools/stripes_jobs.sh %s > %s", arg, tmp);
+    ENSURE(system(cmd) == 0);
+    n_got = lce_test_read(tmp, got, sizeof got);
+    n_want = lce_test_read(path, want, cap);
+    /* read whole (lce_test_read truncates at the buffer) */
+    ENSURE(n_got > 1000 && n_got < (long)sizeof got - 1);
+    ENSURE(n_want > 1000 && n_want < (long)cap - 1);
+    ENSURE(n_got == n_want && strcmp(got, want) == 0);
+    *ok = 1;
+}
+
 static void jobs_list_in_step_tiny(void)
 {
-    static char want[2097152], got[2097152]; /* the list is ~0.9 MB */
-    char cmd[600], path[512];
-    const char *p;
-    long n_got, n_want;
-    int lines = 0;
+    static char want[2097152], core[2097152];
+    const char *p, *e;
+    int lines, ok;
     if (system(NULL) == 0) {
         fprintf(stderr, "  (no shell: job list check skipped)\n");
         return;
     }
-    snprintf(path, sizeof path, "%s/stripes_jobs.txt", lce_test_tmp);
-    snprintf(cmd, sizeof cmd, "sh tools/stripes_jobs.sh > %s", path);
-    ENSURE(system(cmd) == 0);
-    n_got = lce_test_read(path, got, sizeof got);
-    n_want = lce_test_read("tools/stripes_jobs.txt", want, sizeof want);
-    /* read whole (lce_test_read truncates at the buffer) */
-    ENSURE(n_got > 1000 && n_got < (long)sizeof got - 1);
-    ENSURE(n_want > 1000 && n_want < (long)sizeof want - 1);
-    ENSURE(strcmp(got, want) == 0);
-    for (p = want; *p != '\0'; p = strchr(p, '\n') + 1) {
-        if (*p != '#') {
-            lines++;
-            ENSURE(strncmp(p, "d=${OUT:-out/stripes}/", 22) == 0);
-            ENSURE(strstr(p, "[ -s $d/") != NULL);
-        }
-        if (strchr(p, '\n') == NULL)
-            break;
-    }
+    jobs_same("", "tools/stripes_jobs.txt", want, sizeof want, &ok);
+    ENSURE(ok);
+    jobs_check(want, &lines);
     /* 40 ladders, 80 ensemble runs, 8 unjittered, 20 of the jitter's
      * size, 10 angles, 36 convergence ladders (2 families x 3 sizes x 3 K
      * x 2 elements), 8 of the film's size, 2 long 2-stripe rungs, and
@@ -1024,11 +1089,42 @@ static void jobs_list_in_step_tiny(void)
      * 38 calibrated jittered pulls for the walls' width and 4 with
      * element = anpf, 280 against the film's size (3 meshes x 10 sizes x
      * 2 K x 10, 3 and 1 seeds) and 64 angle runs on them (8 angles x 5 and
-     * 3 seeds), and 174 against K: 132 at the base size (film_s r = 2,
+     * 3 seeds), and 180 against K: 132 at the base size (film_s r = 2,
      * 3, 4, 6 x 3e-6 ... 1e-3 N: 120 new, 12 more seeds of the base
-     * size's ensembles at 1e-4 and 1e-5 N) and 42 at 1.5 mm wide (r = 2,
-     * 3, 4 x 3 K x 10, 3 and 1 seeds) (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 1125);
+     * size's ensembles at 1e-4 and 1e-5 N), 42 at 1.5 mm wide (r = 2,
+     * 3, 4 x 3 K x 10, 3 and 1 seeds) and 6 on r = 5 at 1.5 mm wide (3 K
+     * x 2 seeds) (tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 1131);
+    jobs_same("core", "tools/stripes_core.txt", core, sizeof core, &ok);
+    ENSURE(ok);
+    /* the reduced list (tools/stripes_jobs.sh's CORE): on film_coarse 10
+     * ladders, 20 ensemble runs and 2 unjittered; on film_s2 6 ladders and
+     * 8 of the film's size; 200 pulls against the film's size on r = 2 (10
+     * sizes x 2 K x 10 seeds, the base size and 1.5 mm wide among them);
+     * at 1e-4 and 1e-5 N 20 + 6 and 10 + 2 on r = 3, 4 at the base size and
+     * 1.5 mm wide; at 1.5 mm wide 30 + 9 + 3 at 3e-5, 3e-4, 1e-3 N (r = 2,
+     * 3, 4); 40 + 40 + 20 against K at the base size (r = 2, 3, 4); 40
+     * angle runs */
+    jobs_check(core, &lines);
+    ENSURE(lines == 466);
+    for (p = core; *p != '\0'; p = e + 1) {
+        e = strchr(p, '\n');
+        if (e == NULL)
+            e = p + strlen(p);
+        if (*p != '#' && e > p) {
+            /* the line, newline included, occurs in the full list */
+            char *hit = strstr(want, "\n");
+            size_t len = (size_t)(e - p);
+            int found = 0;
+            while (hit != NULL && !found) {
+                found = strncmp(hit + 1, p, len) == 0 && hit[1 + len] == '\n';
+                hit = strchr(hit + 1, '\n');
+            }
+            ENSURE(found);
+        }
+        if (*e == '\0')
+            break;
+    }
 }
 
 /* --- lce mode: the relaxed energy's lowest eigenpairs --- */

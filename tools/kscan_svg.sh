@@ -41,7 +41,7 @@ awk -F, '
     END {
         W = 760; H = 470; L = 70; T = 40; PW = 440; PH = 370
         k0 = 2e-6; k1 = 2e-3; w0 = 60e-6; w1 = 400e-6
-        col[2] = "#a5d6a7"; col[3] = "#43a047"; col[4] = "#1b5e20"; col[6] = "#00251a"
+        col[2] = "#a5d6a7"; col[3] = "#43a047"; col[4] = "#1b5e20"; col[5] = "#1565c0"; col[6] = "#00251a"
         printf "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" font-family=\"sans-serif\" font-size=\"12\">\n", W, H
         printf "<rect width=\"%d\" height=\"%d\" fill=\"white\"/>\n", W, H
         printf "<text x=\"%d\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Selected stripe width against frank_K (15%%, calibrated, jittered)</text>\n", L + PW / 2
@@ -59,8 +59,8 @@ awk -F, '
         printf "<text x=\"%d\" y=\"%d\" text-anchor=\"middle\">frank_K (N)</text>\n", L + PW / 2, T + PH + 36
         printf "<text x=\"18\" y=\"%d\" text-anchor=\"middle\" transform=\"rotate(-90 18 %d)\">stripe width, reference frame (um)</text>\n", T + PH / 2, T + PH / 2
         # one line per (mesh, width) through its K, in K order
-        split("2 3 4 6", rs, " "); split("0.5 1.5", ls, " ")
-        for (a = 1; a <= 4; a++) for (b = 1; b <= 2; b++) {
+        split("2 3 4 5 6", rs, " "); split("0.5 1.5", ls, " ")
+        for (a = 1; a <= 5; a++) for (b = 1; b <= 2; b++) {
             m = 0
             for (i = 1; i <= nk; i++) { split(key[i], f, SUBSEP)
                 if (f[3] == rs[a] && f[2] == ls[b] && n[key[i]] > 0) { m++; pk[m] = f[1] + 0; pw[m] = s[key[i]] / n[key[i]] } }
@@ -95,10 +95,10 @@ awk -F, '
             printf "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#999\" stroke-width=\"3\" stroke-opacity=\"0.5\"/>\n", X(k0), Y(exp(gy + 0.25 * (log(k0) - gx))), X(k1), Y(exp(gy + 0.25 * (log(k1) - gx)))
             printf "<text x=\"%d\" y=\"%d\" fill=\"#777\">grey: K^(1/4) (Warner-Terentjev)</text>\n", lx, T + 296
         }
-        split("film_s r=2 (28 um)|film_s r=3 (19 um)|film_s r=4 (14 um)|film_s r=6 (9.4 um)", lab, "|")
-        for (j = 1; j <= 4; j++) {
-            printf "<line x1=\"%d\" y1=\"%d\" x2=\"%d\" y2=\"%d\" stroke=\"%s\" stroke-width=\"2\"/>\n", lx, T + 18 * j, lx + 22, T + 18 * j, col[rs[j]]
-            printf "<text x=\"%d\" y=\"%d\">%s</text>\n", lx + 28, T + 18 * j + 4, lab[j]
+        split("film_s r=2 (28 um)|film_s r=3 (19 um)|film_s r=4 (14 um)|film_s r=5 (11 um)|film_s r=6 (9.4 um)", lab, "|")
+        for (j = 1; j <= 5; j++) {
+            printf "<line x1=\"%d\" y1=\"%d\" x2=\"%d\" y2=\"%d\" stroke=\"%s\" stroke-width=\"2\"/>\n", lx, T + 16 * j, lx + 22, T + 16 * j, col[rs[j]]
+            printf "<text x=\"%d\" y=\"%d\">%s</text>\n", lx + 28, T + 16 * j + 4, lab[j]
         }
         printf "<circle cx=\"%d\" cy=\"%d\" r=\"3.5\" fill=\"#43a047\"/><text x=\"%d\" y=\"%d\">0.5 mm wide (solid)</text>\n", lx + 11, T + 100, lx + 28, T + 104
         printf "<rect x=\"%d\" y=\"%d\" width=\"7\" height=\"7\" fill=\"#43a047\"/><text x=\"%d\" y=\"%d\">1.5 mm wide (dashed)</text>\n", lx + 7, T + 114, lx + 28, T + 122

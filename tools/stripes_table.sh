@@ -503,7 +503,7 @@ awk -F, -v mu="$MU" 'NR > 1 {
         }
     }' "$OUT/sizes.csv"
 echo
-echo "## The selected width against frank_K (kscan_*, with sizesel_* at 1e-4 and 1e-5 N and film_s6's seq_*_cal: film_s r = 2, 3, 4, 6, 1.5 mm between the clamps, 0.5 and 1.5 mm wide, calibrated, jitter h/15, no checks)"
+echo "## The selected width against frank_K (kscan_*, with sizesel_* at 1e-4 and 1e-5 N and film_s6's seq_*_cal: film_s r = 2, 3, 4, 6 and r = 5 at 1.5 mm wide only, 1.5 mm between the clamps, 0.5 and 1.5 mm wide, calibrated, jitter h/15, no checks)"
 echo
 echo "Per frank_K, mesh and width Ly: the counts the seeds selected at 15% (median of the five lines), the mean reference width over the runs of 2 or more stripes (+- its standard error; runs of 0 stripes, the unrotated film, and of 1, one sense, counted apart), the least U of the seeds and its count, the onset (the first strain with 2 or more stripes), xi = sqrt(K/mu), the in-plane element size h over xi, and the final walls' width in elements (summary.txt: wall_width_ref_m / inplane_h_m, the mean over the seeds with walls; 'yes' when it is 2 or more, lce run's threshold, LCE_ANALYSIS_WALL_ELEMS)."
 echo
@@ -511,7 +511,7 @@ echo "| frank_K (N) | r | Ly (mm) | h/xi | seeds | counts selected | mean width 
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 echo "K,r,Ly_mm,seed,count_med_15,width_ref_m,stress_Pa,U_J,onset_strain,wall_width_ref_m,inplane_h_m" > "$OUT/kscan.csv.tmp"
 for K in 3e-6 1e-5 3e-5 1e-4 3e-4 1e-3; do
-    for r in 2 3 4 6; do
+    for r in 2 3 4 5 6; do
       for ly in 0.5 1.5; do
         if [ $ly = 0.5 ]; then
             set -- "$OUT"/kscan_film_s${r}_K${K}_cal_s* "$OUT"/sizesel_film_s${r}_Lx1.5_Ly0.5_K${K}_cal_s*
@@ -573,8 +573,8 @@ awk -F, -v conv="$OUT/kscan_conv.csv.tmp" 'NR > 1 { k = $1 SUBSEP $3
         print "K,Ly_mm,finest_r,converged" > conv
         for (i = 1; i <= m; i++) {
             k = ord[i]; split(k, f, SUBSEP); r1 = r2 = 0
-            split("6 4 3 2", rs, " ")
-            for (j = 1; j <= 4; j++) if (n[k, rs[j]] > 0 && 2 * n[k, rs[j]] >= seeds[k, rs[j]]) { if (!r1) r1 = rs[j]; else if (!r2) r2 = rs[j] }
+            split("6 5 4 3 2", rs, " ")
+            for (j = 1; j <= 5; j++) if (n[k, rs[j]] > 0 && 2 * n[k, rs[j]] >= seeds[k, rs[j]]) { if (!r1) r1 = rs[j]; else if (!r2) r2 = rs[j] }
             a1 = r2 ? w[k, r1] / n[k, r1] : 0; a2 = r2 ? w[k, r2] / n[k, r2] : 1
             print f[1] "," f[2] "," r1 "," ((r2 && a1 / a2 >= 0.9 && a1 / a2 <= 1.1) ? 1 : 0) > conv
             if (!r2) { printf "| %s | %s | %s | %s | - | no (one mesh) | - |\n", f[1], f[2], r1 ? r1 : "-", r1 ? sprintf("%.0f", 1e6 * w[k, r1] / n[k, r1]) : "-"; continue }
@@ -617,7 +617,7 @@ awk -F, 'FNR == 1 { next }
 echo
 echo "The constant of Warner-Terentjev's estimate with the paper's threshold factor (paper.tex: h ~ sqrt(xi L) / sqrt(1 - 1/l1^3)), c = w sqrt(1 - 1/l1^3) / sqrt(xi Lx), xi = sqrt(K/mu), mu = $MU Pa, Lx = 1.5 mm, l1 = 1 + the run's onset strain, per K and width."
 echo
-echo "| frank_K (N) | Ly (mm) | xi (um) | c per mesh r = 2, 3, 4, 6 (runs of 2 or more stripes; 'unresolved': walls under 2 elements): mean (min-max) |"
+echo "| frank_K (N) | Ly (mm) | xi (um) | c per mesh r = 2, 3, 4, 5, 6 (runs of 2 or more stripes; 'unresolved': walls under 2 elements): mean (min-max) |"
 echo "|---|---|---|---|"
 awk -F, -v mu="$MU" 'NR > 1 { if ($11 > 0 && $10 > 0) { we[$1, $2] += $10 / $11; wn[$1, $2]++ }; line[NR] = $0
         if (!(($1, $3) in ks)) { ks[$1, $3] = 1; ko[++nk] = $1 SUBSEP $3 } }
@@ -630,8 +630,8 @@ awk -F, -v mu="$MU" 'NR > 1 { if ($11 > 0 && $10 > 0) { we[$1, $2] += $10 / $11;
         }
         for (q = 1; q <= nk; q++) {
             s = ""; split(ko[q], g, SUBSEP)
-            split("2 3 4 6", rs, " ")
-            for (j = 1; j <= 4; j++) {
+            split("2 3 4 5 6", rs, " ")
+            for (j = 1; j <= 5; j++) {
                 k = ko[q] SUBSEP rs[j]
                 s = s (j > 1 ? "; " : "") (cn[k] ? sprintf("%.2f (%.2f-%.2f)%s", cs[k] / cn[k], clo[k], chi[k], (wn[g[1], rs[j]] && we[g[1], rs[j]] / wn[g[1], rs[j]] >= 2) ? "" : " unresolved") : "-")
             }
