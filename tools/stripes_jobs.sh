@@ -56,7 +56,8 @@
 #  * the selected width against frank_K (issue 20 items 4 and 5) at the
 #    base size on film_s r = 2, 3, 4, 6 from 3e-6 to 1e-3 N, and at 1.5 mm
 #    wide on r = 2, 3, 4 at 3e-5, 3e-4, 1e-3 N and on r = 5 at 1e-5, 3e-5,
-#    1e-4 N -> kscan_*
+#    1e-4 N -> kscan_*; at 1e-3 N with the checks from 12% at 1.5 mm wide
+#    on r = 3, 4 -> kscanbr_*
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
 # (film_paper); an ensemble run 1 s (film_coarse) to ~1-2 min (film_thin2,
@@ -525,4 +526,15 @@ for K in 3e-5 1e-5 1e-4; do
         d='${OUT:-out/stripes}'/kscan_${mesh}_K${K}_cal_s$seed
         echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
     done
+done
+# At 1e-3 N the pull without checks stays on the unrotated saddle to 15% on
+# film_s4 (session 24): the same pull with the checks (qs_branch = mode,
+# src/branch.c) from 12% on film_s r = 3 and 4 at 1.5 mm wide, seed 1 ->
+# kscanbr_film_sR_Lx1.5_Ly1.5_K1e-3_cal_s1 (session 25).
+for r in 3 4; do
+    amp=$(seq_amp film_s$r)
+    mesh=film_s${r}_Lx1.5_Ly1.5
+    mesh_vars $mesh
+    d='${OUT:-out/stripes}'/kscanbr_${mesh}_K1e-3_cal_s1
+    echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=1e-3 frank_mode=calibrated perturb_amp=$amp perturb_seed=1 qs_branch=mode qs_branch_from=0.12 --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
 done
