@@ -446,9 +446,14 @@ stripes:
 	    JOBS=$(STRIPES_JOBS) sh tools/stripes_run.sh $(STRIPES_LIST)
 stripes-all:
 	$(MAKE) --no-print-directory stripes STRIPES_LIST=tools/stripes_jobs.txt
+# the study's tables and plots into the docs: STRIPES_OUT/stripes.md as
+# tools/stripes_tables.md (headed by the commit and the results' count),
+# each plot it drew over its committed copy in tools/
+stripes-docs:
+	sh tools/stripes_docs.sh $(STRIPES_OUT)
 stripes-jobs:
 	sh tools/stripes_jobs.sh > tools/stripes_jobs.txt.tmp && \
 	    mv tools/stripes_jobs.txt.tmp tools/stripes_jobs.txt
 	sh tools/stripes_jobs.sh core > tools/stripes_core.txt.tmp && \
 	    mv tools/stripes_core.txt.tmp tools/stripes_core.txt
-.PHONY: stripes stripes-all stripes-jobs
+.PHONY: stripes stripes-all stripes-docs stripes-jobs
