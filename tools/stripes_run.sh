@@ -17,7 +17,11 @@ case $jobs in ''|*[!0-9]*|0) echo "stripes_run: JOBS=$jobs is not a positive who
 [ -r "$list" ] || { echo "stripes_run: $list: cannot read the job list" >&2; exit 2; }
 claims=${OUT:-out/stripes}/.claims.$$
 mkdir -p "$claims" || exit 2
-trap 'rm -rf "$claims"; exit 130' INT TERM
+# On an interrupt stop everything: the workers and their jobs ignore SIGINT
+# (asynchronous lists of a shell without job control), so the whole process
+# group gets SIGTERM.  A job stopped so leaves no result (lce writes under
+# temporary names) and reruns next time.
+trap 'trap - INT TERM; rm -rf "$claims"; kill -TERM 0 2> /dev/null; exit 130' INT TERM
 # worker: runs the list's unclaimed jobs in order; a failure is one line
 # in $claims/failed
 worker() {
