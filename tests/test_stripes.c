@@ -1089,13 +1089,13 @@ static void jobs_list_in_step_tiny(void)
      * 38 calibrated jittered pulls for the walls' width and 4 with
      * element = anpf, 280 against the film's size (3 meshes x 10 sizes x
      * 2 K x 10, 3 and 1 seeds) and 64 angle runs on them (8 angles x 5 and
-     * 3 seeds), and 180 against K: 132 at the base size (film_s r = 2,
+     * 3 seeds), and 182 against K: 132 at the base size (film_s r = 2,
      * 3, 4, 6 x 3e-6 ... 1e-3 N: 120 new, 12 more seeds of the base
      * size's ensembles at 1e-4 and 1e-5 N), 42 at 1.5 mm wide (r = 2,
-     * 3, 4 x 3 K x 10, 3 and 1 seeds) and 6 on r = 5 at 1.5 mm wide (3 K
+     * 3, 4 x 3 K x 10, 3 and 1 seeds) and 8 on r = 5 at 1.5 mm wide (4 K
      * x 2 seeds), and 2 with checks at 1e-3 N at 1.5 mm wide (r = 3, 4)
      * (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 1133);
+    ENSURE(lines == 1135);
     jobs_same("core", "tools/stripes_core.txt", core, sizeof core, &ok);
     ENSURE(ok);
     /* the reduced list (tools/stripes_jobs.sh's CORE): on film_coarse 10

@@ -56,7 +56,7 @@
 #  * the selected width against frank_K (issue 20 items 4 and 5) at the
 #    base size on film_s r = 2, 3, 4, 6 from 3e-6 to 1e-3 N, and at 1.5 mm
 #    wide on r = 2, 3, 4 at 3e-5, 3e-4, 1e-3 N and on r = 5 at 1e-5, 3e-5,
-#    1e-4 N -> kscan_*; at 1e-3 N with the checks from 12% at 1.5 mm wide
+#    1e-4, 3e-4 N -> kscan_*; at 1e-3 N with the checks from 12% at 1.5 mm wide
 #    on r = 3, 4 -> kscanbr_*
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
@@ -515,13 +515,13 @@ done
 # The low-K end at 1.5 mm wide one mesh further (issue 20 item 4; session
 # 25): film_s r = 5 (11 um in plane, 675k tets; its factor needs a binary
 # built with a larger CHOL_BLOCKS: tools/BENCH.md "The selected width
-# against frank_K") at 1e-5, 3e-5 and 1e-4 N, seeds 1..2 ->
+# against frank_K") at 1e-5, 3e-5, 1e-4 and 3e-4 N, seeds 1..2 ->
 # kscan_film_s5_Lx1.5_Ly1.5_KK_cal_sS.
 SEQ_AMPS="$SEQ_AMPS film_s5:7.5e-7"
 amp=$(seq_amp film_s5)
 mesh=film_s5_Lx1.5_Ly1.5
 mesh_vars $mesh
-for K in 3e-5 1e-5 1e-4; do
+for K in 3e-5 1e-5 1e-4 3e-4; do
     for seed in 1 2; do
         d='${OUT:-out/stripes}'/kscan_${mesh}_K${K}_cal_s$seed
         echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
