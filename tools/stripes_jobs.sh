@@ -513,9 +513,9 @@ for r in 2 3 4; do
     done
 done
 # The low-K end at 1.5 mm wide one mesh further (issue 20 item 4; session
-# 25): film_s r = 5 (11 um in plane, 675k tets; its factor needs a binary
-# built with a larger CHOL_BLOCKS: tools/BENCH.md "The selected width
-# against frank_K") at 1e-5, 3e-5, 1e-4 and 3e-4 N, seeds 1..2 ->
+# 25): film_s r = 5 (11 um in plane, 675k tets, 137k nodes; its factor fits
+# the CHOL_BLOCKS=41772613 binary of make stripes; ~40 min a pull here) at
+# 1e-5, 3e-5, 1e-4 and 3e-4 N, seeds 1..2 ->
 # kscan_film_s5_Lx1.5_Ly1.5_KK_cal_sS.
 SEQ_AMPS="$SEQ_AMPS film_s5:7.5e-7"
 amp=$(seq_amp film_s5)
