@@ -500,31 +500,22 @@ done
 # 4 or more stripes at the larger K: film_s r = 2, 3, 4 at 3e-5, 3e-4 and
 # 1e-3 N, seeds 1..10, 1..3, 1 (1e-4 and 1e-5 N are sizesel_*'s) ->
 # kscan_film_sR_Lx1.5_Ly1.5_KK_cal_sS.
-for r in 2 3 4; do
-    case $r in 2) seeds="1 2 3 4 5 6 7 8 9 10" ;; 3) seeds="1 2 3" ;; *) seeds=1 ;; esac
+# The low-K end one mesh further (session 25): film_s r = 5 (11 um in plane,
+# 675k tets, 137k nodes; its factor fits the CHOL_BLOCKS=41772613 binary of
+# make stripes; ~40 min a pull here) at 1e-5, 3e-5, 1e-4 and 3e-4 N, seeds
+# 1..2 -> kscan_film_s5_Lx1.5_Ly1.5_KK_cal_sS.
+SEQ_AMPS="$SEQ_AMPS film_s5:7.5e-7"
+for r in 2 3 4 5; do
+    case $r in 2) seeds="1 2 3 4 5 6 7 8 9 10" ;; 3) seeds="1 2 3" ;; 4) seeds=1 ;; *) seeds="1 2" ;; esac
+    case $r in 5) Ks="3e-5 1e-5 1e-4 3e-4" ;; *) Ks="3e-5 3e-4 1e-3" ;; esac
     amp=$(seq_amp film_s$r)
     mesh=film_s${r}_Lx1.5_Ly1.5
     mesh_vars $mesh
-    for K in 3e-5 3e-4 1e-3; do
+    for K in $Ks; do
         for seed in $seeds; do
             d='${OUT:-out/stripes}'/kscan_${mesh}_K${K}_cal_s$seed
             echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
         done
-    done
-done
-# The low-K end at 1.5 mm wide one mesh further (issue 20 item 4; session
-# 25): film_s r = 5 (11 um in plane, 675k tets, 137k nodes; its factor fits
-# the CHOL_BLOCKS=41772613 binary of make stripes; ~40 min a pull here) at
-# 1e-5, 3e-5, 1e-4 and 3e-4 N, seeds 1..2 ->
-# kscan_film_s5_Lx1.5_Ly1.5_KK_cal_sS.
-SEQ_AMPS="$SEQ_AMPS film_s5:7.5e-7"
-amp=$(seq_amp film_s5)
-mesh=film_s5_Lx1.5_Ly1.5
-mesh_vars $mesh
-for K in 3e-5 1e-5 1e-4 3e-4; do
-    for seed in 1 2; do
-        d='${OUT:-out/stripes}'/kscan_${mesh}_K${K}_cal_s$seed
-        echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
     done
 done
 # At 1e-3 N the pull without checks stays on the unrotated saddle to 15% on
