@@ -427,20 +427,25 @@ paper-clean:
 # Issue 20's stripe study as a job list (tools/stripes_jobs.sh: one
 # self-contained command per line, each in its own directory under
 # STRIPES_OUT, skipped when its result exists).  make stripes runs the
-# reduced list (tools/stripes_core.txt, ~2.6 h on 2 cores: the converged
+# reduced list (tools/stripes_core.txt, ~2.8 h on 2 cores: the converged
 # setting's width against K, film size and angle on film_s r = 2-4) on
 # STRIPES_JOBS workers, make stripes-all the full one (tools/stripes_jobs.txt,
-# days here), both with a FAST=1 binary whose L-BFGS factor holds film_s4 at
-# 1.5 mm wide (CHOL_BLOCKS = STRIPES_CHOL), built in BUILD/stripes; then
+# days here), both with a FAST=1 binary that holds film_s6 at 1.5 mm wide
+# (1,166,400 tets, 229,327 nodes, a factor of 50,696,940 blocks: MAX_TETS =
+# STRIPES_TETS, MAX_NODES = STRIPES_NODES, CHOL_BLOCKS = STRIPES_CHOL; pages
+# a smaller mesh does not touch cost nothing), built in BUILD/stripes; then
 # STRIPES_OUT/stripes.md (tools/stripes_table.sh) and the plots.  GNU
 # parallel or a Slurm array can run the same lists.  make stripes-jobs
 # regenerates the committed lists.
 STRIPES_OUT  ?= out/stripes
 STRIPES_JOBS ?= 2
-STRIPES_CHOL ?= 41772613
+STRIPES_CHOL ?= 57034057
+STRIPES_TETS ?= 1310720
+STRIPES_NODES ?= 327680
 STRIPES_LIST ?= tools/stripes_core.txt
 stripes:
 	$(MAKE) --no-print-directory BUILD=$(BUILD)/stripes FAST=1 CHOL_BLOCKS=$(STRIPES_CHOL) \
+	    MAX_TETS=$(STRIPES_TETS) MAX_NODES=$(STRIPES_NODES) \
 	    $(BUILD)/stripes/lce $(BUILD)/stripes/msh2lce
 	OUT=$(STRIPES_OUT) LCE=$(BUILD)/stripes/lce MSH2LCE=$(BUILD)/stripes/msh2lce \
 	    JOBS=$(STRIPES_JOBS) sh tools/stripes_run.sh $(STRIPES_LIST)

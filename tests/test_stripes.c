@@ -1093,9 +1093,10 @@ static void jobs_list_in_step_tiny(void)
      * 3, 4, 6 x 3e-6 ... 1e-3 N: 120 new, 12 more seeds of the base
      * size's ensembles at 1e-4 and 1e-5 N), 42 at 1.5 mm wide (r = 2,
      * 3, 4 x 3 K x 10, 3 and 1 seeds) and 8 on r = 5 at 1.5 mm wide (4 K
-     * x 2 seeds), and 2 with checks at 1e-3 N at 1.5 mm wide (r = 3, 4)
-     * (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 1135);
+     * x 2 seeds), and 2 with checks at 1e-3 N at 1.5 mm wide (r = 3, 4),
+     * and the finest pair's seeds at 1.5 mm wide: 2 more on r = 4 at 1e-4 N
+     * and 4 on r = 6 (2 K x 2 seeds) (tools/stripes_jobs.sh's header) */
+    ENSURE(lines == 1141);
     jobs_same("core", "tools/stripes_core.txt", core, sizeof core, &ok);
     ENSURE(ok);
     /* the reduced list (tools/stripes_jobs.sh's CORE): on film_coarse 10
@@ -1104,10 +1105,10 @@ static void jobs_list_in_step_tiny(void)
      * sizes x 2 K x 10 seeds, the base size and 1.5 mm wide among them);
      * at 1e-4 and 1e-5 N 20 + 6 and 10 + 2 on r = 3, 4 at the base size and
      * 1.5 mm wide; at 1.5 mm wide 30 + 9 + 3 at 3e-5, 3e-4, 1e-3 N (r = 2,
-     * 3, 4); 40 + 40 + 20 against K at the base size (r = 2, 3, 4); 40
-     * angle runs */
+     * 3, 4) and 2 more seeds on r = 4 at 1e-4 N; 40 + 40 + 20 against K at
+     * the base size (r = 2, 3, 4); 40 angle runs */
     jobs_check(core, &lines);
-    ENSURE(lines == 466);
+    ENSURE(lines == 468);
     for (p = core; *p != '\0'; p = e + 1) {
         e = strchr(p, '\n');
         if (e == NULL)

@@ -56,7 +56,8 @@
 #  * the selected width against frank_K (issue 20 items 4 and 5) at the
 #    base size on film_s r = 2, 3, 4, 6 from 3e-6 to 1e-3 N, and at 1.5 mm
 #    wide on r = 2, 3, 4 at 3e-5, 3e-4, 1e-3 N and on r = 5 at 1e-5, 3e-5,
-#    1e-4, 3e-4 N -> kscan_*; at 1e-3 N with the checks from 12% at 1.5 mm wide
+#    1e-4, 3e-4 N and on r = 6 at 1e-5, 1e-4 N (with 2 more seeds on r = 4 at
+#    1e-4 N) -> kscan_*; at 1e-3 N with the checks from 12% at 1.5 mm wide
 #    on r = 3, 4 -> kscanbr_*
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
 # ladder 1 s (film_coarse) to ~6 min (film_thin2) and ~15 min
@@ -88,7 +89,8 @@
 # results were here at 0068a99 (wall_time_s in their summary.txt; FAST=1
 # binaries, both cores busy), ~1,800 s more estimated for the rest
 # (12 film_s4 pulls at 1.5 x 0.5 mm, seconds-long ladders and ensembles):
-# ~5.2 h of processor time, ~2.6 h on two cores (make stripes, STRIPES_JOBS=2).
+# ~5.2 h of processor time, ~2.6 h on two cores (make stripes, STRIPES_JOBS=2);
+# session 26 added two film_s4 pulls at 1.5 mm wide (~15-20 min each).
 # What it leaves out (film_s5, film_s6, the extruded and unstructured
 # families' pulls, the branch-switching pulls, frank_K = 1e-7 N on
 # film_thin2ff, ...) is `make stripes-all`: days one job at a time here.
@@ -501,7 +503,7 @@ done
 # 1e-3 N, seeds 1..10, 1..3, 1 (1e-4 and 1e-5 N are sizesel_*'s) ->
 # kscan_film_sR_Lx1.5_Ly1.5_KK_cal_sS.
 # The low-K end one mesh further (session 25): film_s r = 5 (11 um in plane,
-# 675k tets, 137k nodes; its factor fits the CHOL_BLOCKS=41772613 binary of
+# 675k tets, 137k nodes; its factor fits the binary of
 # make stripes; ~40 min a pull here) at 1e-5, 3e-5, 1e-4 and 3e-4 N, seeds
 # 1..2 -> kscan_film_s5_Lx1.5_Ly1.5_KK_cal_sS.
 SEQ_AMPS="$SEQ_AMPS film_s5:7.5e-7"
@@ -528,4 +530,21 @@ for r in 3 4; do
     mesh_vars $mesh
     d='${OUT:-out/stripes}'/kscanbr_${mesh}_K1e-3_cal_s1
     echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=1e-3 frank_mode=calibrated perturb_amp=$amp perturb_seed=1 qs_branch=mode qs_branch_from=0.12 --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+done
+# The finest pair at 1.5 mm wide with more than one seed each (session 26):
+# film_s r = 4 at 1e-4 N, seeds 2 and 3 (seed 1 is sizesel_*'s), and film_s
+# r = 6 (9.4 um in plane, 1,166,400 tets, 229,327 nodes; over the default
+# MAX_TETS: make stripes builds with STRIPES_TETS, STRIPES_NODES and
+# STRIPES_CHOL, which fit it; ~1-2.5 h a pull here) at 1e-5 and 1e-4 N,
+# seeds 1 and 2 -> kscan_film_sR_Lx1.5_Ly1.5_KK_cal_sS.
+for rk in 4:1e-4:2 4:1e-4:3 6:1e-5:1 6:1e-5:2 6:1e-4:1 6:1e-4:2; do
+    r=${rk%%:*}
+    K=${rk#*:}
+    seed=${K#*:}
+    K=${K%:*}
+    amp=$(seq_amp film_s$r)
+    mesh=film_s${r}_Lx1.5_Ly1.5
+    mesh_vars $mesh
+    d='${OUT:-out/stripes}'/kscan_${mesh}_K${K}_cal_s$seed
+    echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
 done
