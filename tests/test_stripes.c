@@ -1095,8 +1095,9 @@ static void jobs_list_in_step_tiny(void)
      * 3, 4 x 3 K x 10, 3 and 1 seeds) and 8 on r = 5 at 1.5 mm wide (4 K
      * x 2 seeds), and 2 with checks at 1e-3 N at 1.5 mm wide (r = 3, 4),
      * and the finest pair's seeds at 1.5 mm wide: 2 more on r = 4 at 1e-4 N
-     * and 4 on r = 6 (2 K x 2 seeds) (tools/stripes_jobs.sh's header) */
-    ENSURE(lines == 1141);
+     * and 5 on r = 6 (2 K x 2 seeds, 1 at 3e-5 N) (tools/stripes_jobs.sh's
+     * header) */
+    ENSURE(lines == 1142);
     jobs_same("core", "tools/stripes_core.txt", core, sizeof core, &ok);
     ENSURE(ok);
     /* the reduced list (tools/stripes_jobs.sh's CORE): on film_coarse 10

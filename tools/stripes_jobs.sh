@@ -56,7 +56,7 @@
 #  * the selected width against frank_K (issue 20 items 4 and 5) at the
 #    base size on film_s r = 2, 3, 4, 6 from 3e-6 to 1e-3 N, and at 1.5 mm
 #    wide on r = 2, 3, 4 at 3e-5, 3e-4, 1e-3 N and on r = 5 at 1e-5, 3e-5,
-#    1e-4, 3e-4 N and on r = 6 at 1e-5, 1e-4 N (with 2 more seeds on r = 4 at
+#    1e-4, 3e-4 N and on r = 6 at 1e-5, 3e-5, 1e-4 N (with 2 more seeds on r = 4 at
 #    1e-4 N) -> kscan_*; at 1e-3 N with the checks from 12% at 1.5 mm wide
 #    on r = 3, 4 -> kscanbr_*
 # Cost, one job at a time on this 2-core machine (FAST=1, shared): a
@@ -535,9 +535,9 @@ done
 # film_s r = 4 at 1e-4 N, seeds 2 and 3 (seed 1 is sizesel_*'s), and film_s
 # r = 6 (9.4 um in plane, 1,166,400 tets, 229,327 nodes; over the default
 # MAX_TETS: make stripes builds with STRIPES_TETS, STRIPES_NODES and
-# STRIPES_CHOL, which fit it; ~1-2.5 h a pull here) at 1e-5 and 1e-4 N,
-# seeds 1 and 2 -> kscan_film_sR_Lx1.5_Ly1.5_KK_cal_sS.
-for rk in 4:1e-4:2 4:1e-4:3 6:1e-5:1 6:1e-5:2 6:1e-4:1 6:1e-4:2; do
+# STRIPES_CHOL, which fit it; ~1.6 h a pull here) at 1e-5 and 1e-4 N,
+# seeds 1 and 2, and at 3e-5 N seed 1 -> kscan_film_sR_Lx1.5_Ly1.5_KK_cal_sS.
+for rk in 4:1e-4:2 4:1e-4:3 6:1e-5:1 6:1e-5:2 6:1e-4:1 6:1e-4:2 6:3e-5:1; do
     r=${rk%%:*}
     K=${rk#*:}
     seed=${K#*:}
