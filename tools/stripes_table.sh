@@ -560,10 +560,10 @@ awk -F, -v mu="$MU" 'NR > 1 {
         }
     }' "$OUT/kscan.csv"
 echo
-echo "Converged per frank_K and width: the two finest meshes on which at least half the seeds selected 2 or more stripes, their mean widths and ratio, 'yes' when they agree within 10% (the finest mesh's runs then enter the law below), and whether the finest mesh's walls span 2 or more elements."
+echo "Converged per frank_K and width: the two finest meshes on which at least half the seeds selected 2 or more stripes, their runs of 2 or more stripes (the seeds the comparison rests on), their mean widths and ratio, 'yes' when they agree within 10% (the finest mesh's runs then enter the law below), and whether the finest mesh's walls span 2 or more elements."
 echo
-echo "| frank_K (N) | Ly (mm) | finest pair (r) | mean widths (um) | ratio | converged | walls resolved on the finest |"
-echo "|---|---|---|---|---|---|---|"
+echo "| frank_K (N) | Ly (mm) | finest pair (r) | runs | mean widths (um) | ratio | converged | walls resolved on the finest |"
+echo "|---|---|---|---|---|---|---|---|"
 awk -F, -v conv="$OUT/kscan_conv.csv.tmp" 'NR > 1 { k = $1 SUBSEP $3
         if (!(k in seen)) { seen[k] = 1; ord[++m] = k }
         seeds[k, $2]++
@@ -577,9 +577,9 @@ awk -F, -v conv="$OUT/kscan_conv.csv.tmp" 'NR > 1 { k = $1 SUBSEP $3
             for (j = 1; j <= 5; j++) if (n[k, rs[j]] > 0 && 2 * n[k, rs[j]] >= seeds[k, rs[j]]) { if (!r1) r1 = rs[j]; else if (!r2) r2 = rs[j] }
             a1 = r2 ? w[k, r1] / n[k, r1] : 0; a2 = r2 ? w[k, r2] / n[k, r2] : 1
             print f[1] "," f[2] "," r1 "," ((r2 && a1 / a2 >= 0.9 && a1 / a2 <= 1.1) ? 1 : 0) > conv
-            if (!r2) { printf "| %s | %s | %s | %s | - | no (one mesh) | - |\n", f[1], f[2], r1 ? r1 : "-", r1 ? sprintf("%.0f", 1e6 * w[k, r1] / n[k, r1]) : "-"; continue }
+            if (!r2) { printf "| %s | %s | %s | %s | %s | - | no (one mesh) | - |\n", f[1], f[2], r1 ? r1 : "-", r1 ? n[k, r1] : "-", r1 ? sprintf("%.0f", 1e6 * w[k, r1] / n[k, r1]) : "-"; continue }
             e = wn[k, r1] ? we[k, r1] / wn[k, r1] : 0
-            printf "| %s | %s | %s, %s | %.0f, %.0f | %.3f | %s | %s (%.2f) |\n", f[1], f[2], r1, r2, 1e6 * a1, 1e6 * a2, a1 / a2,
+            printf "| %s | %s | %s, %s | %d, %d | %.0f, %.0f | %.3f | %s | %s (%.2f) |\n", f[1], f[2], r1, r2, n[k, r1], n[k, r2], 1e6 * a1, 1e6 * a2, a1 / a2,
                 ((a1 / a2 >= 0.9 && a1 / a2 <= 1.1) ? "yes" : "no"), (e >= 2 ? "yes" : "no"), e
         }
     }' "$OUT/kscan.csv"
