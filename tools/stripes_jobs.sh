@@ -503,20 +503,23 @@ done
 # 1e-3 N, seeds 1..10, 1..3, 1 (1e-4 and 1e-5 N are sizesel_*'s) ->
 # kscan_film_sR_Lx1.5_Ly1.5_KK_cal_sS.
 # The low-K end one mesh further (session 25): film_s r = 5 (11 um in plane,
-# 675k tets, 137k nodes; its factor fits the binary of
-# make stripes; ~40 min a pull here) at 1e-5, 3e-5, 1e-4 and 3e-4 N, seeds
-# 1..2 -> kscan_film_s5_Lx1.5_Ly1.5_KK_cal_sS.
+# 675k tets, 137k nodes; its factor fits make stripes' binary; ~40 min a
+# pull here) at 1e-5, 3e-5, 1e-4 and 3e-4 N, seeds 1..2 ->
+# kscan_film_s5_Lx1.5_Ly1.5_KK_cal_sS.
 SEQ_AMPS="$SEQ_AMPS film_s5:7.5e-7"
+# kscan_wide R K SEED: the line of film_s r = R at 1.5 x 1.5 mm, frank_K = K
+kscan_wide() {
+    kw_amp=$(seq_amp film_s$1)
+    mesh_vars film_s$1_Lx1.5_Ly1.5
+    d='${OUT:-out/stripes}'/kscan_film_s$1_Lx1.5_Ly1.5_K$2_cal_s$3
+    echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$2 frank_mode=calibrated perturb_amp=$kw_amp perturb_seed=$3 --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+}
 for r in 2 3 4 5; do
     case $r in 2) seeds="1 2 3 4 5 6 7 8 9 10" ;; 3) seeds="1 2 3" ;; 4) seeds=1 ;; *) seeds="1 2" ;; esac
     case $r in 5) Ks="3e-5 1e-5 1e-4 3e-4" ;; *) Ks="3e-5 3e-4 1e-3" ;; esac
-    amp=$(seq_amp film_s$r)
-    mesh=film_s${r}_Lx1.5_Ly1.5
-    mesh_vars $mesh
     for K in $Ks; do
         for seed in $seeds; do
-            d='${OUT:-out/stripes}'/kscan_${mesh}_K${K}_cal_s$seed
-            echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+            kscan_wide $r $K $seed
         done
     done
 done
@@ -537,14 +540,10 @@ done
 # MAX_TETS: make stripes builds with STRIPES_TETS, STRIPES_NODES and
 # STRIPES_CHOL, which fit it; ~1.6 h a pull here) at 1e-5 and 1e-4 N,
 # seeds 1 and 2, and at 3e-5 N seed 1 -> kscan_film_sR_Lx1.5_Ly1.5_KK_cal_sS.
-for rk in 4:1e-4:2 4:1e-4:3 6:1e-5:1 6:1e-5:2 6:1e-4:1 6:1e-4:2 6:3e-5:1; do
-    r=${rk%%:*}
-    K=${rk#*:}
-    seed=${K#*:}
-    K=${K%:*}
-    amp=$(seq_amp film_s$r)
-    mesh=film_s${r}_Lx1.5_Ly1.5
-    mesh_vars $mesh
-    d='${OUT:-out/stripes}'/kscan_${mesh}_K${K}_cal_s$seed
-    echo "d=$d; [ -s \$d/summary.txt ] || { ${mk}\${LCE:-build/lce} run $SCENE mesh=$m $SEQ frank_K=$K frank_mode=calibrated perturb_amp=$amp perturb_seed=$seed --quiet --force --out \$d; }" | sed 's/\\&/\&/g'
+kscan_wide 4 1e-4 2
+kscan_wide 4 1e-4 3
+for K in 1e-5 1e-4; do
+    kscan_wide 6 $K 1
+    kscan_wide 6 $K 2
 done
+kscan_wide 6 3e-5 1
